@@ -1,0 +1,70 @@
+cmake_minimum_required(VERSION 3.16)
+project(pomdp_rl CXX)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED)
+find_package(mujoco REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES pomdp_rl_core
+)
+
+# ---- ROS-free core: tasks, degradation, reward shaping ----
+add_library(pomdp_rl_core
+  src/core/random.cpp
+  src/core/mujoco_task.cpp
+  src/core/ant_task.cpp
+  src/core/half_cheetah_task.cpp
+  src/core/hopper_task.cpp
+  src/core/walker2d_task.cpp
+  src/core/inverted_pendulum_task.cpp
+  src/core/tasks.cpp
+  src/core/degradation.cpp
+  src/core/degradation_chain.cpp
+  src/core/reward_accumulator.cpp
+  src/core/environment.cpp
+)
+target_include_directories(pomdp_rl_core PUBLIC include)
+target_compile_definitions(pomdp_rl_core PRIVATE POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+target_link_libraries(pomdp_rl_core PUBLIC mujoco::mujoco yaml-cpp)
+set_target_properties(pomdp_rl_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---- command-line tools (rosrun pomdp_rl <tool>) ----
+add_executable(rollout src/tools/rollout.cpp)
+target_link_libraries(rollout pomdp_rl_core CLI11::CLI11)
+set_target_properties(rollout PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# ---- benchmarks ----
+add_executable(bench_task_step bench/task_step.cpp)
+target_link_libraries(bench_task_step pomdp_rl_core CLI11::CLI11)
+set_target_properties(bench_task_step PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(TARGETS pomdp_rl_core rollout bench_task_step
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(DIRECTORY models config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---- tests (registered with CTest; run `ctest` in the build folder) ----
+if(CATKIN_ENABLE_TESTING)
+  enable_testing()
+  set(POMDP_RL_TEST_DATA ${PROJECT_SOURCE_DIR}/test/data)
+  foreach(name test_models test_tasks test_degradation test_reward_accumulator test_environment)
+    catkin_add_gtest(${name} test/${name}.cpp)
+    target_link_libraries(${name} pomdp_rl_core gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      POMDP_RL_TEST_DATA="${POMDP_RL_TEST_DATA}" POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+  endforeach()
+  add_test(NAME test_rollout_cli
+    COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
+endif()

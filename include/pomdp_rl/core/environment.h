@@ -1,0 +1,68 @@
+// Environment: a task seen through a degradation chain, with optional accumulated reward.
+// This is what an agent interacts with, in-process or (through the ROS adapters) over topics.
+// It reports what the agent sees next to the truth: the degraded and the true observation,
+// the learning reward and the original reward.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pomdp_rl/core/degradation_chain.h"
+#include "pomdp_rl/core/reward_accumulator.h"
+#include "pomdp_rl/core/tasks.h"
+
+namespace pomdp_rl {
+namespace core {
+
+struct EnvironmentConfig {
+  TaskConfig task;
+  std::string variant = "mdp";      // degradation spec, see degradation_chain.h
+  std::string reward = "original";  // "original", "avg:N", "sum:N"
+  std::uint64_t seed = 0;           // the run seed
+  std::string role = "train";       // stream-name prefix: "train" or "eval" (separate instance)
+};
+
+struct Transition {
+  std::vector<double> observation;       // degraded, what the agent sees (chain output size)
+  std::vector<double> true_observation;  // the task's observation (obs_dim)
+  double reward = 0.0;                   // the learning reward (accumulated if configured)
+  double original_reward = 0.0;          // the task's v4 reward, used for evaluation
+  std::vector<double> reward_terms;      // the original reward's terms, see TaskSpec
+  bool terminated = false;
+  bool truncated = false;
+  bool unstable = false;
+  int episode = 0;                       // counts resets, from 0
+  int step = 0;                          // steps taken in this episode
+};
+
+class Environment {
+ public:
+  explicit Environment(const EnvironmentConfig& config);
+
+  const TaskSpec& task_spec() const { return task_->spec(); }
+  const ObservationLayout& observation_layout() const { return chain_.output_layout(); }
+  std::string variant() const { return chain_.spec(); }
+
+  // Starts the next episode: fresh reset noise from the role's reset stream, stages and reward
+  // window cleared. Returns the degraded first observation; last() holds the rest.
+  const std::vector<double>& reset();
+  // One step; see Task::step for the action's contract.
+  const Transition& step(const std::vector<double>& action);
+  const Transition& last() const { return last_; }
+
+  MujocoTask& task() { return *task_; }
+  DegradationChain& chain() { return chain_; }
+
+ private:
+  std::unique_ptr<MujocoTask> task_;
+  DegradationChain chain_;
+  RewardAccumulator accumulator_;
+  RandomStream reset_stream_;
+  Transition last_;
+  int episodes_started_ = 0;
+};
+
+}  // namespace core
+}  // namespace pomdp_rl

@@ -1,0 +1,41 @@
+// Accumulated reward (the paper's Hypothesis 3): learning may use r_avg(n) or r_sum(n), the mean
+// or the sum of the last min(n, t) rewards of the current episode (t counts steps from 1), while
+// evaluation reports the original reward. The window is cleared at every episode start, so no
+// reward leaks across episodes. (The paper's formula sums k = 0..min(n, t), one term more than
+// it divides by; we take the min(n, t) most recent rewards for both.)
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace pomdp_rl {
+namespace core {
+
+enum class RewardMode { kOriginal, kAverage, kSum };
+
+struct RewardShaping {
+  RewardMode mode = RewardMode::kOriginal;
+  int n = 1;  // window length, >= 1
+};
+
+// Parses "original", "avg:N" or "sum:N" (also "avg(N)", "sum(N)"); throws std::invalid_argument
+// naming the field "reward".
+RewardShaping parse_reward_shaping(const std::string& text);
+std::string to_string(const RewardShaping& shaping);
+
+class RewardAccumulator {
+ public:
+  explicit RewardAccumulator(const RewardShaping& shaping = {});
+  void begin_episode();
+  // Adds this step's original reward; returns the reward to learn from.
+  double push(double reward);
+
+ private:
+  RewardShaping shaping_;
+  std::vector<double> window_;  // (n) the last n rewards, ring buffer
+  int count_ = 0;               // rewards seen in this episode
+  double sum_ = 0.0;            // sum of the rewards in the window
+};
+
+}  // namespace core
+}  // namespace pomdp_rl

@@ -1,0 +1,25 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>pomdp_rl</name>
+  <version>0.1.0</version>
+  <description>
+    Deep reinforcement learning on MuJoCo robots whose sensors do not tell the whole truth:
+    the Gymnasium v4 locomotion tasks, partial-observability transforms (velocity removal,
+    flicker, noise, sensor dropout, delay) and the algorithms of "Multi-Step First".
+  </description>
+  <maintainer email="maintainers@pomdp-rl.org">pomdp_rl maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <build_depend>libmujoco-dev</build_depend>
+  <build_depend>libqhull-dev</build_depend>
+  <build_depend>yaml-cpp</build_depend>
+  <build_depend>libcli11-dev</build_depend>
+  <build_depend>eigen</build_depend>
+  <exec_depend>libmujoco-dev</exec_depend>
+  <exec_depend>yaml-cpp</exec_depend>
+
+  <test_depend>gtest</test_depend>
+  <test_depend>benchmark</test_depend>
+</package>

@@ -1,0 +1,69 @@
+#include "pomdp_rl/core/reward_accumulator.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace pomdp_rl {
+namespace core {
+
+RewardShaping parse_reward_shaping(const std::string& text) {
+  const std::string allowed = " (allowed: original, avg:N, sum:N with N an integer >= 1)";
+  if (text == "original") return {};
+  RewardShaping shaping;
+  const std::string kind = text.substr(0, 3);
+  if (kind == "avg") shaping.mode = RewardMode::kAverage;
+  else if (kind == "sum") shaping.mode = RewardMode::kSum;
+  else throw std::invalid_argument("reward: unknown reward '" + text + "'" + allowed);
+  std::string digits = text.substr(std::min<std::size_t>(3, text.size()));
+  if (!digits.empty() && (digits.front() == ':' || digits.front() == '(')) digits.erase(0, 1);
+  if (!digits.empty() && digits.back() == ')') digits.pop_back();
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(digits, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != digits.size() || n < 1)
+    throw std::invalid_argument("reward: bad window in '" + text + "'" + allowed);
+  shaping.n = n;
+  return shaping;
+}
+
+std::string to_string(const RewardShaping& shaping) {
+  switch (shaping.mode) {
+    case RewardMode::kAverage: return "avg:" + std::to_string(shaping.n);
+    case RewardMode::kSum: return "sum:" + std::to_string(shaping.n);
+    default: return "original";
+  }
+}
+
+RewardAccumulator::RewardAccumulator(const RewardShaping& shaping)
+    : shaping_(shaping), window_(std::max(1, shaping.n), 0.0) {
+  if (shaping.n < 1) throw std::invalid_argument("reward: window n must be >= 1");
+}
+
+void RewardAccumulator::begin_episode() {
+  std::fill(window_.begin(), window_.end(), 0.0);
+  count_ = 0;
+  sum_ = 0.0;
+}
+
+double RewardAccumulator::push(double reward) {
+  if (shaping_.mode == RewardMode::kOriginal) return reward;
+  const int n = shaping_.n;
+  double& slot = window_[count_ % n];
+  sum_ += reward - slot;  // drops the reward that leaves the window (0 while it fills)
+  slot = reward;
+  ++count_;
+  // Recompute exactly every n steps so that rounding cannot drift over a long episode.
+  if (count_ % n == 0) {
+    sum_ = 0.0;
+    for (double r : window_) sum_ += r;
+  }
+  if (shaping_.mode == RewardMode::kSum) return sum_;
+  return sum_ / std::min(count_, n);
+}
+
+}  // namespace core
+}  // namespace pomdp_rl

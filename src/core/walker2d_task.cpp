@@ -1,0 +1,42 @@
+#include "pomdp_rl/core/tasks.h"
+
+namespace pomdp_rl {
+namespace core {
+namespace {
+
+TaskDefinition walker2d_definition() {
+  TaskDefinition d;
+  d.name = "walker2d";
+  d.frame_skip = 4;
+  d.signature = {"walker2d", 9, 9, 6, std::vector<int>(9, mjJNT_HINGE), {"torso", "thigh", "leg", "foot", "thigh_left", "leg_left", "foot_left"}};
+  d.signature.joint_types[0] = d.signature.joint_types[1] = mjJNT_SLIDE;
+  d.reward_terms = {"forward", "healthy", "ctrl_cost"};
+  d.observed_qpos_from = 1;
+  d.velocity_clip = 10.0;
+  return d;
+}
+
+}  // namespace
+
+Walker2dTask::Walker2dTask(const std::string& model_path)
+    : MujocoTask(walker2d_definition(), model_path) {}
+
+void Walker2dTask::add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const {
+  add_uniform_noise(rng, 5e-3, model_->nq, qpos);
+  add_uniform_noise(rng, 5e-3, model_->nv, qvel);
+}
+
+void Walker2dTask::score(double x_velocity, const std::vector<double>& action,
+                         StepResult& result) const {
+  // Healthy: height strictly inside (0.8, 2.0) and angle strictly inside (-1, 1).
+  const double z = data_->qpos[1];
+  const double angle = data_->qpos[2];
+  const bool healthy = z > 0.8 && z < 2.0 && angle > -1.0 && angle < 1.0;
+  const double ctrl_cost = 1e-3 * squared_norm(action);
+  result.reward_terms = {x_velocity, 1.0, -ctrl_cost};
+  result.reward = x_velocity + 1.0 - ctrl_cost;
+  result.terminated = !healthy;
+}
+
+}  // namespace core
+}  // namespace pomdp_rl

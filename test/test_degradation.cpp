@@ -1,0 +1,229 @@
+// The partial-observability transforms: exact RV indices, rates within binomial bounds, noise
+// moments, delay order, determinism for a seed, independence of the stages' streams, parsing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include "pomdp_rl/core/degradation_chain.h"
+#include "pomdp_rl/core/tasks.h"
+
+namespace core = pomdp_rl::core;
+
+namespace {
+
+std::vector<int> range(int first, int last) {
+  std::vector<int> v;
+  for (int i = first; i <= last; ++i) v.push_back(i);
+  return v;
+}
+
+core::ObservationLayout layout_of(int n) {
+  core::ObservationLayout layout;
+  for (int i = 0; i < n; ++i) layout.push_back({"e" + std::to_string(i), core::EntryKind::kPosition});
+  return layout;
+}
+
+std::string error_of(const std::string& spec) {
+  try {
+    core::parse_variant(spec);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RemoveVelocity, KeepsExactlyThePaperIndices) {
+  const std::map<std::string, std::vector<int>> expected = {
+      {"ant", range(0, 12)}, {"half_cheetah", range(0, 7)}, {"hopper", range(0, 4)},
+      {"walker2d", range(0, 7)}, {"inverted_pendulum", range(0, 1)}};
+  for (const auto& e : expected) {
+    auto task = core::make_task({e.first, ""});
+    core::RemoveVelocity rv;
+    const auto out = rv.configure(task->spec().observation_layout);
+    EXPECT_EQ(rv.kept_indices(), e.second) << e.first;
+    for (const auto& entry : out) EXPECT_EQ(entry.kind, core::EntryKind::kPosition) << e.first;
+  }
+}
+
+TEST(RemoveVelocity, SelectsByKindNotByPosition) {
+  core::ObservationLayout layout = {{"a", core::EntryKind::kPosition},
+                                    {"b", core::EntryKind::kVelocity},
+                                    {"c", core::EntryKind::kOther},
+                                    {"d", core::EntryKind::kPosition},
+                                    {"e", core::EntryKind::kVelocity}};
+  core::DegradationChain chain(core::parse_variant("rv"), layout);
+  EXPECT_EQ(chain.output_layout().size(), 3u);
+  EXPECT_EQ(chain.apply({1, 2, 3, 4, 5}), (std::vector<double>{1, 3, 4}));
+  EXPECT_EQ(chain.output_layout()[2].name, "d");
+}
+
+TEST(Flicker, ZeroesWholeVectorsAtRatePWithinBinomialBounds) {
+  core::DegradationChain chain(core::parse_variant("flk:p=0.2"), layout_of(5), 42);
+  const std::vector<double> in = {1, 2, 3, 4, 5};
+  const int n = 20000;
+  int zeroed = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto& out = chain.apply(in);
+    if (out == std::vector<double>(5, 0.0)) ++zeroed;
+    else ASSERT_EQ(out, in);  // never partly zeroed
+  }
+  const double sd = std::sqrt(n * 0.2 * 0.8);
+  EXPECT_NEAR(zeroed, n * 0.2, 5 * sd);
+}
+
+TEST(SensorMissing, ZeroesEachEntryIndependentlyAtRateP) {
+  core::DegradationChain chain(core::parse_variant("rsm:p=0.1"), layout_of(11), 43);
+  const std::vector<double> in(11, 1.0);
+  const int n = 20000;
+  std::vector<int> missing(11, 0);
+  int all_missing_pairs = 0;  // entries 0 and 1 both missing: p^2 if independent
+  for (int i = 0; i < n; ++i) {
+    const auto& out = chain.apply(in);
+    for (int j = 0; j < 11; ++j) missing[j] += out[j] == 0.0;
+    all_missing_pairs += out[0] == 0.0 && out[1] == 0.0;
+  }
+  for (int j = 0; j < 11; ++j) EXPECT_NEAR(missing[j], n * 0.1, 5 * std::sqrt(n * 0.1 * 0.9)) << j;
+  EXPECT_NEAR(all_missing_pairs, n * 0.01, 5 * std::sqrt(n * 0.01 * 0.99));
+}
+
+TEST(GaussianNoise, HasZeroMeanAndTheGivenStandardDeviation) {
+  core::DegradationChain chain(core::parse_variant("rn:sigma=0.1"), layout_of(4), 44);
+  const std::vector<double> in = {0.5, -1.0, 2.0, 0.0};
+  const int n = 20000;
+  std::vector<double> mean(4, 0.0), square(4, 0.0);
+  for (int i = 0; i < n; ++i) {
+    const auto& out = chain.apply(in);
+    for (int j = 0; j < 4; ++j) {
+      const double noise = out[j] - in[j];
+      mean[j] += noise / n;
+      square[j] += noise * noise / n;
+    }
+  }
+  for (int j = 0; j < 4; ++j) {
+    EXPECT_NEAR(mean[j], 0.0, 5 * 0.1 / std::sqrt(n)) << j;
+    EXPECT_NEAR(std::sqrt(square[j]), 0.1, 5 * 0.1 / std::sqrt(2.0 * n)) << j;
+  }
+}
+
+TEST(Delay, DeliversObservationTMinusKRepeatingTheFirstAtEpisodeStart) {
+  core::DegradationChain chain(core::parse_variant("dly:k=3"), layout_of(1));
+  for (int episode = 0; episode < 2; ++episode) {
+    chain.begin_episode();
+    std::vector<double> seen;
+    for (int t = 0; t < 8; ++t) seen.push_back(chain.apply({100.0 * episode + t})[0]);
+    const double b = 100.0 * episode;
+    EXPECT_EQ(seen, (std::vector<double>{b, b, b, b, b + 1, b + 2, b + 3, b + 4})) << episode;
+  }
+  core::DegradationChain none(core::parse_variant("dly:k=0"), layout_of(1));
+  EXPECT_EQ(none.apply({5.0})[0], 5.0);
+  EXPECT_EQ(none.apply({6.0})[0], 6.0);
+}
+
+TEST(Chain, SameSeedGivesTheSameSequenceAndAnotherSeedDoesNot) {
+  const auto stages = core::parse_variant("rn+flk+rsm");
+  core::DegradationChain a(stages, layout_of(6), 9), b(stages, layout_of(6), 9), c(stages, layout_of(6), 10);
+  const std::vector<double> in = {1, 2, 3, 4, 5, 6};
+  bool differs = false;
+  for (int i = 0; i < 200; ++i) {
+    const auto out_a = a.apply(in);
+    ASSERT_EQ(out_a, b.apply(in));
+    differs = differs || out_a != c.apply(in);
+  }
+  EXPECT_TRUE(differs);
+}
+
+TEST(Chain, EachStageHasItsOwnStream) {
+  // Changing what one stage draws leaves every other stage's draws unchanged.
+  const std::vector<double> in(3, 1.0);
+  core::DegradationChain a(core::parse_variant("rn:sigma=1+flk:p=0.5"), layout_of(3), 5);
+  core::DegradationChain b(core::parse_variant("rn:sigma=1+flk:p=0"), layout_of(3), 5);
+  core::DegradationChain c(core::parse_variant("rn:sigma=1+rsm:p=0.5"), layout_of(3), 5);
+  for (int i = 0; i < 100; ++i) {
+    a.apply(in);
+    b.apply(in);
+    c.apply(in);
+    // the chains' first stages saw the same input and must have drawn the same noise
+    ASSERT_EQ(a.stage(0).random_stream().save_state(), b.stage(0).random_stream().save_state());
+    ASSERT_EQ(a.stage(0).random_stream().save_state(), c.stage(0).random_stream().save_state());
+  }
+  // Two noise stages in one chain draw uncorrelated noise.
+  core::DegradationChain twice(core::parse_variant("rn:sigma=1+rn:sigma=1"), layout_of(1), 5);
+  const int n = 10000;
+  double s01 = 0, s0 = 0, s1 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x0 = twice.stage(0).random_stream().normal();
+    const double x1 = twice.stage(1).random_stream().normal();
+    s01 += x0 * x1;
+    s0 += x0 * x0;
+    s1 += x1 * x1;
+  }
+  EXPECT_LT(std::abs(s01 / std::sqrt(s0 * s1)), 5.0 / std::sqrt(n));
+  // The evaluation instance draws from other streams than the training one.
+  core::DegradationChain train(core::parse_variant("rn"), layout_of(1), 5, "train");
+  core::DegradationChain eval(core::parse_variant("rn"), layout_of(1), 5, "eval");
+  EXPECT_NE(train.apply({0.0}), eval.apply({0.0}));
+}
+
+TEST(Chain, ComposesInOrder) {
+  auto task = core::make_task({"hopper", ""});
+  core::DegradationChain chain(core::parse_variant("rv+flk:p=1"), task->spec().observation_layout);
+  EXPECT_EQ(chain.output_layout().size(), 5u);
+  EXPECT_EQ(chain.apply(std::vector<double>(11, 1.0)), std::vector<double>(5, 0.0));
+  EXPECT_EQ(chain.spec(), "rv+flk:p=1");
+}
+
+TEST(Parse, ShortSpecsWithDefaults) {
+  EXPECT_TRUE(core::parse_variant("mdp").empty());
+  const auto stages = core::parse_variant("rv+flk:p=0.3+rn+rsm+dly:k=2");
+  ASSERT_EQ(stages.size(), 5u);
+  EXPECT_EQ(stages[1].params.at("p"), 0.3);
+  EXPECT_EQ(stages[2].params.at("sigma"), 0.1);
+  EXPECT_EQ(stages[3].params.at("p"), 0.1);
+  EXPECT_EQ(stages[4].params.at("k"), 2);
+  core::DegradationChain chain(core::parse_variant("flk"), layout_of(1));
+  EXPECT_EQ(chain.spec(), "flk:p=0.2");
+}
+
+TEST(Parse, BadSpecsNameTheFieldAndTheAllowedValues) {
+  EXPECT_EQ(error_of("xyz"), "variant: unknown stage 'xyz' (allowed: mdp, dly, flk, rn, rsm, rv)");
+  EXPECT_EQ(error_of("flk:q=0.1"), "variant: stage 'flk' has no parameter 'q' (allowed: p)");
+  EXPECT_NE(error_of("flk:p=abc").find("flk:p must be a finite number"), std::string::npos);
+  EXPECT_NE(error_of("flk:p").find("expected key=value"), std::string::npos);
+  EXPECT_THROW(core::make_stage(core::parse_variant("flk:p=1.5")[0]), std::invalid_argument);
+  try {
+    core::DegradationChain chain(core::parse_variant("rsm:p=-0.1"), layout_of(1));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rsm:p must be in [0, 1]"), std::string::npos) << e.what();
+  }
+  try {
+    core::DegradationChain chain(core::parse_variant("rn:sigma=-0.5"), layout_of(1));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("rn:sigma must be >= 0"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(core::DegradationChain(core::parse_variant("dly:k=-1"), layout_of(1)), std::invalid_argument);
+  EXPECT_THROW(core::DegradationChain(core::parse_variant("dly:k=1.5"), layout_of(1)), std::invalid_argument);
+  core::Flicker flicker(0.2);
+  EXPECT_THROW(flicker.set_p(2.0), std::invalid_argument);
+}
+
+TEST(Parse, YamlFilesWithAStringOrAListOfStages) {
+  const std::string list_path = ::testing::TempDir() + "variant_list.yaml";
+  std::ofstream(list_path) << "stages:\n  - {stage: rv}\n  - {stage: rn, sigma: 0.05}\n";
+  const auto stages = core::parse_variant(list_path);
+  ASSERT_EQ(stages.size(), 2u);
+  EXPECT_EQ(stages[0].name, "rv");
+  EXPECT_EQ(stages[1].params.at("sigma"), 0.05);
+  const std::string string_path = ::testing::TempDir() + "variant_string.yaml";
+  std::ofstream(string_path) << "variant: rv+flk:p=0.2\n";
+  EXPECT_EQ(core::parse_variant(string_path).size(), 2u);
+  const std::string bad_path = ::testing::TempDir() + "variant_bad.yaml";
+  std::ofstream(bad_path) << "stages:\n  - {stage: rn, sigma: loud}\n";
+  EXPECT_THROW(core::parse_variant(bad_path), std::invalid_argument);
+  EXPECT_THROW(core::parse_variant("/nonexistent/variant.yaml"), std::invalid_argument);
+}
+
+}  // namespace

@@ -1,0 +1,74 @@
+// The environment: a task through its degradation chain and reward shaping, as an agent sees it.
+#include <gtest/gtest.h>
+
+#include "pomdp_rl/core/environment.h"
+
+namespace core = pomdp_rl::core;
+
+namespace {
+
+core::EnvironmentConfig config(const std::string& task, const std::string& variant,
+                               const std::string& reward = "original", std::uint64_t seed = 0) {
+  core::EnvironmentConfig c;
+  c.task = {task, ""};
+  c.variant = variant;
+  c.reward = reward;
+  c.seed = seed;
+  return c;
+}
+
+TEST(Environment, TheResetObservationIsTransformedToo) {
+  core::Environment flicker(config("hopper", "flk:p=1"));
+  EXPECT_EQ(flicker.reset(), std::vector<double>(11, 0.0));
+  EXPECT_NE(flicker.last().true_observation, std::vector<double>(11, 0.0));
+  core::Environment rv(config("hopper", "rv"));
+  EXPECT_EQ(rv.reset().size(), 5u);
+  EXPECT_EQ(rv.observation_layout().size(), 5u);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(rv.last().observation[i], rv.last().true_observation[i]);
+}
+
+TEST(Environment, ReportsTheOriginalRewardBesideTheAccumulatedOne) {
+  core::Environment env(config("hopper", "mdp", "sum:3"));
+  env.reset();
+  const std::vector<double> action = {0.1, 0.2, 0.3};
+  std::vector<double> originals;
+  for (int t = 0; t < 5; ++t) {
+    const auto& tr = env.step(action);
+    originals.push_back(tr.original_reward);
+    double expected = 0;
+    for (int k = std::max(0, t - 2); k <= t; ++k) expected += originals[k];
+    EXPECT_NEAR(tr.reward, expected, 1e-12) << t;
+    EXPECT_EQ(tr.step, t + 1);
+  }
+  env.reset();
+  const auto& first = env.step(action);
+  EXPECT_DOUBLE_EQ(first.reward, first.original_reward);  // cleared at the episode start
+  EXPECT_EQ(first.episode, 1);
+}
+
+TEST(Environment, SameSeedGivesIdenticalEpisodesAndRolesAreSeparate) {
+  core::Environment a(config("walker2d", "rn+rsm", "original", 3));
+  core::Environment b(config("walker2d", "rn+rsm", "original", 3));
+  core::EnvironmentConfig eval_config = config("walker2d", "rn+rsm", "original", 3);
+  eval_config.role = "eval";
+  core::Environment eval(eval_config);
+  const std::vector<double> action(6, 0.3);
+  for (int episode = 0; episode < 3; ++episode) {
+    ASSERT_EQ(a.reset(), b.reset());
+    EXPECT_NE(a.last().true_observation, eval.reset());
+    for (int t = 0; t < 50; ++t) {
+      const auto& ta = a.step(action);
+      const auto& tb = b.step(action);
+      ASSERT_EQ(ta.observation, tb.observation);
+      ASSERT_EQ(ta.reward, tb.reward);
+    }
+  }
+}
+
+TEST(Environment, BadConfigurationFailsBeforeAnythingRuns) {
+  EXPECT_THROW(core::Environment(config("hoper", "mdp")), std::invalid_argument);
+  EXPECT_THROW(core::Environment(config("hopper", "flk:p=3")), std::invalid_argument);
+  EXPECT_THROW(core::Environment(config("hopper", "mdp", "avg:0")), std::invalid_argument);
+}
+
+}  // namespace
