@@ -41,6 +41,7 @@ expect 2 "model_path: .* is not a hopper" --task hopper --model "$(dirname "$0")
 expect 0 "rn:sigma=0.1: return .* steps/s" --task hopper --variant rn --episodes 3 --seed 0
 expect 0 "episode   1  length" --task inverted_pendulum --episodes 2 --policy zero
 expect 0 "^dly:k=1 +11 " --task hopper --variant all --episodes 2
+expect 0 "rv\+flk:p=0.2: return" --task hopper --episodes 2 --variant "$(dirname "$0")/../config/variants/rv_flicker.yaml"
 
 # The same seed gives the same returns; another seed other returns.
 a=$("$rollout" --task walker2d --variant rsm --episodes 3 --seed 4 | grep -o 'return [-0-9.]* +- [0-9.]*')

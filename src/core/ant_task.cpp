@@ -1,5 +1,3 @@
-#include <cmath>
-
 #include "pomdp_rl/core/tasks.h"
 
 namespace pomdp_rl {
@@ -35,14 +33,10 @@ double AntTask::forward_position() const { return data_->xpos[3 * torso_]; }
 
 void AntTask::score(double x_velocity, const std::vector<double>& action,
                     StepResult& result) const {
+  // v4 also terminates on a non-finite state; MujocoTask ends such a step before scoring it.
   const double z = data_->qpos[2];
-  bool finite = true;
-  for (int i = 0; i < model_->nq; ++i) finite = finite && std::isfinite(data_->qpos[i]);
-  for (int i = 0; i < model_->nv; ++i) finite = finite && std::isfinite(data_->qvel[i]);
-  const bool healthy = finite && z >= 0.2 && z <= 1.0;
   result.reward_terms = {x_velocity, 1.0, -0.5 * squared_norm(action)};
-  result.reward = x_velocity + 1.0 - 0.5 * squared_norm(action);
-  result.terminated = !healthy;
+  result.terminated = !(z >= 0.2 && z <= 1.0);
 }
 
 }  // namespace core

@@ -27,9 +27,7 @@ void HalfCheetahTask::add_reset_noise(RandomStream& rng, double* qpos, double* q
 
 void HalfCheetahTask::score(double x_velocity, const std::vector<double>& action,
                             StepResult& result) const {
-  const double ctrl_cost = 0.1 * squared_norm(action);
-  result.reward_terms = {x_velocity, -ctrl_cost};
-  result.reward = x_velocity - ctrl_cost;
+  result.reward_terms = {x_velocity, -0.1 * squared_norm(action)};
   result.terminated = false;
 }
 

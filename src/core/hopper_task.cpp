@@ -38,9 +38,7 @@ void HopperTask::score(double x_velocity, const std::vector<double>& action,
   for (int i = 2; i < model_->nq; ++i) in_range = in_range && std::abs(data_->qpos[i]) < 100.0;
   for (int i = 0; i < model_->nv; ++i) in_range = in_range && std::abs(data_->qvel[i]) < 100.0;
   const bool healthy = in_range && z > 0.7 && std::abs(angle) < 0.2;
-  const double ctrl_cost = 1e-3 * squared_norm(action);
-  result.reward_terms = {x_velocity, 1.0, -ctrl_cost};
-  result.reward = x_velocity + 1.0 - ctrl_cost;
+  result.reward_terms = {x_velocity, 1.0, -1e-3 * squared_norm(action)};
   result.terminated = !healthy;
 }
 

@@ -29,7 +29,6 @@ void InvertedPendulumTask::add_reset_noise(RandomStream& rng, double* qpos, doub
 void InvertedPendulumTask::score(double /*x_velocity*/, const std::vector<double>& /*action*/,
                                  StepResult& result) const {
   result.reward_terms = {1.0};
-  result.reward = 1.0;
   result.terminated = !(std::abs(data_->qpos[1]) <= 0.2);  // NaN-safe: a NaN angle terminates
 }
 

@@ -196,6 +196,8 @@ const StepResult& MujocoTask::step(const std::vector<double>& action) {
   } else {
     const double x_velocity = (forward_position() - x_before) / spec_.dt;
     score(x_velocity, ctrl_, result_);
+    result_.reward = 0.0;
+    for (double term : result_.reward_terms) result_.reward += term;
     write_observation(result_.observation);
   }
   result_.truncated = episode_step_ >= spec_.max_episode_steps;

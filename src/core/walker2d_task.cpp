@@ -32,9 +32,7 @@ void Walker2dTask::score(double x_velocity, const std::vector<double>& action,
   const double z = data_->qpos[1];
   const double angle = data_->qpos[2];
   const bool healthy = z > 0.8 && z < 2.0 && angle > -1.0 && angle < 1.0;
-  const double ctrl_cost = 1e-3 * squared_norm(action);
-  result.reward_terms = {x_velocity, 1.0, -ctrl_cost};
-  result.reward = x_velocity + 1.0 - ctrl_cost;
+  result.reward_terms = {x_velocity, 1.0, -1e-3 * squared_norm(action)};
   result.terminated = !healthy;
 }
 
