@@ -20,26 +20,30 @@ TaskDefinition hopper_definition() {
 
 }  // namespace
 
-HopperTask::HopperTask(const std::string& model_path)
-    : MujocoTask(hopper_definition(), model_path) {}
-
-void HopperTask::add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const {
+void PlanarWalkerTask::add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const {
   add_uniform_noise(rng, 5e-3, model_->nq, qpos);
   add_uniform_noise(rng, 5e-3, model_->nv, qvel);
 }
 
-void HopperTask::score(double x_velocity, const std::vector<double>& action,
-                       StepResult& result) const {
-  // Healthy: every entry of qpos[2:] and of the unclipped qvel strictly inside (-100, 100),
-  // height z > 0.7 and |angle| < 0.2. The healthy reward is paid on the terminating step too.
+// The healthy reward is paid on the terminating step too.
+void PlanarWalkerTask::score(double x_velocity, const std::vector<double>& action,
+                             StepResult& result) const {
+  result.reward_terms = {x_velocity, 1.0, -1e-3 * squared_norm(action)};
+  result.terminated = !is_healthy();
+}
+
+HopperTask::HopperTask(const std::string& model_path)
+    : PlanarWalkerTask(hopper_definition(), model_path) {}
+
+// Healthy: every entry of qpos[2:] and of the unclipped qvel strictly inside (-100, 100),
+// height z > 0.7 and |angle| < 0.2.
+bool HopperTask::is_healthy() const {
   const double z = data_->qpos[1];
   const double angle = data_->qpos[2];
   bool in_range = true;
   for (int i = 2; i < model_->nq; ++i) in_range = in_range && std::abs(data_->qpos[i]) < 100.0;
   for (int i = 0; i < model_->nv; ++i) in_range = in_range && std::abs(data_->qvel[i]) < 100.0;
-  const bool healthy = in_range && z > 0.7 && std::abs(angle) < 0.2;
-  result.reward_terms = {x_velocity, 1.0, -1e-3 * squared_norm(action)};
-  result.terminated = !healthy;
+  return in_range && z > 0.7 && std::abs(angle) < 0.2;
 }
 
 }  // namespace core

@@ -8,7 +8,8 @@ TaskDefinition walker2d_definition() {
   TaskDefinition d;
   d.name = "walker2d";
   d.frame_skip = 4;
-  d.signature = {"walker2d", 9, 9, 6, std::vector<int>(9, mjJNT_HINGE), {"torso", "thigh", "leg", "foot", "thigh_left", "leg_left", "foot_left"}};
+  d.signature = {"walker2d", 9, 9, 6, std::vector<int>(9, mjJNT_HINGE),
+                 {"torso", "thigh", "leg", "foot", "thigh_left", "leg_left", "foot_left"}};
   d.signature.joint_types[0] = d.signature.joint_types[1] = mjJNT_SLIDE;
   d.reward_terms = {"forward", "healthy", "ctrl_cost"};
   d.observed_qpos_from = 1;
@@ -19,21 +20,13 @@ TaskDefinition walker2d_definition() {
 }  // namespace
 
 Walker2dTask::Walker2dTask(const std::string& model_path)
-    : MujocoTask(walker2d_definition(), model_path) {}
+    : PlanarWalkerTask(walker2d_definition(), model_path) {}
 
-void Walker2dTask::add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const {
-  add_uniform_noise(rng, 5e-3, model_->nq, qpos);
-  add_uniform_noise(rng, 5e-3, model_->nv, qvel);
-}
-
-void Walker2dTask::score(double x_velocity, const std::vector<double>& action,
-                         StepResult& result) const {
-  // Healthy: height strictly inside (0.8, 2.0) and angle strictly inside (-1, 1).
+// Healthy: height strictly inside (0.8, 2.0) and angle strictly inside (-1, 1).
+bool Walker2dTask::is_healthy() const {
   const double z = data_->qpos[1];
   const double angle = data_->qpos[2];
-  const bool healthy = z > 0.8 && z < 2.0 && angle > -1.0 && angle < 1.0;
-  result.reward_terms = {x_velocity, 1.0, -1e-3 * squared_norm(action)};
-  result.terminated = !healthy;
+  return z > 0.8 && z < 2.0 && angle > -1.0 && angle < 1.0;
 }
 
 }  // namespace core

@@ -50,10 +50,12 @@ class HalfCheetahTask : public MujocoTask {
              StepResult& result) const override;
 };
 
-// Hopper-v4: 11 observations (qpos[1:6], clip(qvel, -10, 10)), reward x-velocity + 1 - 1e-3 |a|^2.
-class HopperTask : public MujocoTask {
- public:
-  explicit HopperTask(const std::string& model_path);
+// The planar walkers of v4 (Hopper, Walker2d): reward x-velocity + 1 - 1e-3 |a|^2, reset noise
+// U(-5e-3, 5e-3) on qpos and qvel; they differ in their healthy ranges only.
+class PlanarWalkerTask : public MujocoTask {
+ protected:
+  using MujocoTask::MujocoTask;
+  virtual bool is_healthy() const = 0;
 
  private:
   void add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const override;
@@ -61,15 +63,22 @@ class HopperTask : public MujocoTask {
              StepResult& result) const override;
 };
 
-// Walker2d-v4: 17 observations (qpos[1:9], clip(qvel, -10, 10)), reward x-velocity + 1 - 1e-3 |a|^2.
-class Walker2dTask : public MujocoTask {
+// Hopper-v4: 11 observations (qpos[1:6], clip(qvel, -10, 10)).
+class HopperTask : public PlanarWalkerTask {
+ public:
+  explicit HopperTask(const std::string& model_path);
+
+ private:
+  bool is_healthy() const override;
+};
+
+// Walker2d-v4: 17 observations (qpos[1:9], clip(qvel, -10, 10)).
+class Walker2dTask : public PlanarWalkerTask {
  public:
   explicit Walker2dTask(const std::string& model_path);
 
  private:
-  void add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const override;
-  void score(double x_velocity, const std::vector<double>& action,
-             StepResult& result) const override;
+  bool is_healthy() const override;
 };
 
 // InvertedPendulum-v4 (a smoke task, not in the paper): 4 observations (qpos, qvel), reward 1
