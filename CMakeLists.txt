@@ -12,10 +12,11 @@ find_package(catkin REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Torch REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pomdp_rl_core
+  LIBRARIES pomdp_rl_core pomdp_rl_learning
 )
 
 # ---- ROS-free core: tasks, degradation, reward shaping ----
@@ -38,17 +39,36 @@ target_compile_definitions(pomdp_rl_core PRIVATE POMDP_RL_MODEL_DIR="${PROJECT_S
 target_link_libraries(pomdp_rl_core PUBLIC mujoco::mujoco yaml-cpp)
 set_target_properties(pomdp_rl_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# ---- ROS-free learning core: networks, replay, agents, trainer (libtorch) ----
+add_library(pomdp_rl_learning
+  src/core/networks.cpp
+  src/core/agent.cpp
+  src/core/replay_buffer.cpp
+  src/core/off_policy_agent.cpp
+  src/core/td3.cpp
+  src/core/sac.cpp
+  src/core/ppo.cpp
+  src/core/lstm_td3.cpp
+  src/core/train_config.cpp
+  src/core/trainer.cpp
+)
+target_include_directories(pomdp_rl_learning PUBLIC include)
+target_link_libraries(pomdp_rl_learning PUBLIC pomdp_rl_core ${TORCH_LIBRARIES})
+
 # ---- command-line tools (rosrun pomdp_rl <tool>) ----
 add_executable(rollout src/tools/rollout.cpp)
 target_link_libraries(rollout pomdp_rl_core CLI11::CLI11)
 set_target_properties(rollout PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+add_executable(train src/tools/train.cpp)
+target_link_libraries(train pomdp_rl_learning CLI11::CLI11)
+set_target_properties(train PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- benchmarks ----
 add_executable(bench_task_step bench/task_step.cpp)
 target_link_libraries(bench_task_step pomdp_rl_core CLI11::CLI11)
 set_target_properties(bench_task_step PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS pomdp_rl_core rollout bench_task_step
+install(TARGETS pomdp_rl_core pomdp_rl_learning rollout train bench_task_step
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -64,6 +84,10 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${name} pomdp_rl_core gtest_main)
     target_compile_definitions(${name} PRIVATE
       POMDP_RL_TEST_DATA="${POMDP_RL_TEST_DATA}" POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+  endforeach()
+  foreach(name test_replay test_agents test_train_config)
+    catkin_add_gtest(${name} test/${name}.cpp)
+    target_link_libraries(${name} pomdp_rl_learning gtest_main)
   endforeach()
   add_test(NAME test_rollout_cli
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})

@@ -1,5 +1,8 @@
 #include "pomdp_rl/core/environment.h"
 
+#include <sstream>
+#include <stdexcept>
+
 namespace pomdp_rl {
 namespace core {
 
@@ -36,6 +39,27 @@ const Transition& Environment::step(const std::vector<double>& action) {
   last_.unstable = result.unstable;
   last_.step = task_->episode_step();
   return last_;
+}
+
+std::string Environment::random_state() const {
+  std::string state = reset_stream_.save_state() + "\n";
+  for (std::size_t i = 0; i < chain_.size(); ++i)
+    state += const_cast<DegradationChain&>(chain_).stage(i).random_stream().save_state() + "\n";
+  return state + std::to_string(episodes_started_) + "\n";
+}
+
+void Environment::load_random_state(const std::string& state) {
+  std::istringstream in(state);
+  std::string line;
+  std::getline(in, line);
+  reset_stream_.load_state(line);
+  for (std::size_t i = 0; i < chain_.size(); ++i) {
+    std::getline(in, line);
+    chain_.stage(i).random_stream().load_state(line);
+  }
+  std::getline(in, line);
+  if (!in) throw std::invalid_argument("environment state: malformed text");
+  episodes_started_ = std::stoi(line);
 }
 
 }  // namespace core

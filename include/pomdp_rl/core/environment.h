@@ -52,6 +52,10 @@ class Environment {
   const Transition& step(const std::vector<double>& action);
   const Transition& last() const { return last_; }
 
+  // The state of every random stream (reset noise, degradation stages), for checkpoints.
+  std::string random_state() const;
+  void load_random_state(const std::string& state);
+
   MujocoTask& task() { return *task_; }
   DegradationChain& chain() { return chain_; }
 

@@ -1,0 +1,83 @@
+// Replay of transitions stored in order, with their episode boundaries, sampled as n-step
+// windows (MTD3(n), MSAC(n)) and, for LSTM-TD3, with the histories that precede them.
+//
+// The n-step target of a sample starting at transition t (the paper's multi-step bootstrap):
+//   sum_{i < n'} gamma^i r_{t+i} + gamma^{n'} (1 - d) Q(o_{t+n'}, .)
+// where the window stops early (n' < n) at the end of its own episode: a terminal transition
+// contributes its reward and no bootstrap (d = 1); a truncated one bootstraps from its last
+// observation; a window never runs into the next episode or past the newest transition.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pomdp_rl/core/random.h"
+
+namespace pomdp_rl {
+namespace core {
+
+struct Experience {
+  std::vector<double> observation;       // o_t as the agent saw it (obs_dim)
+  std::vector<double> action;            // a_t (act_dim)
+  double reward = 0.0;                   // r_t, the learning reward
+  std::vector<double> next_observation;  // o_{t+1} (obs_dim)
+  bool terminated = false;               // o_{t+1} is terminal: nothing to bootstrap from
+  bool truncated = false;                // the episode ended by its time limit after this step
+};
+
+struct NStepBatch {
+  torch::Tensor observation;            // (B x obs_dim) o_t
+  torch::Tensor action;                 // (B x act_dim) a_t
+  torch::Tensor reward;                 // (B) sum_{i<n'} gamma^i r_{t+i}
+  torch::Tensor bootstrap_observation;  // (B x obs_dim) o_{t+n'}
+  torch::Tensor bootstrap_discount;     // (B) gamma^{n'} (1 - d): 0 when the window ends terminal
+  // Histories (only when sampled with history > 0): the up to H (observation, action) pairs of
+  // the same episode before o_t, and before o_{t+n'}, oldest first, zero-padded at the end.
+  torch::Tensor history_observation;    // (B x H x obs_dim)
+  torch::Tensor history_action;         // (B x H x act_dim)
+  torch::Tensor history_length;         // (B) int64, 0..H
+  torch::Tensor bootstrap_history_observation;  // (B x H x obs_dim)
+  torch::Tensor bootstrap_history_action;       // (B x H x act_dim)
+  torch::Tensor bootstrap_history_length;       // (B) int64
+};
+
+class ReplayBuffer {
+ public:
+  ReplayBuffer(std::size_t capacity, int obs_dim, int act_dim);
+
+  // Appends one transition; episodes must be added in order, step by step.
+  void add(const Experience& e);
+  // Marks the newest transition as the end of its episode (not terminal: windows bootstrap there).
+  void end_episode();
+  std::size_t size() const { return size_; }
+  std::size_t capacity() const { return capacity_; }
+
+  // Samples `batch` windows uniformly over the stored transitions.
+  NStepBatch sample(int batch, int n, double gamma, RandomStream& rng, int history = 0) const;
+  // The window starting at the given transitions (0 = oldest stored); for tests.
+  NStepBatch windows(const std::vector<std::size_t>& starts, int n, double gamma, int history = 0) const;
+
+  void save(const std::string& path) const;
+  void load(const std::string& path);  // throws std::invalid_argument on another shape
+
+ private:
+  std::size_t slot(std::size_t age) const;  // storage index of the age-th oldest transition
+  void fill_history(std::size_t newest_slot, long length, int history, float* obs, float* act) const;
+
+  std::size_t capacity_;
+  int obs_dim_, act_dim_;
+  std::size_t size_ = 0;
+  std::size_t next_ = 0;            // storage index the next transition goes to
+  std::vector<float> observation_;       // (capacity x obs_dim)
+  std::vector<float> action_;            // (capacity x act_dim)
+  std::vector<float> reward_;            // (capacity)
+  std::vector<float> next_observation_;  // (capacity x obs_dim)
+  std::vector<std::uint8_t> terminated_, episode_end_;  // (capacity) flags
+  std::vector<std::int64_t> episode_step_;  // (capacity) steps before this one in its episode
+};
+
+}  // namespace core
+}  // namespace pomdp_rl

@@ -1,0 +1,77 @@
+// The paper's training loop, in-process: random actions for start_steps, updates when the agent
+// says so, evaluation every eval_every steps with eval_episodes deterministic episodes on a
+// separate task instance with the same transform chain, scored with the original reward.
+//
+// Results folder: config.yaml (enough to rerun), progress.csv (one row per evaluation),
+// episodes.csv (one row per training episode), checkpoint/ (the latest, written at every
+// evaluation, atomically), and COMPLETE once the run has finished. Columns measuring wall-clock
+// time start with "wall_"; every other column is a function of the config and seed alone.
+#pragma once
+
+#include <chrono>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "pomdp_rl/core/environment.h"
+#include "pomdp_rl/core/train_config.h"
+
+namespace pomdp_rl {
+namespace core {
+
+// A non-finite loss or action: training stops; the last checkpoint predates the fault.
+class TrainingFault : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct EvaluationResult {
+  long step = 0;
+  double return_mean = 0, return_std = 0, length_mean = 0;
+};
+
+class Trainer {
+ public:
+  // Creates `out` (it must not hold a run yet) or, with resume, continues the run there from
+  // its checkpoint; throws std::invalid_argument when `out` holds another config or version.
+  Trainer(const TrainConfig& config, const std::string& out, bool resume = false);
+
+  // Trains to config.steps. `progress` receives a line now and then (nullptr: silent).
+  void run(std::ostream* progress = nullptr);
+
+  const std::vector<EvaluationResult>& evaluations() const { return evaluations_; }
+  long step() const { return step_; }
+  Agent& agent() { return *agent_; }
+
+  static constexpr int kFormatVersion = 1;
+
+ private:
+  EvaluationResult evaluate();
+  void write_checkpoint();
+  void resume_from_checkpoint();
+  void start_episode();
+  double wall_time() const;  // seconds of training, resumed runs included
+
+  TrainConfig config_;
+  std::string out_;
+  Environment env_, eval_env_;
+  std::unique_ptr<Agent> agent_;
+  RandomStream random_action_stream_;
+  EpisodeHistory history_;
+  std::vector<double> observation_;
+  std::ofstream progress_csv_, episodes_csv_;
+  std::vector<EvaluationResult> evaluations_;
+  Metrics last_metrics_;
+  long step_ = 0;
+  long episodes_ = 0;
+  double episode_return_ = 0, episode_learning_return_ = 0;
+  double train_return_sum_ = 0;  // of the episodes finished since the last evaluation
+  long train_episodes_ = 0;
+  double wall_time_before_ = 0;  // seconds spent before a resume
+  std::chrono::steady_clock::time_point run_start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace core
+}  // namespace pomdp_rl

@@ -1,0 +1,49 @@
+#include "pomdp_rl/core/lstm_td3.h"
+
+namespace pomdp_rl {
+namespace core {
+
+HistoryEncoderImpl::HistoryEncoderImpl(int obs_dim, int act_dim, int width)
+    : pre_(register_module("pre", torch::nn::Linear(obs_dim + act_dim, width))),
+      lstm_(register_module("lstm", torch::nn::LSTM(torch::nn::LSTMOptions(width, width).batch_first(true)))) {}
+
+torch::Tensor HistoryEncoderImpl::forward(const PolicyInput& input) {
+  const torch::Tensor x = torch::relu(pre_->forward(torch::cat({input.history_observation, input.history_action}, -1)));
+  const torch::Tensor outputs = std::get<0>(lstm_->forward(x));  // (B x H x width)
+  // Histories are stored oldest first and zero-padded at the end, so the LSTM's output after
+  // the last real step is at index length - 1; padding never enters it.
+  const torch::Tensor length = input.history_length;
+  const torch::Tensor index = torch::clamp(length - 1, 0).view({-1, 1, 1}).expand({-1, 1, outputs.size(2)});
+  const torch::Tensor last = outputs.gather(1, index).squeeze(1);
+  return last * (length > 0).to(last.dtype()).unsqueeze(1);  // an empty history reads as zeros
+}
+
+LstmActor::LstmActor(int obs_dim, int act_dim, ActionScale scale)
+    : memory_(register_module("memory", HistoryEncoder(obs_dim, act_dim))),
+      current_(register_module("current", Mlp(obs_dim, std::vector<int>{128}, 128, Activation::kRelu))),
+      combined_(register_module("combined", Mlp(256, std::vector<int>{128}, act_dim, Activation::kRelu))),
+      scale_(scale) {}
+
+torch::Tensor LstmActor::forward(const PolicyInput& input) {
+  const torch::Tensor features = torch::cat({memory_->forward(input), torch::relu(current_->forward(input.observation))}, -1);
+  return scale_.to_bounds(torch::tanh(combined_->forward(features)));
+}
+
+LstmCritic::LstmCritic(int obs_dim, int act_dim)
+    : memory_(register_module("memory", HistoryEncoder(obs_dim, act_dim))),
+      current_(register_module("current", Mlp(obs_dim + act_dim, std::vector<int>{128}, 128, Activation::kRelu))),
+      combined_(register_module("combined", Mlp(256, std::vector<int>{128}, 1, Activation::kRelu))) {}
+
+torch::Tensor LstmCritic::forward(const PolicyInput& input, const torch::Tensor& action) {
+  const torch::Tensor current = torch::relu(current_->forward(torch::cat({input.observation, action}, -1)));
+  return combined_->forward(torch::cat({memory_->forward(input), current}, -1)).squeeze(-1);
+}
+
+Td3Networks lstm_td3_networks(const AgentShape& shape) {
+  const ActionScale scale(shape.action_low, shape.action_high);
+  return {[=] { return std::make_shared<LstmActor>(shape.obs_dim, shape.act_dim, scale); },
+          [=] { return std::make_shared<LstmCritic>(shape.obs_dim, shape.act_dim); }};
+}
+
+}  // namespace core
+}  // namespace pomdp_rl

@@ -1,0 +1,129 @@
+#include "pomdp_rl/core/sac.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pomdp_rl {
+namespace core {
+
+Sac::Sac(const AgentShape& shape, const SacConfig& config, std::uint64_t seed)
+    : OffPolicyAgent(shape, config.loop, seed), config_(config) {
+  if (!(config.alpha >= 0)) throw std::invalid_argument("alpha: must be >= 0");
+  if (config.automatic_alpha && !(config.alpha > 0))
+    throw std::invalid_argument("alpha: the initial alpha of automatic_alpha must be > 0");
+  seed_network_init(seed);
+  const auto& h = config.loop.hidden;
+  actor_ = SquashedGaussianActor(shape.obs_dim, shape.act_dim, h, scale_);
+  q1_ = QCritic(shape.obs_dim, shape.act_dim, h);
+  q2_ = QCritic(shape.obs_dim, shape.act_dim, h);
+  q1_target_ = QCritic(shape.obs_dim, shape.act_dim, h);
+  q2_target_ = QCritic(shape.obs_dim, shape.act_dim, h);
+  copy_parameters(*q1_target_, *q1_);
+  copy_parameters(*q2_target_, *q2_);
+  std::vector<torch::Tensor> q_params = q1_->parameters();
+  for (const auto& p : q2_->parameters()) q_params.push_back(p);
+  pi_optimizer_ = std::make_unique<torch::optim::Adam>(actor_->parameters(), torch::optim::AdamOptions(config.lr));
+  q_optimizer_ = std::make_unique<torch::optim::Adam>(q_params, torch::optim::AdamOptions(config.lr));
+  log_alpha_ = torch::full({1}, std::log(std::max(config.alpha, 1e-12)), torch::requires_grad(config.automatic_alpha));
+  if (config.automatic_alpha)
+    alpha_optimizer_ = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha_},
+                                                            torch::optim::AdamOptions(config.lr));
+}
+
+double Sac::alpha() const { return config_.automatic_alpha ? std::exp(log_alpha_.item<double>()) : config_.alpha; }
+
+std::vector<double> Sac::act(const std::vector<double>& observation, const EpisodeHistory& history,
+                             bool deterministic) {
+  torch::NoGradGuard no_grad;
+  const PolicyInput input = single_input(observation, history, shape_.obs_dim, shape_.act_dim);
+  torch::Tensor eps = torch::empty({1, shape_.act_dim});
+  float* e = eps.data_ptr<float>();
+  for (int i = 0; i < shape_.act_dim; ++i) e[i] = static_cast<float>(explore_stream_.normal());
+  return clip_to_bounds(to_vector(actor_->forward(input.observation, eps, deterministic).action));
+}
+
+torch::Tensor Sac::critic_target(const NStepBatch& batch) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor eps = torch::randn({batch.bootstrap_observation.size(0), shape_.act_dim}, update_noise_);
+  const SquashedSample next = actor_->forward(batch.bootstrap_observation, eps);
+  const torch::Tensor q_target = torch::min(q1_target_->forward(batch.bootstrap_observation, next.action),
+                                            q2_target_->forward(batch.bootstrap_observation, next.action));
+  return batch.reward + batch.bootstrap_discount * (q_target - alpha() * next.log_prob);
+}
+
+Metrics Sac::update() {
+  double q_loss_sum = 0, pi_loss_sum = 0, entropy_sum = 0;
+  for (int j = 0; j < loop_.update_every; ++j) {
+    const NStepBatch batch = replay_.sample(loop_.batch_size, loop_.n, loop_.gamma, replay_stream_);
+    const torch::Tensor y = critic_target(batch);
+    const torch::Tensor q_loss = (q1_->forward(batch.observation, batch.action) - y).pow(2).mean() +
+                                 (q2_->forward(batch.observation, batch.action) - y).pow(2).mean();
+    q_optimizer_->zero_grad();
+    q_loss.backward();
+    q_optimizer_->step();
+
+    // The policy is updated at every gradient step, against the (fixed) online critics.
+    set_requires_grad(*q1_, false);
+    set_requires_grad(*q2_, false);
+    const torch::Tensor eps = torch::randn({batch.observation.size(0), shape_.act_dim}, update_noise_);
+    const SquashedSample sample = actor_->forward(batch.observation, eps);
+    const torch::Tensor q = torch::min(q1_->forward(batch.observation, sample.action),
+                                       q2_->forward(batch.observation, sample.action));
+    const torch::Tensor pi_loss = (alpha() * sample.log_prob - q).mean();
+    pi_optimizer_->zero_grad();
+    pi_loss.backward();
+    pi_optimizer_->step();
+    set_requires_grad(*q1_, true);
+    set_requires_grad(*q2_, true);
+
+    if (config_.automatic_alpha) {
+      const double target_entropy = -shape_.act_dim;
+      const torch::Tensor alpha_loss = -(log_alpha_ * (sample.log_prob.detach() + target_entropy)).mean();
+      alpha_optimizer_->zero_grad();
+      alpha_loss.backward();
+      alpha_optimizer_->step();
+    }
+    polyak_update(*q1_target_, *q1_, loop_.polyak);
+    polyak_update(*q2_target_, *q2_, loop_.polyak);
+    ++gradient_steps_;
+    q_loss_sum += q_loss.item<double>();
+    pi_loss_sum += pi_loss.item<double>();
+    entropy_sum += -sample.log_prob.mean().item<double>();
+  }
+  return {{"loss_q", q_loss_sum / loop_.update_every},
+          {"loss_pi", pi_loss_sum / loop_.update_every},
+          {"entropy", entropy_sum / loop_.update_every},
+          {"alpha", alpha()}};
+}
+
+void Sac::save_networks(const std::string& d) const {
+  save_module(*actor_, d + "/actor.pt");
+  save_module(*q1_, d + "/q1.pt");
+  save_module(*q2_, d + "/q2.pt");
+  save_module(*q1_target_, d + "/q1_target.pt");
+  save_module(*q2_target_, d + "/q2_target.pt");
+  save_optimizer(*pi_optimizer_, d + "/pi_optimizer.pt");
+  save_optimizer(*q_optimizer_, d + "/q_optimizer.pt");
+  torch::save(log_alpha_, d + "/log_alpha.pt");
+  if (alpha_optimizer_) save_optimizer(*alpha_optimizer_, d + "/alpha_optimizer.pt");
+}
+
+void Sac::load_networks(const std::string& d) {
+  load_module(*actor_, d + "/actor.pt");
+  load_module(*q1_, d + "/q1.pt");
+  load_module(*q2_, d + "/q2.pt");
+  load_module(*q1_target_, d + "/q1_target.pt");
+  load_module(*q2_target_, d + "/q2_target.pt");
+  load_optimizer(*pi_optimizer_, d + "/pi_optimizer.pt");
+  load_optimizer(*q_optimizer_, d + "/q_optimizer.pt");
+  torch::Tensor log_alpha;
+  torch::load(log_alpha, d + "/log_alpha.pt");
+  {
+    torch::NoGradGuard no_grad;
+    log_alpha_.copy_(log_alpha);
+  }
+  if (alpha_optimizer_) load_optimizer(*alpha_optimizer_, d + "/alpha_optimizer.pt");
+}
+
+}  // namespace core
+}  // namespace pomdp_rl

@@ -1,0 +1,140 @@
+#include "pomdp_rl/core/td3.h"
+
+#include <stdexcept>
+
+namespace pomdp_rl {
+namespace core {
+namespace {
+
+PolicyInput current_input(const NStepBatch& b) {
+  return {b.observation, b.history_observation, b.history_action, b.history_length};
+}
+
+PolicyInput bootstrap_input(const NStepBatch& b) {
+  return {b.bootstrap_observation, b.bootstrap_history_observation, b.bootstrap_history_action,
+          b.bootstrap_history_length};
+}
+
+std::vector<torch::Tensor> joined_parameters(torch::nn::Module& a, torch::nn::Module& b) {
+  std::vector<torch::Tensor> params = a.parameters();
+  for (const auto& p : b.parameters()) params.push_back(p);
+  return params;
+}
+
+}  // namespace
+
+Td3Networks mlp_td3_networks(const AgentShape& shape, const Td3Config& config) {
+  const ActionScale scale(shape.action_low, shape.action_high);
+  const auto hidden = config.loop.hidden;
+  return {[=] { return std::make_shared<MlpActor>(shape.obs_dim, shape.act_dim, hidden, scale); },
+          [=] { return std::make_shared<MlpCritic>(shape.obs_dim, shape.act_dim, hidden); }};
+}
+
+Td3::Td3(const AgentShape& shape, const Td3Config& config, std::uint64_t seed)
+    : Td3(shape, config, seed, mlp_td3_networks(shape, config)) {}
+
+Td3::Td3(const AgentShape& shape, const Td3Config& config, std::uint64_t seed, const Td3Networks& networks)
+    : OffPolicyAgent(shape, config.loop, seed), config_(config) {
+  if (config.policy_delay < 1) throw std::invalid_argument("policy_delay: must be >= 1");
+  if (config.act_noise < 0 || config.target_noise < 0 || config.noise_clip < 0)
+    throw std::invalid_argument("act_noise, target_noise, noise_clip: must be >= 0");
+  if (config.history < 0) throw std::invalid_argument("history: must be >= 0");
+  seed_network_init(seed);
+  actor_ = networks.make_actor();
+  q1_ = networks.make_critic();
+  q2_ = networks.make_critic();
+  actor_target_ = networks.make_actor();
+  q1_target_ = networks.make_critic();
+  q2_target_ = networks.make_critic();
+  copy_parameters(*actor_target_, *actor_);
+  copy_parameters(*q1_target_, *q1_);
+  copy_parameters(*q2_target_, *q2_);
+  pi_optimizer_ = std::make_unique<torch::optim::Adam>(actor_->parameters(), torch::optim::AdamOptions(config.pi_lr));
+  q_optimizer_ = std::make_unique<torch::optim::Adam>(joined_parameters(*q1_, *q2_), torch::optim::AdamOptions(config.q_lr));
+}
+
+std::vector<double> Td3::act(const std::vector<double>& observation, const EpisodeHistory& history,
+                             bool deterministic) {
+  torch::NoGradGuard no_grad;
+  std::vector<double> action =
+      to_vector(actor_->forward(single_input(observation, history, shape_.obs_dim, shape_.act_dim)));
+  if (deterministic) return action;
+  for (std::size_t i = 0; i < action.size(); ++i)
+    action[i] += config_.act_noise * 0.5 * (shape_.action_high[i] - shape_.action_low[i]) * explore_stream_.normal();
+  return clip_to_bounds(action);
+}
+
+torch::Tensor Td3::critic_target(const NStepBatch& batch) {
+  torch::NoGradGuard no_grad;
+  const PolicyInput next = bootstrap_input(batch);
+  const torch::Tensor target_action = actor_target_->forward(next);
+  const torch::Tensor noise =
+      torch::clamp(torch::randn(target_action.sizes(), update_noise_) * config_.target_noise,
+                   -config_.noise_clip, config_.noise_clip) * scale_.half_range;
+  const torch::Tensor smoothed = torch::max(torch::min(target_action + noise, high_), low_);
+  const torch::Tensor q_target = torch::min(q1_target_->forward(next, smoothed), q2_target_->forward(next, smoothed));
+  // The paper's n-step target; the discount is 0 past a terminal transition.
+  return batch.reward + batch.bootstrap_discount * q_target;
+}
+
+Metrics Td3::update() {
+  double q_loss_sum = 0, pi_loss_sum = 0, q_sum = 0;
+  int pi_updates = 0;
+  for (int j = 0; j < loop_.update_every; ++j) {
+    const NStepBatch batch = replay_.sample(loop_.batch_size, loop_.n, loop_.gamma, replay_stream_, config_.history);
+    const PolicyInput now = current_input(batch);
+    const torch::Tensor y = critic_target(batch);
+    const torch::Tensor q1 = q1_->forward(now, batch.action);
+    const torch::Tensor q2 = q2_->forward(now, batch.action);
+    const torch::Tensor q_loss = (q1 - y).pow(2).mean() + (q2 - y).pow(2).mean();
+    q_optimizer_->zero_grad();
+    q_loss.backward();
+    q_optimizer_->step();
+    q_loss_sum += q_loss.item<double>();
+    q_sum += q1.mean().item<double>();
+    ++gradient_steps_;
+
+    if (gradient_steps_ % config_.policy_delay == 0) {
+      // The critics are held fixed while the actor climbs Q1.
+      set_requires_grad(*q1_, false);
+      const torch::Tensor pi_loss = -q1_->forward(now, actor_->forward(now)).mean();
+      pi_optimizer_->zero_grad();
+      pi_loss.backward();
+      pi_optimizer_->step();
+      set_requires_grad(*q1_, true);
+      pi_loss_sum += pi_loss.item<double>();
+      ++pi_updates;
+      polyak_update(*actor_target_, *actor_, loop_.polyak);
+      polyak_update(*q1_target_, *q1_, loop_.polyak);
+      polyak_update(*q2_target_, *q2_, loop_.polyak);
+    }
+  }
+  return {{"loss_q", q_loss_sum / loop_.update_every},
+          {"loss_pi", pi_updates > 0 ? pi_loss_sum / pi_updates : 0.0},
+          {"q_mean", q_sum / loop_.update_every}};
+}
+
+void Td3::save_networks(const std::string& d) const {
+  save_module(*actor_, d + "/actor.pt");
+  save_module(*actor_target_, d + "/actor_target.pt");
+  save_module(*q1_, d + "/q1.pt");
+  save_module(*q2_, d + "/q2.pt");
+  save_module(*q1_target_, d + "/q1_target.pt");
+  save_module(*q2_target_, d + "/q2_target.pt");
+  save_optimizer(*pi_optimizer_, d + "/pi_optimizer.pt");
+  save_optimizer(*q_optimizer_, d + "/q_optimizer.pt");
+}
+
+void Td3::load_networks(const std::string& d) {
+  load_module(*actor_, d + "/actor.pt");
+  load_module(*actor_target_, d + "/actor_target.pt");
+  load_module(*q1_, d + "/q1.pt");
+  load_module(*q2_, d + "/q2.pt");
+  load_module(*q1_target_, d + "/q1_target.pt");
+  load_module(*q2_target_, d + "/q2_target.pt");
+  load_optimizer(*pi_optimizer_, d + "/pi_optimizer.pt");
+  load_optimizer(*q_optimizer_, d + "/q_optimizer.pt");
+}
+
+}  // namespace core
+}  // namespace pomdp_rl

@@ -1,0 +1,275 @@
+#include "pomdp_rl/core/trainer.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+namespace pomdp_rl {
+namespace core {
+namespace fs = std::filesystem;
+namespace {
+
+EnvironmentConfig environment_config(const TrainConfig& c, const std::string& role) {
+  EnvironmentConfig e;
+  e.task = {c.task, c.model_path};
+  e.variant = c.variant;
+  e.reward = c.reward;
+  e.seed = c.seed;
+  e.role = role;
+  return e;
+}
+
+AgentShape shape_of(const Environment& env) {
+  return {static_cast<int>(env.observation_layout().size()), static_cast<int>(env.task_spec().action_size()),
+          env.task_spec().action_low, env.task_spec().action_high};
+}
+
+YAML::Node config_file_node(const TrainConfig& config) {
+  YAML::Node node = to_yaml(config);
+  node["format_version"] = Trainer::kFormatVersion;
+  return node;
+}
+
+// Keeps the header and the rows whose first column (a step) is at most `step`.
+void truncate_csv(const std::string& path, long step) {
+  std::ifstream in(path);
+  std::string line, kept;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (header || std::stol(line.substr(0, line.find(','))) <= step) kept += line + "\n";
+    header = false;
+  }
+  in.close();
+  save_text(kept, path);
+}
+
+std::string format_duration(double seconds) {
+  const long s = static_cast<long>(seconds);
+  char text[32];
+  std::snprintf(text, sizeof(text), "%ldh%02ldm%02lds", s / 3600, (s / 60) % 60, s % 60);
+  return text;
+}
+
+}  // namespace
+
+Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume)
+    : config_(config),
+      out_(out),
+      env_(environment_config(config, "train")),
+      eval_env_(environment_config(config, "eval")),
+      agent_(make_agent(config, shape_of(env_))),
+      random_action_stream_(RandomStream::derived(config.seed, "train/random_actions")),
+      history_(agent_->history_length()) {
+  if (out.empty()) throw std::invalid_argument("out: a results folder is required");
+  const std::string config_path = out + "/config.yaml";
+  const std::string wanted = YAML::Dump(config_file_node(config));
+  if (resume) {
+    if (!fs::exists(config_path)) throw std::invalid_argument("out: no run to resume in " + out);
+    const YAML::Node existing = YAML::LoadFile(config_path);
+    const YAML::Node mine = config_file_node(config);
+    for (const auto& kv : mine) {
+      const std::string key = kv.first.as<std::string>();
+      if (!existing[key] || YAML::Dump(existing[key]) != YAML::Dump(kv.second))
+        throw std::invalid_argument(key + ": the run in " + out + " has " +
+                                    (existing[key] ? YAML::Dump(existing[key]) : std::string("no value")) +
+                                    ", this config " + YAML::Dump(kv.second) +
+                                    " (a checkpoint resumes only its own config and version)");
+    }
+    resume_from_checkpoint();
+    progress_csv_.open(out + "/progress.csv", std::ios::app);
+    episodes_csv_.open(out + "/episodes.csv", std::ios::app);
+  } else {
+    if (fs::exists(config_path))
+      throw std::invalid_argument("out: " + out + " already holds a run; use --resume or another folder");
+    fs::create_directories(out);
+    save_text(wanted, config_path);
+    progress_csv_.open(out + "/progress.csv", std::ios::trunc);
+    progress_csv_ << "step,eval_return_mean,eval_return_std,eval_length_mean,train_return_mean,train_episodes";
+    for (const auto& name : agent_->metric_names()) progress_csv_ << "," << name;
+    progress_csv_ << ",wall_time_s,wall_steps_per_s\n";
+    episodes_csv_.open(out + "/episodes.csv", std::ios::trunc);
+    episodes_csv_ << "end_step,episode,length,return,learning_return,terminated,truncated,unstable\n";
+    progress_csv_.flush();
+    episodes_csv_.flush();
+    start_episode();
+  }
+}
+
+void Trainer::start_episode() {
+  observation_ = env_.reset();
+  history_.clear();
+  episode_return_ = episode_learning_return_ = 0;
+}
+
+void Trainer::run(std::ostream* progress) {
+  if (fs::exists(out_ + "/COMPLETE")) {
+    if (progress) *progress << "run in " << out_ << " is already complete\n";
+    return;
+  }
+  run_start_ = std::chrono::steady_clock::now();
+  const auto start = run_start_;
+  const long start_step = step_;
+  auto last_print = start;
+  const TaskSpec& spec = env_.task_spec();
+  std::vector<double> action(spec.action_size());
+  while (step_ < config_.steps) {
+    if (step_ < agent_->random_steps()) {
+      for (std::size_t u = 0; u < action.size(); ++u)
+        action[u] = random_action_stream_.uniform(spec.action_low[u], spec.action_high[u]);
+    } else {
+      action = agent_->act(observation_, history_, false);
+      for (double a : action)
+        if (!std::isfinite(a)) throw TrainingFault("non-finite action at step " + std::to_string(step_));
+    }
+    const Transition& t = env_.step(action);
+    Experience e{observation_, action, t.reward, t.observation, t.terminated, t.truncated};
+    agent_->observe(e);
+    history_.push(observation_, action);
+    observation_ = t.observation;
+    episode_return_ += t.original_reward;
+    episode_learning_return_ += t.reward;
+    ++step_;
+    if (t.terminated || t.truncated) {
+      episodes_csv_ << step_ << "," << episodes_ << "," << t.step << "," << episode_return_ << ","
+                    << episode_learning_return_ << "," << t.terminated << "," << t.truncated << "," << t.unstable
+                    << "\n";
+      ++episodes_;
+      train_return_sum_ += episode_return_;
+      ++train_episodes_;
+      start_episode();
+    }
+    if (agent_->update_due(step_)) {
+      last_metrics_ = agent_->update();
+      for (const auto& m : last_metrics_)
+        if (!std::isfinite(m.second))
+          throw TrainingFault(m.first + " is not finite at step " + std::to_string(step_) +
+                              "; the run stops, its last checkpoint (" + out_ + "/checkpoint) is from before");
+    }
+    if (step_ % config_.eval_every == 0 || step_ == config_.steps) {
+      const EvaluationResult r = evaluate();
+      evaluations_.push_back(r);
+      const double wall = wall_time();
+      progress_csv_ << step_ << "," << r.return_mean << "," << r.return_std << "," << r.length_mean << ","
+                    << (train_episodes_ > 0 ? train_return_sum_ / train_episodes_ : std::nan("")) << ","
+                    << train_episodes_;
+      for (const auto& name : agent_->metric_names())
+        progress_csv_ << "," << (last_metrics_.count(name) ? last_metrics_.at(name) : std::nan(""));
+      progress_csv_ << "," << wall << "," << step_ / std::max(wall, 1e-9) << "\n";
+      progress_csv_.flush();
+      episodes_csv_.flush();
+      train_return_sum_ = 0;
+      train_episodes_ = 0;
+      write_checkpoint();
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (progress && (std::chrono::duration<double>(now - last_print).count() > 10 || step_ == config_.steps)) {
+      last_print = now;
+      const double elapsed = std::chrono::duration<double>(now - start).count();
+      const double rate = (step_ - start_step) / std::max(elapsed, 1e-9);
+      char line[256];
+      std::snprintf(line, sizeof(line), "step %ld/%ld (%.1f%%)  %.0f steps/s  ETA %s", step_, config_.steps,
+                    100.0 * step_ / config_.steps, rate, format_duration((config_.steps - step_) / rate).c_str());
+      *progress << line;
+      if (!evaluations_.empty())
+        *progress << "  last eval " << evaluations_.back().return_mean << " +- " << evaluations_.back().return_std
+                  << " at step " << evaluations_.back().step;
+      *progress << std::endl;
+    }
+  }
+  progress_csv_.flush();
+  episodes_csv_.flush();
+  save_text("step: " + std::to_string(step_) + "\n", out_ + "/COMPLETE");
+}
+
+double Trainer::wall_time() const {
+  return wall_time_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start_).count();
+}
+
+EvaluationResult Trainer::evaluate() {
+  EvaluationResult r;
+  r.step = step_;
+  std::vector<double> returns;
+  EpisodeHistory history(agent_->history_length());
+  for (int e = 0; e < config_.eval_episodes; ++e) {
+    std::vector<double> obs = eval_env_.reset();
+    history.clear();
+    double episode_return = 0;
+    for (;;) {
+      const std::vector<double> action = agent_->act(obs, history, true);
+      const Transition& t = eval_env_.step(action);
+      history.push(obs, action);
+      obs = t.observation;
+      episode_return += t.original_reward;  // evaluation is scored with the original reward
+      if (t.terminated || t.truncated) {
+        r.length_mean += static_cast<double>(t.step) / config_.eval_episodes;
+        break;
+      }
+    }
+    returns.push_back(episode_return);
+  }
+  for (double x : returns) r.return_mean += x / returns.size();
+  for (double x : returns) r.return_std += (x - r.return_mean) * (x - r.return_mean) / returns.size();
+  r.return_std = std::sqrt(r.return_std);
+  return r;
+}
+
+void Trainer::write_checkpoint() {
+  const std::string next = out_ + "/checkpoint.new", current = out_ + "/checkpoint", old = out_ + "/checkpoint.old";
+  fs::remove_all(next);
+  fs::create_directories(next);
+  agent_->save(next);
+  YAML::Node state;
+  state["format_version"] = kFormatVersion;
+  state["step"] = step_;
+  state["episodes"] = episodes_;
+  state["train_return_sum"] = train_return_sum_;
+  state["train_episodes"] = train_episodes_;
+  state["wall_time_s"] = wall_time();
+  state["train_env"] = env_.random_state();
+  state["eval_env"] = eval_env_.random_state();
+  state["random_actions"] = random_action_stream_.save_state();
+  save_text(YAML::Dump(state), next + "/trainer_state.yaml");
+  // Swap in the new checkpoint: a kill at any moment leaves a complete one in place.
+  fs::remove_all(old);
+  if (fs::exists(current)) fs::rename(current, old);
+  fs::rename(next, current);
+  fs::remove_all(old);
+}
+
+void Trainer::resume_from_checkpoint() {
+  std::string dir = out_ + "/checkpoint";
+  if (!fs::exists(dir + "/trainer_state.yaml") && fs::exists(out_ + "/checkpoint.old/trainer_state.yaml"))
+    dir = out_ + "/checkpoint.old";  // killed between the two renames
+  if (!fs::exists(dir + "/trainer_state.yaml")) {
+    // Killed before the first evaluation: nothing to keep but the config; start over.
+    truncate_csv(out_ + "/progress.csv", 0);
+    truncate_csv(out_ + "/episodes.csv", 0);
+    start_episode();
+    return;
+  }
+  const YAML::Node state = YAML::LoadFile(dir + "/trainer_state.yaml");
+  if (state["format_version"].as<int>() != kFormatVersion)
+    throw std::invalid_argument("checkpoint: format version " + state["format_version"].as<std::string>() +
+                                ", this build reads " + std::to_string(kFormatVersion));
+  agent_->load(dir);
+  step_ = state["step"].as<long>();
+  episodes_ = state["episodes"].as<long>();
+  train_return_sum_ = state["train_return_sum"].as<double>();
+  train_episodes_ = state["train_episodes"].as<long>();
+  wall_time_before_ = state["wall_time_s"].as<double>();
+  env_.load_random_state(state["train_env"].as<std::string>());
+  eval_env_.load_random_state(state["eval_env"].as<std::string>());
+  random_action_stream_.load_state(state["random_actions"].as<std::string>());
+  truncate_csv(out_ + "/progress.csv", step_);
+  truncate_csv(out_ + "/episodes.csv", step_);
+  fs::remove(out_ + "/COMPLETE");
+  // The episode interrupted by the kill is dropped; training goes on with a fresh one, and the
+  // agent's stored part of it ends there (cut, not terminal).
+  agent_->interrupt_episode();
+  start_episode();
+}
+
+}  // namespace core
+}  // namespace pomdp_rl

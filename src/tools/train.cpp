@@ -1,0 +1,100 @@
+// train: trains one agent in-process with the paper's protocol and writes a results folder.
+//
+//   rosrun pomdp_rl train --task hopper --variant rn --algo mtd3 --n 5 --steps 300000 --seed 0 \
+//       --out runs/hopper_rn_mtd3_5_s0
+//   rosrun pomdp_rl train --config config/train/inverted_pendulum_td3.yaml --out runs/ip
+//   rosrun pomdp_rl train --out runs/hopper_rn_mtd3_5_s0 --resume   # after a kill
+//
+// Exit codes: 0 done, 2 bad input (named in the message), 3 training fault (non-finite loss),
+// 1 any other failure.
+#include <CLI/CLI.hpp>
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "pomdp_rl/core/train_config.h"
+#include "pomdp_rl/core/trainer.h"
+
+namespace core = pomdp_rl::core;
+
+int main(int argc, char** argv) {
+  std::string config_file, out, task, variant, algo, reward;
+  std::vector<std::string> sets;
+  int n = 0;
+  long steps = 0;
+  long long seed = -1;
+  bool resume = false, quiet = false;
+  CLI::App app{"Trains PPO, TD3, SAC, their multi-step forms or LSTM-TD3 on a task seen through a\n"
+               "partial-observability variant, with the paper's protocol (defaults: "
+               "docs/training.md).\nWrites config.yaml, progress.csv, episodes.csv and checkpoint/ to --out."};
+  app.add_option("--config", config_file, "YAML file of options (option: value); flags below override it");
+  app.add_option("--out", out, "Results folder (required)")->required();
+  app.add_option("--task", task, "Task: ant, half_cheetah, hopper, walker2d, inverted_pendulum");
+  app.add_option("--variant", variant, "Partial-observability variant, e.g. mdp, rv, flk, rn, rsm, rv+flk:p=0.2");
+  app.add_option("--algo", algo, "Algorithm: ppo, ppo_nstep, td3, mtd3, sac, msac, lstm_td3");
+  app.add_option("--n", n, "n of the n-step targets (mtd3, msac default 5) or of PPO(R(n), R(n))");
+  app.add_option("--steps", steps, "Environment steps of training");
+  app.add_option("--seed", seed, "Run seed; every random stream derives from it");
+  app.add_option("--reward", reward, "Learning reward: original, avg:N, sum:N");
+  app.add_option("--set", sets, "Any other option as name=value, e.g. --set act_noise=0.01 (repeatable)");
+  app.add_flag("--resume", resume, "Continue the run in --out from its last checkpoint");
+  app.add_flag("--quiet", quiet, "No progress lines");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+
+  core::use_single_thread();  // one thread per training process; run processes in parallel
+  try {
+    YAML::Node settings(YAML::NodeType::Map);
+    if (resume && config_file.empty() && std::filesystem::exists(out + "/config.yaml")) {
+      settings = YAML::LoadFile(out + "/config.yaml");
+      settings.remove("format_version");
+    } else if (!config_file.empty()) {
+      try {
+        settings = YAML::LoadFile(config_file);
+      } catch (const YAML::Exception& e) {
+        throw std::invalid_argument("config: cannot read " + config_file + ": " + e.what());
+      }
+    }
+    if (!task.empty()) settings["task"] = task;
+    if (!variant.empty()) settings["variant"] = variant;
+    if (!algo.empty()) settings["algo"] = algo;
+    if (!reward.empty()) settings["reward"] = reward;
+    if (n != 0) settings["n"] = n;
+    if (steps != 0) settings["steps"] = steps;
+    if (seed >= 0) settings["seed"] = seed;
+    for (const auto& s : sets) {
+      const auto eq = s.find('=');
+      if (eq == std::string::npos) throw std::invalid_argument("--set: expected name=value, got '" + s + "'");
+      settings[s.substr(0, eq)] = YAML::Load(s.substr(eq + 1));
+    }
+    const core::TrainConfig config = core::make_train_config(settings);
+    core::Trainer trainer(config, out, resume);
+    if (!quiet)
+      std::cout << config.algo << " on " << config.task << " (" << config.variant << "), seed " << config.seed
+                << ", " << config.steps << " steps -> " << out << std::endl;
+    trainer.run(quiet ? nullptr : &std::cout);
+    if (!trainer.evaluations().empty() && !quiet) {
+      double best = -1e300;
+      for (const auto& e : trainer.evaluations()) best = std::max(best, e.return_mean);
+      std::cout << "done: best evaluation " << best << ", last " << trainer.evaluations().back().return_mean
+                << "; results in " << out << std::endl;
+    }
+    return 0;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const core::TrainingFault& e) {
+    std::cerr << "training fault: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,191 @@
+// The agents' maths with values fixed by hand, LSTM history masking, and checkpoint round trips.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "pomdp_rl/core/lstm_td3.h"
+#include "pomdp_rl/core/ppo.h"
+#include "pomdp_rl/core/sac.h"
+#include "pomdp_rl/core/td3.h"
+#include "pomdp_rl/core/train_config.h"
+
+namespace core = pomdp_rl::core;
+namespace fs = std::filesystem;
+
+namespace {
+
+core::AdvantageInputs three_steps(bool terminal) {
+  core::AdvantageInputs in;
+  in.reward = {1, 1, 1};
+  in.value = {0.5, 0.4, 0.3};
+  in.next_value = {0.4, 0.3, 0.2};
+  in.terminated = {false, false, terminal};
+  in.path_end = {false, false, true};
+  return in;
+}
+
+void expect_near(const std::vector<double>& actual, const std::vector<double>& expected) {
+  ASSERT_EQ(actual.size(), expected.size());
+  for (std::size_t i = 0; i < actual.size(); ++i) EXPECT_NEAR(actual[i], expected[i], 1e-12) << i;
+}
+
+TEST(Gae, MatchesHandComputedAdvantagesAndReturns) {
+  // delta_t = r_t + gamma (1 - d_t) V(o_{t+1}) - V(o_t); A_t = delta_t + gamma lambda A_{t+1}
+  const auto terminal = core::gae_advantages(three_steps(true), 0.9, 0.8);
+  expect_near(terminal.advantage, {0.86 + 0.72 * (0.87 + 0.72 * 0.7), 0.87 + 0.72 * 0.7, 0.7});
+  expect_near(terminal.target, {1 + 0.9 * (1 + 0.9), 1 + 0.9, 1});
+  // A path cut by the epoch boundary (or a truncation) bootstraps V of its last observation.
+  const auto cut = core::gae_advantages(three_steps(false), 0.9, 0.8);
+  EXPECT_NEAR(cut.advantage[2], 1 + 0.9 * 0.2 - 0.3, 1e-12);
+  EXPECT_NEAR(cut.target[2], 1 + 0.9 * 0.2, 1e-12);
+  EXPECT_NEAR(cut.target[0], 1 + 0.9 * (1 + 0.9 * (1 + 0.9 * 0.2)), 1e-12);
+}
+
+TEST(Gae, PathsDoNotLeakIntoEachOther) {
+  core::AdvantageInputs in;
+  in.reward = {1, 2, 3, 4};
+  in.value = {0, 0, 0, 0};
+  in.next_value = {0.5, 0.25, 0.125, 0.0625};
+  in.terminated = {false, false, false, false};
+  in.path_end = {false, true, false, true};  // a truncation after step 1
+  const auto a = core::gae_advantages(in, 1.0, 1.0);
+  EXPECT_NEAR(a.target[0], 1 + 2 + 0.25, 1e-12);
+  EXPECT_NEAR(a.target[2], 3 + 4 + 0.0625, 1e-12);
+}
+
+TEST(PpoNStep, OneStepReturnsAreTdTargets) {
+  const auto a = core::n_step_advantages(three_steps(true), 0.9, 1);
+  expect_near(a.target, {1 + 0.9 * 0.4, 1 + 0.9 * 0.3, 1});
+  expect_near(a.advantage, {0.86, 0.87, 0.7});
+  const auto two = core::n_step_advantages(three_steps(true), 0.9, 2);
+  expect_near(two.target, {1 + 0.9 + 0.81 * 0.3, 1 + 0.9, 1});
+  expect_near(two.advantage, {1 + 0.9 + 0.81 * 0.3 - 0.5, 1.5, 0.7});
+}
+
+TEST(SquashedGaussian, LogProbabilityMatchesTheDensityComputedDirectly) {
+  // log N(u; m, s) - log(1 - tanh(u)^2), summed over two dimensions (values from the formula).
+  const auto u = torch::tensor({{0.3, -1.2}}, torch::kFloat64);
+  const auto mean = torch::tensor({{0.1, -1.0}}, torch::kFloat64);
+  const auto log_std = torch::log(torch::tensor({{0.5, 2.0}}, torch::kFloat64));
+  EXPECT_NEAR(core::squashed_gaussian_log_prob(u, mean, log_std).item<double>(), -0.6468175833694562, 1e-12);
+  EXPECT_NEAR(core::squashed_gaussian_log_prob(u.slice(1, 0, 1), mean.slice(1, 0, 1), log_std.slice(1, 0, 1))
+                  .item<double>(),
+              -0.2171098127928467, 1e-12);
+  // Stable far in the tails, where 1 - tanh(u)^2 underflows: log(1 - tanh^2) -> 2 (log 2 - |u|).
+  const auto far = torch::tensor({{40.0}}, torch::kFloat64);
+  const double gaussian = -0.5 * 0 - 0 - 0.5 * std::log(2 * M_PI);
+  EXPECT_NEAR(core::squashed_gaussian_log_prob(far, far, torch::zeros({1, 1}, torch::kFloat64)).item<double>(),
+              gaussian - 2 * (std::log(2.0) - 40), 1e-9);
+}
+
+core::PolicyInput history_input(const std::vector<std::vector<float>>& steps, int H, long length,
+                                float padding) {
+  core::PolicyInput in;
+  in.observation = torch::zeros({1, 2});
+  in.history_observation = torch::full({1, H, 2}, padding);
+  in.history_action = torch::full({1, H, 1}, padding);
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    in.history_observation[0][i] = torch::tensor({steps[i][0], steps[i][1]});
+    in.history_action[0][i][0] = steps[i][2];
+  }
+  in.history_length = torch::full({1}, length, torch::kInt64);
+  return in;
+}
+
+TEST(LstmTd3, HistoriesAreReadAtTheirTrueLengthAndEmptyOnesGiveZeros) {
+  torch::manual_seed(0);
+  core::HistoryEncoder encoder(2, 1);
+  const std::vector<std::vector<float>> two = {{0.1f, 0.2f, 0.3f}, {0.4f, 0.5f, 0.6f}};
+  // Padding content and the padded size never matter, only the true steps.
+  const auto a = encoder->forward(history_input(two, 5, 2, 0.0f));
+  const auto b = encoder->forward(history_input(two, 5, 2, 7.0f));
+  const auto c = encoder->forward(history_input(two, 2, 2, 0.0f));
+  EXPECT_TRUE(torch::allclose(a, b));
+  EXPECT_TRUE(torch::allclose(a, c));
+  // A step outside the length (the previous episode's, say) is not read.
+  const auto d = encoder->forward(history_input({{9, 9, 9}, {0.1f, 0.2f, 0.3f}}, 5, 0, 0.0f));
+  EXPECT_TRUE(torch::equal(d, torch::zeros_like(d)));
+  const auto e = encoder->forward(history_input({{0.1f, 0.2f, 0.3f}, {9, 9, 9}}, 5, 1, 0.0f));
+  const auto f = encoder->forward(history_input({{0.1f, 0.2f, 0.3f}}, 5, 1, 0.0f));
+  EXPECT_TRUE(torch::allclose(e, f));
+  EXPECT_FALSE(torch::allclose(a, f));
+}
+
+core::AgentShape shape() { return {3, 2, {-1.0, -2.0}, {1.0, 2.0}}; }
+
+core::ReplayBuffer terminal_batch_source() {
+  core::ReplayBuffer replay(10, 3, 2);
+  replay.add({{0.1, 0.2, 0.3}, {0.5, -0.5}, 4.0, {0.2, 0.3, 0.4}, true, false});
+  return replay;
+}
+
+TEST(CriticTargets, ATerminalTransitionTargetsExactlyItsReward) {
+  const auto batch = terminal_batch_source().windows({0}, 5, 0.99);
+  core::Td3 td3(shape(), core::Td3Config{}, 1);
+  EXPECT_FLOAT_EQ(td3.critic_target(batch).item<float>(), 4.0f);
+  core::Sac sac(shape(), core::SacConfig{}, 1);
+  EXPECT_FLOAT_EQ(sac.critic_target(batch).item<float>(), 4.0f);
+}
+
+// Feeds the same transitions to an agent; returns the next exploring actions.
+void feed(core::Agent& agent, int steps) {
+  core::RandomStream rng(3);
+  std::vector<double> obs = {0, 0, 0};
+  for (int t = 0; t < steps; ++t) {
+    std::vector<double> next = {rng.normal(), rng.normal(), rng.normal()};
+    agent.observe({obs, {rng.uniform(-1, 1), rng.uniform(-2, 2)}, rng.normal(), next, t % 17 == 16, false});
+    obs = next;
+  }
+}
+
+std::vector<std::vector<double>> next_actions(core::Agent& agent, int count) {
+  core::EpisodeHistory history(agent.history_length());
+  std::vector<std::vector<double>> actions;
+  std::vector<double> obs = {0.3, -0.2, 0.1};
+  for (int i = 0; i < count; ++i) {
+    actions.push_back(agent.act(obs, history, false));
+    history.push(obs, actions.back());
+    obs[0] += 0.1;
+  }
+  return actions;
+}
+
+class CheckpointRoundTrip : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CheckpointRoundTrip, ResumesToTheSameNextActionsAndUpdates) {
+  YAML::Node settings;
+  settings["algo"] = GetParam();
+  if (GetParam().rfind("ppo", 0) == 0) {
+    settings["steps_per_epoch"] = 100;
+    settings["hidden"] = std::vector<int>{16, 16};
+  } else {
+    settings["update_after"] = 0;
+    settings["update_every"] = 5;
+    settings["batch_size"] = 8;
+    settings["replay_size"] = 1000;
+    if (GetParam() != "lstm_td3") settings["hidden"] = std::vector<int>{16, 16};
+  }
+  const core::TrainConfig config = core::make_train_config(settings);
+  auto original = core::make_agent(config, shape());
+  feed(*original, 100);
+  original->update();
+  const std::string dir = ::testing::TempDir() + "checkpoint_" + GetParam();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  original->save(dir);
+  feed(*original, 0);
+
+  auto restored = core::make_agent(config, shape());
+  restored->load(dir);
+  EXPECT_EQ(next_actions(*original, 5), next_actions(*restored, 5));
+  feed(*original, 100);
+  feed(*restored, 100);
+  EXPECT_EQ(original->update(), restored->update());
+  EXPECT_EQ(next_actions(*original, 3), next_actions(*restored, 3));
+}
+
+INSTANTIATE_TEST_SUITE_P(Agents, CheckpointRoundTrip,
+                         ::testing::Values("td3", "mtd3", "sac", "msac", "ppo", "ppo_nstep", "lstm_td3"));
+
+}  // namespace

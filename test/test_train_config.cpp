@@ -1,0 +1,77 @@
+// Training options: defaults, and bad input rejected with the option's name before anything runs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "pomdp_rl/core/trainer.h"
+
+namespace core = pomdp_rl::core;
+
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  try {
+    core::make_train_config(YAML::Load(yaml));
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TrainConfig, DefaultsAreThePapers) {
+  const auto td3 = core::make_train_config(YAML::Load("{algo: td3}"));
+  EXPECT_EQ(td3.td3.loop.start_steps, 10000);
+  EXPECT_EQ(td3.td3.loop.update_after, 1000);
+  EXPECT_EQ(td3.td3.loop.update_every, 50);
+  EXPECT_EQ(td3.td3.loop.batch_size, 64);
+  EXPECT_EQ(td3.td3.loop.n, 1);
+  EXPECT_EQ(td3.eval_every, 4000);
+  EXPECT_EQ(td3.eval_episodes, 5);
+  EXPECT_EQ(core::make_train_config(YAML::Load("{algo: mtd3}")).td3.loop.n, 5);
+  EXPECT_EQ(core::make_train_config(YAML::Load("{algo: msac}")).sac.loop.n, 5);
+  EXPECT_EQ(core::make_train_config(YAML::Load("{algo: lstm_td3}")).td3.history, 5);
+  const auto ppo = core::make_train_config(YAML::Load("{algo: ppo}"));
+  EXPECT_EQ(ppo.ppo.steps_per_epoch, 4000);
+  EXPECT_DOUBLE_EQ(ppo.ppo.pi_lr, 3e-4);
+  EXPECT_DOUBLE_EQ(ppo.ppo.lam, 0.97);
+}
+
+TEST(TrainConfig, BadInputNamesTheOption) {
+  EXPECT_EQ(error_of("{algo: ddpg}").rfind("algo: unknown algorithm 'ddpg' (allowed: ppo, ppo_nstep, td3", 0), 0u);
+  EXPECT_EQ(error_of("{algo: mtd3, n: 0}"), "n: must be >= 1, got 0");
+  EXPECT_EQ(error_of("{algo: ppo_nstep, n: -2}"), "n: must be >= 1, got -2");
+  EXPECT_EQ(error_of("{algo: lstm_td3, history: 0}"), "history: must be >= 1, got 0");
+  EXPECT_EQ(error_of("{algo: sac, act_noise: 0.1}").rfind("act_noise: does not apply to algorithm 'sac'", 0), 0u);
+  EXPECT_EQ(error_of("{algo: ppo, n: 3}").rfind("n: does not apply to algorithm 'ppo'", 0), 0u);
+  EXPECT_EQ(error_of("{algo: td3, history: 5}").rfind("history: does not apply", 0), 0u);
+  EXPECT_EQ(error_of("{speed: 11}"), "speed: unknown option");
+  EXPECT_EQ(error_of("{task: humanoid}"), "task: unknown task 'humanoid'");
+  EXPECT_EQ(error_of("{steps: many}").rfind("steps: cannot read", 0), 0u);
+  EXPECT_EQ(error_of("{variant: flk:p=2}").rfind("flk:p must be in [0, 1]", 0), 0u);
+  EXPECT_EQ(error_of("{reward: avg:0}").rfind("reward: ", 0), 0u);
+}
+
+TEST(TrainConfig, ConfigYamlHoldsEveryApplicableOptionAndReadsBack) {
+  const auto config = core::make_train_config(YAML::Load("{algo: msac, n: 3, alpha: 0.1, seed: 4}"));
+  const YAML::Node yaml = core::to_yaml(config);
+  EXPECT_EQ(yaml["n"].as<int>(), 3);
+  EXPECT_FALSE(yaml["act_noise"]);
+  EXPECT_EQ(YAML::Dump(core::to_yaml(core::make_train_config(yaml))), YAML::Dump(yaml));
+}
+
+TEST(Trainer, RefusesToOverwriteOrToResumeAnotherConfig) {
+  const std::string out = ::testing::TempDir() + "trainer_guard";
+  std::filesystem::remove_all(out);
+  const auto config = core::make_train_config(YAML::Load("{task: inverted_pendulum, algo: td3, steps: 10}"));
+  { core::Trainer first(config, out); }
+  EXPECT_THROW(core::Trainer(config, out), std::invalid_argument);
+  const auto other = core::make_train_config(YAML::Load("{task: inverted_pendulum, algo: td3, steps: 10, seed: 1}"));
+  try {
+    core::Trainer resumed(other, out, true);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("seed: the run in", 0), 0u) << e.what();
+  }
+}
+
+}  // namespace
