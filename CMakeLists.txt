@@ -68,7 +68,12 @@ add_executable(bench_task_step bench/task_step.cpp)
 target_link_libraries(bench_task_step pomdp_rl_core CLI11::CLI11)
 set_target_properties(bench_task_step PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS pomdp_rl_core pomdp_rl_learning rollout train bench_task_step
+add_executable(bench_update_speed bench/update_speed.cpp)
+target_link_libraries(bench_update_speed pomdp_rl_learning CLI11::CLI11)
+target_compile_definitions(bench_update_speed PRIVATE POMDP_RL_BENCH_DIR="${PROJECT_SOURCE_DIR}/bench")
+set_target_properties(bench_update_speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(TARGETS pomdp_rl_core pomdp_rl_learning rollout train bench_task_step bench_update_speed
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -85,10 +90,11 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${name} PRIVATE
       POMDP_RL_TEST_DATA="${POMDP_RL_TEST_DATA}" POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
   endforeach()
-  foreach(name test_replay test_agents test_train_config)
+  foreach(name test_replay test_agents test_train_config test_learning)
     catkin_add_gtest(${name} test/${name}.cpp)
     target_link_libraries(${name} pomdp_rl_learning gtest_main)
   endforeach()
+  add_test(NAME test_train_cli COMMAND ${PROJECT_SOURCE_DIR}/test/train_cli_test.sh $<TARGET_FILE:train>)
   add_test(NAME test_rollout_cli
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
 endif()

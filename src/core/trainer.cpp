@@ -103,7 +103,7 @@ void Trainer::start_episode() {
   episode_return_ = episode_learning_return_ = 0;
 }
 
-void Trainer::run(std::ostream* progress) {
+void Trainer::run(std::ostream* progress, const std::function<bool(const EvaluationResult&)>& stop_when) {
   if (fs::exists(out_ + "/COMPLETE")) {
     if (progress) *progress << "run in " << out_ << " is already complete\n";
     return;
@@ -162,6 +162,7 @@ void Trainer::run(std::ostream* progress) {
       train_return_sum_ = 0;
       train_episodes_ = 0;
       write_checkpoint();
+      if (stop_when && stop_when(r)) break;
     }
     const auto now = std::chrono::steady_clock::now();
     if (progress && (std::chrono::duration<double>(now - last_print).count() > 10 || step_ == config_.steps)) {

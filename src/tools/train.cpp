@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   int n = 0;
   long steps = 0;
-  long long seed = -1;
+  std::uint64_t seed = 0;
   bool resume = false, quiet = false;
   CLI::App app{"Trains PPO, TD3, SAC, their multi-step forms or LSTM-TD3 on a task seen through a\n"
                "partial-observability variant, with the paper's protocol (defaults: "
@@ -66,9 +66,9 @@ int main(int argc, char** argv) {
     if (!variant.empty()) settings["variant"] = variant;
     if (!algo.empty()) settings["algo"] = algo;
     if (!reward.empty()) settings["reward"] = reward;
-    if (n != 0) settings["n"] = n;
-    if (steps != 0) settings["steps"] = steps;
-    if (seed >= 0) settings["seed"] = seed;
+    if (app.count("--n")) settings["n"] = n;
+    if (app.count("--steps")) settings["steps"] = steps;
+    if (app.count("--seed")) settings["seed"] = seed;
     for (const auto& s : sets) {
       const auto eq = s.find('=');
       if (eq == std::string::npos) throw std::invalid_argument("--set: expected name=value, got '" + s + "'");

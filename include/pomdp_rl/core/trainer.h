@@ -38,8 +38,10 @@ class Trainer {
   // its checkpoint; throws std::invalid_argument when `out` holds another config or version.
   Trainer(const TrainConfig& config, const std::string& out, bool resume = false);
 
-  // Trains to config.steps. `progress` receives a line now and then (nullptr: silent).
-  void run(std::ostream* progress = nullptr);
+  // Trains to config.steps, or until `stop_when` holds for an evaluation (the run then ends
+  // early and is marked complete). `progress` receives a line now and then (nullptr: silent).
+  void run(std::ostream* progress = nullptr,
+           const std::function<bool(const EvaluationResult&)>& stop_when = nullptr);
 
   const std::vector<EvaluationResult>& evaluations() const { return evaluations_; }
   long step() const { return step_; }
