@@ -4,6 +4,7 @@
 // measured here on the same shapes.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -64,13 +65,15 @@ double pytorch_steps_per_second(const std::string& script, int steps) {
 int main(int argc, char** argv) {
   int updates = 20;  // update() calls of update_every = 50 gradient steps each
   std::string pytorch_script = POMDP_RL_BENCH_DIR "/td3_update_pytorch.py";
+  std::vector<std::string> agents = {"td3", "mtd3", "sac", "msac", "lstm_td3", "ppo", "ppo_nstep"};
   CLI::App app{"Gradient updates per second of TD3, MTD3(5), SAC, MSAC(5), LSTM-TD3 and PPO epoch time "
                "on Hopper shapes, next to the arithmetic bound from the measured sgemm rate."};
   app.add_option("--updates", updates, "update() calls (50 gradient steps each) per agent")->capture_default_str();
+  app.add_option("--agents", agents, "Agents to measure")->capture_default_str();
   app.add_option("--pytorch-script", pytorch_script, "The plain PyTorch TD3 script to compare with (empty: skip)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  core::use_single_thread();
+  core::configure_training_process();
   const int obs_dim = 11, act_dim = 3, batch = 64;
   const core::AgentShape shape{obs_dim, act_dim, std::vector<double>(act_dim, -1.0), std::vector<double>(act_dim, 1.0)};
 
@@ -86,7 +89,11 @@ int main(int argc, char** argv) {
   std::printf("| agent | gradient steps/s | ms per step | FLOP per step | bound (steps/s) | share of bound |\n");
   std::printf("|---|---|---|---|---|---|\n");
   double td3_per_second = 0;
+  const auto wanted = [&](const std::string& algo) {
+    return std::find(agents.begin(), agents.end(), algo) != agents.end();
+  };
   for (const char* algo : {"td3", "mtd3", "sac", "msac", "lstm_td3"}) {
+    if (!wanted(algo)) continue;
     YAML::Node settings;
     settings["algo"] = algo;
     settings["update_after"] = 0;
@@ -111,6 +118,7 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   for (const char* algo : {"ppo", "ppo_nstep"}) {
+    if (!wanted(algo)) continue;
     YAML::Node settings;
     settings["algo"] = algo;
     auto agent = core::make_agent(core::make_train_config(settings), shape);

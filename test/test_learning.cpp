@@ -21,7 +21,7 @@ struct Budget {
 class LearnsInvertedPendulum : public ::testing::TestWithParam<Budget> {};
 
 TEST_P(LearnsInvertedPendulum, ReachesFiveHundred) {
-  core::use_single_thread();
+  core::configure_training_process();
   const Budget& b = GetParam();
   YAML::Node settings = YAML::Load(b.settings);
   settings["task"] = "inverted_pendulum";

@@ -1,5 +1,7 @@
 #include "pomdp_rl/core/agent.h"
 
+#include <malloc.h>
+
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -10,9 +12,11 @@ extern "C" void openblas_set_num_threads(int) __attribute__((weak));
 namespace pomdp_rl {
 namespace core {
 
-void use_single_thread() {
+void configure_training_process() {
   torch::set_num_threads(1);
   if (openblas_set_num_threads) openblas_set_num_threads(1);
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
 }
 
 void EpisodeHistory::push(const std::vector<double>& observation, const std::vector<double>& action) {
@@ -47,8 +51,8 @@ void polyak_update(torch::nn::Module& target, const torch::nn::Module& source, d
   torch::NoGradGuard no_grad;
   const auto target_params = target.parameters();
   const auto source_params = source.parameters();
-  for (std::size_t i = 0; i < target_params.size(); ++i)
-    target_params[i].mul_(polyak).add_(source_params[i], 1.0 - polyak);
+  at::_foreach_mul_(target_params, polyak);
+  at::_foreach_add_(target_params, source_params, 1.0 - polyak);
 }
 
 void copy_parameters(torch::nn::Module& target, const torch::nn::Module& source) {

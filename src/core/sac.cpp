@@ -58,7 +58,8 @@ Metrics Sac::update() {
     const torch::Tensor y = critic_target(batch);
     const torch::Tensor q_loss = (q1_->forward(batch.observation, batch.action) - y).pow(2).mean() +
                                  (q2_->forward(batch.observation, batch.action) - y).pow(2).mean();
-    q_optimizer_->zero_grad();
+    q1_->zero_grad(/*set_to_none=*/true);  // fresh gradients, no zeroing pass
+    q2_->zero_grad(true);
     q_loss.backward();
     q_optimizer_->step();
 
@@ -70,7 +71,7 @@ Metrics Sac::update() {
     const torch::Tensor q = torch::min(q1_->forward(batch.observation, sample.action),
                                        q2_->forward(batch.observation, sample.action));
     const torch::Tensor pi_loss = (alpha() * sample.log_prob - q).mean();
-    pi_optimizer_->zero_grad();
+    actor_->zero_grad(true);
     pi_loss.backward();
     pi_optimizer_->step();
     set_requires_grad(*q1_, true);

@@ -87,7 +87,8 @@ Metrics Td3::update() {
     const torch::Tensor q1 = q1_->forward(now, batch.action);
     const torch::Tensor q2 = q2_->forward(now, batch.action);
     const torch::Tensor q_loss = (q1 - y).pow(2).mean() + (q2 - y).pow(2).mean();
-    q_optimizer_->zero_grad();
+    q1_->zero_grad(/*set_to_none=*/true);  // fresh gradients, no zeroing pass
+    q2_->zero_grad(true);
     q_loss.backward();
     q_optimizer_->step();
     q_loss_sum += q_loss.item<double>();
@@ -98,7 +99,7 @@ Metrics Td3::update() {
       // The critics are held fixed while the actor climbs Q1.
       set_requires_grad(*q1_, false);
       const torch::Tensor pi_loss = -q1_->forward(now, actor_->forward(now)).mean();
-      pi_optimizer_->zero_grad();
+      actor_->zero_grad(true);
       pi_loss.backward();
       pi_optimizer_->step();
       set_requires_grad(*q1_, true);

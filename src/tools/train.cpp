@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  core::use_single_thread();  // one thread per training process; run processes in parallel
+  core::configure_training_process();  // one thread per training process; run processes in parallel
   try {
     YAML::Node settings(YAML::NodeType::Map);
     if (resume && config_file.empty() && std::filesystem::exists(out + "/config.yaml")) {

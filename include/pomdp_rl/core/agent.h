@@ -69,9 +69,11 @@ class Agent {
   virtual void load(const std::string& directory) = 0;
 };
 
-// One thread for torch and for OpenBLAS in this process (which runs one training); parallel
-// runs are separate processes. With OpenBLAS's own thread pool, small updates get slower.
-void use_single_thread();
+// Prepares this process to run one training: one thread for torch and OpenBLAS (parallel runs
+// are separate processes; a thread pool slows small updates down), and a malloc that keeps the
+// tensors' buffers instead of returning them to the kernel after every update (each fresh
+// mmap costs page faults and zeroing).
+void configure_training_process();
 
 // Builds the PolicyInput of one observation (and its history, when `history_length` > 0).
 PolicyInput single_input(const std::vector<double>& observation, const EpisodeHistory& history,
