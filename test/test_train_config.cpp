@@ -75,3 +75,27 @@ TEST(Trainer, RefusesToOverwriteOrToResumeAnotherConfig) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Trainer, ANonFiniteLossStopsTheRunWithACheckpointFromBefore) {
+  const std::string out = ::testing::TempDir() + "trainer_fault";
+  std::filesystem::remove_all(out);
+  // A learning rate this large sends the critics to infinity within a few updates.
+  const auto config = core::make_train_config(YAML::Load(
+      "{task: inverted_pendulum, algo: td3, steps: 5000, start_steps: 100, update_after: 200, update_every: 50,"
+      " eval_every: 100, eval_episodes: 1, q_lr: 1.0e+30, pi_lr: 1.0e+30}"));
+  core::Trainer trainer(config, out);
+  try {
+    trainer.run();
+    FAIL() << "the run ended normally";
+  } catch (const core::TrainingFault& e) {
+    EXPECT_NE(std::string(e.what()).find("is not finite at step"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(out + "/COMPLETE"));
+  const YAML::Node state = YAML::LoadFile(out + "/checkpoint/trainer_state.yaml");
+  EXPECT_LT(state["step"].as<long>(), trainer.step());
+  EXPECT_GE(state["step"].as<long>(), 100);
+}
+
+}  // namespace

@@ -30,6 +30,12 @@ expect_error "task: unknown task" --task humanoid --out "$work/x"
 expect_error "out: no run to resume" --out "$work/nothing" --resume
 [ -e "$work/x" ] && fail "a results folder was created for bad input"
 
+# Options from a YAML file under config/, flags overriding it.
+"$train" --config "$(dirname "$0")/../config/train/inverted_pendulum_smoke.yaml" --steps 600 --set eval_every=300 \
+  --quiet --out "$work/yaml" || fail "a run from config/train/inverted_pendulum_smoke.yaml failed"
+grep -q "^steps: 600$" "$work/yaml/config.yaml" || fail "--steps did not override the YAML file"
+grep -q "^start_steps: 1000$" "$work/yaml/config.yaml" || fail "the YAML file's start_steps was not used"
+
 common=(--task inverted_pendulum --algo td3 --steps 3000 --seed 3 --set start_steps=500 --set eval_every=500 --quiet)
 "$train" "${common[@]}" --out "$work/a" || fail "run a failed"
 "$train" "${common[@]}" --out "$work/b" || fail "run b failed"
