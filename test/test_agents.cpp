@@ -189,3 +189,30 @@ INSTANTIATE_TEST_SUITE_P(Agents, CheckpointRoundTrip,
                          ::testing::Values("td3", "mtd3", "sac", "msac", "ppo", "ppo_nstep", "lstm_td3"));
 
 }  // namespace
+
+namespace {
+
+TEST(Sac, AutomaticAlphaMovesTowardsTheTargetEntropyAndIsCheckpointed) {
+  core::SacConfig config;
+  config.automatic_alpha = true;
+  config.loop.update_after = 0;
+  config.loop.update_every = 20;
+  config.loop.batch_size = 16;
+  config.loop.replay_size = 1000;
+  config.loop.hidden = {16, 16};
+  core::Sac sac(shape(), config, 2);
+  feed(sac, 200);
+  const core::Metrics m = sac.update();
+  EXPECT_NE(sac.alpha(), 0.2);
+  EXPECT_DOUBLE_EQ(m.at("alpha"), sac.alpha());
+  const std::string dir = ::testing::TempDir() + "checkpoint_sac_automatic_alpha";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  sac.save(dir);
+  core::Sac restored(shape(), config, 2);
+  restored.load(dir);
+  EXPECT_DOUBLE_EQ(restored.alpha(), sac.alpha());
+  EXPECT_EQ(sac.update(), restored.update());
+}
+
+}  // namespace
