@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "command_line.h"
 #include "pomdp_rl/core/environment.h"
 
 namespace core = pomdp_rl::core;
@@ -155,14 +156,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--quiet", options.quiet, "Print only the summary, not every episode");
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;
 
   try {
     if (options.variant != "all") {
@@ -188,7 +182,7 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::invalid_argument& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return pomdp_rl::tools::kBadInput;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

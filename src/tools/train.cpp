@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "command_line.h"
 #include "pomdp_rl/core/train_config.h"
 #include "pomdp_rl/core/trainer.h"
 
@@ -40,14 +41,7 @@ int main(int argc, char** argv) {
   app.add_option("--set", sets, "Any other option as name=value, e.g. --set act_noise=0.01 (repeatable)");
   app.add_flag("--resume", resume, "Continue the run in --out from its last checkpoint");
   app.add_flag("--quiet", quiet, "No progress lines");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;
 
   core::configure_training_process();  // one thread per training process; run processes in parallel
   try {
@@ -89,7 +83,7 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::invalid_argument& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return pomdp_rl::tools::kBadInput;
   } catch (const core::TrainingFault& e) {
     std::cerr << "training fault: " << e.what() << "\n";
     return 3;
