@@ -43,6 +43,7 @@ set_target_properties(pomdp_rl_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(pomdp_rl_learning
   src/core/networks.cpp
   src/core/agent.cpp
+  src/core/flat_adam.cpp
   src/core/replay_buffer.cpp
   src/core/off_policy_agent.cpp
   src/core/td3.cpp

@@ -216,3 +216,40 @@ TEST(Sac, AutomaticAlphaMovesTowardsTheTargetEntropyAndIsCheckpointed) {
 }
 
 }  // namespace
+
+#include "pomdp_rl/core/flat_adam.h"
+
+namespace {
+
+TEST(FlatAdam, FollowsTorchAdamExactlyAndSurvivesAModuleLoad) {
+  torch::manual_seed(5);
+  core::Mlp a(3, std::vector<int>{8}, 2, core::Activation::kRelu);
+  core::Mlp b(3, std::vector<int>{8}, 2, core::Activation::kRelu);
+  core::copy_parameters(*b, *a);
+  torch::optim::Adam reference(a->parameters(), torch::optim::AdamOptions(1e-2));
+  core::FlatAdam flat(b->parameters(), 1e-2);
+  const torch::Tensor x = torch::randn({16, 3}), y = torch::randn({16, 2});
+  auto train = [&](int steps) {
+    for (int i = 0; i < steps; ++i) {
+      reference.zero_grad();
+      (a->forward(x) - y).pow(2).mean().backward();
+      reference.step();
+      flat.zero_grad();
+      (b->forward(x) - y).pow(2).mean().backward();
+      flat.step();
+    }
+  };
+  train(20);
+  for (std::size_t i = 0; i < a->parameters().size(); ++i)
+    EXPECT_TRUE(torch::allclose(a->parameters()[i], b->parameters()[i], 1e-6, 1e-7)) << i;
+  // A module load gives the parameters new storage; regather() takes them back.
+  const std::string path = ::testing::TempDir() + "flat_adam_module.pt";
+  core::save_module(*b, path);
+  core::load_module(*b, path);
+  flat.regather();
+  train(20);
+  for (std::size_t i = 0; i < a->parameters().size(); ++i)
+    EXPECT_TRUE(torch::allclose(a->parameters()[i], b->parameters()[i], 1e-5, 1e-6)) << i;
+}
+
+}  // namespace

@@ -22,8 +22,8 @@ Sac::Sac(const AgentShape& shape, const SacConfig& config, std::uint64_t seed)
   copy_parameters(*q2_target_, *q2_);
   std::vector<torch::Tensor> q_params = q1_->parameters();
   for (const auto& p : q2_->parameters()) q_params.push_back(p);
-  pi_optimizer_ = std::make_unique<torch::optim::Adam>(actor_->parameters(), torch::optim::AdamOptions(config.lr));
-  q_optimizer_ = std::make_unique<torch::optim::Adam>(q_params, torch::optim::AdamOptions(config.lr));
+  pi_optimizer_ = std::make_unique<FlatAdam>(actor_->parameters(), config.lr);
+  q_optimizer_ = std::make_unique<FlatAdam>(q_params, config.lr);
   log_alpha_ = torch::full({1}, std::log(std::max(config.alpha, 1e-12)), torch::requires_grad(config.automatic_alpha));
   if (config.automatic_alpha)
     alpha_optimizer_ = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha_},
@@ -58,8 +58,7 @@ Metrics Sac::update() {
     const torch::Tensor y = critic_target(batch);
     const torch::Tensor q_loss = (q1_->forward(batch.observation, batch.action) - y).pow(2).mean() +
                                  (q2_->forward(batch.observation, batch.action) - y).pow(2).mean();
-    q1_->zero_grad(/*set_to_none=*/true);  // fresh gradients, no zeroing pass
-    q2_->zero_grad(true);
+    q_optimizer_->zero_grad();
     q_loss.backward();
     q_optimizer_->step();
 
@@ -71,7 +70,7 @@ Metrics Sac::update() {
     const torch::Tensor q = torch::min(q1_->forward(batch.observation, sample.action),
                                        q2_->forward(batch.observation, sample.action));
     const torch::Tensor pi_loss = (alpha() * sample.log_prob - q).mean();
-    actor_->zero_grad(true);
+    pi_optimizer_->zero_grad();
     pi_loss.backward();
     pi_optimizer_->step();
     set_requires_grad(*q1_, true);
@@ -103,8 +102,8 @@ void Sac::save_networks(const std::string& d) const {
   save_module(*q2_, d + "/q2.pt");
   save_module(*q1_target_, d + "/q1_target.pt");
   save_module(*q2_target_, d + "/q2_target.pt");
-  save_optimizer(*pi_optimizer_, d + "/pi_optimizer.pt");
-  save_optimizer(*q_optimizer_, d + "/q_optimizer.pt");
+  pi_optimizer_->save(d + "/pi_optimizer.pt");
+  q_optimizer_->save(d + "/q_optimizer.pt");
   torch::save(log_alpha_, d + "/log_alpha.pt");
   if (alpha_optimizer_) save_optimizer(*alpha_optimizer_, d + "/alpha_optimizer.pt");
 }
@@ -115,8 +114,10 @@ void Sac::load_networks(const std::string& d) {
   load_module(*q2_, d + "/q2.pt");
   load_module(*q1_target_, d + "/q1_target.pt");
   load_module(*q2_target_, d + "/q2_target.pt");
-  load_optimizer(*pi_optimizer_, d + "/pi_optimizer.pt");
-  load_optimizer(*q_optimizer_, d + "/q_optimizer.pt");
+  pi_optimizer_->regather();
+  q_optimizer_->regather();
+  pi_optimizer_->load(d + "/pi_optimizer.pt");
+  q_optimizer_->load(d + "/q_optimizer.pt");
   torch::Tensor log_alpha;
   torch::load(log_alpha, d + "/log_alpha.pt");
   {

@@ -49,8 +49,8 @@ Td3::Td3(const AgentShape& shape, const Td3Config& config, std::uint64_t seed, c
   copy_parameters(*actor_target_, *actor_);
   copy_parameters(*q1_target_, *q1_);
   copy_parameters(*q2_target_, *q2_);
-  pi_optimizer_ = std::make_unique<torch::optim::Adam>(actor_->parameters(), torch::optim::AdamOptions(config.pi_lr));
-  q_optimizer_ = std::make_unique<torch::optim::Adam>(joined_parameters(*q1_, *q2_), torch::optim::AdamOptions(config.q_lr));
+  pi_optimizer_ = std::make_unique<FlatAdam>(actor_->parameters(), config.pi_lr);
+  q_optimizer_ = std::make_unique<FlatAdam>(joined_parameters(*q1_, *q2_), config.q_lr);
 }
 
 std::vector<double> Td3::act(const std::vector<double>& observation, const EpisodeHistory& history,
@@ -87,8 +87,7 @@ Metrics Td3::update() {
     const torch::Tensor q1 = q1_->forward(now, batch.action);
     const torch::Tensor q2 = q2_->forward(now, batch.action);
     const torch::Tensor q_loss = (q1 - y).pow(2).mean() + (q2 - y).pow(2).mean();
-    q1_->zero_grad(/*set_to_none=*/true);  // fresh gradients, no zeroing pass
-    q2_->zero_grad(true);
+    q_optimizer_->zero_grad();
     q_loss.backward();
     q_optimizer_->step();
     q_loss_sum += q_loss.item<double>();
@@ -99,7 +98,7 @@ Metrics Td3::update() {
       // The critics are held fixed while the actor climbs Q1.
       set_requires_grad(*q1_, false);
       const torch::Tensor pi_loss = -q1_->forward(now, actor_->forward(now)).mean();
-      actor_->zero_grad(true);
+      pi_optimizer_->zero_grad();
       pi_loss.backward();
       pi_optimizer_->step();
       set_requires_grad(*q1_, true);
@@ -122,8 +121,8 @@ void Td3::save_networks(const std::string& d) const {
   save_module(*q2_, d + "/q2.pt");
   save_module(*q1_target_, d + "/q1_target.pt");
   save_module(*q2_target_, d + "/q2_target.pt");
-  save_optimizer(*pi_optimizer_, d + "/pi_optimizer.pt");
-  save_optimizer(*q_optimizer_, d + "/q_optimizer.pt");
+  pi_optimizer_->save(d + "/pi_optimizer.pt");
+  q_optimizer_->save(d + "/q_optimizer.pt");
 }
 
 void Td3::load_networks(const std::string& d) {
@@ -133,8 +132,10 @@ void Td3::load_networks(const std::string& d) {
   load_module(*q2_, d + "/q2.pt");
   load_module(*q1_target_, d + "/q1_target.pt");
   load_module(*q2_target_, d + "/q2_target.pt");
-  load_optimizer(*pi_optimizer_, d + "/pi_optimizer.pt");
-  load_optimizer(*q_optimizer_, d + "/q_optimizer.pt");
+  pi_optimizer_->regather();
+  q_optimizer_->regather();
+  pi_optimizer_->load(d + "/pi_optimizer.pt");
+  q_optimizer_->load(d + "/q_optimizer.pt");
 }
 
 }  // namespace core

@@ -6,6 +6,7 @@
 
 #include <memory>
 
+#include "pomdp_rl/core/flat_adam.h"
 #include "pomdp_rl/core/off_policy_agent.h"
 
 namespace pomdp_rl {
@@ -39,7 +40,8 @@ class Sac : public OffPolicyAgent {
   SquashedGaussianActor actor_{nullptr};
   QCritic q1_{nullptr}, q2_{nullptr}, q1_target_{nullptr}, q2_target_{nullptr};
   torch::Tensor log_alpha_;  // (1)
-  std::unique_ptr<torch::optim::Adam> pi_optimizer_, q_optimizer_, alpha_optimizer_;
+  std::unique_ptr<FlatAdam> pi_optimizer_, q_optimizer_;
+  std::unique_ptr<torch::optim::Adam> alpha_optimizer_;
 };
 
 }  // namespace core

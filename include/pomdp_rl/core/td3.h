@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 
+#include "pomdp_rl/core/flat_adam.h"
 #include "pomdp_rl/core/off_policy_agent.h"
 
 namespace pomdp_rl {
@@ -52,7 +53,7 @@ class Td3 : public OffPolicyAgent {
   Td3Config config_;
   std::shared_ptr<ActorNetwork> actor_, actor_target_;
   std::shared_ptr<CriticNetwork> q1_, q2_, q1_target_, q2_target_;
-  std::unique_ptr<torch::optim::Adam> pi_optimizer_, q_optimizer_;
+  std::unique_ptr<FlatAdam> pi_optimizer_, q_optimizer_;
 };
 
 }  // namespace core

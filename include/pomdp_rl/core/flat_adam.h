@@ -1,0 +1,37 @@
+// Adam (Kingma and Ba 2015) over parameters gathered into one contiguous buffer, their gradients
+// into another, so that a step is a handful of whole-buffer ops instead of several ops per
+// parameter tensor (which dominate small networks' updates on a CPU). The arithmetic is
+// torch::optim::Adam's (no weight decay, no amsgrad), element by element.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+#include <vector>
+
+namespace pomdp_rl {
+namespace core {
+
+class FlatAdam {
+ public:
+  FlatAdam(std::vector<torch::Tensor> parameters, double lr, double beta1 = 0.9, double beta2 = 0.999,
+           double eps = 1e-8);
+
+  void zero_grad() { grad_.zero_(); }  // gradients accumulate into the flat buffer
+  void step();
+  // Gathers the parameters into the buffer again; call it after loading a module, which gives
+  // the parameters storage of their own.
+  void regather();
+
+  void save(const std::string& path) const;
+  void load(const std::string& path);
+
+ private:
+  std::vector<torch::Tensor> parameters_;
+  torch::Tensor flat_, grad_, exp_avg_, exp_avg_sq_;  // (total) each
+  long step_ = 0;
+  double lr_, beta1_, beta2_, eps_;
+};
+
+}  // namespace core
+}  // namespace pomdp_rl
