@@ -47,7 +47,9 @@ std::vector<double> OffPolicyAgent::to_vector(const torch::Tensor& action) {
 }
 
 void OffPolicyAgent::save(const std::string& directory) const {
-  save_networks(directory);
+  for (const auto& [name, network] : checkpointed_networks()) save_module(*network, directory + "/" + name + ".pt");
+  for (const auto& [name, optimizer] : checkpointed_optimizers()) optimizer->save(directory + "/" + name + ".pt");
+  save_extra(directory);
   replay_.save(directory + "/replay.bin");
   save_text(explore_stream_.save_state() + "\n" + replay_stream_.save_state() + "\n" +
                 std::to_string(gradient_steps_) + "\n",
@@ -56,7 +58,13 @@ void OffPolicyAgent::save(const std::string& directory) const {
 }
 
 void OffPolicyAgent::load(const std::string& directory) {
-  load_networks(directory);
+  for (const auto& [name, network] : checkpointed_networks()) load_module(*network, directory + "/" + name + ".pt");
+  // Loading gave the parameters storage of their own: gather them into the optimisers again.
+  for (const auto& [name, optimizer] : checkpointed_optimizers()) {
+    optimizer->regather();
+    optimizer->load(directory + "/" + name + ".pt");
+  }
+  load_extra(directory);
   replay_.load(directory + "/replay.bin");
   std::istringstream state(load_text(directory + "/agent_state.txt"));
   std::string explore, replay, steps;

@@ -96,28 +96,21 @@ Metrics Sac::update() {
           {"alpha", alpha()}};
 }
 
-void Sac::save_networks(const std::string& d) const {
-  save_module(*actor_, d + "/actor.pt");
-  save_module(*q1_, d + "/q1.pt");
-  save_module(*q2_, d + "/q2.pt");
-  save_module(*q1_target_, d + "/q1_target.pt");
-  save_module(*q2_target_, d + "/q2_target.pt");
-  pi_optimizer_->save(d + "/pi_optimizer.pt");
-  q_optimizer_->save(d + "/q_optimizer.pt");
+std::vector<std::pair<std::string, torch::nn::Module*>> Sac::checkpointed_networks() const {
+  return {{"actor", actor_.ptr().get()}, {"q1", q1_.ptr().get()}, {"q2", q2_.ptr().get()},
+          {"q1_target", q1_target_.ptr().get()}, {"q2_target", q2_target_.ptr().get()}};
+}
+
+std::vector<std::pair<std::string, FlatAdam*>> Sac::checkpointed_optimizers() const {
+  return {{"pi_optimizer", pi_optimizer_.get()}, {"q_optimizer", q_optimizer_.get()}};
+}
+
+void Sac::save_extra(const std::string& d) const {
   torch::save(log_alpha_, d + "/log_alpha.pt");
   if (alpha_optimizer_) save_optimizer(*alpha_optimizer_, d + "/alpha_optimizer.pt");
 }
 
-void Sac::load_networks(const std::string& d) {
-  load_module(*actor_, d + "/actor.pt");
-  load_module(*q1_, d + "/q1.pt");
-  load_module(*q2_, d + "/q2.pt");
-  load_module(*q1_target_, d + "/q1_target.pt");
-  load_module(*q2_target_, d + "/q2_target.pt");
-  pi_optimizer_->regather();
-  q_optimizer_->regather();
-  pi_optimizer_->load(d + "/pi_optimizer.pt");
-  q_optimizer_->load(d + "/q_optimizer.pt");
+void Sac::load_extra(const std::string& d) {
   torch::Tensor log_alpha;
   torch::load(log_alpha, d + "/log_alpha.pt");
   {

@@ -114,28 +114,13 @@ Metrics Td3::update() {
           {"q_mean", q_sum / loop_.update_every}};
 }
 
-void Td3::save_networks(const std::string& d) const {
-  save_module(*actor_, d + "/actor.pt");
-  save_module(*actor_target_, d + "/actor_target.pt");
-  save_module(*q1_, d + "/q1.pt");
-  save_module(*q2_, d + "/q2.pt");
-  save_module(*q1_target_, d + "/q1_target.pt");
-  save_module(*q2_target_, d + "/q2_target.pt");
-  pi_optimizer_->save(d + "/pi_optimizer.pt");
-  q_optimizer_->save(d + "/q_optimizer.pt");
+std::vector<std::pair<std::string, torch::nn::Module*>> Td3::checkpointed_networks() const {
+  return {{"actor", actor_.get()}, {"actor_target", actor_target_.get()}, {"q1", q1_.get()},
+          {"q2", q2_.get()},       {"q1_target", q1_target_.get()},       {"q2_target", q2_target_.get()}};
 }
 
-void Td3::load_networks(const std::string& d) {
-  load_module(*actor_, d + "/actor.pt");
-  load_module(*actor_target_, d + "/actor_target.pt");
-  load_module(*q1_, d + "/q1.pt");
-  load_module(*q2_, d + "/q2.pt");
-  load_module(*q1_target_, d + "/q1_target.pt");
-  load_module(*q2_target_, d + "/q2_target.pt");
-  pi_optimizer_->regather();
-  q_optimizer_->regather();
-  pi_optimizer_->load(d + "/pi_optimizer.pt");
-  q_optimizer_->load(d + "/q_optimizer.pt");
+std::vector<std::pair<std::string, FlatAdam*>> Td3::checkpointed_optimizers() const {
+  return {{"pi_optimizer", pi_optimizer_.get()}, {"q_optimizer", q_optimizer_.get()}};
 }
 
 }  // namespace core

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pomdp_rl/core/agent.h"
+#include "pomdp_rl/core/flat_adam.h"
 #include "pomdp_rl/core/networks.h"
 
 namespace pomdp_rl {
@@ -48,8 +49,12 @@ class OffPolicyAgent : public Agent {
   // "<role>/explore", "<role>/replay" and the torch generator "<role>/update_noise".
   OffPolicyAgent(const AgentShape& shape, const OffPolicyConfig& loop, std::uint64_t seed);
 
-  virtual void save_networks(const std::string& directory) const = 0;
-  virtual void load_networks(const std::string& directory) = 0;
+  // The networks and optimisers to checkpoint, each with its file name (without ".pt").
+  virtual std::vector<std::pair<std::string, torch::nn::Module*>> checkpointed_networks() const = 0;
+  virtual std::vector<std::pair<std::string, FlatAdam*>> checkpointed_optimizers() const = 0;
+  // Anything else an agent keeps (SAC's alpha); nothing by default.
+  virtual void save_extra(const std::string& /*directory*/) const {}
+  virtual void load_extra(const std::string& /*directory*/) {}
 
   // Clips each entry to the action bounds.
   std::vector<double> clip_to_bounds(std::vector<double> action) const;

@@ -33,8 +33,10 @@ class Sac : public OffPolicyAgent {
   torch::Tensor critic_target(const NStepBatch& batch);
 
  private:
-  void save_networks(const std::string& directory) const override;
-  void load_networks(const std::string& directory) override;
+  std::vector<std::pair<std::string, torch::nn::Module*>> checkpointed_networks() const override;
+  std::vector<std::pair<std::string, FlatAdam*>> checkpointed_optimizers() const override;
+  void save_extra(const std::string& directory) const override;
+  void load_extra(const std::string& directory) override;
 
   SacConfig config_;
   SquashedGaussianActor actor_{nullptr};

@@ -47,8 +47,8 @@ class Td3 : public OffPolicyAgent {
   torch::Tensor critic_target(const NStepBatch& batch);
 
  private:
-  void save_networks(const std::string& directory) const override;
-  void load_networks(const std::string& directory) override;
+  std::vector<std::pair<std::string, torch::nn::Module*>> checkpointed_networks() const override;
+  std::vector<std::pair<std::string, FlatAdam*>> checkpointed_optimizers() const override;
 
   Td3Config config_;
   std::shared_ptr<ActorNetwork> actor_, actor_target_;
