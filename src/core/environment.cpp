@@ -44,7 +44,7 @@ const Transition& Environment::step(const std::vector<double>& action) {
 std::string Environment::random_state() const {
   std::string state = reset_stream_.save_state() + "\n";
   for (std::size_t i = 0; i < chain_.size(); ++i)
-    state += const_cast<DegradationChain&>(chain_).stage(i).random_stream().save_state() + "\n";
+    state += chain_.stage(i).random_stream().save_state() + "\n";
   return state + std::to_string(episodes_started_) + "\n";
 }
 

@@ -135,12 +135,9 @@ NStepBatch ReplayBuffer::windows(const std::vector<std::size_t>& starts, int n, 
       // Only steps of the same episode that are still stored.
       const long length = std::min<long>({history, episode_step_[s], static_cast<long>(age)});
       const long boot_length = std::min<long>({history, episode_step_[last] + 1, static_cast<long>(last_age) + 1});
-      if (length > 0)
-        fill_history(age - 1, length, H, b.history_observation.data_ptr<float>() + i * H * obs_dim_,
-                     b.history_action.data_ptr<float>() + i * H * act_dim_);
-      else
-        fill_history(0, 0, H, b.history_observation.data_ptr<float>() + i * H * obs_dim_,
-                     b.history_action.data_ptr<float>() + i * H * act_dim_);
+      // The pairs before o_t end at age - 1 (an empty history reads nothing, only pads).
+      fill_history(length > 0 ? age - 1 : 0, length, H, b.history_observation.data_ptr<float>() + i * H * obs_dim_,
+                   b.history_action.data_ptr<float>() + i * H * act_dim_);
       fill_history(last_age, boot_length, H,
                    b.bootstrap_history_observation.data_ptr<float>() + i * H * obs_dim_,
                    b.bootstrap_history_action.data_ptr<float>() + i * H * act_dim_);

@@ -28,6 +28,7 @@ class DegradationStage {
   // Reseeds the stage's own random stream.
   void seed(std::uint64_t seed) { rng_ = RandomStream(seed); }
   RandomStream& random_stream() { return rng_; }
+  const RandomStream& random_stream() const { return rng_; }
   // Called before the reset observation of each episode.
   virtual void begin_episode() {}
   // Transforms one observation; `out` is resized by the stage.

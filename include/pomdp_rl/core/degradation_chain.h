@@ -56,6 +56,7 @@ class DegradationChain {
   std::string spec() const;  // canonical, "mdp" when empty
   std::size_t size() const { return stages_.size(); }
   DegradationStage& stage(std::size_t i) { return *stages_[i]; }
+  const DegradationStage& stage(std::size_t i) const { return *stages_[i]; }
 
  private:
   std::vector<std::unique_ptr<DegradationStage>> stages_;
