@@ -8,15 +8,23 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS
+  roscpp nodelet pluginlib rosbag std_msgs sensor_msgs tf2_msgs visualization_msgs rosgraph_msgs
+  message_generation dynamic_reconfigure)
 find_package(mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Torch REQUIRED)
 
+add_message_files(FILES Observation.msg Action.msg EpisodeSummary.msg EvaluationSummary.msg)
+add_service_files(FILES Reset.srv Describe.srv)
+generate_messages(DEPENDENCIES std_msgs)
+generate_dynamic_reconfigure_options(cfg/Noise.cfg cfg/Probability.cfg)
+
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pomdp_rl_core pomdp_rl_learning
+  LIBRARIES pomdp_rl_core pomdp_rl_learning pomdp_rl_nodelets
+  CATKIN_DEPENDS message_runtime std_msgs
 )
 
 # ---- ROS-free core: tasks, degradation, reward shaping ----
@@ -56,6 +64,38 @@ add_library(pomdp_rl_learning
 target_include_directories(pomdp_rl_learning PUBLIC include)
 target_link_libraries(pomdp_rl_learning PUBLIC pomdp_rl_core ${TORCH_LIBRARIES})
 
+# ---- the ROS graph: thin adapters around the core, as nodelets (and one process each) ----
+add_library(pomdp_rl_nodelets SHARED
+  src/ros/messages.cpp
+  src/ros/graph_exit.cpp
+  src/ros/ros_environment.cpp
+  src/ros/sim_nodelet.cpp
+  src/ros/degradation_nodelet.cpp
+  src/ros/agent_nodelet.cpp
+  src/ros/bag_logger_nodelet.cpp
+)
+target_include_directories(pomdp_rl_nodelets PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(pomdp_rl_nodelets PUBLIC pomdp_rl_learning ${catkin_LIBRARIES})
+add_dependencies(pomdp_rl_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+set_target_properties(pomdp_rl_nodelets PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib)
+
+foreach(node sim_node:pomdp_rl/Sim agent_node:pomdp_rl/Agent bag_logger:pomdp_rl/BagLogger)
+  string(REPLACE ":" ";" parts ${node})
+  list(GET parts 0 name)
+  list(GET parts 1 type)
+  add_executable(${name} src/ros/standalone_main.cpp)
+  target_compile_definitions(${name} PRIVATE POMDP_RL_NODE_NAME="${name}" POMDP_RL_NODELET="${type}")
+  target_link_libraries(${name} pomdp_rl_nodelets)
+  list(APPEND POMDP_RL_ROS_EXECUTABLES ${name})
+endforeach()
+add_executable(manager src/ros/manager_main.cpp)
+target_link_libraries(manager pomdp_rl_nodelets)
+add_executable(degradation_chain src/ros/degradation_chain_main.cpp)
+target_link_libraries(degradation_chain pomdp_rl_nodelets)
+list(APPEND POMDP_RL_ROS_EXECUTABLES manager degradation_chain)
+set_target_properties(${POMDP_RL_ROS_EXECUTABLES} PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # ---- command-line tools (rosrun pomdp_rl <tool>) ----
 add_executable(rollout src/tools/rollout.cpp)
 target_link_libraries(rollout pomdp_rl_core CLI11::CLI11)
@@ -74,12 +114,14 @@ target_link_libraries(bench_update_speed pomdp_rl_learning CLI11::CLI11)
 target_compile_definitions(bench_update_speed PRIVATE POMDP_RL_BENCH_DIR="${PROJECT_SOURCE_DIR}/bench")
 set_target_properties(bench_update_speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS pomdp_rl_core pomdp_rl_learning rollout train bench_task_step bench_update_speed
+install(TARGETS pomdp_rl_core pomdp_rl_learning pomdp_rl_nodelets rollout train bench_task_step bench_update_speed
+  ${POMDP_RL_ROS_EXECUTABLES}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-install(DIRECTORY models config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY models config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---- tests (registered with CTest; run `ctest` in the build folder) ----
 if(CATKIN_ENABLE_TESTING)
@@ -98,4 +140,6 @@ if(CATKIN_ENABLE_TESTING)
   add_test(NAME test_train_cli COMMAND ${PROJECT_SOURCE_DIR}/test/train_cli_test.sh $<TARGET_FILE:train>)
   add_test(NAME test_rollout_cli
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
+  # sweeps, reports and the diagnostic (Python)
+  include(test/experiments/tests.cmake OPTIONAL)
 endif()

@@ -22,7 +22,6 @@ const std::set<std::string> kPpo = {"ppo", "ppo_nstep"};
 
 // The off-policy loop settings of the config's algorithm.
 OffPolicyConfig& loop_of(TrainConfig& c) { return kSac.count(c.algo) ? c.sac.loop : c.td3.loop; }
-const OffPolicyConfig& loop_of(const TrainConfig& c) { return kSac.count(c.algo) ? c.sac.loop : c.td3.loop; }
 
 struct Option {
   std::string name;

@@ -21,10 +21,6 @@ EnvironmentConfig environment_config(const TrainConfig& c, const std::string& ro
   return e;
 }
 
-AgentShape shape_of(const Environment& env) {
-  return {static_cast<int>(env.observation_layout().size()), static_cast<int>(env.task_spec().action_size()),
-          env.task_spec().action_low, env.task_spec().action_high};
-}
 
 YAML::Node config_file_node(const TrainConfig& config) {
   YAML::Node node = to_yaml(config);
@@ -54,12 +50,23 @@ std::string format_duration(double seconds) {
 
 }  // namespace
 
-Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume)
+AgentShape agent_shape(const EnvironmentInterface& env) {
+  return {static_cast<int>(env.observation_layout().size()), static_cast<int>(env.task_spec().action_size()),
+          env.task_spec().action_low, env.task_spec().action_high};
+}
+
+std::unique_ptr<EnvironmentInterface> make_in_process_environment(const TrainConfig& config,
+                                                                  const std::string& role) {
+  return std::make_unique<Environment>(environment_config(config, role));
+}
+
+Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume,
+                 const EnvironmentFactory& environments)
     : config_(config),
       out_(out),
-      env_(environment_config(config, "train")),
-      eval_env_(environment_config(config, "eval")),
-      agent_(make_agent(config, shape_of(env_))),
+      env_(environments(config, "train")),
+      eval_env_(environments(config, "eval")),
+      agent_(make_agent(config, agent_shape(*env_))),
       random_action_stream_(RandomStream::derived(config.seed, "train/random_actions")),
       history_(agent_->history_length()) {
   if (out.empty()) throw std::invalid_argument("out: a results folder is required");
@@ -98,7 +105,7 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume)
 }
 
 void Trainer::start_episode() {
-  observation_ = env_.reset();
+  observation_ = env_->reset();
   history_.clear();
   episode_return_ = episode_learning_return_ = 0;
 }
@@ -112,7 +119,7 @@ void Trainer::run(std::ostream* progress, const std::function<bool(const Evaluat
   const auto start = run_start_;
   const long start_step = step_;
   auto last_print = start;
-  const TaskSpec& spec = env_.task_spec();
+  const TaskSpec& spec = env_->task_spec();
   std::vector<double> action(spec.action_size());
   while (step_ < config_.steps) {
     if (step_ < agent_->random_steps()) {
@@ -123,7 +130,7 @@ void Trainer::run(std::ostream* progress, const std::function<bool(const Evaluat
       for (double a : action)
         if (!std::isfinite(a)) throw TrainingFault("non-finite action at step " + std::to_string(step_));
     }
-    const Transition& t = env_.step(action);
+    const Transition& t = env_->step(action);
     Experience e{observation_, action, t.reward, t.observation, t.terminated, t.truncated};
     agent_->observe(e);
     history_.push(observation_, action);
@@ -132,9 +139,12 @@ void Trainer::run(std::ostream* progress, const std::function<bool(const Evaluat
     episode_learning_return_ += t.reward;
     ++step_;
     if (t.terminated || t.truncated) {
-      episodes_csv_ << step_ << "," << episodes_ << "," << t.step << "," << episode_return_ << ","
-                    << episode_learning_return_ << "," << t.terminated << "," << t.truncated << "," << t.unstable
-                    << "\n";
+      const EpisodeRecord record{step_, episodes_, t.step, episode_return_, episode_learning_return_,
+                                 t.terminated, t.truncated, t.unstable};
+      episodes_csv_ << record.end_step << "," << record.episode << "," << record.length << "," << record.return_
+                    << "," << record.learning_return << "," << record.terminated << "," << record.truncated
+                    << "," << record.unstable << "\n";
+      if (listener_.on_episode) listener_.on_episode(record);
       ++episodes_;
       train_return_sum_ += episode_return_;
       ++train_episodes_;
@@ -162,6 +172,7 @@ void Trainer::run(std::ostream* progress, const std::function<bool(const Evaluat
       train_return_sum_ = 0;
       train_episodes_ = 0;
       write_checkpoint();
+      if (listener_.on_evaluation) listener_.on_evaluation(r, last_metrics_);
       if (stop_when && stop_when(r)) break;
     }
     const auto now = std::chrono::steady_clock::now();
@@ -194,12 +205,12 @@ EvaluationResult Trainer::evaluate() {
   std::vector<double> returns;
   EpisodeHistory history(agent_->history_length());
   for (int e = 0; e < config_.eval_episodes; ++e) {
-    std::vector<double> obs = eval_env_.reset();
+    std::vector<double> obs = eval_env_->reset();
     history.clear();
     double episode_return = 0;
     for (;;) {
       const std::vector<double> action = agent_->act(obs, history, true);
-      const Transition& t = eval_env_.step(action);
+      const Transition& t = eval_env_->step(action);
       history.push(obs, action);
       obs = t.observation;
       episode_return += t.original_reward;  // evaluation is scored with the original reward
@@ -213,6 +224,7 @@ EvaluationResult Trainer::evaluate() {
   for (double x : returns) r.return_mean += x / returns.size();
   for (double x : returns) r.return_std += (x - r.return_mean) * (x - r.return_mean) / returns.size();
   r.return_std = std::sqrt(r.return_std);
+  r.returns = returns;
   return r;
 }
 
@@ -228,8 +240,8 @@ void Trainer::write_checkpoint() {
   state["train_return_sum"] = train_return_sum_;
   state["train_episodes"] = train_episodes_;
   state["wall_time_s"] = wall_time();
-  state["train_env"] = env_.random_state();
-  state["eval_env"] = eval_env_.random_state();
+  state["train_env"] = env_->random_state();
+  state["eval_env"] = eval_env_->random_state();
   state["random_actions"] = random_action_stream_.save_state();
   save_text(YAML::Dump(state), next + "/trainer_state.yaml");
   // Swap in the new checkpoint: a kill at any moment leaves a complete one in place.
@@ -260,8 +272,8 @@ void Trainer::resume_from_checkpoint() {
   train_return_sum_ = state["train_return_sum"].as<double>();
   train_episodes_ = state["train_episodes"].as<long>();
   wall_time_before_ = state["wall_time_s"].as<double>();
-  env_.load_random_state(state["train_env"].as<std::string>());
-  eval_env_.load_random_state(state["eval_env"].as<std::string>());
+  env_->load_random_state(state["train_env"].as<std::string>());
+  eval_env_->load_random_state(state["eval_env"].as<std::string>());
   random_action_stream_.load_state(state["random_actions"].as<std::string>());
   truncate_csv(out_ + "/progress.csv", step_);
   truncate_csv(out_ + "/episodes.csv", step_);

@@ -1,6 +1,6 @@
 // train: trains one agent in-process with the paper's protocol and writes a results folder.
 //
-//   rosrun pomdp_rl train --task hopper --variant rn --algo mtd3 --n 5 --steps 300000 --seed 0 \
+//   rosrun pomdp_rl train --task hopper --variant rn --algo mtd3 --n 5 --steps 300000 --seed 0
 //       --out runs/hopper_rn_mtd3_5_s0
 //   rosrun pomdp_rl train --config config/train/inverted_pendulum_td3.yaml --out runs/ip
 //   rosrun pomdp_rl train --out runs/hopper_rn_mtd3_5_s0 --resume   # after a kill

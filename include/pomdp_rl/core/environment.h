@@ -37,24 +37,39 @@ struct Transition {
   int step = 0;                          // steps taken in this episode
 };
 
-class Environment {
+// What the trainer interacts with: the in-process Environment below, or the ROS graph (the
+// agent node's adapter), which must give the same transitions for the same seed.
+class EnvironmentInterface {
+ public:
+  virtual ~EnvironmentInterface() = default;
+  virtual const TaskSpec& task_spec() const = 0;
+  // The layout of the observations the agent sees (after the degradation chain).
+  virtual const ObservationLayout& observation_layout() const = 0;
+  // Starts the next episode: fresh reset noise from the role's reset stream, stages and reward
+  // window cleared. Returns the degraded first observation; last() holds the rest.
+  virtual const std::vector<double>& reset() = 0;
+  // One step; see Task::step for the action's contract.
+  virtual const Transition& step(const std::vector<double>& action) = 0;
+  virtual const Transition& last() const = 0;
+  // The state of every random stream (reset noise, degradation stages), for checkpoints.
+  virtual std::string random_state() const = 0;
+  virtual void load_random_state(const std::string& state) = 0;
+};
+
+class Environment : public EnvironmentInterface {
  public:
   explicit Environment(const EnvironmentConfig& config);
 
-  const TaskSpec& task_spec() const { return task_->spec(); }
-  const ObservationLayout& observation_layout() const { return chain_.output_layout(); }
+  const TaskSpec& task_spec() const override { return task_->spec(); }
+  const ObservationLayout& observation_layout() const override { return chain_.output_layout(); }
   std::string variant() const { return chain_.spec(); }
 
-  // Starts the next episode: fresh reset noise from the role's reset stream, stages and reward
-  // window cleared. Returns the degraded first observation; last() holds the rest.
-  const std::vector<double>& reset();
-  // One step; see Task::step for the action's contract.
-  const Transition& step(const std::vector<double>& action);
-  const Transition& last() const { return last_; }
+  const std::vector<double>& reset() override;
+  const Transition& step(const std::vector<double>& action) override;
+  const Transition& last() const override { return last_; }
 
-  // The state of every random stream (reset noise, degradation stages), for checkpoints.
-  std::string random_state() const;
-  void load_random_state(const std::string& state);
+  std::string random_state() const override;
+  void load_random_state(const std::string& state) override;
 
   MujocoTask& task() { return *task_; }
   DegradationChain& chain() { return chain_; }

@@ -30,13 +30,42 @@ class TrainingFault : public std::runtime_error {
 struct EvaluationResult {
   long step = 0;
   double return_mean = 0, return_std = 0, length_mean = 0;
+  std::vector<double> returns;  // of each evaluation episode
+};
+
+// One finished training episode, as episodes.csv records it.
+struct EpisodeRecord {
+  long end_step = 0;  // training steps so far
+  long episode = 0;
+  int length = 0;
+  double return_ = 0, learning_return = 0;
+  bool terminated = false, truncated = false, unstable = false;
+};
+
+// Where a run's environments come from: by default two in-process Environments (roles "train"
+// and "eval"); the ROS agent node gives its topic-backed ones.
+using EnvironmentFactory =
+    std::function<std::unique_ptr<EnvironmentInterface>(const TrainConfig& config, const std::string& role)>;
+std::unique_ptr<EnvironmentInterface> make_in_process_environment(const TrainConfig& config,
+                                                                  const std::string& role);
+
+// The agent's input and output sizes for an environment.
+AgentShape agent_shape(const EnvironmentInterface& env);
+
+// Told of each finished episode and evaluation as it is written (to publish summaries).
+struct TrainerListener {
+  std::function<void(const EpisodeRecord&)> on_episode;
+  std::function<void(const EvaluationResult&, const Metrics&)> on_evaluation;
 };
 
 class Trainer {
  public:
   // Creates `out` (it must not hold a run yet) or, with resume, continues the run there from
   // its checkpoint; throws std::invalid_argument when `out` holds another config or version.
-  Trainer(const TrainConfig& config, const std::string& out, bool resume = false);
+  Trainer(const TrainConfig& config, const std::string& out, bool resume = false,
+          const EnvironmentFactory& environments = make_in_process_environment);
+
+  void set_listener(const TrainerListener& listener) { listener_ = listener; }
 
   // Trains to config.steps, or until `stop_when` holds for an evaluation (the run then ends
   // early and is marked complete). `progress` receives a line now and then (nullptr: silent).
@@ -58,7 +87,8 @@ class Trainer {
 
   TrainConfig config_;
   std::string out_;
-  Environment env_, eval_env_;
+  std::unique_ptr<EnvironmentInterface> env_, eval_env_;
+  TrainerListener listener_;
   std::unique_ptr<Agent> agent_;
   RandomStream random_action_stream_;
   EpisodeHistory history_;

@@ -1,0 +1,20 @@
+// How a node of the graph ends its process with a meaningful exit code. Nodelets cannot call
+// exit() (the bag logger in the same manager must close its bag first), so they record the code
+// and request a ROS shutdown; the process's main (manager, sim_node, agent_node, ...) returns
+// the recorded code once spinning stops and every nodelet has been unloaded.
+#pragma once
+
+namespace pomdp_rl {
+namespace ros_graph {
+
+constexpr int kGraphOk = 0;
+constexpr int kGraphFailed = 1;
+constexpr int kGraphBadInput = 2;
+
+// Records `code` (the first non-zero code wins) and asks ROS to shut this process down.
+void exit_graph(int code);
+// The code to return from main.
+int graph_exit_code();
+
+}  // namespace ros_graph
+}  // namespace pomdp_rl

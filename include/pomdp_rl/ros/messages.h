@@ -1,0 +1,25 @@
+// Conversions between the core's types and the package's messages, shared by every node.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pomdp_rl/Observation.h"
+#include "pomdp_rl/core/task.h"
+
+namespace pomdp_rl {
+namespace ros_graph {
+
+// Writes `layout` into the message's entry_names and entry_kinds.
+void set_layout(const core::ObservationLayout& layout, Observation& message);
+// The layout carried by (names, kinds); throws std::invalid_argument on unequal lengths or an
+// unknown kind.
+core::ObservationLayout layout_of(const std::vector<std::string>& names, const std::vector<std::uint8_t>& kinds);
+// Empty when `got` equals `expected`, else what differs, for an error message.
+std::string layout_mismatch(const core::ObservationLayout& expected, const core::ObservationLayout& got);
+
+// "train" or "eval": the stream-name prefix of a role, as the in-process trainer uses them.
+inline std::string role_of(bool evaluation) { return evaluation ? "eval" : "train"; }
+
+}  // namespace ros_graph
+}  // namespace pomdp_rl

@@ -1,0 +1,19 @@
+<!-- The degradation chain of a variant, sim/observation -> agent/observation:
+     roslaunch pomdp_rl degradation.launch variant:=rv+flk:p=0.2 manager:=pomdp_rl_manager
+     One nodelet per stage; with manager:="" each stage is its own process. -->
+<launch>
+  <arg name="variant" default="mdp"/>
+  <arg name="seed" default="0"/>
+  <arg name="manager" default=""/>
+  <arg name="input_topic" default="sim/observation"/>
+  <arg name="output_topic" default="agent/observation"/>
+
+  <node pkg="pomdp_rl" type="degradation_chain" name="degradation_chain" output="screen"
+        required="$(eval manager == '')">
+    <param name="variant" value="$(arg variant)"/>
+    <param name="seed" value="$(arg seed)" type="int"/>
+    <param name="manager" value="$(arg manager)"/>
+    <param name="input_topic" value="$(arg input_topic)"/>
+    <param name="output_topic" value="$(arg output_topic)"/>
+  </node>
+</launch>

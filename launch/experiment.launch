@@ -1,0 +1,77 @@
+<!-- The whole graph: the simulator, the variant's degradation chain, the agent (training with the
+     core trainer's protocol) and the bag logger, in one nodelet manager by default.
+     roslaunch pomdp_rl experiment.launch task:=hopper variant:=rn algo:=mtd3 n:=5 seed:=0 steps:=300000
+     The run ends the graph when it completes; results (config.yaml, progress.csv, episodes.csv,
+     checkpoint/) and the bag (run.bag) are in `out`. -->
+<launch>
+  <arg name="task" default="hopper" doc="ant, half_cheetah, hopper, walker2d, inverted_pendulum"/>
+  <arg name="variant" default="mdp" doc="degradation spec, e.g. rv, flk:p=0.2, rn:sigma=0.1, rsm:p=0.1, rv+dly:k=2"/>
+  <arg name="algo" default="td3" doc="ppo, ppo_nstep, td3, mtd3, sac, msac, lstm_td3"/>
+  <arg name="n" default="" doc="multi-step n (empty: the algorithm's default)"/>
+  <arg name="steps" default="300000"/>
+  <arg name="seed" default="0"/>
+  <arg name="reward" default="original" doc="original, avg:N or sum:N"/>
+  <arg name="options" default="{}" doc="any other train option, as a YAML map: {start_steps: 1000}"/>
+  <arg name="config" default="" doc="a YAML file of train options (the train tool's --config)"/>
+  <arg name="out" default="$(env HOME)/pomdp_rl_runs/$(arg task)_$(arg algo)_s$(arg seed)" doc="the results folder"/>
+  <arg name="mode" default="train" doc="train, play (a trained run's policy, from checkpoint) or random"/>
+  <arg name="checkpoint" default="" doc="play: the results folder of a trained run"/>
+  <arg name="episodes" default="5" doc="play: episodes to run"/>
+  <arg name="bag" default="true" doc="record the run to out/run.bag"/>
+  <arg name="rviz" default="false"/>
+  <arg name="separate_processes" default="false" doc="every node its own process, instead of one nodelet manager"/>
+  <arg name="lockstep" default="true" doc="false: the simulation runs in real time with the latest action held"/>
+  <arg name="manager" default="pomdp_rl_manager"/>
+
+  <group unless="$(arg separate_processes)">
+    <node pkg="pomdp_rl" type="manager" name="$(arg manager)" required="true" output="screen">
+      <param name="num_worker_threads" value="2"/>
+    </node>
+  </group>
+
+  <include file="$(find pomdp_rl)/launch/sim.launch">
+    <arg name="task" value="$(arg task)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="reward" value="$(arg reward)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
+    <arg name="manager" value="$(arg manager)" unless="$(arg separate_processes)"/>
+    <arg name="manager" value="" if="$(arg separate_processes)"/>
+  </include>
+
+  <include file="$(find pomdp_rl)/launch/degradation.launch">
+    <arg name="variant" value="$(arg variant)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="manager" value="$(arg manager)" unless="$(arg separate_processes)"/>
+    <arg name="manager" value="" if="$(arg separate_processes)"/>
+  </include>
+
+  <arg name="agent_args" value="load pomdp_rl/Agent $(arg manager)" unless="$(arg separate_processes)"/>
+  <arg name="agent_args" value="standalone pomdp_rl/Agent" if="$(arg separate_processes)"/>
+  <node pkg="nodelet" type="nodelet" name="agent" args="$(arg agent_args)" required="true" output="screen">
+    <param name="mode" value="$(arg mode)"/>
+    <param name="task" value="$(arg task)"/>
+    <param name="variant" value="$(arg variant)"/>
+    <param name="algo" value="$(arg algo)"/>
+    <param name="n" value="$(arg n)" type="int" if="$(eval str(arg('n')) != '')"/>
+    <param name="steps" value="$(arg steps)" type="int"/>
+    <param name="seed" value="$(arg seed)" type="int"/>
+    <param name="reward" value="$(arg reward)"/>
+    <param name="config" value="$(arg config)"/>
+    <param name="out" value="$(arg out)"/>
+    <param name="checkpoint" value="$(arg checkpoint)"/>
+    <param name="episodes" value="$(arg episodes)"/>
+    <param name="wait_for_logger" value="$(arg bag)"/>
+    <rosparam param="options" subst_value="true">$(arg options)</rosparam>
+  </node>
+
+  <group if="$(arg bag)">
+    <arg name="logger_args" value="load pomdp_rl/BagLogger $(arg manager)" unless="$(arg separate_processes)"/>
+    <arg name="logger_args" value="standalone pomdp_rl/BagLogger" if="$(arg separate_processes)"/>
+    <node pkg="nodelet" type="nodelet" name="logger" args="$(arg logger_args)" output="screen">
+      <param name="bag" value="$(arg out)/run.bag"/>
+      <param name="config" value="$(arg out)/config.yaml"/>
+    </node>
+  </group>
+
+  <include file="$(find pomdp_rl)/launch/rviz.launch" if="$(arg rviz)"/>
+</launch>

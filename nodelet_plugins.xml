@@ -1,0 +1,29 @@
+<library path="lib/libpomdp_rl_nodelets">
+  <class name="pomdp_rl/Sim" type="pomdp_rl::ros_graph::SimNodelet" base_class_type="nodelet::Nodelet">
+    <description>The MuJoCo task: observations, joint states, tf, geom markers and the clock; lockstep or real time.</description>
+  </class>
+  <class name="pomdp_rl/Agent" type="pomdp_rl::ros_graph::AgentNodelet" base_class_type="nodelet::Nodelet">
+    <description>The core agents and trainer over topics: train, play a checkpoint, or act at random.</description>
+  </class>
+  <class name="pomdp_rl/BagLogger" type="pomdp_rl::ros_graph::BagLoggerNodelet" base_class_type="nodelet::Nodelet">
+    <description>Records the run's topics to a bag, losing nothing, and closes it cleanly.</description>
+  </class>
+  <class name="pomdp_rl/PassThrough" type="pomdp_rl::ros_graph::PassThroughNodelet" base_class_type="nodelet::Nodelet">
+    <description>The fully observed variant: forwards observations unchanged.</description>
+  </class>
+  <class name="pomdp_rl/VelocityStrip" type="pomdp_rl::ros_graph::VelocityStripNodelet" base_class_type="nodelet::Nodelet">
+    <description>RV: keeps the non-velocity entries of the observation.</description>
+  </class>
+  <class name="pomdp_rl/Noise" type="pomdp_rl::ros_graph::NoiseNodelet" base_class_type="nodelet::Nodelet">
+    <description>RN(sigma): adds Gaussian noise to every entry; sigma reconfigurable at run time.</description>
+  </class>
+  <class name="pomdp_rl/Flicker" type="pomdp_rl::ros_graph::FlickerNodelet" base_class_type="nodelet::Nodelet">
+    <description>FLK(p): blanks the whole observation with probability p; p reconfigurable at run time.</description>
+  </class>
+  <class name="pomdp_rl/Dropout" type="pomdp_rl::ros_graph::DropoutNodelet" base_class_type="nodelet::Nodelet">
+    <description>RSM(p): zeroes each entry with probability p; p reconfigurable at run time.</description>
+  </class>
+  <class name="pomdp_rl/Delay" type="pomdp_rl::ros_graph::DelayNodelet" base_class_type="nodelet::Nodelet">
+    <description>DLY(k): delivers each observation k steps late.</description>
+  </class>
+</library>

@@ -1,0 +1,283 @@
+// agent_node: the core agents and the core trainer's protocol on the ROS graph. It sees the
+// task only through topics (agent/observation in, agent/action out, sim/reset), so the run is
+// the in-process trainer's run with the environment replaced by RosEnvironment: the same seed
+// gives the same episodes.csv and progress.csv. Summaries go out on agent/episode and
+// agent/evaluation.
+//
+// Modes (~mode): "train" (default; writes the results folder ~out), "play" (runs the policy of
+// the results folder ~checkpoint for ~episodes deterministic episodes, no learning) and
+// "random" (~steps uniformly random actions, no learning: the graph's speed on its own).
+// Options: ~config (a YAML file, as the train tool's --config), then ~task, ~variant, ~algo, ~n,
+// ~steps, ~seed, ~reward, and any other option in the map ~options, e.g. {start_steps: 1000}.
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+#include <thread>
+
+#include "pomdp_rl/EpisodeSummary.h"
+#include "pomdp_rl/EvaluationSummary.h"
+#include "pomdp_rl/core/agent.h"
+#include "pomdp_rl/core/trainer.h"
+#include "pomdp_rl/ros/graph_exit.h"
+#include "pomdp_rl/ros/ros_environment.h"
+
+namespace pomdp_rl {
+namespace ros_graph {
+namespace {
+
+// A parameter-server value as YAML (scalars, lists and maps).
+YAML::Node to_yaml(XmlRpc::XmlRpcValue& value) {
+  switch (value.getType()) {
+    case XmlRpc::XmlRpcValue::TypeBoolean: return YAML::Node(static_cast<bool>(value));
+    case XmlRpc::XmlRpcValue::TypeInt: return YAML::Node(static_cast<int>(value));
+    case XmlRpc::XmlRpcValue::TypeDouble: return YAML::Node(static_cast<double>(value));
+    case XmlRpc::XmlRpcValue::TypeString: return YAML::Node(static_cast<std::string>(value));
+    case XmlRpc::XmlRpcValue::TypeArray: {
+      YAML::Node list(YAML::NodeType::Sequence);
+      for (int i = 0; i < value.size(); ++i) list.push_back(to_yaml(value[i]));
+      return list;
+    }
+    case XmlRpc::XmlRpcValue::TypeStruct: {
+      YAML::Node map(YAML::NodeType::Map);
+      for (auto& kv : value) map[kv.first] = to_yaml(kv.second);
+      return map;
+    }
+    default: throw std::invalid_argument("options: a value of an unsupported type");
+  }
+}
+
+// Sends the trainer's progress lines to the ROS log, one line each.
+class LogLines : public std::streambuf {
+ protected:
+  int overflow(int c) override {
+    if (c == '\n') {
+      ROS_INFO("agent: %s", line_.c_str());
+      line_.clear();
+    } else if (c != EOF) {
+      line_ += static_cast<char>(c);
+    }
+    return c;
+  }
+
+ private:
+  std::string line_;
+};
+
+}  // namespace
+
+class AgentNodelet : public nodelet::Nodelet {
+ public:
+  ~AgentNodelet() override {
+    stopping_ = true;
+    if (worker_.joinable()) worker_.join();
+  }
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    pnh.param<std::string>("mode", mode_, "train");
+    pnh.param<std::string>("out", out_, "");
+    pnh.param<std::string>("checkpoint", checkpoint_, "");
+    pnh.param("episodes", episodes_, 5);
+    pnh.param("observation_timeout", timeout_, 60.0);
+    pnh.param("wait_for_logger", wait_for_logger_, false);
+    try {
+      if (mode_ != "train" && mode_ != "play" && mode_ != "random")
+        throw std::invalid_argument("mode: '" + mode_ + "'; allowed: train, play, random");
+      if (mode_ == "train" && out_.empty()) throw std::invalid_argument("out: a results folder is required to train");
+      if (mode_ == "play" && checkpoint_.empty())
+        throw std::invalid_argument("checkpoint: the results folder of a trained run is required to play");
+      config_ = read_config(pnh);
+    } catch (const std::exception& e) {
+      NODELET_ERROR("agent: %s", e.what());
+      exit_graph(kGraphBadInput);
+      return;
+    }
+    // One torch thread, as the train tool: the same arithmetic order, so the same results.
+    core::configure_training_process();
+    summary_nh_ = getNodeHandle();
+    episode_pub_ = summary_nh_.advertise<EpisodeSummary>("agent/episode", 1000, true);
+    evaluation_pub_ = summary_nh_.advertise<EvaluationSummary>("agent/evaluation", 100, true);
+    worker_ = std::thread([this] { work(); });
+  }
+
+  core::TrainConfig read_config(ros::NodeHandle& pnh) {
+    if (mode_ == "play") {  // the trained run's own config
+      YAML::Node settings = YAML::LoadFile(checkpoint_ + "/config.yaml");
+      settings.remove("format_version");
+      return core::make_train_config(settings);
+    }
+    YAML::Node settings(YAML::NodeType::Map);
+    std::string file;
+    if (pnh.getParam("config", file) && !file.empty()) settings = YAML::LoadFile(file);
+    for (const char* name : {"task", "variant", "algo", "reward", "model_path", "n", "steps", "seed"}) {
+      XmlRpc::XmlRpcValue value;
+      if (pnh.getParam(name, value)) settings[name] = to_yaml(value);
+    }
+    XmlRpc::XmlRpcValue options;
+    if (pnh.getParam("options", options)) {
+      if (options.getType() != XmlRpc::XmlRpcValue::TypeStruct)
+        throw std::invalid_argument("options: a map of option: value, e.g. {start_steps: 1000}");
+      for (auto& kv : options) settings[kv.first] = to_yaml(kv.second);
+    }
+    return core::make_train_config(settings);
+  }
+
+  void work() {
+    try {
+      auto link = std::make_shared<SimLink>(getNodeHandle(), timeout_, stopping_);
+      check_simulator(*link);
+      if (wait_for_logger_) wait_for_logger();
+      const core::ObservationLayout layout =
+          core::DegradationChain(core::parse_variant(config_.variant), link->task_spec().observation_layout).output_layout();
+      auto environments = [link, layout](const core::TrainConfig&, const std::string& role) {
+        return std::unique_ptr<core::EnvironmentInterface>(new RosEnvironment(link, role == "eval", layout));
+      };
+      if (mode_ == "train") train(environments);
+      if (mode_ == "play") play(RosEnvironment(link, true, layout));
+      if (mode_ == "random") random(RosEnvironment(link, false, layout));
+      exit_graph(kGraphOk);
+    } catch (const GraphStopped&) {
+      NODELET_WARN("agent: stopped before the end; the results folder keeps its last checkpoint");
+    } catch (const std::invalid_argument& e) {
+      NODELET_ERROR("agent: %s", e.what());
+      exit_graph(kGraphBadInput);
+    } catch (const std::exception& e) {
+      NODELET_ERROR("agent: %s", e.what());
+      exit_graph(kGraphFailed);
+    }
+  }
+
+  void wait_for_logger() {
+    ros::NodeHandle nh = getNodeHandle();
+    ros::CallbackQueue queue;
+    nh.setCallbackQueue(&queue);
+    bool ready = false;
+    ros::Subscriber sub = nh.subscribe<std_msgs::Bool>("logger/ready", 1, [&](const std_msgs::Bool::ConstPtr& m) { ready = m->data; });
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_);
+    while (!ready) {
+      if (stopping_ || !ros::ok()) throw GraphStopped("the graph stopped");
+      if (ros::WallTime::now() > deadline)
+        throw std::runtime_error("the logger did not report ready on logger/ready within " + std::to_string(timeout_) +
+                                 " s (wait_for_logger is set): is bag_logger running?");
+      queue.callAvailable(ros::WallDuration(0.05));
+    }
+  }
+
+  // The simulator must run the task, reward and seed of this config: a mismatch is an error.
+  void check_simulator(const SimLink& link) const {
+    if (link.task_spec().name != config_.task)
+      throw std::invalid_argument("task: the simulator runs " + link.task_spec().name + ", this agent's config " +
+                                  config_.task);
+    if (link.reward_shaping() != config_.reward)
+      throw std::invalid_argument("reward: the simulator shapes '" + link.reward_shaping() + "', this config '" +
+                                  config_.reward + "'");
+    if (link.seed() != config_.seed)
+      throw std::invalid_argument("seed: the simulator has " + std::to_string(link.seed()) + ", this config " +
+                                  std::to_string(config_.seed));
+    if (mode_ == "train" && !link.lockstep())
+      NODELET_WARN("agent: the simulator runs in real time: steps the agent is too slow for are not learned from");
+  }
+
+  void train(const core::EnvironmentFactory& environments) {
+    core::Trainer trainer(config_, out_, false, environments);
+    core::TrainerListener listener;
+    listener.on_episode = [this](const core::EpisodeRecord& r) {
+      EpisodeSummary::Ptr m(new EpisodeSummary);
+      m->header.stamp = ros::Time::now();
+      m->end_step = r.end_step;
+      m->episode = r.episode;
+      m->length = r.length;
+      m->episode_return = r.return_;
+      m->learning_return = r.learning_return;
+      m->terminated = r.terminated;
+      m->truncated = r.truncated;
+      m->unstable = r.unstable;
+      episode_pub_.publish(m);
+    };
+    listener.on_evaluation = [this](const core::EvaluationResult& r, const core::Metrics& metrics) {
+      EvaluationSummary::Ptr m(new EvaluationSummary);
+      m->header.stamp = ros::Time::now();
+      m->step = r.step;
+      m->return_mean = r.return_mean;
+      m->return_std = r.return_std;
+      m->length_mean = r.length_mean;
+      m->returns = r.returns;
+      for (const auto& kv : metrics) {
+        m->metric_names.push_back(kv.first);
+        m->metric_values.push_back(kv.second);
+      }
+      evaluation_pub_.publish(m);
+    };
+    trainer.set_listener(listener);
+    NODELET_INFO("agent: training %s on %s %s, %ld steps, seed %lu, results in %s", config_.algo.c_str(),
+                 config_.task.c_str(), config_.variant.c_str(), config_.steps, static_cast<unsigned long>(config_.seed),
+                 out_.c_str());
+    LogLines lines;
+    std::ostream progress(&lines);
+    trainer.run(&progress);
+    NODELET_INFO("agent: run complete; results in %s", out_.c_str());
+  }
+
+  void play(RosEnvironment env) {
+    std::unique_ptr<core::Agent> agent = core::make_agent(config_, core::agent_shape(env));
+    agent->load(checkpoint_ + "/checkpoint");
+    core::EpisodeHistory history(agent->history_length());
+    double total = 0;
+    for (int e = 0; e < episodes_; ++e) {
+      std::vector<double> obs = env.reset();
+      history.clear();
+      double episode_return = 0;
+      for (;;) {
+        const std::vector<double> action = agent->act(obs, history, true);
+        const core::Transition& t = env.step(action);
+        history.push(obs, action);
+        obs = t.observation;
+        episode_return += t.original_reward;
+        if (t.terminated || t.truncated) break;
+      }
+      total += episode_return;
+      NODELET_INFO("agent: episode %d return %.2f", e, episode_return);
+    }
+    NODELET_INFO("agent: mean return %.2f over %d episodes of %s", total / std::max(episodes_, 1), episodes_,
+                 checkpoint_.c_str());
+  }
+
+  void random(RosEnvironment env) {
+    core::RandomStream stream = core::RandomStream::derived(config_.seed, "train/random_actions");
+    const core::TaskSpec& spec = env.task_spec();
+    std::vector<double> action(spec.action_size());
+    const auto start = std::chrono::steady_clock::now();
+    env.reset();
+    for (long step = 0; step < config_.steps; ++step) {
+      for (std::size_t u = 0; u < action.size(); ++u) action[u] = stream.uniform(spec.action_low[u], spec.action_high[u]);
+      const core::Transition& t = env.step(action);
+      if (t.terminated || t.truncated) env.reset();
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    NODELET_INFO("agent: random policy, %ld lockstep steps in %.3f s: %.0f steps/s", config_.steps, seconds,
+                 config_.steps / seconds);
+  }
+
+  std::string mode_, out_, checkpoint_;
+  int episodes_ = 5;
+  double timeout_ = 60;
+  bool wait_for_logger_ = false;
+  core::TrainConfig config_;
+  std::atomic<bool> stopping_{false};
+  std::thread worker_;
+  ros::NodeHandle summary_nh_;
+  ros::Publisher episode_pub_, evaluation_pub_;
+};
+
+}  // namespace ros_graph
+}  // namespace pomdp_rl
+
+PLUGINLIB_EXPORT_CLASS(pomdp_rl::ros_graph::AgentNodelet, nodelet::Nodelet)

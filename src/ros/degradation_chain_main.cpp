@@ -1,0 +1,135 @@
+// degradation_chain: builds a variant's chain of degradation nodelets, in order, between
+// ~input_topic (sim/observation) and ~output_topic (agent/observation). The variant is the
+// core's spec ("rv+flk:p=0.2", see degradation_chain.h); each stage gets the run ~seed and its
+// index, so its random stream is the one the in-process chain uses. The fully observed variant
+// ("mdp") gets a pass-through.
+//
+// With ~manager (default pomdp_rl_manager) the stages are loaded into that nodelet manager and
+// this node exits; with ~manager:="" each stage runs as its own process (nodelet standalone),
+// which this node watches and stops with itself.
+#include <nodelet/NodeletLoad.h>
+#include <ros/ros.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cstring>
+#include <iostream>
+
+#include "pomdp_rl/core/degradation_chain.h"
+#include "pomdp_rl/ros/graph_exit.h"
+
+extern char** environ;
+
+namespace {
+
+using pomdp_rl::core::StageSpec;
+
+std::string nodelet_type(const std::string& stage) {
+  if (stage == "rv") return "pomdp_rl/VelocityStrip";
+  if (stage == "rn") return "pomdp_rl/Noise";
+  if (stage == "flk") return "pomdp_rl/Flicker";
+  if (stage == "rsm") return "pomdp_rl/Dropout";
+  if (stage == "dly") return "pomdp_rl/Delay";
+  return "pomdp_rl/PassThrough";
+}
+
+volatile sig_atomic_t stop_signal = 0;
+void on_signal(int signal) { stop_signal = signal; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::cout << "Usage: rosrun pomdp_rl degradation_chain _variant:=rv+flk:p=0.2 [_seed:=0]\n"
+                   "           [_manager:=pomdp_rl_manager | _manager:=\"\"] [_input_topic:=sim/observation]\n"
+                   "           [_output_topic:=agent/observation]\n"
+                   "Loads one degradation nodelet per stage of the variant, in order (stages: rv, flk[:p=],\n"
+                   "rn[:sigma=], rsm[:p=], dly[:k=]; mdp: a pass-through). An empty manager runs each stage\n"
+                   "as its own process.\n";
+      return 0;
+    }
+  ros::init(argc, argv, "degradation_chain", ros::init_options::NoSigintHandler);
+  ros::NodeHandle pnh("~"), nh;
+  std::string variant, manager, input, output;
+  int seed = 0;
+  pnh.param<std::string>("variant", variant, "mdp");
+  pnh.param<std::string>("manager", manager, "pomdp_rl_manager");
+  pnh.param<std::string>("input_topic", input, "sim/observation");
+  pnh.param<std::string>("output_topic", output, "agent/observation");
+  pnh.param("seed", seed, 0);
+  input = nh.resolveName(input);  // the stages live in the degradation/ namespace
+  output = nh.resolveName(output);
+  std::vector<StageSpec> stages;
+  try {
+    stages = pomdp_rl::core::parse_variant(variant);
+    if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
+  } catch (const std::exception& e) {
+    ROS_ERROR("degradation_chain: %s", e.what());
+    return pomdp_rl::ros_graph::kGraphBadInput;
+  }
+  if (stages.empty()) stages.push_back(StageSpec{"", {}});  // mdp: pass the observation through
+
+  std::vector<pid_t> children;
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    const StageSpec& stage = stages[i];
+    const std::string name = "degradation/stage_" + std::to_string(i) + (stage.name.empty() ? "" : "_" + stage.name);
+    const std::string node = nh.resolveName(name);
+    ros::NodeHandle params(node);
+    params.setParam("seed", seed);
+    params.setParam("index", static_cast<int>(i));
+    params.setParam("input_topic", i == 0 ? input : nh.resolveName("degradation/stage_" + std::to_string(i - 1)));
+    params.setParam("output_topic", i + 1 == stages.size() ? output : nh.resolveName("degradation/stage_" + std::to_string(i)));
+    for (const auto& kv : stage.params) {
+      if (kv.first == "k") params.setParam(kv.first, static_cast<int>(kv.second));
+      else params.setParam(kv.first, kv.second);
+    }
+    const std::string type = nodelet_type(stage.name);
+    if (manager.empty()) {
+      std::vector<std::string> args = {"nodelet", "standalone", type, "__name:=" + node.substr(node.rfind('/') + 1),
+                                       "__ns:=" + node.substr(0, node.rfind('/'))};
+      std::vector<char*> c_args;
+      for (auto& a : args) c_args.push_back(a.data());
+      c_args.push_back(nullptr);
+      pid_t pid = 0;
+      if (posix_spawnp(&pid, "/usr/lib/nodelet/nodelet", nullptr, nullptr, c_args.data(), environ) != 0) {
+        ROS_ERROR("degradation_chain: could not start /usr/lib/nodelet/nodelet for %s", node.c_str());
+        return pomdp_rl::ros_graph::kGraphFailed;
+      }
+      children.push_back(pid);
+      ROS_INFO("degradation_chain: %s (%s) runs as process %d", node.c_str(), type.c_str(), pid);
+      continue;
+    }
+    nodelet::NodeletLoad load;
+    load.request.name = node;
+    load.request.type = type;
+    const std::string service = nh.resolveName(manager) + "/load_nodelet";
+    if (!ros::service::waitForService(service, ros::Duration(30)) || !ros::service::call(service, load) ||
+        !load.response.success) {
+      ROS_ERROR("degradation_chain: could not load %s (%s) into the manager %s; see the manager's log",
+                node.c_str(), type.c_str(), manager.c_str());
+      return pomdp_rl::ros_graph::kGraphFailed;
+    }
+    ROS_INFO("degradation_chain: loaded %s (%s) into %s", node.c_str(), type.c_str(), manager.c_str());
+  }
+  if (children.empty()) return pomdp_rl::ros_graph::kGraphOk;
+
+  // Separate processes: stay with them; a stage that dies ends the chain.
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  int code = pomdp_rl::ros_graph::kGraphOk;
+  while (!stop_signal) {
+    int status = 0;
+    const pid_t done = waitpid(-1, &status, WNOHANG);
+    if (done > 0) {
+      ROS_ERROR("degradation_chain: stage process %d ended (status %d); stopping the chain", done, status);
+      code = pomdp_rl::ros_graph::kGraphFailed;
+      break;
+    }
+    usleep(100000);
+  }
+  for (pid_t pid : children) kill(pid, SIGINT);
+  for (pid_t pid : children) waitpid(pid, nullptr, 0);
+  return code;
+}

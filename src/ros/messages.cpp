@@ -1,0 +1,58 @@
+#include "pomdp_rl/ros/messages.h"
+
+#include <stdexcept>
+
+namespace pomdp_rl {
+namespace ros_graph {
+namespace {
+
+std::uint8_t kind_code(core::EntryKind kind) {
+  switch (kind) {
+    case core::EntryKind::kPosition: return Observation::POSITION;
+    case core::EntryKind::kVelocity: return Observation::VELOCITY;
+    default: return Observation::OTHER;
+  }
+}
+
+}  // namespace
+
+void set_layout(const core::ObservationLayout& layout, Observation& message) {
+  message.entry_names.resize(layout.size());
+  message.entry_kinds.resize(layout.size());
+  for (std::size_t i = 0; i < layout.size(); ++i) {
+    message.entry_names[i] = layout[i].name;
+    message.entry_kinds[i] = kind_code(layout[i].kind);
+  }
+}
+
+core::ObservationLayout layout_of(const std::vector<std::string>& names, const std::vector<std::uint8_t>& kinds) {
+  if (names.size() != kinds.size())
+    throw std::invalid_argument("layout: " + std::to_string(names.size()) + " entry_names but " +
+                                std::to_string(kinds.size()) + " entry_kinds");
+  core::ObservationLayout layout(names.size());
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    layout[i].name = names[i];
+    switch (kinds[i]) {
+      case Observation::POSITION: layout[i].kind = core::EntryKind::kPosition; break;
+      case Observation::VELOCITY: layout[i].kind = core::EntryKind::kVelocity; break;
+      case Observation::OTHER: layout[i].kind = core::EntryKind::kOther; break;
+      default:
+        throw std::invalid_argument("layout: entry_kinds[" + std::to_string(i) + "] is " + std::to_string(kinds[i]) +
+                                    "; allowed: 0 (position), 1 (velocity), 2 (other)");
+    }
+  }
+  return layout;
+}
+
+std::string layout_mismatch(const core::ObservationLayout& expected, const core::ObservationLayout& got) {
+  if (expected.size() != got.size())
+    return std::to_string(got.size()) + " entries where " + std::to_string(expected.size()) + " were expected";
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    if (expected[i].name != got[i].name || expected[i].kind != got[i].kind)
+      return "entry " + std::to_string(i) + " is " + got[i].name + " (" + core::to_string(got[i].kind) +
+             ") where " + expected[i].name + " (" + core::to_string(expected[i].kind) + ") was expected";
+  return "";
+}
+
+}  // namespace ros_graph
+}  // namespace pomdp_rl

@@ -1,0 +1,367 @@
+// sim_node: the core's MuJoCo task as a ROS node. It keeps two task instances, as the in-process
+// trainer does: "train" and "eval" (an evaluation episode runs on its own instance with its own
+// reset stream while the training episode waits). Each publishes through sim/observation.
+//
+// Lockstep (default): every observation is answered by exactly one Action with the same
+// (evaluation, episode, step); the simulation then advances exactly frame_skip physics steps and
+// publishes the next observation. A malformed action (wrong length, NaN, another step) is
+// rejected on sim/rejected and the simulation does not advance. A missing answer times out.
+// Real-time: the training instance runs at its own rate with the latest action held.
+//
+// Also published: sim/joint_states, /tf (every body, in the world frame), sim/markers (the geoms,
+// so rviz shows the robot with no URDF) and /clock (simulation time). These are built only while
+// someone subscribes, so lockstep runs pay nothing for them.
+#include <mujoco/mujoco.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/String.h>
+#include <tf2_msgs/TFMessage.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <cmath>
+#include <memory>
+#include <mutex>
+
+#include "pomdp_rl/Action.h"
+#include "pomdp_rl/Describe.h"
+#include "pomdp_rl/Observation.h"
+#include "pomdp_rl/Reset.h"
+#include "pomdp_rl/core/environment.h"
+#include "pomdp_rl/ros/graph_exit.h"
+#include "pomdp_rl/ros/messages.h"
+
+namespace pomdp_rl {
+namespace ros_graph {
+
+class SimNodelet : public nodelet::Nodelet {
+ private:
+  // One task instance and where its episode stands.
+  struct Instance {
+    std::unique_ptr<core::Environment> env;
+    bool evaluation = false;
+    bool awaiting_action = false;  // its last observation has not been answered yet
+  };
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    core::EnvironmentConfig config;
+    int seed = 0;
+    pnh.param<std::string>("task", config.task.name, "hopper");
+    pnh.param<std::string>("model_path", config.task.model_path, "");
+    pnh.param<std::string>("reward", config.reward, "original");
+    pnh.param("seed", seed, 0);
+    pnh.param("lockstep", lockstep_, true);
+    pnh.param("action_timeout", action_timeout_, 60.0);
+    pnh.param("real_time_factor", real_time_factor_, 1.0);
+    pnh.param("marker_rate", marker_rate_, 30.0);
+    pnh.param<std::string>("frame_id", frame_id_, "world");
+    try {
+      if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
+      if (action_timeout_ < 0) throw std::invalid_argument("action_timeout: must be >= 0 seconds (0: wait forever)");
+      if (!(real_time_factor_ > 0)) throw std::invalid_argument("real_time_factor: must be > 0");
+      config.seed = static_cast<std::uint64_t>(seed);
+      config.variant = "mdp";  // degradation happens downstream, in the nodelets
+      for (bool evaluation : {false, true}) {
+        config.role = role_of(evaluation);
+        instances_[evaluation].env = std::make_unique<core::Environment>(config);
+        instances_[evaluation].evaluation = evaluation;
+      }
+    } catch (const std::exception& e) {
+      NODELET_ERROR("sim: %s", e.what());
+      exit_graph(kGraphBadInput);
+      return;
+    }
+    config_ = config;
+    const core::TaskSpec& spec = instances_[0].env->task_spec();
+    NODELET_INFO("sim: %s, %zu observations, %zu actions, dt %.4f s, %s, seed %d", spec.name.c_str(),
+                 spec.observation_size(), spec.action_size(), spec.dt, lockstep_ ? "lockstep" : "real time", seed);
+
+    observation_pub_ = nh.advertise<Observation>("sim/observation", 1000);
+    rejected_pub_ = nh.advertise<std_msgs::String>("sim/rejected", 100);
+    joint_pub_ = nh.advertise<sensor_msgs::JointState>("sim/joint_states", 1000);
+    marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("sim/markers", 10);
+    tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 1000);
+    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 100);
+    action_sub_ = nh.subscribe("agent/action", 1000, &SimNodelet::on_action, this, ros::TransportHints().tcpNoDelay());
+    reset_srv_ = nh.advertiseService("sim/reset", &SimNodelet::on_reset, this);
+    describe_srv_ = nh.advertiseService("sim/describe", &SimNodelet::on_describe, this);
+    if (lockstep_) {
+      if (action_timeout_ > 0)
+        watchdog_ = nh.createWallTimer(ros::WallDuration(std::min(1.0, action_timeout_ / 4)), &SimNodelet::on_watchdog, this);
+    } else {
+      latest_action_.assign(spec.action_size(), 0.0);
+      real_time_timer_ = nh.createWallTimer(ros::WallDuration(spec.dt / real_time_factor_), &SimNodelet::on_real_time_tick, this);
+    }
+  }
+
+  bool on_reset(Reset::Request& request, Reset::Response& response) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!instances_[0].env) return false;
+    Instance& instance = instances_[request.evaluation];
+    instance.env->reset();
+    response.episode = instance.env->last().episode;
+    if (!lockstep_) active_ = request.evaluation;
+    publish(instance);
+    return true;
+  }
+
+  bool on_describe(Describe::Request&, Describe::Response& response) {
+    if (!instances_[0].env) return false;
+    const core::TaskSpec& spec = instances_[0].env->task_spec();
+    Observation layout;
+    set_layout(spec.observation_layout, layout);
+    response.task = spec.name;
+    response.entry_names = layout.entry_names;
+    response.entry_kinds = layout.entry_kinds;
+    response.action_low = spec.action_low;
+    response.action_high = spec.action_high;
+    response.reward_terms = spec.reward_terms;
+    response.timestep = spec.timestep;
+    response.frame_skip = spec.frame_skip;
+    response.dt = spec.dt;
+    response.max_episode_steps = spec.max_episode_steps;
+    response.reward_shaping = config_.reward;
+    response.seed = config_.seed;
+    response.lockstep = lockstep_;
+    return true;
+  }
+
+  void reject(const std::string& why) {
+    NODELET_ERROR("sim: action rejected, the simulation does not advance: %s", why.c_str());
+    std_msgs::String message;
+    message.data = why;
+    rejected_pub_.publish(message);
+  }
+
+  void on_action(const Action::ConstPtr& action) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!instances_[0].env) return;
+    Instance& instance = instances_[action->evaluation];
+    const core::Transition& last = instance.env->last();
+    const std::string role = role_of(action->evaluation);
+    if (action->torques.size() != latest_size()) {
+      reject("torques has " + std::to_string(action->torques.size()) + " values; " + config_.task.name + " takes " +
+             std::to_string(latest_size()));
+      return;
+    }
+    for (std::size_t i = 0; i < action->torques.size(); ++i)
+      if (!std::isfinite(action->torques[i])) {
+        reject("torques[" + std::to_string(i) + "] is not finite");
+        return;
+      }
+    if (!lockstep_) {  // real time: the latest action is held until the next one
+      latest_action_ = action->torques;
+      return;
+    }
+    if (!instance.awaiting_action) {
+      reject("no " + role + " observation awaits an action (episode " + std::to_string(action->episode) + ", step " +
+             std::to_string(action->step) + "); call sim/reset to start an episode");
+      return;
+    }
+    if (action->episode != static_cast<unsigned>(last.episode) || action->step != static_cast<unsigned>(last.step)) {
+      reject(role + " action for episode " + std::to_string(action->episode) + " step " + std::to_string(action->step) +
+             " answers no observation: the one awaiting an answer is episode " + std::to_string(last.episode) +
+             " step " + std::to_string(last.step));
+      return;
+    }
+    advance(instance, action->torques);
+  }
+
+  void advance(Instance& instance, const std::vector<double>& torques) {
+    const core::Transition& t = instance.env->step(torques);
+    sim_time_ += instance.env->task_spec().dt;
+    instance.awaiting_action = !(t.terminated || t.truncated);
+    publish(instance);
+  }
+
+  void on_real_time_tick(const ros::WallTimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Instance& instance = instances_[active_];
+    if (!instance.awaiting_action) {  // the episode ended (or none started yet): start the next
+      instance.env->reset();
+      publish(instance);
+      return;
+    }
+    advance(instance, latest_action_);
+  }
+
+  void on_watchdog(const ros::WallTimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!instances_[0].awaiting_action && !instances_[1].awaiting_action) return;
+    const double waited = (ros::WallTime::now() - last_publish_).toSec();
+    if (waited <= action_timeout_) return;
+    const core::Transition& last = instances_[last_role_].env->last();
+    NODELET_ERROR("sim: no action on agent/action for the %s observation of episode %d step %d within %.1f s "
+                  "(action_timeout); is the agent running?",
+                  role_of(last_role_).c_str(), last.episode, last.step, action_timeout_);
+    exit_graph(kGraphFailed);
+  }
+
+  std::size_t latest_size() const { return instances_[0].env->task_spec().action_size(); }
+
+  void publish(Instance& instance) {
+    const core::Transition& t = instance.env->last();
+    if (t.step == 0) instance.awaiting_action = true;
+    const ros::Time stamp(sim_time_);
+    Observation::Ptr message(new Observation);
+    message->header.stamp = stamp;
+    message->header.frame_id = frame_id_;
+    message->episode = t.episode;
+    message->step = t.step;
+    message->evaluation = instance.evaluation;
+    message->observation = t.true_observation;
+    if (layout_cache_.entry_names.empty()) set_layout(instance.env->task_spec().observation_layout, layout_cache_);
+    message->entry_names = layout_cache_.entry_names;
+    message->entry_kinds = layout_cache_.entry_kinds;
+    message->reward = t.reward;
+    message->original_reward = t.original_reward;
+    message->terminated = t.terminated;
+    message->truncated = t.truncated;
+    message->unstable = t.unstable;
+    last_publish_ = ros::WallTime::now();
+    last_role_ = instance.evaluation;
+    observation_pub_.publish(message);
+    publish_state(instance, stamp);
+  }
+
+  // Joint states, body transforms, geom markers and the clock, for rviz and the bag.
+  void publish_state(Instance& instance, const ros::Time& stamp) {
+    const mjModel* m = instance.env->task().model();
+    const mjData* d = instance.env->task().data();
+    if (clock_pub_.getNumSubscribers() > 0) {
+      rosgraph_msgs::Clock clock;
+      clock.clock = stamp;
+      clock_pub_.publish(clock);
+    }
+    if (joint_pub_.getNumSubscribers() > 0) {
+      sensor_msgs::JointState::Ptr joints(new sensor_msgs::JointState);
+      joints->header.stamp = stamp;
+      for (int j = 0; j < m->njnt; ++j) {
+        if (m->jnt_type[j] != mjJNT_HINGE && m->jnt_type[j] != mjJNT_SLIDE) continue;  // one value each
+        joints->name.push_back(mj_id2name(m, mjOBJ_JOINT, j));
+        joints->position.push_back(d->qpos[m->jnt_qposadr[j]]);
+        joints->velocity.push_back(d->qvel[m->jnt_dofadr[j]]);
+      }
+      joint_pub_.publish(joints);
+    }
+    if (tf_pub_.getNumSubscribers() > 0) {
+      tf2_msgs::TFMessage::Ptr transforms(new tf2_msgs::TFMessage);
+      for (int b = 1; b < m->nbody; ++b) {
+        geometry_msgs::TransformStamped tf;
+        tf.header.stamp = stamp;
+        tf.header.frame_id = frame_id_;
+        tf.child_frame_id = mj_id2name(m, mjOBJ_BODY, b);
+        tf.transform.translation.x = d->xpos[3 * b];
+        tf.transform.translation.y = d->xpos[3 * b + 1];
+        tf.transform.translation.z = d->xpos[3 * b + 2];
+        tf.transform.rotation.w = d->xquat[4 * b];
+        tf.transform.rotation.x = d->xquat[4 * b + 1];
+        tf.transform.rotation.y = d->xquat[4 * b + 2];
+        tf.transform.rotation.z = d->xquat[4 * b + 3];
+        transforms->transforms.push_back(tf);
+      }
+      tf_pub_.publish(transforms);
+    }
+    const ros::WallTime now = ros::WallTime::now();
+    if (marker_pub_.getNumSubscribers() > 0 && marker_rate_ > 0 &&
+        (now - last_markers_).toSec() >= 1.0 / marker_rate_) {
+      last_markers_ = now;
+      publish_markers(m, d, stamp);
+    }
+  }
+
+  void publish_markers(const mjModel* m, const mjData* d, const ros::Time& stamp) {
+    visualization_msgs::MarkerArray::Ptr markers(new visualization_msgs::MarkerArray);
+    auto add = [&](int type, const double* pos, const double* quat, double sx, double sy, double sz, const float* rgba) {
+      visualization_msgs::Marker marker;
+      marker.header.stamp = stamp;
+      marker.header.frame_id = frame_id_;
+      marker.ns = "geoms";
+      marker.id = static_cast<int>(markers->markers.size());
+      marker.type = type;
+      marker.action = visualization_msgs::Marker::ADD;
+      marker.pose.position.x = pos[0];
+      marker.pose.position.y = pos[1];
+      marker.pose.position.z = pos[2];
+      marker.pose.orientation.w = quat[0];
+      marker.pose.orientation.x = quat[1];
+      marker.pose.orientation.y = quat[2];
+      marker.pose.orientation.z = quat[3];
+      marker.scale.x = sx;
+      marker.scale.y = sy;
+      marker.scale.z = sz;
+      marker.color.r = rgba[0];
+      marker.color.g = rgba[1];
+      marker.color.b = rgba[2];
+      marker.color.a = rgba[3] > 0 ? rgba[3] : 1.0f;
+      markers->markers.push_back(marker);
+    };
+    for (int g = 0; g < m->ngeom; ++g) {
+      const double* size = m->geom_size + 3 * g;
+      const double* pos = d->geom_xpos + 3 * g;
+      const float* rgba = m->geom_rgba + 4 * g;
+      double quat[4];
+      mju_mat2Quat(quat, d->geom_xmat + 9 * g);
+      switch (m->geom_type[g]) {
+        case mjGEOM_PLANE: {
+          const float floor[4] = {0.55f, 0.6f, 0.65f, 1.0f};
+          const double extent = size[0] > 0 ? 2 * size[0] : 40.0;
+          const double below[3] = {pos[0], pos[1], pos[2] - 0.005};
+          add(visualization_msgs::Marker::CUBE, below, quat, extent, size[1] > 0 ? 2 * size[1] : 40.0, 0.01, floor);
+          break;
+        }
+        case mjGEOM_SPHERE:
+          add(visualization_msgs::Marker::SPHERE, pos, quat, 2 * size[0], 2 * size[0], 2 * size[0], rgba);
+          break;
+        case mjGEOM_ELLIPSOID:
+          add(visualization_msgs::Marker::SPHERE, pos, quat, 2 * size[0], 2 * size[1], 2 * size[2], rgba);
+          break;
+        case mjGEOM_BOX:
+          add(visualization_msgs::Marker::CUBE, pos, quat, 2 * size[0], 2 * size[1], 2 * size[2], rgba);
+          break;
+        case mjGEOM_CYLINDER:
+          add(visualization_msgs::Marker::CYLINDER, pos, quat, 2 * size[0], 2 * size[0], 2 * size[1], rgba);
+          break;
+        case mjGEOM_CAPSULE: {  // rviz has no capsule: a cylinder and a sphere at each end
+          add(visualization_msgs::Marker::CYLINDER, pos, quat, 2 * size[0], 2 * size[0], 2 * size[1], rgba);
+          const double* axis = d->geom_xmat + 9 * g;  // the local z axis is the third column
+          for (int end : {-1, 1}) {
+            const double cap[3] = {pos[0] + end * size[1] * axis[2], pos[1] + end * size[1] * axis[5],
+                                   pos[2] + end * size[1] * axis[8]};
+            add(visualization_msgs::Marker::SPHERE, cap, quat, 2 * size[0], 2 * size[0], 2 * size[0], rgba);
+          }
+          break;
+        }
+        default:
+          break;  // meshes and height fields: none in the package's models
+      }
+    }
+    marker_pub_.publish(markers);
+  }
+
+  core::EnvironmentConfig config_;
+  Instance instances_[2];  // [0] train, [1] eval
+  std::mutex mutex_;       // actions, resets and timers may arrive on several threads
+  bool lockstep_ = true;
+  double action_timeout_ = 60, real_time_factor_ = 1, marker_rate_ = 30;
+  std::string frame_id_;
+  double sim_time_ = 0;
+  bool active_ = false;     // real time: the instance the timer steps
+  bool last_role_ = false;  // the role of the last published observation
+  std::vector<double> latest_action_;
+  Observation layout_cache_;
+  ros::WallTime last_publish_, last_markers_;
+  ros::Publisher observation_pub_, rejected_pub_, joint_pub_, marker_pub_, tf_pub_, clock_pub_;
+  ros::Subscriber action_sub_;
+  ros::ServiceServer reset_srv_, describe_srv_;
+  ros::WallTimer watchdog_, real_time_timer_;
+};
+
+}  // namespace ros_graph
+}  // namespace pomdp_rl
+
+PLUGINLIB_EXPORT_CLASS(pomdp_rl::ros_graph::SimNodelet, nodelet::Nodelet)
