@@ -134,6 +134,7 @@ class AgentNodelet : public nodelet::Nodelet {
     try {
       auto link = std::make_shared<SimLink>(getNodeHandle(), timeout_, stopping_);
       check_simulator(*link);
+      link->connect();
       if (wait_for_logger_) wait_for_logger();
       const core::ObservationLayout layout =
           core::DegradationChain(core::parse_variant(config_.variant), link->task_spec().observation_layout).output_layout();

@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
   std::vector<StageSpec> stages;
   try {
     stages = pomdp_rl::core::parse_variant(variant);
+    for (const auto& stage : stages) pomdp_rl::core::make_stage(stage);  // checks each value's range
     if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
   } catch (const std::exception& e) {
     ROS_ERROR("degradation_chain: %s", e.what());
@@ -105,8 +106,12 @@ int main(int argc, char** argv) {
     load.request.name = node;
     load.request.type = type;
     const std::string service = nh.resolveName(manager) + "/load_nodelet";
-    if (!ros::service::waitForService(service, ros::Duration(30)) || !ros::service::call(service, load) ||
-        !load.response.success) {
+    if (!ros::service::waitForService(service, ros::Duration(30))) {
+      ROS_ERROR("degradation_chain: no nodelet manager %s (its service %s did not appear within 30 s)",
+                manager.c_str(), service.c_str());
+      return pomdp_rl::ros_graph::kGraphFailed;
+    }
+    if (!ros::service::call(service, load) || !load.response.success) {
       ROS_ERROR("degradation_chain: could not load %s (%s) into the manager %s; see the manager's log",
                 node.c_str(), type.c_str(), manager.c_str());
       return pomdp_rl::ros_graph::kGraphFailed;

@@ -31,18 +31,21 @@ SimLink::SimLink(ros::NodeHandle nh, double timeout, const std::atomic<bool>& st
   reward_shaping_ = r.reward_shaping;
   seed_ = r.seed;
   lockstep_ = r.lockstep;
+}
+
+void SimLink::connect() {
   reset_client_ = nh_.serviceClient<Reset>("sim/reset", true);
   action_pub_ = nh_.advertise<Action>("agent/action", 1000);
   observation_sub_ = nh_.subscribe<Observation>(
       "agent/observation", 1000, [this](const Observation::ConstPtr& m) { arrived_.push_back(m); },
       ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
   // Lockstep: the simulator's first observation must not be published before this end listens.
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_);
   while (action_pub_.getNumSubscribers() == 0 || observation_sub_.getNumPublishers() == 0) {
     if (ros::WallTime::now() > deadline)
       throw std::runtime_error(std::string("no ") + (action_pub_.getNumSubscribers() == 0 ? "subscriber to agent/action"
                                                                                          : "publisher of agent/observation") +
-                               " within " + std::to_string(timeout) + " s: is the degradation chain loaded?");
+                               " within " + std::to_string(timeout_) + " s: is the degradation chain loaded?");
     if (stopping_ || !ros::ok()) throw GraphStopped("the graph stopped");
     ros::WallDuration(0.01).sleep();
   }

@@ -1,0 +1,116 @@
+#!/usr/bin/env python3
+"""sim_node on a real roscore: each action advances exactly one step, a malformed action is
+rejected without advancing, the robot is published for rviz, and bad parameters fail clearly."""
+import math
+import os
+import queue
+import subprocess
+import tempfile
+import unittest
+
+import rospy
+import rostest
+from pomdp_rl.msg import Action, Observation
+from pomdp_rl.srv import Describe, Reset
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import MarkerArray
+
+
+
+def tool(name):
+    return ["rosrun", "pomdp_rl", name]
+
+
+class SimTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("sim_test")
+        rospy.wait_for_service("/sim/describe", 30)
+        cls.describe = rospy.ServiceProxy("/sim/describe", Describe)()
+        cls.reset = rospy.ServiceProxy("/sim/reset", Reset)
+        cls.observations, cls.rejections = queue.Queue(), queue.Queue()
+        cls.joints, cls.markers, cls.tf = queue.Queue(), queue.Queue(), queue.Queue()
+        rospy.Subscriber("/sim/observation", Observation, cls.observations.put, queue_size=100)
+        rospy.Subscriber("/sim/rejected", String, cls.rejections.put, queue_size=100)
+        rospy.Subscriber("/sim/joint_states", JointState, cls.joints.put, queue_size=100)
+        rospy.Subscriber("/sim/markers", MarkerArray, cls.markers.put, queue_size=100)
+        rospy.Subscriber("/tf", TFMessage, cls.tf.put, queue_size=100)
+        cls.actions = rospy.Publisher("/agent/action", Action, queue_size=100)
+        while cls.actions.get_num_connections() == 0:
+            rospy.sleep(0.05)
+        rospy.sleep(0.5)  # the subscribers above connect too
+
+    def send(self, episode, step, torques):
+        a = Action()
+        a.episode, a.step, a.evaluation, a.torques = episode, step, False, torques
+        self.actions.publish(a)
+
+    def assert_nothing_arrives(self, q, seconds=0.7):
+        with self.assertRaises(queue.Empty):
+            q.get(timeout=seconds)
+
+    def test_describe_gives_the_task_spec(self):
+        d = self.describe
+        self.assertEqual(d.task, "hopper")
+        self.assertEqual(len(d.entry_names), 11)
+        self.assertEqual(list(d.entry_kinds)[:5], [0] * 5)  # positions first, then velocities
+        self.assertEqual(list(d.entry_kinds)[5:], [1] * 6)
+        self.assertEqual((list(d.action_low), list(d.action_high)), ([-1.0] * 3, [1.0] * 3))
+        self.assertEqual((d.frame_skip, d.max_episode_steps, d.lockstep), (4, 1000, True))
+        self.assertAlmostEqual(d.dt, 0.008)
+
+    def test_lockstep_rejects_malformed_actions_without_advancing(self):
+        episode = self.reset(False).episode
+        first = self.observations.get(timeout=5)
+        self.assertEqual((first.episode, first.step), (episode, 0))
+        for torques, step, why in (([0.1, 0.2], 0, "torques has 2 values"), ([0.0, math.nan, 0.0], 0, "not finite"),
+                                   ([0.0, 0.0, 0.0], 7, "answers no observation")):
+            self.send(episode, step, torques)
+            self.assertIn(why, self.rejections.get(timeout=5).data)
+            self.assert_nothing_arrives(self.observations)
+        for step in range(3):  # now well-formed: one observation each, the next step
+            self.send(episode, step, [0.5, -0.5, 0.25])
+            o = self.observations.get(timeout=5)
+            self.assertEqual((o.episode, o.step, o.evaluation), (episode, step + 1, False))
+            self.assertAlmostEqual(o.header.stamp.to_sec(), 0.008 * (step + 1) + self.stamp_offset(first), places=6)
+        self.assert_nothing_arrives(self.observations)  # exactly one per action
+        self.assertTrue(self.rejections.empty())
+
+    def stamp_offset(self, first):
+        return first.header.stamp.to_sec()
+
+    def test_the_robot_is_published_for_rviz(self):
+        episode = self.reset(False).episode
+        self.observations.get(timeout=5)
+        self.send(episode, 0, [0.0, 0.0, 0.0])
+        self.observations.get(timeout=5)
+        joints = self.joints.get(timeout=5)
+        self.assertEqual(list(joints.name), ["rootx", "rootz", "rooty", "thigh_joint", "leg_joint", "foot_joint"])
+        frames = {t.child_frame_id for t in self.tf.get(timeout=5).transforms}
+        self.assertTrue({"torso", "thigh", "leg", "foot"} <= frames, frames)
+        markers = self.markers.get(timeout=5).markers
+        self.assertGreaterEqual(len(markers), 5)
+        self.assertTrue(all(m.header.frame_id == "world" for m in markers))
+
+    def test_bad_parameters_fail_naming_the_field(self):
+        for command, field in ((tool("sim_node") + ["__name:=bad_sim", "_task:=hoper"], "task:"),
+                               (tool("sim_node") + ["__name:=bad_sim2", "_reward:=avg:0"], "reward:"),
+                               (tool("degradation_chain") + ["__name:=bad_chain", "_variant:=rv+blur"], "variant:"),
+                               (tool("degradation_chain") + ["__name:=bad_chain2", "_variant:=flk:p=1.5"], "flk:p must be in [0, 1]")):
+            r = subprocess.run(command, capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 2, (command, r.stdout, r.stderr))
+            self.assertIn(field, r.stdout + r.stderr, command)
+
+    def test_an_agent_of_another_task_is_refused(self):
+        with tempfile.TemporaryDirectory() as out:
+            r = subprocess.run(tool("agent_node") + ["__name:=wrong_agent", "_task:=walker2d", "_out:=" + out + "/run",
+                                "_observation_timeout:=10"], capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+            self.assertIn("task: the simulator runs hopper", r.stdout + r.stderr)
+            self.assertFalse(os.path.exists(out + "/run/config.yaml"))
+
+
+if __name__ == "__main__":
+    rostest.rosrun("pomdp_rl", "sim", SimTest)
