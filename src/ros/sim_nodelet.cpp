@@ -103,6 +103,7 @@ class SimNodelet : public nodelet::Nodelet {
     if (!instances_[0].env) return false;
     Instance& instance = instances_[request.evaluation];
     instance.env->reset();
+    sim_time_ += instance.env->task_spec().dt;  // a reset takes a tick, so no two stamps repeat
     response.episode = instance.env->last().episode;
     if (!lockstep_) active_ = request.evaluation;
     publish(instance);
@@ -183,6 +184,7 @@ class SimNodelet : public nodelet::Nodelet {
     Instance& instance = instances_[active_];
     if (!instance.awaiting_action) {  // the episode ended (or none started yet): start the next
       instance.env->reset();
+      sim_time_ += instance.env->task_spec().dt;
       publish(instance);
       return;
     }

@@ -111,6 +111,22 @@ class SimTest(unittest.TestCase):
             self.assertIn("task: the simulator runs hopper", r.stdout + r.stderr)
             self.assertFalse(os.path.exists(out + "/run/config.yaml"))
 
+    def test_a_dead_agent_times_the_simulator_out(self):
+        sim = subprocess.Popen(tool("sim_node") + ["__ns:=/dead_agent", "_action_timeout:=1.0"],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        rospy.wait_for_service("/dead_agent/sim/reset", 30)
+        rospy.ServiceProxy("/dead_agent/sim/reset", Reset)(False)  # and then no action comes
+        output, _ = sim.communicate(timeout=30)
+        self.assertEqual(sim.returncode, 1, output)
+        self.assertIn("no action on agent/action for the train observation of episode 0 step 0", output)
+
+    def test_a_missing_simulator_stops_the_agent(self):
+        r = subprocess.run(tool("agent_node") + ["__ns:=/no_sim", "_out:=/tmp/pomdp_rl_no_sim", "_observation_timeout:=1"],
+                           capture_output=True, text=True, timeout=60)
+        self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+        self.assertIn("is sim_node running?", r.stdout + r.stderr)
+        self.assertFalse(os.path.exists("/tmp/pomdp_rl_no_sim"))
+
 
 if __name__ == "__main__":
     rostest.rosrun("pomdp_rl", "sim", SimTest)
