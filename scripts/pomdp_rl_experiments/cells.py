@@ -1,0 +1,169 @@
+"""Cells of the report: the seeds of one algorithm setting on one task and variant.
+
+A cell is named from its runs' config.yaml, never from folder names: the task, the variant row
+(MDP, P-RN, ...), and a label made of the algorithm (TD3, MTD3(5), PPO(R(1),R(1)), ...), the
+learning reward when it is accumulated (+avg(5)) and the exploration setting when it is not the
+paper's (sigma=0.01). The seeds of a cell must agree on every other option; a results tree where
+they do not is refused, naming the runs and the option.
+"""
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .errors import BadInput
+from .results import DONE, find_run_folders, max_average_return, read_config, read_evaluations, run_state
+
+# The exploration settings of the paper's table (and the train tool's defaults); other values
+# are the exploration study's and get their own cells.
+EXPLORATION_DEFAULTS = {"act_noise": ("σ", 0.1), "alpha": ("α", 0.2), "clip": ("ε", 0.2)}
+
+# The algorithms that are one implementation with a parameter: MTD3(n) is TD3 with n > 1.
+FAMILY = {"td3": "td3", "mtd3": "td3", "sac": "sac", "msac": "sac", "lstm_td3": "lstm_td3",
+          "ppo": "ppo", "ppo_nstep": "ppo_nstep"}
+
+VARIANT_ORDER = ["MDP", "P-FLK", "P-RN", "P-RSM", "P-RV"]  # the paper's row order
+TASK_ORDER = ["ant", "half_cheetah", "hopper", "walker2d", "inverted_pendulum"]
+LABEL_ORDER = ["PPO", "TD3", "SAC", "MTD3(5)", "MSAC(5)", "LSTM-TD3(5)"]  # the paper's columns
+
+
+@dataclass
+class RunResult:
+    folder: Path
+    name: str  # the folder relative to the results tree
+    config: dict
+    steps: list  # evaluation steps
+    returns: list  # eval_return_mean of each evaluation
+
+    @property
+    def max_return(self):
+        return max_average_return(self)
+
+
+@dataclass
+class Cell:
+    task: str
+    variant: str  # the row: MDP, P-RN, ...
+    label: str  # TD3, MTD3(5)+avg(5), TD3 σ=0.01, ...
+    algorithm: str  # the label's algorithm part: TD3, MTD3(5), ...
+    main: bool  # original reward and the paper's exploration: a cell of its table
+    runs: list = field(default_factory=list)
+
+    @property
+    def values(self):
+        return [r.max_return for r in self.runs]
+
+    @property
+    def mean(self):
+        finite = [v for v in self.values if math.isfinite(v)]
+        return sum(finite) / len(finite) if finite else math.nan
+
+    @property
+    def seeds(self):
+        return sorted(r.config.get("seed") for r in self.runs)
+
+
+def algorithm_label(config):
+    algo = config.get("algo")
+    n = config.get("n", 1)
+    if FAMILY.get(algo) == "td3":
+        return "TD3" if n == 1 else f"MTD3({n})"
+    if FAMILY.get(algo) == "sac":
+        label = "SAC" if n == 1 else f"MSAC({n})"
+        return label + (" auto-α" if config.get("automatic_alpha") else "")
+    if algo == "lstm_td3":
+        return f"LSTM-TD3({config.get('history')})"
+    if algo == "ppo_nstep":
+        return f"PPO(R({n}),R({n}))"
+    if algo == "ppo":
+        return "PPO"
+    return str(algo)
+
+
+def variant_label(variant):
+    """mdp -> MDP, rn -> P-RN, rv+flk:p=0.5 -> P-RV+FLK:P=0.5 (the paper's P- for POMDP)."""
+    variant = str(variant)
+    if variant == "mdp":
+        return "MDP"
+    if variant.endswith((".yaml", ".yml")):
+        return "P-" + Path(variant).stem
+    return "P-" + variant.upper()
+
+
+def cell_key(config):
+    """(task, variant row, label, algorithm label, main?) of a run's config."""
+    algorithm = algorithm_label(config)
+    label, main = algorithm, True
+    reward = str(config.get("reward", "original"))
+    if reward != "original":
+        kind, n = reward.split(":")
+        label += f"+{kind}({n})"
+        main = False
+    for option, (symbol, default) in EXPLORATION_DEFAULTS.items():
+        value = config.get(option)
+        if value is not None and not math.isclose(value, default):
+            label += f" {symbol}={value:g}"
+            main = False
+    return config.get("task"), variant_label(config.get("variant", "mdp")), label, algorithm, main
+
+
+def read_results(root, exclude=()):
+    """(complete runs, names of the incomplete ones) under a results tree."""
+    complete, incomplete = [], []
+    for folder in find_run_folders(root, exclude):
+        name = str(folder.relative_to(root)) if folder != Path(root) else folder.name
+        if run_state(folder) != DONE:
+            incomplete.append(name)
+            continue
+        evaluations = read_evaluations(folder)
+        complete.append(RunResult(folder, name, read_config(folder), evaluations.steps, evaluations.returns))
+    return complete, incomplete
+
+
+def build_cells(runs):
+    """Groups runs into cells; refuses seeds of one cell that differ in another option."""
+    cells = {}
+    for run in runs:
+        task, variant, label, algorithm, main = cell_key(run.config)
+        cell = cells.setdefault((task, variant, label), Cell(task, variant, label, algorithm, main))
+        for other in cell.runs:
+            _check_same_setting(cell, other, run)
+        cell.runs.append(run)
+    return sorted(cells.values(), key=lambda c: (task_rank(c.task), variant_rank(c.variant), label_rank(c.label)))
+
+
+def _check_same_setting(cell, first, other):
+    where = f"{cell.task} {cell.variant} {cell.label}"
+    if first.config.get("seed") == other.config.get("seed"):
+        raise BadInput(f"runs {first.name} and {other.name} are both {where} with seed "
+                       f"{first.config.get('seed')}: one run twice, or two runs mislabelled")
+    a, b = _setting(first.config), _setting(other.config)
+    for option in list(a) + [k for k in b if k not in a]:
+        if a.get(option) != b.get(option):
+            raise BadInput(f"runs {first.name} and {other.name} are both {where} but differ in {option} "
+                           f"({a.get(option, 'no value')!r} and {b.get(option, 'no value')!r}); the seeds "
+                           "of a cell must share every other option")
+
+
+def _setting(config):
+    setting = {k: v for k, v in config.items() if k != "seed"}
+    setting["algo"] = FAMILY.get(setting.get("algo"), setting.get("algo"))
+    return setting
+
+
+def task_rank(task):
+    return (TASK_ORDER.index(task), "") if task in TASK_ORDER else (len(TASK_ORDER), str(task))
+
+
+def variant_rank(variant):
+    return (VARIANT_ORDER.index(variant), "") if variant in VARIANT_ORDER else (len(VARIANT_ORDER), variant)
+
+
+def label_rank(label):
+    if label in LABEL_ORDER:
+        return (LABEL_ORDER.index(label), "")
+    return (len(LABEL_ORDER), label)
+
+
+def is_pomdp(variant):
+    return variant != "MDP"

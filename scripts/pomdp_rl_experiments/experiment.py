@@ -1,0 +1,169 @@
+"""Experiment files: a base of train options and axes whose product gives the runs.
+
+    description: MTD3(5) against TD3 and PPO on Hopper with noise
+    base:                       # train options of every run
+      task: hopper
+      steps: 200000
+    axes:                       # the product of these, in this order, gives the runs
+      variant: [mdp, rn]        # a plain value sets the option named by the axis
+      algo:
+        - ppo
+        - td3
+        - {name: mtd3_5, set: {algo: mtd3, n: 5}}   # a named bundle of options
+    seeds: [0, 1]
+
+A run's name joins the names of its axis values in axis order, then s<seed>:
+hopper_rn_mtd3_5_s0 above has no task part because task is not an axis. A plain value names
+itself; a bundle names itself by `name`, which may be empty ("") for the bundle that repeats the
+base setting, so that its runs keep the names they have in the files without that axis.
+Names are stable: the same file always gives the same names, and a run's folder is its name.
+"""
+
+import itertools
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from .errors import BadInput
+from .train_options import REQUIRED, check_option
+
+TOP_LEVEL_KEYS = ("description", "base", "axes", "seeds")
+NAME_PART = re.compile(r"[A-Za-z0-9.\-]+(_[A-Za-z0-9.\-]+)*")
+
+
+@dataclass(frozen=True)
+class Run:
+    name: str
+    options: dict  # train option -> value, seed included
+
+    def options_without_seed(self):
+        return {k: v for k, v in self.options.items() if k != "seed"}
+
+
+@dataclass(frozen=True)
+class Experiment:
+    name: str  # the file's stem, e.g. paper
+    source: str  # where it came from, for messages
+    description: str
+    runs: tuple
+
+
+def load_experiment(path):
+    """Reads, checks and expands an experiment file; raises BadInput naming the field."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as e:
+        raise BadInput(f"{path}: cannot read the experiment file ({e.strerror})")
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        where = getattr(e, "problem_mark", None)
+        line = f" at line {where.line + 1}" if where else ""
+        raise BadInput(f"{path}: not valid YAML{line}: {getattr(e, 'problem', None) or e}")
+    return experiment_from_data(data, source=str(path), name=path.stem)
+
+
+def experiment_from_data(data, source, name):
+    """Checks and expands experiment data (the parsed YAML of an experiment file)."""
+    def fail(field, message):
+        raise BadInput(f"{source}: {field}: {message}")
+
+    if not isinstance(data, dict):
+        raise BadInput(f"{source}: expected a mapping with keys {', '.join(TOP_LEVEL_KEYS)}")
+    for key in data:
+        if key not in TOP_LEVEL_KEYS:
+            fail(key, f"unknown key (allowed: {', '.join(TOP_LEVEL_KEYS)})")
+
+    base = data.get("base") or {}
+    if not isinstance(base, dict):
+        fail("base", "expected a mapping of train option: value")
+    _check_options(base, "base", fail)
+
+    axes = data.get("axes")
+    if not isinstance(axes, dict) or not axes:
+        fail("axes", "required: a mapping of axis name to a list of values")
+    axis_values = [_axis_values(axis, values, fail) for axis, values in axes.items()]
+
+    seeds = data.get("seeds")
+    if not isinstance(seeds, list) or not seeds:
+        fail("seeds", "required: a list of run seeds, e.g. [0, 1, 2]")
+    for i, seed in enumerate(seeds):
+        message = check_option("seed", seed)
+        if message:
+            fail(f"seeds[{i}]", message)
+    if len(set(seeds)) != len(seeds):
+        fail("seeds", f"a seed is listed twice in {seeds}")
+
+    runs, names = [], {}
+    for combination in itertools.product(*axis_values):
+        options, set_by = dict(base), {}
+        for axis, (field, _part, overrides) in zip(axes, combination):
+            for option, value in overrides.items():
+                if option in set_by and options[option] != value:
+                    fail(field, f"sets {option}, which {set_by[option]} sets too")
+                options[option], set_by[option] = value, field
+        parts = [part for _field, part, _ in combination if part]
+        for option in REQUIRED:
+            if option not in options:
+                fail("base", f"no {option} for the runs {'_'.join(parts) or '(unnamed)'}: "
+                             f"set it in base or in an axis")
+        if "seed" in options:
+            fail(set_by.get("seed", "base"), "sets seed; list the seeds under seeds instead")
+        for seed in seeds:
+            run_name = "_".join(parts + [f"s{seed}"])
+            if run_name in names:
+                fail("axes", f"two runs are named {run_name} ({names[run_name]} and "
+                             f"{dict(options, seed=seed)}); give the axis values distinct names")
+            names[run_name] = dict(options, seed=seed)
+            runs.append(Run(run_name, dict(options, seed=seed)))
+
+    description = data.get("description") or ""
+    return Experiment(name=name, source=source, description=str(description).strip(), runs=tuple(runs))
+
+
+def _axis_values(axis, values, fail):
+    """[(field, name part, options)] of one axis."""
+    if not isinstance(values, list) or not values:
+        fail(f"axes.{axis}", "expected a non-empty list of values")
+    out = []
+    for i, value in enumerate(values):
+        field = f"axes.{axis}[{i}]"
+        if isinstance(value, dict):
+            unknown = set(value) - {"name", "set"}
+            if unknown or "name" not in value or not isinstance(value.get("set"), dict):
+                fail(field, "a bundle is {name: PART, set: {option: value, ...}}")
+            part, overrides = value["name"], value["set"]
+            if part is None:
+                part = ""
+            if not isinstance(part, str) or (part and not NAME_PART.fullmatch(part)):
+                fail(f"{field}.name", f"'{part}' cannot be part of a run name "
+                                      "(letters, digits, '.', '-' and single '_')")
+            _check_options(overrides, f"{field}.set", fail)
+        else:
+            if isinstance(value, list):
+                fail(field, "expected a value or a bundle {name: PART, set: {...}}")
+            if not re.fullmatch(r"[a-z_][a-z0-9_]*", str(axis)):
+                fail(field, f"a plain value needs an axis named by an option, not '{axis}'; "
+                            "write the values as bundles {name: PART, set: {...}}")
+            overrides = {axis: value}
+            message = check_option(axis, value)
+            if message:
+                fail(field, message)
+            part = str(value)
+            if isinstance(value, bool) or not NAME_PART.fullmatch(part):
+                fail(field, f"'{value}' cannot be part of a run name; write it as a bundle "
+                            f"{{name: PART, set: {{{axis}: {value}}}}}")
+        out.append((field, part, overrides))
+    return out
+
+
+def _check_options(options, field, fail):
+    for option, value in options.items():
+        if not isinstance(option, str) or not re.fullmatch(r"[a-z_][a-z0-9_]*", option):
+            fail(field, f"'{option}' is not an option name")
+        message = check_option(option, value)
+        if message:
+            fail(f"{field}.{option}", message)

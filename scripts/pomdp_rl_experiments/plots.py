@@ -1,0 +1,143 @@
+"""The report's figures: learning curves smoothed as in the paper (a 1-D Gaussian, sigma 20
+evaluations) and bar charts of the average return over tasks with 95% confidence intervals and
+t-test brackets."""
+
+import math
+import re
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only; no display needed
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from scipy.ndimage import gaussian_filter1d  # noqa: E402
+
+from .cells import FAMILY, LABEL_ORDER, is_pomdp, label_rank  # noqa: E402
+from .paper_table import TASK_TITLES  # noqa: E402
+from .return_table import original_of  # noqa: E402
+from .stats import mean_ci95, stars, student_t_test  # noqa: E402
+
+
+def cell_curve(cell, sigma):
+    """(steps, smoothed mean, smoothed std) over the cell's seeds, on the steps all seeds have."""
+    common = sorted(set.intersection(*(set(r.steps) for r in cell.runs)))
+    table = np.array([[dict(zip(r.steps, r.returns))[s] for s in common] for r in cell.runs])
+    mean, std = table.mean(axis=0), table.std(axis=0)
+    if sigma > 0 and len(common) > 1:
+        mean = gaussian_filter1d(mean, sigma, mode="nearest")
+        std = gaussian_filter1d(std, sigma, mode="nearest")
+    return np.array(common), mean, std
+
+
+def learning_curves(cells, folder, sigma):
+    """One figure per task and variant with the table's algorithms, and one per algorithm family
+    that has studied settings beside the paper's columns (other n, accumulated reward,
+    exploration); returns the files written."""
+    folder.mkdir(parents=True, exist_ok=True)
+    written = []
+    for task, variant in dict.fromkeys((c.task, c.variant) for c in cells):
+        here = [c for c in cells if c.task == task and c.variant == variant]
+        name = f"{task}_{_file_part(variant)}"
+        groups = {name: [c for c in here if c.main]}
+        for family in dict.fromkeys(_family(c) for c in here if not c.main or c.label not in LABEL_ORDER):
+            groups[f"{name}_{family}"] = [c for c in here if _family(c) == family]
+        for file_name, group in groups.items():
+            if len(group) >= (1 if file_name == name else 2):
+                path = folder / f"{file_name}.png"
+                _plot_curves(group, path, f"{TASK_TITLES.get(task, task)} {variant}", sigma)
+                written.append(path)
+    return written
+
+
+def _family(cell):
+    return FAMILY.get(cell.runs[0].config.get("algo"), "other")
+
+
+def _plot_curves(cells, path, title, sigma):
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for cell in sorted(cells, key=lambda c: label_rank(c.label)):
+        steps, mean, std = cell_curve(cell, sigma)
+        line, = ax.plot(steps, mean, label=f"{cell.label} ({len(cell.runs)} seeds)")
+        ax.fill_between(steps, mean - std / 2, mean + std / 2, color=line.get_color(), alpha=0.2)
+    ax.set_title(f"{title}: mean over seeds, ±½ std, Gaussian smoothing σ={sigma:g}")
+    ax.title.set_fontsize(9)
+    ax.set_xlabel("environment steps")
+    ax.set_ylabel("average evaluation return")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def average_return_bars(cells, path):
+    """Bars of the average over tasks of the table's cells, one panel per variant; brackets test
+    PPO against every other algorithm and each variant against its vanilla algorithm."""
+    main = [c for c in cells if c.main]
+    variants = list(dict.fromkeys(c.variant for c in main))
+    if not variants:
+        return None
+    fig, axes = plt.subplots(1, len(variants), figsize=(3.2 * len(variants) + 1, 4.2), squeeze=False)
+    for ax, variant in zip(axes[0], variants):
+        here = [c for c in main if c.variant == variant]
+        labels = sorted({c.label for c in here}, key=label_rank)
+        means = {label: [c.mean for c in here if c.label == label] for label in labels}
+        pairs = [("PPO", lbl) for lbl in labels if lbl != "PPO" and "PPO" in labels]
+        pairs += [(original_of(lbl), lbl) for lbl in labels if original_of(lbl) in labels and original_of(lbl) != "PPO"]
+        _bars_with_brackets(ax, labels, means, pairs)
+        tasks = sorted({c.task for c in here})
+        ax.set_title(f"{variant} ({len(tasks)} task{'s' if len(tasks) > 1 else ''})", fontsize=9)
+    axes[0][0].set_ylabel("average return over tasks (95% CI)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def multistep_bars(cells, path):
+    """Bars of the average over POMDPs for each multi-step size n; brackets test n = 1 against n."""
+    rows = {"TD3": r"MTD3\((\d+)\)", "SAC": r"MSAC\((\d+)\)"}
+    panels = []
+    for vanilla, pattern in rows.items():
+        labels = sorted({c.label for c in cells if c.main and re.fullmatch(pattern, c.label)},
+                        key=lambda lbl: int(re.fullmatch(pattern, lbl).group(1)))
+        if vanilla in {c.label for c in cells} and len(labels) >= 2:
+            panels.append((vanilla, [vanilla] + labels))
+    if not panels:
+        return None
+    fig, axes = plt.subplots(1, len(panels), figsize=(5.0 * len(panels), 4.2), squeeze=False)
+    for ax, (vanilla, labels) in zip(axes[0], panels):
+        pomdps = [(c.task, c.variant) for c in cells if c.label == vanilla and is_pomdp(c.variant)]
+        index = {(c.task, c.variant, c.label): c for c in cells}
+        means = {lbl: [index[p + (lbl,)].mean for p in pomdps if p + (lbl,) in index] for lbl in labels}
+        _bars_with_brackets(ax, labels, means, [(vanilla, lbl) for lbl in labels[1:]])
+        ax.set_title(f"{vanilla} family over {len(pomdps)} POMDPs", fontsize=9)
+    axes[0][0].set_ylabel("average return over POMDPs (95% CI)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _bars_with_brackets(ax, labels, values, pairs):
+    x = np.arange(len(labels))
+    stats_ = [mean_ci95(values[lbl]) for lbl in labels]
+    heights = [m for m, _ in stats_]
+    errors = [0.0 if math.isnan(h) else h for _, h in stats_]
+    ax.bar(x, heights, yerr=errors, capsize=3, color=[f"C{i}" for i in range(len(labels))])
+    ax.set_xticks(x)
+    ax.set_xticklabels(labels, rotation=45, ha="right", fontsize=7)
+    top = max((m + e for m, e in zip(heights, errors) if math.isfinite(m)), default=1.0)
+    step = 0.08 * (abs(top) or 1.0)
+    level = top + step
+    for left, right in pairs:
+        test = student_t_test(values[left], values[right])
+        i, j = labels.index(left), labels.index(right)
+        ax.plot([i, i, j, j], [level - step / 3, level, level, level - step / 3], color="black", lw=0.8)
+        ax.text((i + j) / 2, level, stars(test.p) if test.defined else "n/a", ha="center", va="bottom", fontsize=7)
+        level += step
+    ax.set_ylim(top=level + step)
+
+
+def _file_part(variant):
+    return re.sub(r"[^A-Za-z0-9.]+", "_", variant).strip("_").lower()

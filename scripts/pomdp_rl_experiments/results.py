@@ -1,0 +1,85 @@
+"""Results folders of the train tool (docs/training.md): config.yaml, progress.csv, COMPLETE."""
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from .errors import BadInput
+
+NEW, PARTIAL, DONE = "new", "partial", "done"
+
+
+def run_state(folder):
+    """new: nothing trained yet; partial: started, not finished (resumable); done: COMPLETE."""
+    folder = Path(folder)
+    if (folder / "COMPLETE").is_file():
+        return DONE
+    if (folder / "config.yaml").is_file():
+        return PARTIAL
+    return NEW
+
+
+def read_config(folder):
+    path = Path(folder) / "config.yaml"
+    try:
+        config = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as e:
+        raise BadInput(f"{path}: cannot read the run's config ({e})")
+    if not isinstance(config, dict):
+        raise BadInput(f"{path}: expected a mapping of option: value")
+    return config
+
+
+@dataclass
+class Evaluations:
+    steps: list  # environment step of each evaluation
+    returns: list  # eval_return_mean: the mean return of that evaluation's episodes
+
+
+def read_evaluations(folder):
+    path = Path(folder) / "progress.csv"
+    steps, returns = [], []
+    try:
+        with open(path, newline="") as f:
+            for row in csv.DictReader(f):
+                steps.append(int(row["step"]))
+                returns.append(float(row["eval_return_mean"]))
+    except (OSError, KeyError, ValueError) as e:
+        raise BadInput(f"{path}: cannot read the evaluations ({e})")
+    return Evaluations(steps, returns)
+
+
+def max_average_return(evaluations):
+    """The paper's figure of a run: the maximum over evaluations of the mean evaluation return."""
+    finite = [r for r in evaluations.returns if math.isfinite(r)]
+    if not finite:
+        return math.nan
+    return max(finite)
+
+
+def last_step(folder):
+    """The step of the last evaluation written so far (0 before the first), for progress lines."""
+    try:
+        with open(Path(folder) / "progress.csv") as f:
+            lines = f.read().strip().splitlines()
+        return int(lines[-1].split(",")[0]) if len(lines) > 1 else 0
+    except (OSError, ValueError, IndexError):
+        return 0
+
+
+def find_run_folders(root, exclude=()):
+    """Every folder under root that holds a run (a config.yaml), sorted by path."""
+    root = Path(root)
+    exclude = [Path(e).resolve() for e in exclude]
+    folders = []
+    for config in sorted(root.rglob("config.yaml")):
+        folder = config.parent
+        if "checkpoint" in folder.relative_to(root).parts or folder.name.startswith("checkpoint"):
+            continue
+        if any(folder.resolve().is_relative_to(e) for e in exclude):
+            continue
+        folders.append(folder)
+    return folders

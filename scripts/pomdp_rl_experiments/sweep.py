@@ -1,0 +1,184 @@
+"""sweep: expands an experiment file into runs and trains them, here or on a Slurm cluster."""
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from . import local_executor, slurm_executor
+from .errors import BAD_INPUT_EXIT_CODE, BadInput
+from .experiment import load_experiment
+from .local_executor import Job
+from .results import DONE, NEW, PARTIAL, read_config, run_state
+from .train_tool import (algorithm_defaults, check_options, config_differences, expected_config,
+                         find_train, train_command)
+
+DESCRIPTION = """\
+Expands an experiment file (config/experiments/, schema in docs/experiments.md) into runs of the
+train tool and trains them into one folder per run name under --out. Finished runs (COMPLETE)
+are skipped; interrupted ones (config.yaml but no COMPLETE) continue with train --resume. Before
+anything runs, the train tool checks every run's options, and every run folder that exists must
+hold the config of its run; bad input stops with a message naming the file and field (exit 2).
+"""
+
+EPILOG = """\
+examples:
+  sweep config/experiments/reduced.yaml --out results/reduced --jobs 2
+  sweep config/experiments/paper.yaml --dry-run
+  sweep config/experiments/paper.yaml --executor slurm --sbatch-arg=--time=24:00:00
+exit codes: 0 every run complete (or submitted), 1 a run failed, 2 bad input
+"""
+
+
+def parse_arguments(argv):
+    parser = argparse.ArgumentParser(prog="sweep", description=DESCRIPTION, epilog=EPILOG,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("experiment", help="experiment file (YAML)")
+    parser.add_argument("--out", help="results tree, one folder per run (default: runs/<experiment name>)")
+    parser.add_argument("--jobs", type=int, help="runs at once: local processes (default 1), or the most "
+                                                 "array tasks Slurm runs at once (default: no limit)")
+    parser.add_argument("--executor", choices=("local", "slurm"), default="local",
+                        help="local processes, or a Slurm job array submitted with sbatch (default local)")
+    parser.add_argument("--dry-run", action="store_true", help="check everything and list the runs; train nothing")
+    parser.add_argument("--train", help="the train tool (default: <package>/devel/lib/pomdp_rl/train)")
+    parser.add_argument("--wait", action="store_true", help="slurm: wait until the job array has finished")
+    parser.add_argument("--sbatch-arg", action="append", default=[], metavar="ARG",
+                        help="slurm: an extra #SBATCH line, e.g. --sbatch-arg=--partition=long (repeatable)")
+    parser.add_argument("--status-every", type=float, default=60.0, metavar="SECONDS",
+                        help="seconds between status lines while runs train (default 60)")
+    args = parser.parse_args(argv)
+    if args.jobs is not None and args.jobs < 1:
+        parser.error("--jobs: must be >= 1")
+    return args
+
+
+def say(line):
+    print(line, flush=True)
+
+
+def main(argv=None):
+    args = parse_arguments(sys.argv[1:] if argv is None else argv)
+    try:
+        if args.executor == "slurm" and not args.dry_run:
+            slurm_executor.check_slurm()
+        return sweep(args)
+    except BadInput as e:
+        print(f"error: {e}", file=sys.stderr)
+        return BAD_INPUT_EXIT_CODE
+    except RuntimeError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+
+
+def sweep(args):
+    experiment = load_experiment(args.experiment)
+    train = find_train(args.train)
+    out = Path(args.out) if args.out else Path("runs") / experiment.name
+    return run_experiment(experiment, out, train, jobs=args.jobs, executor=args.executor, dry_run=args.dry_run,
+                          wait=args.wait, sbatch_args=args.sbatch_arg, status_every=args.status_every)
+
+
+def run_experiment(experiment, out, train, jobs=None, executor="local", dry_run=False, wait=False,
+                   sbatch_args=(), status_every=60.0):
+    """Checks the experiment's runs against the train tool and the results tree, then trains the
+    unfinished ones; returns the exit code. Raises BadInput before anything runs."""
+    runs = experiment.runs
+    states = {run.name: run_state(out / run.name) for run in runs}
+
+    check_existing_folders(runs, states, out, train)
+    to_check = [run for run in runs if states[run.name] == NEW]
+    if to_check:
+        say(f"checking the options of {len(to_check)} run(s) with the train tool")
+        refused = check_options(train, to_check, jobs=min(os.cpu_count() or 1, 4), progress=say)
+        if refused:
+            by_message = {}
+            for name, message in refused.items():
+                by_message.setdefault(message, []).append(name)
+            raise BadInput(f"{experiment.source}: the train tool refuses the options of " + _list_problems(
+                [f"{_names(names)}: {message}" for message, names in by_message.items()]))
+
+    steps = sorted({run.options["steps"] for run in runs})
+    count = {s: sum(1 for run in runs if states[run.name] == s) for s in (DONE, PARTIAL, NEW)}
+    say(f"experiment {experiment.name} ({experiment.source}): {len(runs)} runs of "
+        f"{' or '.join(str(s) for s in steps)} steps, results in {out}: {count[DONE]} done, "
+        f"{count[PARTIAL]} to resume, {count[NEW]} to start")
+
+    to_run = [Job(run.name, train_command(train, run, out / run.name, resume=states[run.name] == PARTIAL),
+                  out / run.name, run.options["steps"], resume=states[run.name] == PARTIAL)
+              for run in runs if states[run.name] != DONE]
+    if dry_run:
+        for run in runs:
+            label = {DONE: "done", PARTIAL: "resume", NEW: "new"}[states[run.name]]
+            job = next((j for j in to_run if j.name == run.name), None)
+            say(f"  {label:6} {run.name}" + (f": {' '.join(job.command)}" if job else ""))
+        say("dry run: nothing was started")
+        return 0
+    if not to_run:
+        say("every run is complete")
+        return 0
+    if executor == "slurm":
+        return run_on_slurm(experiment, to_run, train, out, jobs, wait, sbatch_args, status_every)
+    return run_locally(to_run, jobs, status_every)
+
+
+def check_existing_folders(runs, states, out, train):
+    """Every run folder that exists must hold its run's config, or resuming it would mix runs."""
+    existing = [run for run in runs if states[run.name] != NEW]
+    if not existing:
+        return
+    defaults = algorithm_defaults(train, [run.options["algo"] for run in existing])
+    problems = []
+    for run in existing:
+        found = read_config(out / run.name)
+        for option, have, want in config_differences(expected_config(run, defaults), found):
+            problems.append(f"{out / run.name / 'config.yaml'}: {option}: the folder's run has "
+                            f"{_shown(have)}, the experiment gives {_shown(want)}")
+            break  # the first difference names the mismatch; the rest follow from it
+    if problems:
+        raise BadInput("run folders hold other runs than the experiment's (move them away, or use "
+                       "another --out): " + _list_problems(problems))
+
+
+def run_locally(jobs, parallel, status_every):
+    codes = local_executor.run_jobs(jobs, parallel=parallel or 1, say=say, status_every=status_every)
+    failed = sorted(name for name, code in codes.items() if code != 0)
+    if failed:
+        say(f"{len(failed)} of {len(jobs)} runs failed: {', '.join(failed)}")
+        return 1
+    say(f"all {len(jobs)} runs complete")
+    return 0
+
+
+def run_on_slurm(experiment, jobs, train, out, max_running, wait, sbatch_args, status_every):
+    script = slurm_executor.write_array_script(out / "slurm" / f"{experiment.name}.sh", jobs, train,
+                                               experiment.name, max_running=max_running,
+                                               sbatch_args=sbatch_args)
+    job_id = slurm_executor.submit(script)
+    say(f"submitted {script} as Slurm job {job_id}: {len(jobs)} array tasks; logs in {script.parent}; "
+        f"watch with: squeue -j {job_id}")
+    if not wait:
+        return 0
+    done = slurm_executor.wait(job_id, jobs, say=say, poll=2.0, status_every=status_every)
+    missing = sorted(name for name, ok in done.items() if not ok)
+    if missing:
+        say(f"{len(missing)} of {len(jobs)} runs did not complete: {', '.join(missing)} "
+            f"(see the logs in {script.parent}; the same sweep again resumes them)")
+        return 1
+    say(f"all {len(jobs)} runs complete")
+    return 0
+
+
+def _names(names, most=3):
+    shown = ", ".join(names[:most]) + (f" and {len(names) - most} more" if len(names) > most else "")
+    return ("run " if len(names) == 1 else "runs ") + shown
+
+
+def _shown(value):
+    return "no value" if value is None else repr(value)
+
+
+def _list_problems(problems, most=10):
+    shown = "; ".join(problems[:most])
+    return shown + (f"; and {len(problems) - most} more" if len(problems) > most else "")

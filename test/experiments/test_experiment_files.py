@@ -1,0 +1,183 @@
+"""Experiment files: each file under config/experiments expands into the runs of its study, with
+stable names; malformed files are refused naming the field (the sweep exits 2)."""
+
+import tempfile
+import unittest
+from pathlib import Path
+
+import common
+from pomdp_rl_experiments.errors import BadInput
+from pomdp_rl_experiments.experiment import Run, experiment_from_data, load_experiment
+from pomdp_rl_experiments.train_tool import check_options
+
+EXPERIMENTS = common.REPO / "config" / "experiments"
+TASKS = ["ant", "half_cheetah", "hopper", "walker2d"]
+POMDPS = ["rv", "flk", "rn", "rsm"]
+
+
+def names(file_name):
+    return [run.name for run in load_experiment(EXPERIMENTS / file_name).runs]
+
+
+def product(*parts):
+    out = [""]
+    for values in parts:
+        out = [f"{a}_{b}" if a else b for a in out for b in values]
+    return out
+
+
+class ExperimentFiles(unittest.TestCase):
+    def test_every_file_is_tested_here(self):
+        files = sorted(p.name for p in EXPERIMENTS.glob("*.yaml"))
+        self.assertEqual(files, sorted(["paper.yaml", "reduced.yaml", "multistep.yaml", "accumulated_reward.yaml",
+                                        "ppo_nstep.yaml", "exploration_td3.yaml", "exploration_sac.yaml",
+                                        "exploration_ppo.yaml", "smoke.yaml"]))
+
+    def test_paper_design(self):
+        runs = load_experiment(EXPERIMENTS / "paper.yaml").runs
+        self.assertEqual(len(runs), 4 * 5 * 6 * 3)
+        algos = ["ppo", "td3", "sac", "mtd3_5", "msac_5", "lstm_td3_5"]
+        self.assertEqual([r.name for r in runs],
+                         product(TASKS, ["mdp"] + POMDPS, algos, ["s0", "s1", "s2"]))
+        by_name = {r.name: r.options for r in runs}
+        self.assertEqual(by_name["hopper_rn_mtd3_5_s0"],
+                         {"steps": 2500000, "task": "hopper", "variant": "rn", "algo": "mtd3", "n": 5, "seed": 0})
+        self.assertEqual(by_name["ant_rv_lstm_td3_5_s2"]["history"], 5)
+        self.assertEqual(by_name["walker2d_flk_ppo_s1"],
+                         {"steps": 2500000, "task": "walker2d", "variant": "flk", "algo": "ppo", "seed": 1})
+
+    def test_reduced_design(self):
+        runs = load_experiment(EXPERIMENTS / "reduced.yaml").runs
+        self.assertEqual([r.name for r in runs],
+                         product(["hopper", "walker2d"], ["mdp", "rn"], ["ppo", "td3", "mtd3_5"], ["s0", "s1"]))
+        self.assertEqual({r.options["steps"] for r in runs}, {200000})
+
+    def test_multistep_sweep(self):
+        algos = ["td3", "mtd3_2", "mtd3_3", "mtd3_4", "mtd3_5", "sac", "msac_2", "msac_3", "msac_4", "msac_5"]
+        self.assertEqual(names("multistep.yaml"), product(TASKS, POMDPS, algos, ["s0", "s1", "s2"]))
+        runs = {r.name: r.options for r in load_experiment(EXPERIMENTS / "multistep.yaml").runs}
+        self.assertEqual((runs["hopper_rn_msac_3_s0"]["algo"], runs["hopper_rn_msac_3_s0"]["n"]), ("msac", 3))
+
+    def test_accumulated_reward(self):
+        got = names("accumulated_reward.yaml")
+        self.assertEqual(got, product(TASKS, POMDPS, ["td3", "sac", "mtd3_5", "msac_5"], ["avg5", "sum5"],
+                                      ["s0", "s1", "s2"]))
+        runs = {r.name: r.options for r in load_experiment(EXPERIMENTS / "accumulated_reward.yaml").runs}
+        self.assertEqual(runs["ant_flk_sac_sum5_s0"]["reward"], "sum:5")
+
+    def test_exploration_sweeps_share_the_default_runs_with_the_paper_design(self):
+        paper = set(names("paper.yaml")) | set(names("ppo_nstep.yaml"))
+        cases = {"exploration_td3.yaml": (["td3", "mtd3_5"], ["noise0.0001", "noise0.001", "noise0.01"], 4),
+                 "exploration_sac.yaml": (["sac", "msac_5"], ["alpha0.001", "alpha0.01", "alpha0.1"], 4),
+                 "exploration_ppo.yaml": (["ppo", "ppo_nstep_5"], ["clip0.5", "clip0.99"], 3)}
+        for file_name, (algos, studied, values) in cases.items():
+            got = names(file_name)
+            self.assertEqual(len(got), 4 * 5 * 2 * values * 3, file_name)
+            default_runs = product(TASKS, ["mdp"] + POMDPS, algos, ["s0", "s1", "s2"])
+            self.assertTrue(set(default_runs) <= set(got), file_name)
+            self.assertTrue(set(default_runs) <= paper, file_name)
+            self.assertEqual(set(got) - set(default_runs),
+                             set(product(TASKS, ["mdp"] + POMDPS, algos, studied, ["s0", "s1", "s2"])))
+        runs = {r.name: r.options for r in load_experiment(EXPERIMENTS / "exploration_td3.yaml").runs}
+        self.assertEqual(runs["hopper_rn_td3_noise0.001_s0"]["act_noise"], 0.001)
+        self.assertEqual(runs["hopper_rn_td3_s0"]["act_noise"], 0.1)
+
+    def test_ppo_nstep(self):
+        self.assertEqual(names("ppo_nstep.yaml"),
+                         product(TASKS, ["mdp"] + POMDPS, ["ppo", "ppo_nstep_1", "ppo_nstep_5"], ["s0", "s1", "s2"]))
+
+    def test_smoke(self):
+        self.assertEqual(names("smoke.yaml"),
+                         product(["inverted_pendulum"], ["mdp", "rn"], ["ppo", "td3"], ["s0", "s1"]))
+
+
+class TrainToolAcceptsEveryFile(unittest.TestCase):
+    def test_every_algorithm_setting_of_every_file(self):
+        """The train tool checks each distinct algorithm setting of the files (on InvertedPendulum; the
+        files' tasks and variants are the paper's plain ones, checked by name above)."""
+        settings = {}
+        for path in sorted(EXPERIMENTS.glob("*.yaml")):
+            for run in load_experiment(path).runs:
+                options = dict(run.options, task="inverted_pendulum", variant="mdp", seed=0)
+                key = repr(sorted(options.items()))
+                settings.setdefault(key, Run(f"{path.stem}:{run.name}", options))
+        refused = check_options(common.TRAIN, list(settings.values()), jobs=2)
+        self.assertEqual(refused, {})
+        self.assertGreater(len(settings), 20)
+
+    def test_the_check_catches_what_python_does_not_know(self):
+        runs = [Run("a_s0", {"task": "hopper", "algo": "sac", "steps": 10, "act_noise": 0.1, "seed": 0}),
+                Run("b_s0", {"task": "hopper", "algo": "td3", "steps": 10, "variant": "flk:p=1.5", "seed": 0}),
+                Run("c_s0", {"task": "hopper", "algo": "td3", "steps": 10, "seed": 0})]
+        refused = check_options(common.TRAIN, runs)
+        self.assertEqual(sorted(refused), ["a_s0", "b_s0"])
+        self.assertIn("act_noise: does not apply to algorithm 'sac'", refused["a_s0"])
+        self.assertIn("flk:p must be in [0, 1]", refused["b_s0"])
+
+
+class MalformedFiles(unittest.TestCase):
+    def refused(self, data, *fragments):
+        with self.assertRaises(BadInput) as caught:
+            experiment_from_data(data, source="x.yaml", name="x")
+        for fragment in fragments:
+            self.assertIn(fragment, str(caught.exception))
+
+    def good(self):
+        return {"base": {"steps": 10, "task": "hopper"}, "axes": {"algo": ["ppo", "td3"]}, "seeds": [0, 1]}
+
+    def test_a_good_file_expands(self):
+        runs = experiment_from_data(self.good(), source="x.yaml", name="x").runs
+        self.assertEqual([r.name for r in runs], ["ppo_s0", "ppo_s1", "td3_s0", "td3_s1"])
+
+    def test_unknown_names(self):
+        data = self.good()
+        data["axes"]["algo"].append({"name": "ddpg", "set": {"algo": "ddpg"}})
+        self.refused(data, "x.yaml: axes.algo[2].set.algo: unknown algorithm 'ddpg' (allowed: ppo, ppo_nstep")
+        data = self.good()
+        data["base"]["task"] = "humanoid"
+        self.refused(data, "base.task: unknown task 'humanoid' (allowed: ant, half_cheetah")
+        data = self.good()
+        data["axes"]["variant"] = ["rn", "rv+blur:p=0.1"]
+        self.refused(data, "axes.variant[1]: unknown variant stage 'blur' in 'rv+blur:p=0.1'")
+        data = self.good()
+        data["base"]["reward"] = "mean:5"
+        self.refused(data, "base.reward: unknown reward 'mean:5' (allowed: original, avg:N, sum:N)")
+
+    def test_structure(self):
+        data = self.good()
+        del data["seeds"]
+        self.refused(data, "seeds: required")
+        data = self.good()
+        data["seed"] = [0]
+        self.refused(data, "seed: unknown key (allowed: description, base, axes, seeds)")
+        data = self.good()
+        data["base"].pop("steps")
+        self.refused(data, "no steps for the runs ppo")
+        data = self.good()
+        data["axes"]["algo"] = [{"name": "mtd3_5", "set": {"algo": "mtd3", "n": 5}},
+                                {"name": "mtd3_5", "set": {"algo": "mtd3"}}]
+        self.refused(data, "two runs are named mtd3_5_s0")
+        data = self.good()
+        data["axes"]["variant"] = ["rn:sigma=0.05"]
+        self.refused(data, "axes.variant[0]: 'rn:sigma=0.05' cannot be part of a run name")
+        data = self.good()
+        data["axes"]["noise"] = [{"name": "n", "set": {"algo": "sac"}}]
+        self.refused(data, "axes.noise[0]: sets algo, which axes.algo[0] sets too")
+        data = self.good()
+        data["seeds"] = [0, 0]
+        self.refused(data, "seeds: a seed is listed twice")
+        data = self.good()
+        data["base"]["n"] = 0
+        self.refused(data, "base.n: must be an integer >= 1, got 0")
+
+    def test_not_yaml(self):
+        with tempfile.TemporaryDirectory() as folder:
+            path = Path(folder) / "broken.yaml"
+            path.write_text("axes: [task: hopper\nseeds: [0]\n")
+            with self.assertRaises(BadInput) as caught:
+                load_experiment(path)
+            self.assertIn(f"{path}: not valid YAML at line", str(caught.exception))
+
+
+if __name__ == "__main__":
+    common.main()

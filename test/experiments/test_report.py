@@ -1,0 +1,271 @@
+"""The report on a results tree built by hand, whose answers are known: the maximum-average-return
+rule, Student t-tests checked against the textbook formulas (t from the pooled variance, p from
+the closed form of the t distribution with 2 and 4 degrees of freedom), the table's layout and
+markers, the proportion counts (also on the paper's own table, where the paper states them),
+the smoothing, the files, and the refusal of a tree whose seeds of one cell disagree."""
+
+import csv
+import math
+import shutil
+import tempfile
+import unittest
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+import common
+from pomdp_rl_experiments.cells import Cell, RunResult
+from pomdp_rl_experiments.hypotheses import compare, summaries, verdicts
+from pomdp_rl_experiments.paper_table import load_paper_table
+from pomdp_rl_experiments.plots import cell_curve
+
+# The maximum average return of each seed (0, 1, 2) of each cell.
+BEST = {
+    ("hopper", "mdp", "ppo"): [30, 40, 50], ("hopper", "mdp", "td3"): [100, 120, 110],
+    ("hopper", "mdp", "mtd3"): [90, 95, 130],
+    ("hopper", "rn", "ppo"): [45, 35, 40], ("hopper", "rn", "td3"): [20, 25, 30],
+    ("hopper", "rn", "mtd3"): [50, 60, 70],
+    ("walker2d", "mdp", "ppo"): [200, 210, 220], ("walker2d", "mdp", "td3"): [400, 380, 390],
+    ("walker2d", "mdp", "mtd3"): [395, 405, 400],
+    ("walker2d", "rn", "ppo"): [150, 170, 160], ("walker2d", "rn", "td3"): [60, 50, 55],
+    ("walker2d", "rn", "mtd3"): [400, 420, 410],
+}
+
+
+def config(task, variant, algo, seed, **changes):
+    c = {"task": task, "model_path": "", "variant": variant, "reward": "original", "algo": algo, "seed": seed,
+         "steps": 8000, "eval_every": 2000, "eval_episodes": 5}
+    if algo == "ppo":
+        c.update(clip=0.2, lam=0.97)
+    else:
+        c.update(start_steps=10000, n=5 if algo == "mtd3" else 1, act_noise=0.1)
+    c.update(changes)
+    return c
+
+
+def make_run(root, name, cfg, returns, complete=True):
+    folder = Path(root) / name
+    folder.mkdir(parents=True)
+    (folder / "config.yaml").write_text(yaml.safe_dump(cfg))
+    with open(folder / "progress.csv", "w") as f:
+        f.write("step,eval_return_mean,eval_return_std,eval_length_mean,wall_time_s\n")
+        for i, r in enumerate(returns):
+            f.write(f"{2000 * (i + 1)},{r},1.0,100,{i}\n")
+    if complete:
+        (folder / "COMPLETE").write_text("step: 8000\n")
+
+
+def series(best):
+    """Evaluations whose maximum is `best`, neither the first nor the last."""
+    return [0.5 * best, best, 0.9 * best, 0.7 * best]
+
+
+def student(a, b):
+    """t and df of the two-sample t-test with pooled variance, from its formula."""
+    na, nb = len(a), len(b)
+    ma, mb = sum(a) / na, sum(b) / nb
+    pooled = (sum((x - ma) ** 2 for x in a) + sum((x - mb) ** 2 for x in b)) / (na + nb - 2)
+    return (ma - mb) / math.sqrt(pooled * (1 / na + 1 / nb)), na + nb - 2
+
+
+def two_sided_p(t, df):
+    """The closed forms of P(|T| > |t|) for 2 and 4 degrees of freedom."""
+    if df == 2:
+        return 1 - abs(t) / math.sqrt(2 + t * t)
+    if df == 4:
+        s = abs(t) / math.sqrt(4 + t * t)
+        return 1 - 1.5 * s * (1 - s * s / 3)
+    raise ValueError(df)
+
+
+def test_text(a, b):
+    t, df = student(a, b)
+    return f"t({df})={t:.2f}; p={two_sided_p(t, df):.1e}", two_sided_p(t, df) < 0.05
+
+
+def mean(values):
+    return sum(values) / len(values)
+
+
+class ReportOnKnownResults(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.work = Path(tempfile.mkdtemp(prefix="report_test_"))
+        cls.runs = cls.work / "runs"
+        for (task, variant, algo), bests in BEST.items():
+            for seed, best in enumerate(bests):
+                make_run(cls.runs, f"{task}_{variant}_{algo}_s{seed}", config(task, variant, algo, seed), series(best))
+        make_run(cls.runs, "hopper_mdp_td3_s9", config("hopper", "mdp", "td3", 9), [1e6], complete=False)
+        cls.out = cls.work / "report"
+        cls.result = common.tool("report", cls.runs, "--out", cls.out)
+        cls.table = (cls.out / "table_max_avg_return.md").read_text() if cls.result.returncode == 0 else ""
+        cls.report = (cls.out / "report.md").read_text() if cls.result.returncode == 0 else ""
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.work, ignore_errors=True)
+
+    def test_runs(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stdout + self.result.stderr)
+        self.assertIn("36 complete runs in 12 cells", self.result.stdout)
+
+    def test_maximum_average_return_of_each_run(self):
+        with open(self.out / "cells.csv") as f:
+            rows = {(r["task"], r["variant"], r["label"]): r for r in csv.DictReader(f)}
+        self.assertEqual(len(rows), 12)
+        self.assertEqual([float(v) for v in rows[("hopper", "MDP", "PPO")]["values"].split()], [30, 40, 50])
+        self.assertEqual(float(rows[("walker2d", "P-RN", "MTD3(5)")]["mean"]), 410.0)
+        self.assertEqual(rows[("hopper", "P-RN", "TD3")]["seeds"], "0 1 2")
+        self.assertEqual(float(rows[("hopper", "P-RN", "TD3")]["paper"]), 597.15)
+
+    def test_table_layout_and_figures(self):
+        lines = self.table.splitlines()
+        self.assertEqual(lines[0], "| Task | Version | | PPO | TD3 | MTD3(5) |")
+        self.assertEqual(lines[1], "|---|---|---|---:|---:|---:|")
+        # Hopper's MDP block: Return, PPO vs, Orig vs; its P-RN block adds MDP vs.
+        self.assertEqual(lines[2],
+                         "| Hopper | MDP | Return | 40.0 (2602.18) | **✓110.0 (3674.87)** | ✓105.0 (3474.84) |")
+        self.assertEqual([line.split("|")[3].strip() for line in lines[2:9]],
+                         ["Return", "PPO vs", "Orig vs", "Return", "PPO vs", "Orig vs", "MDP vs"])
+        self.assertEqual([part.strip() for part in lines[5].split("|")[1:4]], ["", "P-RN", "Return"])
+        self.assertTrue(lines[9].startswith("| Walker2d | MDP | Return |"))
+        self.assertEqual(len(lines), 2 + 3 + 4 + 3 + 4)
+        walker_rn = lines[12]
+        self.assertEqual(walker_rn,
+                         "|  | P-RN | Return | 160.0 (2290.53) | ✗55.0 (673.22) | **✓★410.0 (3194.54)** |")
+
+    def test_t_tests_against_the_formulas(self):
+        def cell(row, column):
+            return self.table.splitlines()[row].split("|")[4 + column].strip()
+
+        def expected(a, b):
+            text, significant = test_text(a, b)
+            return f"**{text}**" if significant else text
+
+        h = lambda v, a: BEST[("hopper", v, a)]  # noqa: E731
+        self.assertEqual(cell(3, 1), expected(h("mdp", "ppo"), h("mdp", "td3")))  # PPO vs TD3
+        self.assertEqual(cell(3, 2), expected(h("mdp", "ppo"), h("mdp", "mtd3")))  # PPO vs MTD3(5)
+        self.assertEqual(cell(4, 2), expected(h("mdp", "td3"), h("mdp", "mtd3")))  # Orig vs: TD3 vs MTD3(5)
+        self.assertEqual(cell(4, 1), "–")
+        self.assertEqual(cell(8, 1), expected(h("mdp", "td3"), h("rn", "td3")))  # MDP vs on the POMDP
+        self.assertEqual(cell(8, 0), expected(h("mdp", "ppo"), h("rn", "ppo")))
+        self.assertEqual(cell(3, 1), "**t(4)=-8.57; p=1.0e-03**")  # as worked out on paper
+
+    def test_proportions_and_hypotheses(self):
+        pomdp_td3 = [mean(BEST[(t, "rn", "td3")]) for t in ("hopper", "walker2d")]
+        pomdp_mtd3 = [mean(BEST[(t, "rn", "mtd3")]) for t in ("hopper", "walker2d")]
+        text, _ = test_text(pomdp_td3, pomdp_mtd3)
+        self.assertIn(f"| TD3 < MTD3(5) | POMDPs | 2/2 | {text} | 2/2 |", self.report)
+        self.assertIn("| PPO < TD3 | MDPs | 2/2 |", self.report)
+        self.assertIn("| TD3 < PPO | POMDPs | 2/2 |", self.report)
+        self.assertIn("| H1 | TD3 and SAC beat PPO on MDPs, PPO beats them on POMDPs | supported | supported |",
+                      self.report)
+        self.assertIn("| H2(1) | MTD3(n) and MSAC(n) with n > 1 beat TD3 and SAC on POMDPs | supported | supported |",
+                      self.report)
+        self.assertIn("| H3 | an accumulated reward helps TD3 and SAC as much as multi-step targets | not tested |",
+                      self.report)
+
+    def test_budget_and_left_out_runs(self):
+        self.assertIn("Budget: 8000 steps per run, 3 seed(s) per cell (seeds 0, 1, 2), evaluation every 2000 "
+                      "steps over 5 episodes; 36 complete runs in 12 cells.", self.report)
+        self.assertIn("Left out, without COMPLETE (1): hopper_mdp_td3_s9.", self.report)
+        self.assertNotIn("1000000", self.table)
+
+    def test_latex_and_figures(self):
+        tex = (self.out / "table_max_avg_return.tex").read_text()
+        self.assertIn(r"\begin{tabular}{lll|rrr}", tex)
+        self.assertIn(r"\textbf{\checkmark{}110.0 (3674.87)}", tex)
+        self.assertIn(r"\cellcolor{green!25}t(4)=-8.57; p=1.0e-03", tex)
+        self.assertIn(r"\cellcolor{gray!25}$\times$55.0 (673.22)", tex)  # TD3 below PPO on a POMDP
+        self.assertIn(r"\cellcolor{red!25}\textbf{\checkmark{}$\bigstar$410.0 (3194.54)}", tex)
+        names = sorted(p.name for p in (self.out / "curves").glob("*.png"))
+        self.assertEqual(names, ["hopper_mdp.png", "hopper_p_rn.png", "walker2d_mdp.png", "walker2d_p_rn.png"])
+        for png in list((self.out / "curves").glob("*.png")) + [self.out / "bars" / "average_return_over_tasks.png"]:
+            self.assertEqual(png.read_bytes()[:8], b"\x89PNG\r\n\x1a\n", png)
+            self.assertIn(f"]({png.relative_to(self.out)})", self.report)
+
+
+class ReportRefusesMismatchedSeeds(unittest.TestCase):
+    def refused(self, extra_name, extra_config):
+        with tempfile.TemporaryDirectory(prefix="report_bad_") as work:
+            runs = Path(work) / "runs"
+            make_run(runs, "hopper_rn_td3_s0", config("hopper", "rn", "td3", 0), [1, 2])
+            make_run(runs, extra_name, extra_config, [1, 2])
+            result = common.tool("report", runs, "--out", Path(work) / "report")
+            self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+            self.assertFalse((Path(work) / "report").exists())
+            return result.stderr
+
+    def test_seeds_of_one_cell_with_another_option(self):
+        message = self.refused("hopper_rn_td3_s1", config("hopper", "rn", "td3", 1, start_steps=1000))
+        self.assertIn("runs hopper_rn_td3_s0 and hopper_rn_td3_s1 are both hopper P-RN TD3 but differ in "
+                      "start_steps (10000 and 1000)", message)
+
+    def test_one_seed_twice(self):
+        message = self.refused("copy", config("hopper", "rn", "td3", 0))
+        self.assertIn("runs copy and hopper_rn_td3_s0 are both hopper P-RN TD3 with seed 0", message)
+
+    def test_other_settings_are_other_cells(self):
+        with tempfile.TemporaryDirectory(prefix="report_cells_") as work:
+            runs = Path(work) / "runs"
+            make_run(runs, "a", config("hopper", "rn", "td3", 0), [1, 2])
+            make_run(runs, "b", config("hopper", "rn", "td3", 0, act_noise=0.01), [3, 4])
+            make_run(runs, "c", config("hopper", "rn", "td3", 0, reward="avg:5"), [5, 6])
+            make_run(runs, "d", config("hopper", "rn", "mtd3", 0, n=3), [7, 8])
+            result = common.tool("report", runs, "--out", Path(work) / "report")
+            self.assertEqual(result.returncode, 0, result.stderr)
+            labels = [r["label"] for r in csv.DictReader(open(Path(work) / "report" / "cells.csv"))]
+            self.assertEqual(sorted(labels), ["MTD3(3)", "TD3", "TD3 σ=0.01", "TD3+avg(5)"])
+
+
+def paper_cells():
+    """Cells holding the paper's own table, one 'seed' each."""
+    cells = []
+    for (task, version, label), value in load_paper_table().items():
+        run = RunResult(Path(), f"{task}_{version}_{label}", {"seed": 0}, [1], [value])
+        cells.append(Cell(task, version, label, label, True, [run]))
+    return cells
+
+
+class CountsOnThePapersTable(unittest.TestCase):
+    """The counting rule reproduces the counts the paper states from its own table."""
+
+    def test_counts(self):
+        cells, paper = paper_cells(), load_paper_table()
+        self.assertEqual(compare(cells, "TD3", "MTD3(5)", "POMDPs", paper).ratio, "14/16")
+        self.assertEqual(compare(cells, "SAC", "MSAC(5)", "POMDPs", paper).ratio, "15/16")
+        self.assertEqual(compare(cells, "TD3", "PPO", "POMDPs", paper).ratio, "11/16")
+        self.assertEqual(compare(cells, "SAC", "PPO", "POMDPs", paper).ratio, "11/16")
+        self.assertEqual(compare(cells, "PPO", "TD3", "MDPs", paper).ratio, "4/4")
+        over_pomdps = compare(cells, "TD3", "MTD3(5)", "POMDPs", paper).test
+        self.assertEqual(over_pomdps.df, 30)
+
+    def test_verdicts_on_the_papers_table_are_the_papers(self):
+        found = {v.hypothesis: v for v in verdicts(summaries(paper_cells(), load_paper_table()))}
+        self.assertEqual(found["H1"].text, "supported")
+        self.assertEqual(found["H2(1)"].text, "supported")
+        self.assertEqual(found["H1"].paper, "supported")
+        self.assertEqual(found["H2(2)"].text, "not tested")
+
+
+class Smoothing(unittest.TestCase):
+    def test_gaussian_of_sigma_20_with_edge_padding(self):
+        rng = np.random.default_rng(0)
+        returns = [list(rng.normal(size=120) * 10 + np.arange(120)) for _ in range(3)]
+        runs = [RunResult(Path(), f"s{i}", {"seed": i}, list(range(1, 121)), r) for i, r in enumerate(returns)]
+        steps, smoothed, _ = cell_curve(Cell("t", "MDP", "TD3", "TD3", True, runs), sigma=20)
+        raw = np.mean(returns, axis=0)
+        radius = int(4 * 20 + 0.5)
+        weights = np.exp(-0.5 * (np.arange(-radius, radius + 1) / 20.0) ** 2)
+        weights /= weights.sum()
+        padded = np.concatenate([np.full(radius, raw[0]), raw, np.full(radius, raw[-1])])
+        by_hand = [float(np.dot(weights, padded[i:i + 2 * radius + 1])) for i in range(len(raw))]
+        self.assertEqual(list(steps), list(range(1, 121)))
+        np.testing.assert_allclose(smoothed, by_hand, rtol=1e-10)
+        _, unsmoothed, _ = cell_curve(Cell("t", "MDP", "TD3", "TD3", True, runs), sigma=0)
+        np.testing.assert_allclose(unsmoothed, raw)
+
+
+if __name__ == "__main__":
+    common.main()

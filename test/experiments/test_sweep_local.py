@@ -1,0 +1,168 @@
+"""The sweep runner on this machine, with real train runs of a few seconds: it trains every run
+into its folder, skips finished runs, resumes an interrupted sweep, and refuses bad input (exit
+2, naming the file and field) before anything runs."""
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+from pathlib import Path
+
+import common
+
+RUNS = ["inverted_pendulum_mdp_td3_s0", "inverted_pendulum_mdp_ppo_s0"]
+
+
+class SweepRunsAndSkips(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.work = Path(tempfile.mkdtemp(prefix="sweep_test_"))
+        cls.experiment = common.write_experiment(cls.work / "tiny.yaml", common.tiny_experiment())
+        cls.out = cls.work / "runs"
+        cls.first = common.tool("sweep", cls.experiment, "--out", cls.out, "--jobs", "2")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.work, ignore_errors=True)
+
+    def test_trains_every_run_into_its_folder(self):
+        self.assertEqual(self.first.returncode, 0, self.first.stdout + self.first.stderr)
+        self.assertIn("2 runs of 2000 steps", self.first.stdout)
+        self.assertIn("all 2 runs complete", self.first.stdout)
+        self.assertEqual(sorted(p.name for p in self.out.iterdir()), sorted(RUNS))
+        for name in RUNS:
+            folder = self.out / name
+            self.assertTrue((folder / "COMPLETE").is_file(), name)
+            self.assertEqual(common.evaluation_steps(folder), [1000, 2000], name)
+            self.assertIn("done:", (folder / "train.log").read_text())
+        config = (self.out / RUNS[0] / "config.yaml").read_text()
+        self.assertIn("start_steps: 500\n", config)
+        self.assertIn("algo: td3\n", config)
+
+    def test_skips_finished_runs(self):
+        before = {name: (self.out / name / "progress.csv").stat().st_mtime_ns for name in RUNS}
+        again = common.tool("sweep", self.experiment, "--out", self.out, "--jobs", "2")
+        self.assertEqual(again.returncode, 0, again.stdout + again.stderr)
+        self.assertIn("2 done, 0 to resume, 0 to start", again.stdout)
+        self.assertIn("every run is complete", again.stdout)
+        self.assertNotIn("starting", again.stdout)
+        after = {name: (self.out / name / "progress.csv").stat().st_mtime_ns for name in RUNS}
+        self.assertEqual(before, after)
+
+    def test_dry_run_lists_the_runs_and_their_state(self):
+        listing = common.tool("sweep", self.experiment, "--out", self.out, "--dry-run")
+        self.assertEqual(listing.returncode, 0, listing.stderr)
+        for name in RUNS:
+            self.assertIn(f"done   {name}\n", listing.stdout)
+        fresh = common.tool("sweep", self.experiment, "--out", self.work / "elsewhere", "--dry-run")
+        self.assertIn(f"new    {RUNS[0]}: {common.TRAIN} --task inverted_pendulum --variant mdp --algo td3 "
+                      f"--steps 2000 --seed 0 --set eval_every=1000 --set start_steps=500 --out "
+                      f"{self.work / 'elsewhere' / RUNS[0]}\n", fresh.stdout)
+        self.assertFalse((self.work / "elsewhere").exists())
+
+    def test_a_folder_of_another_run_is_refused(self):
+        other = common.tiny_experiment()
+        other["axes"]["algo"][0]["set"]["start_steps"] = 400
+        experiment = common.write_experiment(self.work / "other.yaml", other)
+        before = (self.out / RUNS[0] / "progress.csv").stat().st_mtime_ns
+        result = common.tool("sweep", experiment, "--out", self.out)
+        self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+        self.assertIn(f"{self.out / RUNS[0] / 'config.yaml'}: start_steps: the folder's run has 500, "
+                      "the experiment gives 400", result.stderr)
+        self.assertNotIn(RUNS[1], result.stderr)  # its config matches
+        self.assertEqual((self.out / RUNS[0] / "progress.csv").stat().st_mtime_ns, before)
+
+
+class SweepResumes(unittest.TestCase):
+    def test_an_interrupted_sweep_resumes_its_run(self):
+        with tempfile.TemporaryDirectory(prefix="sweep_resume_") as work:
+            work = Path(work)
+            experiment = common.write_experiment(work / "one.yaml", common.tiny_experiment(steps=4000, algos=("td3",)))
+            out = work / "runs"
+            folder = out / "inverted_pendulum_mdp_td3_s0"
+            command = [sys.executable, str(common.SCRIPTS / "sweep"), str(experiment), "--out", str(out),
+                       "--train", common.TRAIN]
+            sweep = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                     start_new_session=True)
+            state = folder / "checkpoint" / "trainer_state.yaml"
+            deadline = time.monotonic() + 120
+            while time.monotonic() < deadline and not (state.is_file() and "step: 1000\n" in state.read_text()):
+                time.sleep(0.05)
+            os.killpg(sweep.pid, signal.SIGKILL)  # the sweep and its train process
+            sweep.wait()
+            self.assertTrue(state.is_file(), "the run never wrote its first checkpoint")
+            self.assertFalse((folder / "COMPLETE").exists())
+            self.assertLess(common.evaluation_steps(folder)[-1], 4000)
+
+            listing = common.tool("sweep", experiment, "--out", out, "--dry-run")
+            self.assertIn("resume inverted_pendulum_mdp_td3_s0: ", listing.stdout)
+            self.assertIn(" --resume\n", listing.stdout)
+            resumed = common.tool("sweep", experiment, "--out", out)
+            self.assertEqual(resumed.returncode, 0, resumed.stdout + resumed.stderr)
+            self.assertIn("0 done, 1 to resume, 0 to start", resumed.stdout)
+            self.assertIn("resuming inverted_pendulum_mdp_td3_s0", resumed.stdout)
+            self.assertTrue((folder / "COMPLETE").is_file())
+            self.assertEqual(common.evaluation_steps(folder), [1000, 2000, 3000, 4000])
+            episodes = [line.split(",")[1] for line in (folder / "episodes.csv").read_text().splitlines()[1:]]
+            self.assertEqual(len(episodes), len(set(episodes)), "episodes.csv repeats episodes")
+
+
+class SweepRefusesBadInput(unittest.TestCase):
+    def setUp(self):
+        self.work = Path(tempfile.mkdtemp(prefix="sweep_bad_"))
+        self.out = self.work / "runs"
+
+    def tearDown(self):
+        shutil.rmtree(self.work, ignore_errors=True)
+
+    def refused(self, data, *fragments, args=(), env=None):
+        path = self.work / "bad.yaml"
+        if isinstance(data, str):
+            path.write_text(data)
+        else:
+            common.write_experiment(path, data)
+        result = common.tool("sweep", path, "--out", self.out, *args, env=env)
+        self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+        for fragment in fragments:
+            self.assertIn(fragment, result.stderr)
+        self.assertFalse(self.out.exists(), "bad input created the results tree")
+        return result
+
+    def test_malformed_file(self):
+        self.refused("base: {steps: 10\naxes: [", f"error: {self.work / 'bad.yaml'}: not valid YAML at line")
+
+    def test_unknown_algorithm_task_and_variant(self):
+        data = common.tiny_experiment()
+        data["axes"]["algo"].append({"name": "ddpg", "set": {"algo": "ddpg"}})
+        self.refused(data, "axes.algo[2].set.algo: unknown algorithm 'ddpg' (allowed: ppo, ppo_nstep, td3")
+        data = common.tiny_experiment()
+        data["axes"]["task"] = ["inverted_pendulum", "humanoid"]
+        self.refused(data, "axes.task[1]: unknown task 'humanoid' (allowed: ant, half_cheetah, hopper")
+        data = common.tiny_experiment(variants=("mdp", "rv+fog"))
+        self.refused(data, "axes.variant[1]: unknown variant stage 'fog' in 'rv+fog' (allowed: mdp, rv, flk")
+
+    def test_options_the_train_tool_refuses(self):
+        data = common.tiny_experiment(algos=("sac",))
+        data["axes"]["algo"][0]["set"]["act_noise"] = 0.1
+        self.refused(data, "bad.yaml: the train tool refuses the options of run inverted_pendulum_mdp_sac_s0: "
+                           "act_noise: does not apply to algorithm 'sac'")
+        data = common.tiny_experiment(algos=("td3",))
+        data["axes"]["variant"] = [{"name": "flk15", "set": {"variant": "flk:p=1.5"}}]
+        self.refused(data, "run inverted_pendulum_flk15_td3_s0: flk:p must be in [0, 1]")
+
+    def test_missing_train_tool(self):
+        self.refused(common.tiny_experiment(), "train: no train tool at /nonexistent/train",
+                     args=("--train", "/nonexistent/train"))
+
+    def test_slurm_executor_without_slurm(self):
+        env = dict(os.environ, PATH=str(self.work))  # neither sbatch nor squeue on PATH
+        self.refused(common.tiny_experiment(), "executor: Slurm is not available here: sbatch and squeue not on PATH",
+                     args=("--executor", "slurm"), env=env)
+
+
+if __name__ == "__main__":
+    common.main()
