@@ -26,9 +26,12 @@ class GraphStopped : public std::runtime_error {
 
 class SimLink {
  public:
-  // Waits up to `timeout` seconds for the simulator's services; throws std::runtime_error
-  // naming the service when it is not there.
+  // Waits up to `timeout` seconds for the simulator's services and reads its spec; throws
+  // std::runtime_error naming the service when it is not there.
   SimLink(ros::NodeHandle nh, double timeout, const std::atomic<bool>& stopping);
+  // Offers agent/action and waits until the simulator listens to it and the degradation chain
+  // delivers agent/observation (each stage connects only once its input is connected).
+  void connect();
 
   const core::TaskSpec& task_spec() const { return spec_; }
   const std::string& reward_shaping() const { return reward_shaping_; }
