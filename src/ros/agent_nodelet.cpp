@@ -26,6 +26,7 @@
 #include "pomdp_rl/core/agent.h"
 #include "pomdp_rl/core/trainer.h"
 #include "pomdp_rl/ros/graph_exit.h"
+#include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/ros_environment.h"
 
 namespace pomdp_rl {
@@ -105,7 +106,6 @@ class AgentNodelet : public nodelet::Nodelet {
     summary_nh_ = getNodeHandle();
     episode_pub_ = summary_nh_.advertise<EpisodeSummary>("agent/episode", 1000, true);
     evaluation_pub_ = summary_nh_.advertise<EvaluationSummary>("agent/evaluation", 100, true);
-    started_ = ros::WallTime::now();
     worker_ = std::thread([this] { work(); });
   }
 
@@ -145,10 +145,6 @@ class AgentNodelet : public nodelet::Nodelet {
       if (mode_ == "train") train(environments);
       if (mode_ == "play") play(RosEnvironment(link, true, layout));
       if (mode_ == "random") random(RosEnvironment(link, false, layout));
-      // A manager shut down within moments of loading its nodelets can abort in nodelet's own
-      // bond bookkeeping; a very short run therefore ends no sooner than 3 s after it started.
-      const double since_start = (ros::WallTime::now() - started_).toSec();
-      if (since_start < 3.0) ros::WallDuration(3.0 - since_start).sleep();
       exit_graph(kGraphOk);
     } catch (const GraphStopped&) {
       NODELET_WARN("agent: stopped before the end; the results folder keeps its last checkpoint");
@@ -171,8 +167,8 @@ class AgentNodelet : public nodelet::Nodelet {
     while (!ready) {
       if (stopping_ || !ros::ok()) throw GraphStopped("the graph stopped");
       if (ros::WallTime::now() > deadline)
-        throw std::runtime_error("the logger did not report ready on logger/ready within " + std::to_string(timeout_) +
-                                 " s (wait_for_logger is set): is bag_logger running?");
+        throw std::runtime_error("the logger did not report ready on logger/ready within " + seconds_text(timeout_) +
+                                 " (wait_for_logger is set): is bag_logger running?");
       queue.callAvailable(ros::WallDuration(0.05));
     }
   }
@@ -278,7 +274,6 @@ class AgentNodelet : public nodelet::Nodelet {
   bool wait_for_logger_ = false;
   core::TrainConfig config_;
   std::atomic<bool> stopping_{false};
-  ros::WallTime started_;
   std::thread worker_;
   ros::NodeHandle summary_nh_;
   ros::Publisher episode_pub_, evaluation_pub_;

@@ -3,6 +3,8 @@
 #include <ros/ros.h>
 
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -17,6 +19,13 @@ void exit_graph(int code) {
 }
 
 int graph_exit_code() { return exit_code.load(); }
+
+int end_process() {
+  ros::shutdown();
+  std::fflush(stdout);
+  std::fflush(stderr);
+  std::_Exit(graph_exit_code());
+}
 
 }  // namespace ros_graph
 }  // namespace pomdp_rl

@@ -18,9 +18,11 @@ int main(int argc, char** argv) {
       return 0;
     }
   ros::init(argc, argv, "pomdp_rl_manager");
-  {
-    nodelet::Loader loader(true);  // offers the load_nodelet and unload_nodelet services
-    ros::spin();
-  }
-  return pomdp_rl::ros_graph::graph_exit_code();
+  // Offers the load_nodelet and unload_nodelet services. It is never destroyed: nodelet's
+  // ~Loader can abort when bonds to `nodelet load` clients are still pending (a run that ends
+  // moments after it started). The nodelets are unloaded explicitly instead.
+  auto* loader = new nodelet::Loader(true);
+  ros::spin();
+  loader->clear();  // every nodelet is unloaded here (the logger closes its bag)
+  return pomdp_rl::ros_graph::end_process();
 }

@@ -1,5 +1,6 @@
 #include "pomdp_rl/ros/messages.h"
 
+#include <cstdio>
 #include <stdexcept>
 
 namespace pomdp_rl {
@@ -52,6 +53,12 @@ std::string layout_mismatch(const core::ObservationLayout& expected, const core:
       return "entry " + std::to_string(i) + " is " + got[i].name + " (" + core::to_string(got[i].kind) +
              ") where " + expected[i].name + " (" + core::to_string(expected[i].kind) + ") was expected";
   return "";
+}
+
+std::string seconds_text(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g s", seconds);
+  return text;
 }
 
 }  // namespace ros_graph

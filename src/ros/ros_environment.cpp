@@ -14,7 +14,7 @@ SimLink::SimLink(ros::NodeHandle nh, double timeout, const std::atomic<bool>& st
   for (const char* service : {"sim/describe", "sim/reset"})
     if (!ros::service::waitForService(nh_.resolveName(service), ros::Duration(timeout)))
       throw std::runtime_error(std::string("the simulator's service ") + nh_.resolveName(service) +
-                               " did not appear within " + std::to_string(timeout) + " s: is sim_node running?");
+                               " did not appear within " + seconds_text(timeout) + ": is sim_node running?");
   Describe describe;
   if (!ros::service::call(nh_.resolveName("sim/describe"), describe))
     throw std::runtime_error("sim/describe failed: the simulator did not start its task");
@@ -45,7 +45,7 @@ void SimLink::connect() {
     if (ros::WallTime::now() > deadline)
       throw std::runtime_error(std::string("no ") + (action_pub_.getNumSubscribers() == 0 ? "subscriber to agent/action"
                                                                                          : "publisher of agent/observation") +
-                               " within " + std::to_string(timeout_) + " s: is the degradation chain loaded?");
+                               " within " + seconds_text(timeout_) + ": is the degradation chain loaded?");
     if (stopping_ || !ros::ok()) throw GraphStopped("the graph stopped");
     ros::WallDuration(0.01).sleep();
   }
@@ -87,7 +87,7 @@ Observation::ConstPtr SimLink::wait_for(bool evaluation, std::uint32_t episode, 
     if (ros::WallTime::now() > deadline)
       throw std::runtime_error("no " + role_of(evaluation) + " observation for episode " + std::to_string(episode) +
                                " step " + std::to_string(step) + " on agent/observation within " +
-                               std::to_string(timeout_) + " s (observation_timeout): is the simulator alive?");
+                               seconds_text(timeout_) + " (observation_timeout): is the simulator alive?");
     queue_.callAvailable(ros::WallDuration(0.05));
   }
 }

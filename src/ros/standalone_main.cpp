@@ -18,16 +18,13 @@ int main(int argc, char** argv) {
       return 0;
     }
   ros::init(argc, argv, POMDP_RL_NODE_NAME);
-  int code = pomdp_rl::ros_graph::kGraphOk;
-  {
-    nodelet::Loader loader(false);
-    nodelet::V_string my_argv(argv + 1, argv + argc);
-    if (!loader.load(ros::this_node::getName(), POMDP_RL_NODELET, ros::names::getRemappings(), my_argv)) {
-      ROS_ERROR("%s: could not load the nodelet %s", ros::this_node::getName().c_str(), POMDP_RL_NODELET);
-      return pomdp_rl::ros_graph::kGraphFailed;
-    }
-    ros::spin();
-  }  // the nodelet is unloaded here (the logger closes its bag)
-  code = pomdp_rl::ros_graph::graph_exit_code();
-  return code;
+  nodelet::Loader loader(false);
+  nodelet::V_string my_argv(argv + 1, argv + argc);
+  if (!loader.load(ros::this_node::getName(), POMDP_RL_NODELET, ros::names::getRemappings(), my_argv)) {
+    ROS_ERROR("%s: could not load the nodelet %s", ros::this_node::getName().c_str(), POMDP_RL_NODELET);
+    return pomdp_rl::ros_graph::kGraphFailed;
+  }
+  ros::spin();
+  loader.clear();  // the nodelet is unloaded here (the logger closes its bag)
+  return pomdp_rl::ros_graph::end_process();
 }

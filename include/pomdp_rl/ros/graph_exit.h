@@ -15,6 +15,10 @@ constexpr int kGraphBadInput = 2;
 void exit_graph(int code);
 // The code to return from main.
 int graph_exit_code();
+// Ends the process once its nodelets are unloaded: shuts ROS down, flushes the output and exits
+// with graph_exit_code() without running static destructors, which in a nodelet process race
+// with threads of the loaded libraries (an abort in boost's mutexes on a quick shutdown).
+int end_process();
 
 }  // namespace ros_graph
 }  // namespace pomdp_rl

@@ -18,6 +18,9 @@ core::ObservationLayout layout_of(const std::vector<std::string>& names, const s
 // Empty when `got` equals `expected`, else what differs, for an error message.
 std::string layout_mismatch(const core::ObservationLayout& expected, const core::ObservationLayout& got);
 
+// A duration in seconds for messages: "60 s", "0.5 s".
+std::string seconds_text(double seconds);
+
 // "train" or "eval": the stream-name prefix of a role, as the in-process trainer uses them.
 inline std::string role_of(bool evaluation) { return evaluation ? "eval" : "train"; }
 
