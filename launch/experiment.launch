@@ -22,6 +22,7 @@
   <arg name="separate_processes" default="false" doc="every node its own process, instead of one nodelet manager"/>
   <arg name="lockstep" default="true" doc="false: the simulation runs in real time with the latest action held"/>
   <arg name="manager" default="pomdp_rl_manager"/>
+  <arg name="agent_cpu" default="-1" doc="pin the agent's thread to this CPU (-1: any)"/>
 
   <group unless="$(arg separate_processes)">
     <node pkg="pomdp_rl" type="manager" name="$(arg manager)" required="true" output="screen">
@@ -61,6 +62,7 @@
     <param name="checkpoint" value="$(arg checkpoint)"/>
     <param name="episodes" value="$(arg episodes)"/>
     <param name="wait_for_logger" value="$(arg bag)"/>
+    <param name="cpu" value="$(arg agent_cpu)" type="int"/>
     <rosparam param="options" subst_value="true">$(arg options)</rosparam>
   </node>
 

@@ -15,6 +15,9 @@
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -89,6 +92,7 @@ class AgentNodelet : public nodelet::Nodelet {
     pnh.param("episodes", episodes_, 5);
     pnh.param("observation_timeout", timeout_, 60.0);
     pnh.param("wait_for_logger", wait_for_logger_, false);
+    pnh.param("cpu", cpu_, -1);
     try {
       if (mode_ != "train" && mode_ != "play" && mode_ != "random")
         throw std::invalid_argument("mode: '" + mode_ + "'; allowed: train, play, random");
@@ -132,6 +136,13 @@ class AgentNodelet : public nodelet::Nodelet {
   }
 
   void work() {
+    if (cpu_ >= 0) {  // keeps the networks in one core's caches while the graph's threads come and go
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(cpu_, &set);
+      if (pthread_setaffinity_np(pthread_self(), sizeof(set), &set) != 0)
+        NODELET_WARN("agent: could not pin the agent to CPU %d", cpu_);
+    }
     try {
       auto link = std::make_shared<SimLink>(getNodeHandle(), timeout_, stopping_);
       check_simulator(*link);
@@ -272,6 +283,7 @@ class AgentNodelet : public nodelet::Nodelet {
   int episodes_ = 5;
   double timeout_ = 60;
   bool wait_for_logger_ = false;
+  int cpu_ = -1;  // the CPU the agent's thread runs on; -1: any
   core::TrainConfig config_;
   std::atomic<bool> stopping_{false};
   std::thread worker_;
