@@ -8,6 +8,13 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
+# catkin snapshots the environment of the devel space at configure time (env.sh, which the
+# rostests run under); the Python folder of the generated messages must exist by then, or a first
+# build's rostests cannot import them.
+if(NOT CATKIN_DEVEL_PREFIX)
+  set(CATKIN_DEVEL_PREFIX ${CMAKE_BINARY_DIR}/devel)
+endif()
+file(MAKE_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/python3/dist-packages)
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib rosbag std_msgs sensor_msgs tf2_msgs visualization_msgs rosgraph_msgs
   message_generation dynamic_reconfigure)
