@@ -16,7 +16,7 @@ from pathlib import Path
 
 import yaml
 
-from .errors import BAD_INPUT_EXIT_CODE, BadInput
+from .errors import BadInput, exit_code_of
 from .experiment import experiment_from_data
 from .results import DONE, max_average_return, read_evaluations, run_state
 from .stats import student_t_test
@@ -59,16 +59,7 @@ def parse_arguments(argv):
 
 def main(argv=None):
     args = parse_arguments(sys.argv[1:] if argv is None else argv)
-    try:
-        return diagnose(args)
-    except BadInput as e:
-        print(f"error: {e}", file=sys.stderr)
-        return BAD_INPUT_EXIT_CODE
-    except RuntimeError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        return 130
+    return exit_code_of(lambda: diagnose(args))
 
 
 def diagnose(args):

@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 from . import local_executor, slurm_executor
-from .errors import BAD_INPUT_EXIT_CODE, BadInput
+from .errors import BadInput, exit_code_of
 from .experiment import load_experiment
 from .local_executor import Job
 from .results import DONE, NEW, PARTIAL, read_config, run_state
@@ -58,21 +58,12 @@ def say(line):
 
 def main(argv=None):
     args = parse_arguments(sys.argv[1:] if argv is None else argv)
-    try:
-        if args.executor == "slurm" and not args.dry_run:
-            slurm_executor.check_slurm()
-        return sweep(args)
-    except BadInput as e:
-        print(f"error: {e}", file=sys.stderr)
-        return BAD_INPUT_EXIT_CODE
-    except RuntimeError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        return 130
+    return exit_code_of(lambda: sweep(args))
 
 
 def sweep(args):
+    if args.executor == "slurm" and not args.dry_run:
+        slurm_executor.check_slurm()
     experiment = load_experiment(args.experiment)
     train = find_train(args.train)
     out = Path(args.out) if args.out else Path("runs") / experiment.name
