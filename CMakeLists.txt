@@ -75,6 +75,7 @@ target_link_libraries(pomdp_rl_learning PUBLIC pomdp_rl_core ${TORCH_LIBRARIES})
 add_library(pomdp_rl_nodelets SHARED
   src/ros/messages.cpp
   src/ros/graph_exit.cpp
+  src/ros/served_queue.cpp
   src/ros/ros_environment.cpp
   src/ros/sim_nodelet.cpp
   src/ros/degradation_nodelet.cpp
@@ -107,6 +108,9 @@ set_target_properties(${POMDP_RL_ROS_EXECUTABLES} PROPERTIES
 add_executable(rollout src/tools/rollout.cpp)
 target_link_libraries(rollout pomdp_rl_core CLI11::CLI11)
 set_target_properties(rollout PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+add_executable(play src/tools/play.cpp)
+target_link_libraries(play pomdp_rl_learning CLI11::CLI11)
+set_target_properties(play PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 add_executable(train src/tools/train.cpp)
 target_link_libraries(train pomdp_rl_learning CLI11::CLI11)
 set_target_properties(train PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -121,7 +125,7 @@ target_link_libraries(bench_update_speed pomdp_rl_learning CLI11::CLI11)
 target_compile_definitions(bench_update_speed PRIVATE POMDP_RL_BENCH_DIR="${PROJECT_SOURCE_DIR}/bench")
 set_target_properties(bench_update_speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS pomdp_rl_core pomdp_rl_learning pomdp_rl_nodelets rollout train bench_task_step bench_update_speed
+install(TARGETS pomdp_rl_core pomdp_rl_learning pomdp_rl_nodelets rollout play train bench_task_step bench_update_speed
   ${POMDP_RL_ROS_EXECUTABLES}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -5,6 +5,7 @@
   <arg name="variant" default="mdp"/>
   <arg name="seed" default="0"/>
   <arg name="manager" default=""/>
+  <arg name="spin_us" default="100" doc="microseconds each stage polls for its next message before it sleeps"/>
   <arg name="input_topic" default="sim/observation"/>
   <arg name="output_topic" default="agent/observation"/>
 
@@ -13,6 +14,7 @@
     <param name="variant" value="$(arg variant)"/>
     <param name="seed" value="$(arg seed)" type="int"/>
     <param name="manager" value="$(arg manager)"/>
+    <param name="spin_us" value="$(arg spin_us)" type="int"/>
     <param name="input_topic" value="$(arg input_topic)"/>
     <param name="output_topic" value="$(arg output_topic)"/>
   </node>

@@ -23,6 +23,7 @@
   <arg name="lockstep" default="true" doc="false: the simulation runs in real time with the latest action held"/>
   <arg name="manager" default="pomdp_rl_manager"/>
   <arg name="agent_cpu" default="-1" doc="pin the agent's thread to this CPU (-1: any)"/>
+  <arg name="spin_us" default="100" doc="microseconds a lockstep node polls for its next message before it sleeps (0: never polls)"/>
 
   <group unless="$(arg separate_processes)">
     <node pkg="pomdp_rl" type="manager" name="$(arg manager)" required="true" output="screen">
@@ -35,6 +36,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="reward" value="$(arg reward)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
+    <arg name="spin_us" value="$(arg spin_us)"/>
     <arg name="manager" value="$(arg manager)" unless="$(arg separate_processes)"/>
     <arg name="manager" value="" if="$(arg separate_processes)"/>
   </include>
@@ -42,6 +44,7 @@
   <include file="$(find pomdp_rl)/launch/degradation.launch">
     <arg name="variant" value="$(arg variant)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="spin_us" value="$(arg spin_us)"/>
     <arg name="manager" value="$(arg manager)" unless="$(arg separate_processes)"/>
     <arg name="manager" value="" if="$(arg separate_processes)"/>
   </include>
@@ -63,6 +66,7 @@
     <param name="episodes" value="$(arg episodes)"/>
     <param name="wait_for_logger" value="$(arg bag)"/>
     <param name="cpu" value="$(arg agent_cpu)" type="int"/>
+    <param name="spin_us" value="$(arg spin_us)" type="int"/>
     <rosparam param="options" subst_value="true">$(arg options)</rosparam>
   </node>
 

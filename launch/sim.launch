@@ -8,6 +8,7 @@
   <arg name="reward" default="original"/>
   <arg name="lockstep" default="true"/>
   <arg name="action_timeout" default="60" doc="seconds to wait for an answer in lockstep (0: forever)"/>
+  <arg name="spin_us" default="100" doc="microseconds it polls for the next action before it sleeps"/>
   <arg name="manager" default="" doc="a nodelet manager to load into; empty: its own process"/>
 
   <arg name="sim_args" value="load pomdp_rl/Sim $(arg manager)" if="$(eval manager != '')"/>
@@ -19,5 +20,6 @@
     <param name="reward" value="$(arg reward)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="action_timeout" value="$(arg action_timeout)" type="double"/>
+    <param name="spin_us" value="$(arg spin_us)" type="int"/>
   </node>
 </launch>

@@ -199,27 +199,49 @@ double Trainer::wall_time() const {
   return wall_time_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start_).count();
 }
 
+EpisodeScore run_deterministic_episode(Agent& agent, EnvironmentInterface& env) {
+  EpisodeScore score;
+  EpisodeHistory history(agent.history_length());
+  std::vector<double> obs = env.reset();
+  for (;;) {
+    const std::vector<double> action = agent.act(obs, history, true);
+    const Transition& t = env.step(action);
+    history.push(obs, action);
+    obs = t.observation;
+    score.original_return += t.original_reward;  // scored with the original reward
+    if (t.terminated || t.truncated) {
+      score.length = t.step;
+      return score;
+    }
+  }
+}
+
+YAML::Node read_run_settings(const std::string& folder) {
+  const std::string path = folder + "/config.yaml";
+  if (!fs::exists(path)) throw std::invalid_argument(path + ": not found (not a results folder of the train tool?)");
+  YAML::Node settings = YAML::LoadFile(path);
+  settings.remove("format_version");
+  return settings;
+}
+
+std::unique_ptr<Agent> load_trained_agent(const std::string& folder, const TrainConfig& config,
+                                          const AgentShape& shape) {
+  const std::string checkpoint = folder + "/checkpoint";
+  if (!fs::exists(checkpoint))
+    throw std::invalid_argument(checkpoint + ": not found (the run has not evaluated yet, or its checkpoint was removed)");
+  std::unique_ptr<Agent> agent = make_agent(config, shape);
+  agent->load(checkpoint);
+  return agent;
+}
+
 EvaluationResult Trainer::evaluate() {
   EvaluationResult r;
   r.step = step_;
   std::vector<double> returns;
-  EpisodeHistory history(agent_->history_length());
   for (int e = 0; e < config_.eval_episodes; ++e) {
-    std::vector<double> obs = eval_env_->reset();
-    history.clear();
-    double episode_return = 0;
-    for (;;) {
-      const std::vector<double> action = agent_->act(obs, history, true);
-      const Transition& t = eval_env_->step(action);
-      history.push(obs, action);
-      obs = t.observation;
-      episode_return += t.original_reward;  // evaluation is scored with the original reward
-      if (t.terminated || t.truncated) {
-        r.length_mean += static_cast<double>(t.step) / config_.eval_episodes;
-        break;
-      }
-    }
-    returns.push_back(episode_return);
+    const EpisodeScore score = run_deterministic_episode(*agent_, *eval_env_);
+    r.length_mean += static_cast<double>(score.length) / config_.eval_episodes;
+    returns.push_back(score.original_return);
   }
   for (double x : returns) r.return_mean += x / returns.size();
   for (double x : returns) r.return_std += (x - r.return_mean) * (x - r.return_mean) / returns.size();

@@ -31,6 +31,7 @@
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/ros_environment.h"
+#include "pomdp_rl/ros/served_queue.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -93,9 +94,11 @@ class AgentNodelet : public nodelet::Nodelet {
     pnh.param("observation_timeout", timeout_, 60.0);
     pnh.param("wait_for_logger", wait_for_logger_, false);
     pnh.param("cpu", cpu_, -1);
+    pnh.param("spin_us", spin_us_, kDefaultSpinMicroseconds);
     try {
       if (mode_ != "train" && mode_ != "play" && mode_ != "random")
         throw std::invalid_argument("mode: '" + mode_ + "'; allowed: train, play, random");
+      if (spin_us_ < 0) throw std::invalid_argument("spin_us: " + std::to_string(spin_us_) + "; allowed: an integer >= 0");
       if (mode_ == "train" && out_.empty()) throw std::invalid_argument("out: a results folder is required to train");
       if (mode_ == "play" && checkpoint_.empty())
         throw std::invalid_argument("checkpoint: the results folder of a trained run is required to play");
@@ -115,9 +118,7 @@ class AgentNodelet : public nodelet::Nodelet {
 
   core::TrainConfig read_config(ros::NodeHandle& pnh) {
     if (mode_ == "play") {  // the trained run's own config
-      YAML::Node settings = YAML::LoadFile(checkpoint_ + "/config.yaml");
-      settings.remove("format_version");
-      return core::make_train_config(settings);
+      return core::make_train_config(core::read_run_settings(checkpoint_));
     }
     YAML::Node settings(YAML::NodeType::Map);
     std::string file;
@@ -144,7 +145,7 @@ class AgentNodelet : public nodelet::Nodelet {
         NODELET_WARN("agent: could not pin the agent to CPU %d", cpu_);
     }
     try {
-      auto link = std::make_shared<SimLink>(getNodeHandle(), timeout_, stopping_);
+      auto link = std::make_shared<SimLink>(getNodeHandle(), timeout_, std::chrono::microseconds(spin_us_), stopping_);
       check_simulator(*link);
       link->connect();
       if (wait_for_logger_) wait_for_logger();
@@ -240,26 +241,14 @@ class AgentNodelet : public nodelet::Nodelet {
   }
 
   void play(RosEnvironment env) {
-    std::unique_ptr<core::Agent> agent = core::make_agent(config_, core::agent_shape(env));
-    agent->load(checkpoint_ + "/checkpoint");
-    core::EpisodeHistory history(agent->history_length());
+    std::unique_ptr<core::Agent> agent = core::load_trained_agent(checkpoint_, config_, core::agent_shape(env));
     double total = 0;
     for (int e = 0; e < episodes_; ++e) {
-      std::vector<double> obs = env.reset();
-      history.clear();
-      double episode_return = 0;
-      for (;;) {
-        const std::vector<double> action = agent->act(obs, history, true);
-        const core::Transition& t = env.step(action);
-        history.push(obs, action);
-        obs = t.observation;
-        episode_return += t.original_reward;
-        if (t.terminated || t.truncated) break;
-      }
-      total += episode_return;
-      NODELET_INFO("agent: episode %d return %.2f", e, episode_return);
+      const core::EpisodeScore score = core::run_deterministic_episode(*agent, env);
+      total += score.original_return;
+      NODELET_INFO("agent: episode %d return %.6f, %d steps", e, score.original_return, score.length);
     }
-    NODELET_INFO("agent: mean return %.2f over %d episodes of %s", total / std::max(episodes_, 1), episodes_,
+    NODELET_INFO("agent: mean return %.6f over %d episodes of %s", total / std::max(episodes_, 1), episodes_,
                  checkpoint_.c_str());
   }
 
@@ -284,6 +273,7 @@ class AgentNodelet : public nodelet::Nodelet {
   double timeout_ = 60;
   bool wait_for_logger_ = false;
   int cpu_ = -1;  // the CPU the agent's thread runs on; -1: any
+  int spin_us_ = kDefaultSpinMicroseconds;
   core::TrainConfig config_;
   std::atomic<bool> stopping_{false};
   std::thread worker_;

@@ -18,6 +18,7 @@
 
 #include "pomdp_rl/core/degradation_chain.h"
 #include "pomdp_rl/ros/graph_exit.h"
+#include "pomdp_rl/ros/served_queue.h"
 
 extern char** environ;
 
@@ -44,21 +45,23 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
       std::cout << "Usage: rosrun pomdp_rl degradation_chain _variant:=rv+flk:p=0.2 [_seed:=0]\n"
                    "           [_manager:=pomdp_rl_manager | _manager:=\"\"] [_input_topic:=sim/observation]\n"
-                   "           [_output_topic:=agent/observation]\n"
+                   "           [_output_topic:=agent/observation] [_spin_us:=100]\n"
                    "Loads one degradation nodelet per stage of the variant, in order (stages: rv, flk[:p=],\n"
                    "rn[:sigma=], rsm[:p=], dly[:k=]; mdp: a pass-through). An empty manager runs each stage\n"
-                   "as its own process.\n";
+                   "as its own process. spin_us: microseconds each stage polls for its next message\n"
+                   "before it sleeps (0: never polls).\n";
       return 0;
     }
   ros::init(argc, argv, "degradation_chain", ros::init_options::NoSigintHandler);
   ros::NodeHandle pnh("~"), nh;
   std::string variant, manager, input, output;
-  int seed = 0;
+  int seed = 0, spin_us = 0;
   pnh.param<std::string>("variant", variant, "mdp");
   pnh.param<std::string>("manager", manager, "pomdp_rl_manager");
   pnh.param<std::string>("input_topic", input, "sim/observation");
   pnh.param<std::string>("output_topic", output, "agent/observation");
   pnh.param("seed", seed, 0);
+  pnh.param("spin_us", spin_us, pomdp_rl::ros_graph::kDefaultSpinMicroseconds);
   input = nh.resolveName(input);  // the stages live in the degradation/ namespace
   output = nh.resolveName(output);
   std::vector<StageSpec> stages;
@@ -66,6 +69,7 @@ int main(int argc, char** argv) {
     stages = pomdp_rl::core::parse_variant(variant);
     for (const auto& stage : stages) pomdp_rl::core::make_stage(stage);  // checks each value's range
     if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
+    if (spin_us < 0) throw std::invalid_argument("spin_us: " + std::to_string(spin_us) + "; allowed: an integer >= 0");
   } catch (const std::exception& e) {
     ROS_ERROR("degradation_chain: %s", e.what());
     return pomdp_rl::ros_graph::kGraphBadInput;
@@ -80,6 +84,7 @@ int main(int argc, char** argv) {
     ros::NodeHandle params(node);
     params.setParam("seed", seed);
     params.setParam("index", static_cast<int>(i));
+    params.setParam("spin_us", spin_us);
     params.setParam("input_topic", i == 0 ? input : nh.resolveName("degradation/stage_" + std::to_string(i - 1)));
     params.setParam("output_topic", i + 1 == stages.size() ? output : nh.resolveName("degradation/stage_" + std::to_string(i)));
     for (const auto& kv : stage.params) {

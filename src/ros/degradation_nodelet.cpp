@@ -23,6 +23,7 @@
 #include "pomdp_rl/core/degradation_chain.h"
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/messages.h"
+#include "pomdp_rl/ros/served_queue.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -31,19 +32,22 @@ class DegradationNodelet : public nodelet::Nodelet {
  public:
   // `stage` is the core's stage name ("rv", "rn", ...), empty for the pass-through.
   explicit DegradationNodelet(const std::string& stage) : stage_name_(stage) {}
+  ~DegradationNodelet() override { inbox_.stop(); }
 
  private:
   void onInit() override {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    int seed = 0, index = 0;
+    int seed = 0, index = 0, spin_us = 0;
     std::string input, output;
     pnh.param("seed", seed, 0);
     pnh.param("index", index, 0);
+    pnh.param("spin_us", spin_us, kDefaultSpinMicroseconds);
     pnh.param<std::string>("input_topic", input, "sim/observation");
     pnh.param<std::string>("output_topic", output, "agent/observation");
     try {
       if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
       if (index < 0) throw std::invalid_argument("index: " + std::to_string(index) + "; allowed: an integer >= 0");
+      if (spin_us < 0) throw std::invalid_argument("spin_us: " + std::to_string(spin_us) + "; allowed: an integer >= 0");
       if (!stage_name_.empty()) {
         spec_.name = stage_name_;
         for (const auto& parameter : core::stage_parameters().at(stage_name_)) {
@@ -62,12 +66,18 @@ class DegradationNodelet : public nodelet::Nodelet {
     seed_ = static_cast<std::uint64_t>(seed);
     index_ = index;
     ros::NodeHandle& nh = getNodeHandle();
-    input_sub_ = nh.subscribe(input, 1000, &DegradationNodelet::on_observation, this, ros::TransportHints().tcpNoDelay());
+    ros::NodeHandle inbox_nh = nh;  // the lockstep input, served by the inbox's own thread
+    inbox_nh.setCallbackQueue(inbox_.get());
+    input_sub_ =
+        inbox_nh.subscribe(input, 1000, &DegradationNodelet::on_observation, this, ros::TransportHints().tcpNoDelay());
+    inbox_.start(std::chrono::microseconds(spin_us));
     // The output is offered only once the input is connected: so when the agent sees the last
     // stage's output, the whole chain up to the simulator is connected and nothing is lost.
     connect_timer_ = nh.createWallTimer(ros::WallDuration(0.01), [this, output](const ros::WallTimerEvent&) {
       if (input_sub_.getNumPublishers() == 0) return;
-      output_pub_ = getNodeHandle().advertise<Observation>(output, 1000);
+      ros::Publisher publisher = getNodeHandle().advertise<Observation>(output, 1000);
+      std::lock_guard<std::mutex> lock(mutex_);  // the inbox's thread reads it
+      output_pub_ = publisher;
       connect_timer_.stop();
     });
     if (stage_name_ == "rn") {
@@ -94,6 +104,7 @@ class DegradationNodelet : public nodelet::Nodelet {
   }
 
   void on_observation(const Observation::ConstPtr& in) {
+    std::lock_guard<std::mutex> lock(mutex_);
     if (!output_pub_) {
       NODELET_ERROR("%s: observation before the chain was connected (episode %u, step %u) dropped", getName().c_str(),
                     in->episode, in->step);
@@ -103,7 +114,6 @@ class DegradationNodelet : public nodelet::Nodelet {
       output_pub_.publish(in);
       return;
     }
-    std::lock_guard<std::mutex> lock(mutex_);
     Role& role = roles_[in->evaluation];
     try {
       if (!role.stage) {
@@ -161,6 +171,7 @@ class DegradationNodelet : public nodelet::Nodelet {
   std::unique_ptr<dynamic_reconfigure::Server<NoiseConfig>> noise_server_;
   std::unique_ptr<dynamic_reconfigure::Server<ProbabilityConfig>> probability_server_;
   ros::Publisher output_pub_;
+  ServedQueue inbox_;  // before the subscription on it, which must go first
   ros::Subscriber input_sub_;
   ros::WallTimer connect_timer_;
 };

@@ -4,12 +4,13 @@
 #include "pomdp_rl/Describe.h"
 #include "pomdp_rl/Reset.h"
 #include "pomdp_rl/ros/messages.h"
+#include "pomdp_rl/ros/served_queue.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
 
-SimLink::SimLink(ros::NodeHandle nh, double timeout, const std::atomic<bool>& stopping)
-    : nh_(nh), timeout_(timeout), stopping_(stopping) {
+SimLink::SimLink(ros::NodeHandle nh, double timeout, std::chrono::microseconds spin, const std::atomic<bool>& stopping)
+    : nh_(nh), timeout_(timeout), spin_(spin), stopping_(stopping) {
   nh_.setCallbackQueue(&queue_);
   for (const char* service : {"sim/describe", "sim/reset"})
     if (!ros::service::waitForService(nh_.resolveName(service), ros::Duration(timeout)))
@@ -88,7 +89,7 @@ Observation::ConstPtr SimLink::wait_for(bool evaluation, std::uint32_t episode, 
       throw std::runtime_error("no " + role_of(evaluation) + " observation for episode " + std::to_string(episode) +
                                " step " + std::to_string(step) + " on agent/observation within " +
                                seconds_text(timeout_) + " (observation_timeout): is the simulator alive?");
-    queue_.callAvailable(ros::WallDuration(0.05));
+    serve_arrivals(queue_, spin_, ros::WallDuration(0.05));
   }
 }
 

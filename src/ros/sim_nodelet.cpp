@@ -32,11 +32,15 @@
 #include "pomdp_rl/core/environment.h"
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/messages.h"
+#include "pomdp_rl/ros/served_queue.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
 
 class SimNodelet : public nodelet::Nodelet {
+ public:
+  ~SimNodelet() override { inbox_.stop(); }
+
  private:
   // One task instance and where its episode stands.
   struct Instance {
@@ -59,10 +63,13 @@ class SimNodelet : public nodelet::Nodelet {
     pnh.param("real_time_factor", real_time_factor_, 1.0);
     pnh.param("marker_rate", marker_rate_, 30.0);
     pnh.param<std::string>("frame_id", frame_id_, "world");
+    int spin_us = 0;
+    pnh.param("spin_us", spin_us, kDefaultSpinMicroseconds);
     try {
       if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
       if (action_timeout_ < 0) throw std::invalid_argument("action_timeout: must be >= 0 seconds (0: wait forever)");
       if (!(real_time_factor_ > 0)) throw std::invalid_argument("real_time_factor: must be > 0");
+      if (spin_us < 0) throw std::invalid_argument("spin_us: " + std::to_string(spin_us) + "; allowed: an integer >= 0");
       config.seed = static_cast<std::uint64_t>(seed);
       config.variant = "mdp";  // degradation happens downstream, in the nodelets
       for (bool evaluation : {false, true}) {
@@ -86,9 +93,13 @@ class SimNodelet : public nodelet::Nodelet {
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("sim/markers", 10);
     tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 1000);
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 100);
-    action_sub_ = nh.subscribe("agent/action", 1000, &SimNodelet::on_action, this, ros::TransportHints().tcpNoDelay());
-    reset_srv_ = nh.advertiseService("sim/reset", &SimNodelet::on_reset, this);
-    describe_srv_ = nh.advertiseService("sim/describe", &SimNodelet::on_describe, this);
+    // Actions and resets, the lockstep input, are served one at a time by the inbox's own thread.
+    ros::NodeHandle inbox_nh = nh;
+    inbox_nh.setCallbackQueue(inbox_.get());
+    action_sub_ = inbox_nh.subscribe("agent/action", 1000, &SimNodelet::on_action, this, ros::TransportHints().tcpNoDelay());
+    reset_srv_ = inbox_nh.advertiseService("sim/reset", &SimNodelet::on_reset, this);
+    describe_srv_ = inbox_nh.advertiseService("sim/describe", &SimNodelet::on_describe, this);
+    inbox_.start(std::chrono::microseconds(spin_us));
     if (lockstep_) {
       if (action_timeout_ > 0)
         watchdog_ = nh.createWallTimer(ros::WallDuration(std::min(1.0, action_timeout_ / 4)), &SimNodelet::on_watchdog, this);
@@ -358,6 +369,7 @@ class SimNodelet : public nodelet::Nodelet {
   Observation layout_cache_;
   ros::WallTime last_publish_, last_markers_;
   ros::Publisher observation_pub_, rejected_pub_, joint_pub_, marker_pub_, tf_pub_, clock_pub_;
+  ServedQueue inbox_;  // before the subscriptions on it, which must go first
   ros::Subscriber action_sub_;
   ros::ServiceServer reset_srv_, describe_srv_;
   ros::WallTimer watchdog_, real_time_timer_;

@@ -47,8 +47,7 @@ int main(int argc, char** argv) {
   try {
     YAML::Node settings(YAML::NodeType::Map);
     if (resume && config_file.empty() && std::filesystem::exists(out + "/config.yaml")) {
-      settings = YAML::LoadFile(out + "/config.yaml");
-      settings.remove("format_version");
+      settings = core::read_run_settings(out);
     } else if (!config_file.empty()) {
       try {
         settings = YAML::LoadFile(config_file);

@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """The ROS graph is the in-process trainer, bit for bit: the same short run through the graph and
 through the train tool gives identical episodes.csv and progress.csv (all but the wall_ columns);
-the bag read back with rosbag holds every topic, with no gap and no duplicate."""
+the bag read back with rosbag holds every topic, with no gap and no duplicate; and the graph's play
+mode runs the trained policy exactly as the in-process play tool does, without learning."""
 import csv
 import math
 import os
+import re
 import shutil
 import subprocess
 import tempfile
@@ -90,6 +92,26 @@ class GraphTest(unittest.TestCase):
         self.assertEqual(len(train_actions), 5000)  # one action per training step
         ends = [m for m in self.messages["/sim/observation"] if m.terminated or m.truncated]
         self.assertEqual(len([m for m in ends if not m.evaluation]), len(self.messages["/agent/episode"]))
+
+    def play(self, command):
+        r = subprocess.run(command, capture_output=True, text=True, timeout=120)
+        self.assertEqual(r.returncode, 0, r.stdout[-3000:] + r.stderr[-3000:])
+        returns = [float(x) for x in re.findall(r"episode \d+ return (-?[\d.]+), \d+ steps", r.stdout)]
+        self.assertEqual(len(returns), 3, r.stdout[-3000:])
+        return returns
+
+    def test_play_mode_runs_the_trained_policy_without_learning(self):
+        def contents(folder):
+            return {name: open(os.path.join(folder, name), "rb").read() for name in sorted(os.listdir(folder))
+                    if os.path.isfile(os.path.join(folder, name))}
+        before = contents(self.ros_out + "/checkpoint"), contents(self.ros_out)
+        graph = self.play(["roslaunch", "pomdp_rl", "experiment.launch", "mode:=play", "checkpoint:=" + self.ros_out,
+                           "episodes:=3", "bag:=false", "out:=" + self.tmp + "/play"] +
+                          ["%s:=%s" % kv for kv in RUN.items()])
+        local = self.play(["rosrun", "pomdp_rl", "play", self.ros_out, "--episodes", "3"])
+        self.assertEqual(graph, local)
+        self.assertGreater(len(set(local)), 1)  # three different episodes, not one repeated
+        self.assertEqual((contents(self.ros_out + "/checkpoint"), contents(self.ros_out)), before)
 
     def test_the_agent_saw_the_true_observation_plus_noise(self):
         true = {(m.evaluation, m.episode, m.step): m.observation for m in self.messages["/sim/observation"]}

@@ -52,6 +52,21 @@ std::unique_ptr<EnvironmentInterface> make_in_process_environment(const TrainCon
 // The agent's input and output sizes for an environment.
 AgentShape agent_shape(const EnvironmentInterface& env);
 
+// One episode of the agent's deterministic policy on `env`, without learning, as evaluations
+// run it: its return under the original reward and its length.
+struct EpisodeScore {
+  double original_return = 0;
+  int length = 0;
+};
+EpisodeScore run_deterministic_episode(Agent& agent, EnvironmentInterface& env);
+
+// The options of the run in a results folder, from its config.yaml (without the format
+// version); throws std::invalid_argument when the folder holds no run.
+YAML::Node read_run_settings(const std::string& folder);
+// The agent of a results folder's last checkpoint, for the run's config and `shape`.
+std::unique_ptr<Agent> load_trained_agent(const std::string& folder, const TrainConfig& config,
+                                          const AgentShape& shape);
+
 // Told of each finished episode and evaluation as it is written (to publish summaries).
 struct TrainerListener {
   std::function<void(const EpisodeRecord&)> on_episode;

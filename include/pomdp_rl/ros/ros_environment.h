@@ -8,6 +8,7 @@
 #include <ros/ros.h>
 
 #include <atomic>
+#include <chrono>
 #include <deque>
 #include <memory>
 #include <string>
@@ -27,8 +28,9 @@ class GraphStopped : public std::runtime_error {
 class SimLink {
  public:
   // Waits up to `timeout` seconds for the simulator's services and reads its spec; throws
-  // std::runtime_error naming the service when it is not there.
-  SimLink(ros::NodeHandle nh, double timeout, const std::atomic<bool>& stopping);
+  // std::runtime_error naming the service when it is not there. While waiting for an
+  // observation it polls for `spin` before it sleeps (served_queue.h).
+  SimLink(ros::NodeHandle nh, double timeout, std::chrono::microseconds spin, const std::atomic<bool>& stopping);
   // Offers agent/action and waits until the simulator listens to it and the degradation chain
   // delivers agent/observation (each stage connects only once its input is connected).
   void connect();
@@ -57,6 +59,7 @@ class SimLink {
   std::uint64_t seed_ = 0;
   bool lockstep_ = true;
   double timeout_;
+  std::chrono::microseconds spin_;
   const std::atomic<bool>& stopping_;
 };
 

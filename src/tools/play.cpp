@@ -1,0 +1,53 @@
+// play: runs the deterministic policy of a trained run (the last checkpoint of its results
+// folder) on the run's own task, variant and seed, in-process and without learning, and prints
+// each episode's return under the original reward. The episodes are those of the run's
+// evaluation instance, the ones `roslaunch pomdp_rl experiment.launch mode:=play` plays on the
+// graph, so both print the same returns.
+//
+//   rosrun pomdp_rl play results/hopper_mdp_mtd3_5_s0 --episodes 5
+//
+// Exit codes: 0 success, 2 bad input (named in the message), 1 any other failure.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "command_line.h"
+#include "pomdp_rl/core/agent.h"
+#include "pomdp_rl/core/trainer.h"
+
+namespace core = pomdp_rl::core;
+
+int main(int argc, char** argv) {
+  std::string folder;
+  int episodes = 5;
+  CLI::App app{"Runs the deterministic policy of a trained run's last checkpoint, without learning, on the\n"
+               "run's task and variant, and prints each episode's return (original reward)."};
+  app.add_option("folder", folder, "Results folder of a train run (config.yaml and checkpoint/)")->required();
+  app.add_option("--episodes", episodes, "Episodes to run")->check(CLI::PositiveNumber)->capture_default_str();
+  if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;
+
+  core::configure_training_process();  // one thread, as in training: the same arithmetic
+  try {
+    const core::TrainConfig config = core::make_train_config(core::read_run_settings(folder));
+    const auto env = core::make_in_process_environment(config, "eval");
+    const auto agent = core::load_trained_agent(folder, config, core::agent_shape(*env));
+    std::printf("%s on %s (%s), seed %llu: %d episodes of %s\n", config.algo.c_str(), config.task.c_str(),
+                config.variant.c_str(), static_cast<unsigned long long>(config.seed), episodes, folder.c_str());
+    double total = 0;
+    for (int e = 0; e < episodes; ++e) {
+      const core::EpisodeScore score = core::run_deterministic_episode(*agent, *env);
+      total += score.original_return;
+      std::printf("episode %d return %.6f, %d steps\n", e, score.original_return, score.length);
+    }
+    std::printf("mean return %.6f over %d episodes\n", total / episodes, episodes);
+    return 0;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return pomdp_rl::tools::kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
