@@ -95,7 +95,7 @@ core::PolicyInput history_input(const std::vector<std::vector<float>>& steps, in
 
 TEST(LstmTd3, HistoriesAreReadAtTheirTrueLengthAndEmptyOnesGiveZeros) {
   torch::manual_seed(0);
-  core::HistoryEncoder encoder(2, 1);
+  core::HistoryEncoder encoder(2, 1, 128);
   const std::vector<std::vector<float>> two = {{0.1f, 0.2f, 0.3f}, {0.4f, 0.5f, 0.6f}};
   // Padding content and the padded size never matter, only the true steps.
   const auto a = encoder->forward(history_input(two, 5, 2, 0.0f));

@@ -1,8 +1,9 @@
 // Real learning: on InvertedPendulum (a random policy scores under 10) each algorithm reaches a
 // mean evaluation return of at least 500 within a small budget. The budgets shorten start_steps
 // and evaluate more often than the paper; every other setting is the paper's default.
-// LSTM-TD3 is not here: at its paper size one gradient step takes about 25 ms on this machine,
-// and it does not reach 500 within a few minutes (see bench/RESULTS.md).
+// LSTM-TD3 is the exception: at the paper's width of 128 one gradient step takes about 19 ms on
+// this machine (bench/RESULTS.md), so three minutes hold under 10k steps, and it has not learned
+// by then. Its test runs the same architecture and protocol at width 32.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -47,7 +48,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Budget{"mtd3", "{steps: 40000, start_steps: 1000, n: 3}"},
                       Budget{"sac", "{steps: 30000, start_steps: 1000}"},
                       Budget{"msac", "{steps: 30000, start_steps: 1000, n: 3}"},
-                      Budget{"ppo", "{steps: 100000}"}),
+                      Budget{"ppo", "{steps: 100000}"},
+                      Budget{"lstm_td3", "{steps: 40000, start_steps: 1000, width: 32}"}),
     [](const ::testing::TestParamInfo<Budget>& info) { return info.param.algo; });
 
 }  // namespace

@@ -30,6 +30,7 @@ TEST(TrainConfig, DefaultsAreThePapers) {
   EXPECT_EQ(core::make_train_config(YAML::Load("{algo: mtd3}")).td3.loop.n, 5);
   EXPECT_EQ(core::make_train_config(YAML::Load("{algo: msac}")).sac.loop.n, 5);
   EXPECT_EQ(core::make_train_config(YAML::Load("{algo: lstm_td3}")).td3.history, 5);
+  EXPECT_EQ(core::make_train_config(YAML::Load("{algo: lstm_td3}")).td3.width, 128);
   const auto ppo = core::make_train_config(YAML::Load("{algo: ppo}"));
   EXPECT_EQ(ppo.ppo.steps_per_epoch, 4000);
   EXPECT_DOUBLE_EQ(ppo.ppo.pi_lr, 3e-4);
@@ -41,6 +42,8 @@ TEST(TrainConfig, BadInputNamesTheOption) {
   EXPECT_EQ(error_of("{algo: mtd3, n: 0}"), "n: must be >= 1, got 0");
   EXPECT_EQ(error_of("{algo: ppo_nstep, n: -2}"), "n: must be >= 1, got -2");
   EXPECT_EQ(error_of("{algo: lstm_td3, history: 0}"), "history: must be >= 1, got 0");
+  EXPECT_EQ(error_of("{algo: lstm_td3, width: 0}"), "width: must be >= 1, got 0");
+  EXPECT_EQ(error_of("{algo: td3, width: 32}").rfind("width: does not apply", 0), 0u);
   EXPECT_EQ(error_of("{algo: sac, act_noise: 0.1}").rfind("act_noise: does not apply to algorithm 'sac'", 0), 0u);
   EXPECT_EQ(error_of("{algo: ppo, n: 3}").rfind("n: does not apply to algorithm 'ppo'", 0), 0u);
   EXPECT_EQ(error_of("{algo: td3, history: 5}").rfind("history: does not apply", 0), 0u);

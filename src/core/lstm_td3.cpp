@@ -18,10 +18,10 @@ torch::Tensor HistoryEncoderImpl::forward(const PolicyInput& input) {
   return last * (length > 0).to(last.dtype()).unsqueeze(1);  // an empty history reads as zeros
 }
 
-LstmActor::LstmActor(int obs_dim, int act_dim, ActionScale scale)
-    : memory_(register_module("memory", HistoryEncoder(obs_dim, act_dim))),
-      current_(register_module("current", Mlp(obs_dim, std::vector<int>{128}, 128, Activation::kRelu))),
-      combined_(register_module("combined", Mlp(256, std::vector<int>{128}, act_dim, Activation::kRelu))),
+LstmActor::LstmActor(int obs_dim, int act_dim, int width, ActionScale scale)
+    : memory_(register_module("memory", HistoryEncoder(obs_dim, act_dim, width))),
+      current_(register_module("current", Mlp(obs_dim, std::vector<int>{width}, width, Activation::kRelu))),
+      combined_(register_module("combined", Mlp(2 * width, std::vector<int>{width}, act_dim, Activation::kRelu))),
       scale_(scale) {}
 
 torch::Tensor LstmActor::forward(const PolicyInput& input) {
@@ -29,20 +29,20 @@ torch::Tensor LstmActor::forward(const PolicyInput& input) {
   return scale_.to_bounds(torch::tanh(combined_->forward(features)));
 }
 
-LstmCritic::LstmCritic(int obs_dim, int act_dim)
-    : memory_(register_module("memory", HistoryEncoder(obs_dim, act_dim))),
-      current_(register_module("current", Mlp(obs_dim + act_dim, std::vector<int>{128}, 128, Activation::kRelu))),
-      combined_(register_module("combined", Mlp(256, std::vector<int>{128}, 1, Activation::kRelu))) {}
+LstmCritic::LstmCritic(int obs_dim, int act_dim, int width)
+    : memory_(register_module("memory", HistoryEncoder(obs_dim, act_dim, width))),
+      current_(register_module("current", Mlp(obs_dim + act_dim, std::vector<int>{width}, width, Activation::kRelu))),
+      combined_(register_module("combined", Mlp(2 * width, std::vector<int>{width}, 1, Activation::kRelu))) {}
 
 torch::Tensor LstmCritic::forward(const PolicyInput& input, const torch::Tensor& action) {
   const torch::Tensor current = torch::relu(current_->forward(torch::cat({input.observation, action}, -1)));
   return combined_->forward(torch::cat({memory_->forward(input), current}, -1)).squeeze(-1);
 }
 
-Td3Networks lstm_td3_networks(const AgentShape& shape) {
+Td3Networks lstm_td3_networks(const AgentShape& shape, int width) {
   const ActionScale scale(shape.action_low, shape.action_high);
-  return {[=] { return std::make_shared<LstmActor>(shape.obs_dim, shape.act_dim, scale); },
-          [=] { return std::make_shared<LstmCritic>(shape.obs_dim, shape.act_dim); }};
+  return {[=] { return std::make_shared<LstmActor>(shape.obs_dim, shape.act_dim, width, scale); },
+          [=] { return std::make_shared<LstmCritic>(shape.obs_dim, shape.act_dim, width); }};
 }
 
 }  // namespace core

@@ -77,6 +77,7 @@ const std::vector<Option>& options() {
       option<double>("noise_clip", kTd3, [](TrainConfig& c) -> double& { return c.td3.noise_clip; }),
       option<int>("policy_delay", kTd3, [](TrainConfig& c) -> int& { return c.td3.policy_delay; }),
       option<int>("history", {"lstm_td3"}, [](TrainConfig& c) -> int& { return c.td3.history; }),
+      option<int>("width", {"lstm_td3"}, [](TrainConfig& c) -> int& { return c.td3.width; }),
       // SAC
       option<double>("lr", kSac, [](TrainConfig& c) -> double& { return c.sac.lr; }),
       option<double>("alpha", kSac, [](TrainConfig& c) -> double& { return c.sac.alpha; }),
@@ -158,6 +159,8 @@ TrainConfig make_train_config(const YAML::Node& settings) {
     throw std::invalid_argument("n: must be >= 1, got " + std::to_string(config.ppo.n));
   if (config.algo == "lstm_td3" && config.td3.history < 1)
     throw std::invalid_argument("history: must be >= 1, got " + std::to_string(config.td3.history));
+  if (config.algo == "lstm_td3" && config.td3.width < 1)
+    throw std::invalid_argument("width: must be >= 1, got " + std::to_string(config.td3.width));
   for (const auto& stage : parse_variant(config.variant)) make_stage(stage);  // names "variant"
   parse_reward_shaping(config.reward);  // throws naming "reward"
   return config;
@@ -174,7 +177,7 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& config, const AgentShape& s
   if (config.algo == "ppo" || config.algo == "ppo_nstep") return std::make_unique<Ppo>(shape, config.ppo, config.seed);
   if (config.algo == "sac" || config.algo == "msac") return std::make_unique<Sac>(shape, config.sac, config.seed);
   if (config.algo == "lstm_td3")
-    return std::make_unique<Td3>(shape, config.td3, config.seed, lstm_td3_networks(shape));
+    return std::make_unique<Td3>(shape, config.td3, config.seed, lstm_td3_networks(shape, config.td3.width));
   return std::make_unique<Td3>(shape, config.td3, config.seed);
 }
 

@@ -1,8 +1,9 @@
 // LSTM-TD3 (Meng et al. 2021): TD3 whose actor and critics also read a history of the H
 // previous (observation, action) pairs of the current episode. Memory branch:
-// Linear(obs + act -> 128) + ReLU + one LSTM layer of 128, read at the history's true length
-// (an empty history gives zeros); current branch: 2 x 128 ReLU on the observation (the actor) or
-// the observation and action (the critic); combined: 128 ReLU, then the output (tanh for the actor).
+// Linear(obs + act -> W) + ReLU + one LSTM layer of W, read at the history's true length
+// (an empty history gives zeros); current branch: 2 x W ReLU on the observation (the actor) or
+// the observation and action (the critic); combined: W ReLU, then the output (tanh for the actor).
+// W is the paper's 128 unless the `width` option says otherwise.
 #pragma once
 
 #include "pomdp_rl/core/td3.h"
@@ -10,10 +11,10 @@
 namespace pomdp_rl {
 namespace core {
 
-// The memory branch: (B x H x obs), (B x H x act), lengths (B) -> (B x 128).
+// The memory branch: (B x H x obs), (B x H x act), lengths (B) -> (B x width).
 class HistoryEncoderImpl : public torch::nn::Module {
  public:
-  HistoryEncoderImpl(int obs_dim, int act_dim, int width = 128);
+  HistoryEncoderImpl(int obs_dim, int act_dim, int width);
   torch::Tensor forward(const PolicyInput& input);
 
  private:
@@ -24,7 +25,7 @@ TORCH_MODULE(HistoryEncoder);
 
 class LstmActor : public ActorNetwork {
  public:
-  LstmActor(int obs_dim, int act_dim, ActionScale scale);
+  LstmActor(int obs_dim, int act_dim, int width, ActionScale scale);
   torch::Tensor forward(const PolicyInput& input) override;
 
  private:
@@ -35,7 +36,7 @@ class LstmActor : public ActorNetwork {
 
 class LstmCritic : public CriticNetwork {
  public:
-  LstmCritic(int obs_dim, int act_dim);
+  LstmCritic(int obs_dim, int act_dim, int width);
   torch::Tensor forward(const PolicyInput& input, const torch::Tensor& action) override;
 
  private:
@@ -43,7 +44,7 @@ class LstmCritic : public CriticNetwork {
   Mlp current_{nullptr}, combined_{nullptr};
 };
 
-Td3Networks lstm_td3_networks(const AgentShape& shape);
+Td3Networks lstm_td3_networks(const AgentShape& shape, int width);
 
 }  // namespace core
 }  // namespace pomdp_rl

@@ -21,6 +21,7 @@ struct Td3Config {
   double noise_clip = 0.5;    // ... clipped to +-noise_clip
   int policy_delay = 2;       // actor and targets updated every policy_delay critic updates
   int history = 0;            // H previous (observation, action) pairs the networks read (LSTM-TD3)
+  int width = 128;            // LSTM-TD3: the width of every layer (the paper's 128)
 };
 
 // Builds the actor and critic networks (called for the online and the target copies).
