@@ -4,6 +4,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <exception>
+#include <iostream>
+#include <stdexcept>
+
 namespace pomdp_rl {
 namespace tools {
 
@@ -21,6 +25,21 @@ inline int parse_command_line(CLI::App& app, int argc, char** argv) {
     return kBadInput;
   }
   return -1;
+}
+
+// Runs a tool's body and turns what it throws into the package's exit codes: bad input
+// (std::invalid_argument, whose message names the field) 2, any other error 1.
+template <typename Body>
+int run_tool(Body body) {
+  try {
+    return body();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
 }
 
 }  // namespace tools

@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;
 
   core::configure_training_process();  // one thread, as in training: the same arithmetic
-  try {
+  return pomdp_rl::tools::run_tool([&] {
     const core::TrainConfig config = core::make_train_config(core::read_run_settings(folder));
     const auto env = core::make_in_process_environment(config, "eval");
     const auto agent = core::load_trained_agent(folder, config, core::agent_shape(*env));
@@ -43,11 +43,5 @@ int main(int argc, char** argv) {
     }
     std::printf("mean return %.6f over %d episodes\n", total / episodes, episodes);
     return 0;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return pomdp_rl::tools::kBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

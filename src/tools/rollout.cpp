@@ -158,7 +158,7 @@ int main(int argc, char** argv) {
 
   if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;
 
-  try {
+  return pomdp_rl::tools::run_tool([&] {
     if (options.variant != "all") {
       std::printf("%s, variant %s, %d episodes, %s policy, seed %llu\n", options.task.c_str(),
                   options.variant.c_str(), options.episodes, options.policy.c_str(),
@@ -180,11 +180,5 @@ int main(int argc, char** argv) {
                   s.mean_length, s.steps / s.seconds);
     }
     return 0;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return pomdp_rl::tools::kBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;
 
   core::configure_training_process();  // one thread per training process; run processes in parallel
-  try {
+  return pomdp_rl::tools::run_tool([&] {
     YAML::Node settings(YAML::NodeType::Map);
     if (resume && config_file.empty() && std::filesystem::exists(out + "/config.yaml")) {
       settings = core::read_run_settings(out);
@@ -72,7 +72,12 @@ int main(int argc, char** argv) {
     if (!quiet)
       std::cout << config.algo << " on " << config.task << " (" << config.variant << "), seed " << config.seed
                 << ", " << config.steps << " steps -> " << out << std::endl;
-    trainer.run(quiet ? nullptr : &std::cout);
+    try {
+      trainer.run(quiet ? nullptr : &std::cout);
+    } catch (const core::TrainingFault& e) {  // a non-finite loss: its own exit code
+      std::cerr << "training fault: " << e.what() << "\n";
+      return 3;
+    }
     if (!trainer.evaluations().empty() && !quiet) {
       double best = -1e300;
       for (const auto& e : trainer.evaluations()) best = std::max(best, e.return_mean);
@@ -80,14 +85,5 @@ int main(int argc, char** argv) {
                 << "; results in " << out << std::endl;
     }
     return 0;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return pomdp_rl::tools::kBadInput;
-  } catch (const core::TrainingFault& e) {
-    std::cerr << "training fault: " << e.what() << "\n";
-    return 3;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }
