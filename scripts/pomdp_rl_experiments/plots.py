@@ -65,9 +65,7 @@ def _plot_curves(cells, path, title, sigma):
     ax.set_ylabel("average evaluation return")
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def average_return_bars(cells, path):
@@ -88,9 +86,7 @@ def average_return_bars(cells, path):
         tasks = sorted({c.task for c in here})
         ax.set_title(f"{variant} ({len(tasks)} task{'s' if len(tasks) > 1 else ''})", fontsize=9)
     axes[0][0].set_ylabel("average return over tasks (95% CI)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
     return path
 
 
@@ -113,10 +109,14 @@ def multistep_bars(cells, path):
         _bars_with_brackets(ax, labels, means, [(vanilla, lbl) for lbl in labels[1:]])
         ax.set_title(f"{vanilla} family over {len(pomdps)} POMDPs", fontsize=9)
     axes[0][0].set_ylabel("average return over POMDPs (95% CI)")
+    _save(fig, path)
+    return path
+
+
+def _save(fig, path):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
-    return path
 
 
 def _bars_with_brackets(ax, labels, values, pairs):
