@@ -81,7 +81,8 @@ class NodeletsTest(unittest.TestCase):
             values = [math.sin(0.01 * step + i) + i + 2.5 for i in range(11)]  # never 0
             cls.inputs.append(values)
             cls.graph.send(values, cls.names, cls.kinds, step)
-        cls.graph.wait(3000)
+            if (step + 1) % 500 == 0:  # the stages queue 1000 messages: let them catch up, none dropped
+                cls.graph.wait(step + 1)
 
     def outputs(self, stage):
         return self.graph.received[stage][:3000]
