@@ -64,6 +64,7 @@ add_library(pomdp_rl_learning
   src/core/td3.cpp
   src/core/sac.cpp
   src/core/ppo.cpp
+  src/core/lstm_sequence.cpp
   src/core/lstm_td3.cpp
   src/core/train_config.cpp
   src/core/trainer.cpp

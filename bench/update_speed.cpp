@@ -81,10 +81,22 @@ int main(int argc, char** argv) {
   std::printf("single-core sgemm 64x256x256 (torch::mm, OpenBLAS): %.1f GFLOP/s\n\n", gflops);
   // TD3 gradient step: critic forward+backward for 2 critics (x3 of a forward), target actor and
   // 2 target critics forward; every 2nd step the actor forward+backward through Q1 (x3 each).
+  const auto td3_step_flops = [](double actor, double critic) {
+    return 2 * 3 * critic + (actor + 2 * critic) + 0.5 * 3 * (actor + critic);
+  };
   const double critic = mlp_flops({obs_dim + act_dim, 256, 256, 1}, batch);
   const double actor = mlp_flops({obs_dim, 256, 256, act_dim}, batch);
-  const double td3_flops = 2 * 3 * critic + (actor + 2 * critic) + 0.5 * 3 * (actor + critic);
+  const double td3_flops = td3_step_flops(actor, critic);
   const double sac_flops = 2 * 3 * critic + (actor + 2 * critic) + 3 * (actor + 2 * critic);
+  // LSTM-TD3 (width W, full histories of H steps): the memory branch's input layer and the LSTM's
+  // input and hidden products (none at the first step, whose state is zero), then the current
+  // and combined branches; the same TD3 step around them.
+  const auto lstm_td3_flops = [&](int W, int H) {
+    const double memory = mlp_flops({obs_dim + act_dim, W}, batch * H) + mlp_flops({W, 4 * W}, batch * H) +
+                          mlp_flops({W, 4 * W}, batch * (H - 1));
+    return td3_step_flops(memory + mlp_flops({obs_dim, W, W}, batch) + mlp_flops({2 * W, W, act_dim}, batch),
+                          memory + mlp_flops({obs_dim + act_dim, W, W}, batch) + mlp_flops({2 * W, W, 1}, batch));
+  };
 
   std::printf("| agent | gradient steps/s | ms per step | FLOP per step | bound (steps/s) | share of bound |\n");
   std::printf("|---|---|---|---|---|---|\n");
@@ -107,14 +119,12 @@ int main(int argc, char** argv) {
     const std::string name = algo;
     if (name == "td3") td3_per_second = per_second;
     const bool sac = name == "sac" || name == "msac";
-    if (name == "lstm_td3") {
-      std::printf("| %s | %.0f | %.3f | (LSTM, not counted) | | |\n", algo, per_second, 1000 / per_second);
-    } else {
-      const double flops = sac ? sac_flops : td3_flops;
-      const double bound = gflops * 1e9 / flops;
-      std::printf("| %s | %.0f | %.3f | %.1f M | %.0f | %.0f%% |\n", algo, per_second, 1000 / per_second,
-                  flops / 1e6, bound, 100 * per_second / bound);
-    }
+    const double flops = sac                  ? sac_flops
+                         : name == "lstm_td3" ? lstm_td3_flops(config.td3.width, config.td3.history)
+                                              : td3_flops;
+    const double bound = gflops * 1e9 / flops;
+    std::printf("| %s | %.0f | %.3f | %.1f M | %.0f | %.0f%% |\n", algo, per_second, 1000 / per_second,
+                flops / 1e6, bound, 100 * per_second / bound);
     std::fflush(stdout);
   }
   for (const char* algo : {"ppo", "ppo_nstep"}) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "pomdp_rl/core/lstm_sequence.h"
 #include "pomdp_rl/core/lstm_td3.h"
 #include "pomdp_rl/core/ppo.h"
 #include "pomdp_rl/core/sac.h"
@@ -110,6 +111,38 @@ TEST(LstmTd3, HistoriesAreReadAtTheirTrueLengthAndEmptyOnesGiveZeros) {
   const auto f = encoder->forward(history_input({{0.1f, 0.2f, 0.3f}}, 5, 1, 0.0f));
   EXPECT_TRUE(torch::allclose(e, f));
   EXPECT_FALSE(torch::allclose(a, f));
+}
+
+// lstm_last_output computes what torch::nn::LSTM computes, read at each row's length: the same
+// values and the same gradients for the input and all four parameters.
+TEST(LstmLastOutput, MatchesTorchLstmReadAtEachLengthInValueAndGradient) {
+  torch::manual_seed(3);
+  const int B = 7, H = 5, in = 6, W = 8;
+  torch::nn::LSTM lstm(torch::nn::LSTMOptions(in, W).batch_first(true));
+  const torch::Tensor length = torch::tensor({5, 3, 0, 1, 5, 2, 4}, torch::kInt64);
+  const torch::Tensor weights = torch::randn({B, W});  // a loss that weighs every output differently
+  auto gradients = [&](const torch::Tensor& out, const torch::Tensor& x) {
+    for (auto& p : lstm->parameters()) p.mutable_grad() = torch::Tensor();
+    (out * weights).sum().backward();
+    std::vector<torch::Tensor> g{x.grad()};
+    for (const auto& p : lstm->parameters()) g.push_back(p.grad());
+    return g;
+  };
+  const torch::Tensor x0 = torch::randn({B, H, in});
+  const torch::Tensor x = x0.clone().requires_grad_(true), x_ref = x0.clone().requires_grad_(true);
+  const torch::Tensor out = core::lstm_last_output(x, length, lstm);
+  const auto g = gradients(out, x);
+  const torch::Tensor all = std::get<0>(lstm->forward(x_ref));
+  const torch::Tensor index = torch::clamp(length - 1, 0).view({-1, 1, 1}).expand({-1, 1, W});
+  const torch::Tensor expected = all.gather(1, index).squeeze(1) * (length > 0).to(torch::kFloat).unsqueeze(1);
+  const auto g_ref = gradients(expected, x_ref);
+  EXPECT_TRUE(torch::allclose(out, expected, 1e-5, 1e-6));
+  EXPECT_TRUE(torch::equal(out[2], torch::zeros({W})));  // length 0
+  ASSERT_EQ(g.size(), 5u);
+  for (std::size_t i = 0; i < g.size(); ++i) EXPECT_TRUE(torch::allclose(g[i], g_ref[i], 1e-5, 1e-6)) << i;
+  // Steps past a row's length get no gradient.
+  EXPECT_TRUE(torch::equal(g[0][1].narrow(0, 3, 2), torch::zeros({2, in})));
+  EXPECT_THROW(core::lstm_last_output(x, torch::full({B}, H + 1, torch::kInt64), lstm), std::invalid_argument);
 }
 
 core::AgentShape shape() { return {3, 2, {-1.0, -2.0}, {1.0, 2.0}}; }

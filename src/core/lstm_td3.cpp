@@ -1,5 +1,7 @@
 #include "pomdp_rl/core/lstm_td3.h"
 
+#include "pomdp_rl/core/lstm_sequence.h"
+
 namespace pomdp_rl {
 namespace core {
 
@@ -9,13 +11,9 @@ HistoryEncoderImpl::HistoryEncoderImpl(int obs_dim, int act_dim, int width)
 
 torch::Tensor HistoryEncoderImpl::forward(const PolicyInput& input) {
   const torch::Tensor x = torch::relu(pre_->forward(torch::cat({input.history_observation, input.history_action}, -1)));
-  const torch::Tensor outputs = std::get<0>(lstm_->forward(x));  // (B x H x width)
-  // Histories are stored oldest first and zero-padded at the end, so the LSTM's output after
-  // the last real step is at index length - 1; padding never enters it.
-  const torch::Tensor length = input.history_length;
-  const torch::Tensor index = torch::clamp(length - 1, 0).view({-1, 1, 1}).expand({-1, 1, outputs.size(2)});
-  const torch::Tensor last = outputs.gather(1, index).squeeze(1);
-  return last * (length > 0).to(last.dtype()).unsqueeze(1);  // an empty history reads as zeros
+  // Histories are stored oldest first and zero-padded at the end: the output after the last real
+  // step, so padding never enters it, and zeros for an empty history.
+  return lstm_last_output(x, input.history_length, lstm_);
 }
 
 LstmActor::LstmActor(int obs_dim, int act_dim, int width, ActionScale scale)
