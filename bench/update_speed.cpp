@@ -48,6 +48,48 @@ double mlp_flops(const std::vector<int>& sizes, int batch) {
   return flops;
 }
 
+// Gradient steps per second of TD3 if a step did nothing but its matrix products, at their real
+// shapes and transposes (x W^T forward; dy W and dy^T x backward; no weight gradients for the
+// frozen critic in the actor update, no input gradient for data), back to back into
+// preallocated outputs: the ceiling that OpenBLAS sets for any implementation of the step.
+double td3_products_only_steps_per_second(int obs_dim, int act_dim, int hidden, int batch) {
+  struct Product {
+    torch::Tensor a, b, out;
+  };
+  std::vector<Product> products;
+  const auto forward = [&](int in, int out) {
+    products.push_back({torch::randn({batch, in}), torch::randn({out, in}).t(), torch::empty({batch, out})});
+  };
+  const auto input_grad = [&](int in, int out) {
+    products.push_back({torch::randn({batch, out}), torch::randn({out, in}), torch::empty({batch, in})});
+  };
+  const auto weight_grad = [&](int in, int out) {
+    products.push_back({torch::randn({batch, out}).t(), torch::randn({batch, in}), torch::empty({out, in})});
+  };
+  const int o = obs_dim, a = act_dim, n = hidden;
+  const auto actor = [&] { forward(o, n), forward(n, n), forward(n, a); };
+  const auto critic = [&] { forward(o + a, n), forward(n, n), forward(n, 1); };
+  actor(), critic(), critic();  // the target
+  for (int q = 0; q < 2; ++q) {  // both critics, forward and backward
+    critic();
+    input_grad(n, 1), weight_grad(n, 1), input_grad(n, n), weight_grad(n, n), weight_grad(o + a, n);
+  }
+  const std::size_t every_step = products.size();
+  actor(), critic();  // every second step: the actor through Q1
+  input_grad(n, 1), input_grad(n, n), input_grad(o + a, n);
+  input_grad(n, a), weight_grad(n, a), input_grad(n, n), weight_grad(n, n), weight_grad(o, n);
+  const auto run = [&](int steps) {
+    for (int k = 0; k < steps; ++k)
+      for (std::size_t i = 0; i < (k % 2 == 0 ? products.size() : every_step); ++i)
+        torch::mm_out(products[i].out, products[i].a, products[i].b);
+  };
+  run(200);  // warm-up
+  const int steps = 2000;
+  const auto start = std::chrono::steady_clock::now();
+  run(steps);
+  return steps / seconds_since(start);
+}
+
 // Runs the plain PyTorch script and reads its "steps_per_second" line; -1 when it fails.
 double pytorch_steps_per_second(const std::string& script, int steps) {
   const std::string command = "/usr/bin/python3 " + script + " --steps " + std::to_string(steps) + " 2>&1";
@@ -60,16 +102,45 @@ double pytorch_steps_per_second(const std::string& script, int steps) {
   return value;
 }
 
+// Gradient steps per second of a fresh off-policy agent on a filled replay buffer.
+double gradient_steps_per_second(const core::TrainConfig& config, const core::AgentShape& shape, int updates) {
+  auto agent = core::make_agent(config, shape);
+  fill(*agent, shape.obs_dim, shape.act_dim, 20000);
+  agent->update();  // warm-up
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < updates; ++i) agent->update();
+  const bool sac = config.algo == "sac" || config.algo == "msac";
+  const int steps_per_update = sac ? config.sac.loop.update_every : config.td3.loop.update_every;
+  return updates * steps_per_update / seconds_since(start);
+}
+
+core::TrainConfig bench_config(const std::string& algo) {
+  YAML::Node settings;
+  settings["algo"] = algo;
+  settings["update_after"] = 0;
+  return core::make_train_config(settings);
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int updates = 20;  // update() calls of update_every = 50 gradient steps each
+  int rounds = 3;
   std::string pytorch_script = POMDP_RL_BENCH_DIR "/td3_update_pytorch.py";
   std::vector<std::string> agents = {"td3", "mtd3", "sac", "msac", "lstm_td3", "ppo", "ppo_nstep"};
   CLI::App app{"Gradient updates per second of TD3, MTD3(5), SAC, MSAC(5), LSTM-TD3 and PPO epoch time "
                "on Hopper shapes, next to the arithmetic bound from the measured sgemm rate."};
   app.add_option("--updates", updates, "update() calls (50 gradient steps each) per agent")->capture_default_str();
   app.add_option("--agents", agents, "Agents to measure")->capture_default_str();
+  app.add_option("--rounds", rounds, "Interleaved rounds of the TD3 comparison with PyTorch")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--pytorch-script", pytorch_script, "The plain PyTorch TD3 script to compare with (empty: skip)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -100,24 +171,14 @@ int main(int argc, char** argv) {
 
   std::printf("| agent | gradient steps/s | ms per step | FLOP per step | bound (steps/s) | share of bound |\n");
   std::printf("|---|---|---|---|---|---|\n");
-  double td3_per_second = 0;
   const auto wanted = [&](const std::string& algo) {
     return std::find(agents.begin(), agents.end(), algo) != agents.end();
   };
   for (const char* algo : {"td3", "mtd3", "sac", "msac", "lstm_td3"}) {
     if (!wanted(algo)) continue;
-    YAML::Node settings;
-    settings["algo"] = algo;
-    settings["update_after"] = 0;
-    const core::TrainConfig config = core::make_train_config(settings);
-    auto agent = core::make_agent(config, shape);
-    fill(*agent, obs_dim, act_dim, 20000);
-    agent->update();  // warm-up
-    const auto start = std::chrono::steady_clock::now();
-    for (int i = 0; i < updates; ++i) agent->update();
-    const double per_second = updates * 50 / seconds_since(start);
+    const core::TrainConfig config = bench_config(algo);
+    const double per_second = gradient_steps_per_second(config, shape, updates);
     const std::string name = algo;
-    if (name == "td3") td3_per_second = per_second;
     const bool sac = name == "sac" || name == "msac";
     const double flops = sac                  ? sac_flops
                          : name == "lstm_td3" ? lstm_td3_flops(config.td3.width, config.td3.history)
@@ -143,11 +204,30 @@ int main(int argc, char** argv) {
     std::printf("| %s | epoch (4000 steps, up to 80 + 80 iterations) | %.0f ms per epoch | | | |\n", algo,
                 1000 * total / epochs);
   }
-  if (!pytorch_script.empty()) {
-    const double pytorch = pytorch_steps_per_second(pytorch_script, updates * 50);
-    std::printf("\nTD3 gradient step, same shapes, measured in this run: pomdp_rl %.0f steps/s, plain PyTorch "
-                "(CleanRL style, %s) %.0f steps/s: %.2fx\n",
-                td3_per_second, pytorch_script.c_str(), pytorch, td3_per_second / pytorch);
+  if (!pytorch_script.empty() && wanted("td3")) {
+    // Interleaved rounds, since this machine's speed drifts by several percent between runs.
+    std::printf("\nTD3 gradient step, same shapes, %d interleaved rounds: pomdp_rl, plain PyTorch (CleanRL style, "
+                "%s), and TD3's matrix products alone at their shapes with nothing else (the ceiling OpenBLAS "
+                "sets for any implementation)\n\n",
+                rounds, pytorch_script.c_str());
+    std::printf("| round | pomdp_rl (steps/s) | PyTorch (steps/s) | ratio | products alone (steps/s) | "
+                "products alone / PyTorch | pomdp_rl / products alone |\n|---|---|---|---|---|---|---|\n");
+    std::vector<double> ours, theirs, ceilings;
+    for (int r = 0; r < rounds; ++r) {
+      ours.push_back(gradient_steps_per_second(bench_config("td3"), shape, updates));
+      theirs.push_back(pytorch_steps_per_second(pytorch_script, updates * 50));
+      ceilings.push_back(td3_products_only_steps_per_second(obs_dim, act_dim, 256, batch));
+      std::printf("| %d | %.0f | %.0f | %.2fx | %.0f | %.2fx | %.0f%% |\n", r + 1, ours.back(), theirs.back(),
+                  ours.back() / theirs.back(), ceilings.back(), ceilings.back() / theirs.back(),
+                  100 * ours.back() / ceilings.back());
+      std::fflush(stdout);
+    }
+    const auto summary = [](const char* name, double a, double b, double c) {
+      std::printf("| %s | %.0f | %.0f | %.2fx | %.0f | %.2fx | %.0f%% |\n", name, a, b, a / b, c, c / b, 100 * a / c);
+    };
+    const auto best = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+    summary("median", median(ours), median(theirs), median(ceilings));
+    summary("best", best(ours), best(theirs), best(ceilings));
   }
   return 0;
 }
