@@ -70,8 +70,6 @@ add_library(pomdp_rl_learning
   src/core/trainer.cpp
 )
 target_include_directories(pomdp_rl_learning PUBLIC include)
-# Adam's one-pass loop takes square roots; without errno they vectorise.
-set_source_files_properties(src/core/flat_adam.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_link_libraries(pomdp_rl_learning PUBLIC pomdp_rl_core ${TORCH_LIBRARIES})
 
 # ---- the ROS graph: thin adapters around the core, as nodelets (and one process each) ----

@@ -33,24 +33,14 @@ void FlatAdam::regather() {
 }
 
 void FlatAdam::step() {
+  torch::NoGradGuard no_grad;
   ++step_;
-  // The constants rounded to float once, from double, as torch's scalar arguments are.
-  const float beta1 = beta1_, beta2 = beta2_, eps = eps_;
-  const float one_minus_beta1 = 1.0 - beta1_, one_minus_beta2 = 1.0 - beta2_;
-  const float sqrt_bias_correction2 = std::sqrt(1.0 - std::pow(beta2_, step_));
-  const float step_size = lr_ / (1.0 - std::pow(beta1_, step_));
-  // One pass over the buffers, in torch::optim::Adam's order of operations. (This file is built
-  // with -fno-math-errno, so that the square root vectorises.)
-  float* __restrict p = flat_.data_ptr<float>();
-  const float* __restrict g = grad_.data_ptr<float>();
-  float* __restrict m = exp_avg_.data_ptr<float>();
-  float* __restrict v = exp_avg_sq_.data_ptr<float>();
-  const long n = flat_.numel();
-  for (long i = 0; i < n; ++i) {
-    m[i] = m[i] * beta1 + one_minus_beta1 * g[i];
-    v[i] = v[i] * beta2 + one_minus_beta2 * g[i] * g[i];
-    p[i] = p[i] - step_size * (m[i] / (std::sqrt(v[i]) / sqrt_bias_correction2 + eps));
-  }
+  const double bias_correction1 = 1.0 - std::pow(beta1_, step_);
+  const double bias_correction2 = 1.0 - std::pow(beta2_, step_);
+  exp_avg_.mul_(beta1_).add_(grad_, 1.0 - beta1_);
+  exp_avg_sq_.mul_(beta2_).addcmul_(grad_, grad_, 1.0 - beta2_);
+  const torch::Tensor denom = (exp_avg_sq_.sqrt() / std::sqrt(bias_correction2)).add_(eps_);
+  flat_.addcdiv_(exp_avg_, denom, -lr_ / bias_correction1);
 }
 
 void FlatAdam::save(const std::string& path) const {
