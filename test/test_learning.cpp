@@ -1,9 +1,10 @@
 // Real learning: on InvertedPendulum (a random policy scores under 10) each algorithm reaches a
 // mean evaluation return of at least 500 within a small budget. The budgets shorten start_steps
 // and evaluate more often than the paper; every other setting is the paper's default.
-// LSTM-TD3 is the exception: at the paper's width of 128 one gradient step takes about 19 ms on
-// this machine (bench/RESULTS.md), so three minutes hold under 10k steps, and it has not learned
-// by then. Its test runs the same architecture and protocol at width 32.
+// LSTM-TD3 is the exception: at the paper's width of 128 it first passes 500 between 18k and 20k
+// steps (seed 0), and even at the arithmetic bound of this machine (86 gradient steps/s,
+// bench/RESULTS.md) those steps take longer than three minutes. Its test runs the same
+// architecture and protocol at width 32.
 #include <gtest/gtest.h>
 
 #include <filesystem>
