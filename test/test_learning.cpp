@@ -1,9 +1,9 @@
 // Real learning: on InvertedPendulum (a random policy scores under 10) each algorithm reaches a
 // mean evaluation return of at least 500 within a small budget. The budgets shorten start_steps
 // and evaluate more often than the paper; every other setting is the paper's default.
-// LSTM-TD3 is the exception: at the paper's width of 128 it first passes 500 between 18k and 20k
-// steps (seed 0), and even at the arithmetic bound of this machine (86 gradient steps/s,
-// bench/RESULTS.md) those steps take longer than three minutes. Its test runs the same
+// LSTM-TD3 is the exception: at the paper's width of 128 it first passes 500 after 14k-16k steps
+// (seeds 1 and 0), about 260 s on this machine; three minutes would need 84-97% of the update's
+// arithmetic bound (bench/RESULTS.md), where it runs at 61-75%. Its test runs the same
 // architecture and protocol at width 32.
 #include <gtest/gtest.h>
 
