@@ -12,11 +12,15 @@
 #include <string>
 #include <vector>
 
+#include "timing.h"
 #include "pomdp_rl/core/environment.h"
 
 namespace core = pomdp_rl::core;
 
 namespace {
+
+using pomdp_rl::bench::median;
+using pomdp_rl::bench::seconds_since;
 
 constexpr int kEpisodeSteps = 1000;
 
@@ -43,10 +47,6 @@ Workload make_workload(const std::string& task_name, int episodes, std::uint64_t
     w.actions.push_back(a);
   }
   return w;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 // The reference: MuJoCo alone, setting ctrl and calling mj_step frame_skip times.
@@ -91,11 +91,6 @@ double time_environment(const std::string& task_name, const std::string& variant
     for (const auto& a : w.actions) env.step(a);
   }
   return seconds_since(start);
-}
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  return values[values.size() / 2];
 }
 
 }  // namespace

@@ -10,15 +10,15 @@
 #include <memory>
 #include <string>
 
+#include "timing.h"
 #include "pomdp_rl/core/train_config.h"
 
 namespace core = pomdp_rl::core;
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
+using pomdp_rl::bench::median;
+using pomdp_rl::bench::seconds_since;
 
 void fill(core::Agent& agent, int obs_dim, int act_dim, int steps) {
   core::RandomStream rng(1);
@@ -121,12 +121,6 @@ core::TrainConfig bench_config(const std::string& algo) {
   return core::make_train_config(settings);
 }
 
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -212,22 +206,21 @@ int main(int argc, char** argv) {
                 rounds, pytorch_script.c_str());
     std::printf("| round | pomdp_rl (steps/s) | PyTorch (steps/s) | ratio | products alone (steps/s) | "
                 "products alone / PyTorch | pomdp_rl / products alone |\n|---|---|---|---|---|---|---|\n");
+    const auto row = [](const std::string& name, double ours, double pytorch, double ceiling) {
+      std::printf("| %s | %.0f | %.0f | %.2fx | %.0f | %.2fx | %.0f%% |\n", name.c_str(), ours, pytorch,
+                  ours / pytorch, ceiling, ceiling / pytorch, 100 * ours / ceiling);
+      std::fflush(stdout);
+    };
     std::vector<double> ours, theirs, ceilings;
     for (int r = 0; r < rounds; ++r) {
       ours.push_back(gradient_steps_per_second(bench_config("td3"), shape, updates));
       theirs.push_back(pytorch_steps_per_second(pytorch_script, updates * 50));
       ceilings.push_back(td3_products_only_steps_per_second(obs_dim, act_dim, 256, batch));
-      std::printf("| %d | %.0f | %.0f | %.2fx | %.0f | %.2fx | %.0f%% |\n", r + 1, ours.back(), theirs.back(),
-                  ours.back() / theirs.back(), ceilings.back(), ceilings.back() / theirs.back(),
-                  100 * ours.back() / ceilings.back());
-      std::fflush(stdout);
+      row(std::to_string(r + 1), ours.back(), theirs.back(), ceilings.back());
     }
-    const auto summary = [](const char* name, double a, double b, double c) {
-      std::printf("| %s | %.0f | %.0f | %.2fx | %.0f | %.2fx | %.0f%% |\n", name, a, b, a / b, c, c / b, 100 * a / c);
-    };
     const auto best = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
-    summary("median", median(ours), median(theirs), median(ceilings));
-    summary("best", best(ours), best(theirs), best(ceilings));
+    row("median", median(ours), median(theirs), median(ceilings));
+    row("best", best(ours), best(theirs), best(ceilings));
   }
   return 0;
 }
