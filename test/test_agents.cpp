@@ -64,6 +64,40 @@ TEST(PpoNStep, OneStepReturnsAreTdTargets) {
   expect_near(two.advantage, {1 + 0.9 + 0.81 * 0.3 - 0.5, 1.5, 0.7});
 }
 
+TEST(Ppo, PolicyMeanIsTanhSquashedIntoTheBoundsByDefaultOrLinear) {
+  const core::AgentShape shape{3, 2, {-1.0, -2.0}, {1.0, 2.0}};
+  EXPECT_EQ(core::make_train_config(YAML::Load("{algo: ppo}")).ppo.pi_output, "tanh");
+  core::PpoConfig config;
+  config.hidden = {8, 8};
+  core::Ppo squashed(shape, config, 7);
+  config.pi_output = "linear";
+  core::Ppo linear(shape, config, 7);  // same seed: the same network weights
+  // Large inputs drive the linear mean outside the bounds; tanh keeps it inside.
+  const auto obs = torch::tensor({{40.0f, -30.0f, 25.0f}, {0.1f, 0.2f, -0.3f}});
+  torch::NoGradGuard no_grad;
+  const auto raw = linear.mean_action(obs);
+  const auto mean = squashed.mean_action(obs);
+  const auto expected = torch::stack({torch::tanh(raw.select(1, 0)), 2.0 * torch::tanh(raw.select(1, 1))}, 1);
+  EXPECT_TRUE(torch::allclose(mean, expected, 1e-6, 1e-6));
+  EXPECT_LE(mean.abs().select(1, 0).max().item<float>(), 1.0f);
+  EXPECT_LE(mean.abs().select(1, 1).max().item<float>(), 2.0f);
+  // log pi at the mean: -sum(log_std) - (d / 2) log(2 pi), with log_std = -0.5 in both entries.
+  const auto at_mean = squashed.log_prob(obs, mean);
+  EXPECT_NEAR(at_mean[0].item<float>(), 1.0 - std::log(2.0 * M_PI), 1e-5);
+  // The deterministic action is the mean.
+  const std::vector<double> o = {0.1, 0.2, -0.3};
+  const auto action = squashed.act(o, core::EpisodeHistory(0), true);
+  EXPECT_NEAR(action[0], mean[1][0].item<float>(), 1e-6);
+  EXPECT_NEAR(action[1], mean[1][1].item<float>(), 1e-6);
+  config.pi_output = "relu";
+  try {
+    core::Ppo bad(shape, config, 7);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "pi_output: unknown output 'relu' (allowed: tanh, linear)");
+  }
+}
+
 TEST(SquashedGaussian, LogProbabilityMatchesTheDensityComputedDirectly) {
   // log N(u; m, s) - log(1 - tanh(u)^2), summed over two dimensions (values from the formula).
   const auto u = torch::tensor({{0.3, -1.2}}, torch::kFloat64);

@@ -59,9 +59,10 @@ TEST(Hopper, RewardIsForwardVelocityPlusHealthyMinusControlCost) {
   EXPECT_DOUBLE_EQ(r.reward_terms[2], -1e-3 * 1.5);
   EXPECT_NEAR(r.reward, sum(r.reward_terms), 1e-12);
   EXPECT_FALSE(r.terminated);
-  // Actions are clipped to [-1, 1] before they act and before the cost is taken.
+  // Actions are clipped to [-1, 1] before they act; the cost is taken on the action as sent,
+  // as Gymnasium v4 does: 1e-3 * (2^2 + 0^2 + 3^2) = 0.013.
   const auto& clipped = step_from(*task, qpos0(*task), zeros(6), {2.0, 0.0, -3.0});
-  EXPECT_DOUBLE_EQ(clipped.reward_terms[2], -1e-3 * 2.0);
+  EXPECT_DOUBLE_EQ(clipped.reward_terms[2], -0.013);
   EXPECT_DOUBLE_EQ(task->data()->ctrl[0], 1.0);
   EXPECT_DOUBLE_EQ(task->data()->ctrl[2], -1.0);
 }
@@ -113,6 +114,10 @@ TEST(HalfCheetah, NeverTerminatesAndPaysVelocityMinusControlCost) {
   EXPECT_NEAR(r.reward_terms[0], (task->data()->qpos[0] - x_before) / 0.05, 1e-12);
   EXPECT_DOUBLE_EQ(r.reward_terms[1], -0.1 * 6);
   EXPECT_NEAR(r.reward, sum(r.reward_terms), 1e-12);
+  // The cost is on the action as sent: 0.1 * 2^2 = 0.4, though the actuator sees 1.
+  const auto& outside = step_from(*task, qpos0(*task), zeros(9), {2.0, 0, 0, 0, 0, 0});
+  EXPECT_DOUBLE_EQ(outside.reward_terms[1], -0.4);
+  EXPECT_DOUBLE_EQ(task->data()->ctrl[0], 1.0);
 }
 
 TEST(Ant, ForwardVelocityUsesTheTorsoBodyAndHeightBoundsTerminate) {
@@ -129,6 +134,10 @@ TEST(Ant, ForwardVelocityUsesTheTorsoBodyAndHeightBoundsTerminate) {
   EXPECT_DOUBLE_EQ(r.reward_terms[1], 1.0);
   EXPECT_DOUBLE_EQ(r.reward_terms[2], -0.5 * 8 * 0.25);
   EXPECT_FALSE(r.terminated);
+  // The cost is on the action as sent: 0.5 * 8 * 1.5^2 = 9, though the actuators see 1.
+  const auto& outside = step_from(*task, qpos0(*task), zeros(14), std::vector<double>(8, -1.5));
+  EXPECT_DOUBLE_EQ(outside.reward_terms[2], -9.0);
+  EXPECT_DOUBLE_EQ(task->data()->ctrl[7], -1.0);
   auto high = qpos0(*task);
   high[2] = 1.2;  // z > 1.0
   EXPECT_TRUE(step_from(*task, high, zeros(14), zeros(8)).terminated);

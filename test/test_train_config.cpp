@@ -1,7 +1,10 @@
 // Training options: defaults, and bad input rejected with the option's name before anything runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "pomdp_rl/core/trainer.h"
 
@@ -100,5 +103,39 @@ TEST(Trainer, ANonFiniteLossStopsTheRunWithACheckpointFromBefore) {
   EXPECT_LT(state["step"].as<long>(), trainer.step());
   EXPECT_GE(state["step"].as<long>(), 100);
 }
+
+}  // namespace
+
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Evaluations draw from streams of their own: how many evaluation episodes a run plays does not
+// change a single training episode.
+class TrainingEpisodes : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TrainingEpisodes, DoNotDependOnEvalEpisodes) {
+  const std::string algo = GetParam();
+  std::string common = "{task: inverted_pendulum, algo: " + algo + ", steps: 2000, eval_every: 400, hidden: [16, 16]";
+  common += algo == "ppo" ? ", steps_per_epoch: 400" : ", start_steps: 200, update_after: 200, update_every: 50";
+  std::vector<std::string> episodes;
+  for (int eval_episodes : {1, 3}) {
+    const std::string out = ::testing::TempDir() + "eval_independence_" + algo + std::to_string(eval_episodes);
+    std::filesystem::remove_all(out);
+    YAML::Node settings = YAML::Load(common + "}");
+    settings["eval_episodes"] = eval_episodes;
+    core::Trainer trainer(core::make_train_config(settings), out);
+    trainer.run();
+    episodes.push_back(read_file(out + "/episodes.csv"));
+    std::filesystem::remove_all(out);
+  }
+  EXPECT_GT(std::count(episodes[0].begin(), episodes[0].end(), '\n'), 10);
+  EXPECT_EQ(episodes[0], episodes[1]);
+}
+
+INSTANTIATE_TEST_SUITE_P(Algorithms, TrainingEpisodes, ::testing::Values("td3", "sac", "ppo"));
 
 }  // namespace

@@ -195,7 +195,9 @@ const StepResult& MujocoTask::step(const std::vector<double>& action) {
     result_.terminated = true;
   } else {
     const double x_velocity = (forward_position() - x_before) / spec_.dt;
-    score(x_velocity, ctrl_, result_);
+    // Gymnasium v4 charges the control cost on the action as sent; only the physics sees it
+    // clamped to the control range.
+    score(x_velocity, action, result_);
     result_.reward = 0.0;
     for (double term : result_.reward_terms) result_.reward += term;
     write_observation(result_.observation);

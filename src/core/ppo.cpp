@@ -54,6 +54,10 @@ Ppo::Ppo(const AgentShape& shape, const PpoConfig& config, std::uint64_t seed)
   if (!(config.gamma >= 0 && config.gamma <= 1)) throw std::invalid_argument("gamma: must be in [0, 1]");
   if (config.n < 1) throw std::invalid_argument("n: must be >= 1, got " + std::to_string(config.n));
   if (config.hidden.empty()) throw std::invalid_argument("hidden: needs at least one layer");
+  if (config.pi_output != "tanh" && config.pi_output != "linear")
+    throw std::invalid_argument("pi_output: unknown output '" + config.pi_output + "' (allowed: tanh, linear)");
+  tanh_mean_ = config.pi_output == "tanh";
+  scale_ = ActionScale(shape.action_low, shape.action_high);
   seed_network_init(seed);
   mean_ = Mlp(shape.obs_dim, config.hidden, shape.act_dim, Activation::kTanh);
   value_ = Mlp(shape.obs_dim, config.hidden, 1, Activation::kTanh);
@@ -68,7 +72,7 @@ std::vector<double> Ppo::act(const std::vector<double>& observation, const Episo
   torch::NoGradGuard no_grad;
   torch::Tensor obs = torch::empty({1, shape_.obs_dim});
   std::copy(observation.begin(), observation.end(), obs.data_ptr<float>());
-  const torch::Tensor mean = mean_->forward(obs).reshape({-1}).to(torch::kFloat64).contiguous();
+  const torch::Tensor mean = mean_action(obs).reshape({-1}).to(torch::kFloat64).contiguous();
   const torch::Tensor std = torch::exp(log_std_).to(torch::kFloat64).contiguous();
   std::vector<double> action(mean.data_ptr<double>(), mean.data_ptr<double>() + shape_.act_dim);
   if (deterministic) {
@@ -89,8 +93,13 @@ void Ppo::observe(const Experience& e) {
   path_end_.push_back(e.terminated || e.truncated);
 }
 
+torch::Tensor Ppo::mean_action(const torch::Tensor& observation) {
+  const torch::Tensor out = mean_->forward(observation);
+  return tanh_mean_ ? scale_.to_bounds(torch::tanh(out)) : out;
+}
+
 torch::Tensor Ppo::log_prob(const torch::Tensor& observation, const torch::Tensor& action) {
-  const torch::Tensor z = (action - mean_->forward(observation)) * torch::exp(-log_std_);
+  const torch::Tensor z = (action - mean_action(observation)) * torch::exp(-log_std_);
   return (-0.5 * z * z - log_std_ - 0.5 * std::log(2.0 * M_PI)).sum(-1);
 }
 

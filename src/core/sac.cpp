@@ -36,9 +36,11 @@ std::vector<double> Sac::act(const std::vector<double>& observation, const Episo
                              bool deterministic) {
   torch::NoGradGuard no_grad;
   const PolicyInput input = single_input(observation, history, shape_.obs_dim, shape_.act_dim);
-  torch::Tensor eps = torch::empty({1, shape_.act_dim});
+  // Only exploring actions draw noise: evaluations leave the training stream untouched.
+  torch::Tensor eps = torch::zeros({1, shape_.act_dim});
   float* e = eps.data_ptr<float>();
-  for (int i = 0; i < shape_.act_dim; ++i) e[i] = static_cast<float>(explore_stream_.normal());
+  if (!deterministic)
+    for (int i = 0; i < shape_.act_dim; ++i) e[i] = static_cast<float>(explore_stream_.normal());
   return clip_to_bounds(to_vector(actor_->forward(input.observation, eps, deterministic).action));
 }
 

@@ -95,6 +95,7 @@ const std::vector<Option>& options() {
       option<double>("log_std_init", kPpo, [](TrainConfig& c) -> double& { return c.ppo.log_std_init; }),
       option<std::vector<int>>("hidden", kPpo, [](TrainConfig& c) -> std::vector<int>& { return c.ppo.hidden; }),
       option<int>("n", {"ppo_nstep"}, [](TrainConfig& c) -> int& { return c.ppo.n; }),
+      option<std::string>("pi_output", kPpo, [](TrainConfig& c) -> std::string& { return c.ppo.pi_output; }),
   };
   return table;
 }

@@ -216,6 +216,24 @@ EpisodeScore run_deterministic_episode(Agent& agent, EnvironmentInterface& env) 
   }
 }
 
+YAML::Node read_settings_file(const std::string& path) {
+  YAML::Node settings;
+  try {
+    settings = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument("config: cannot read " + path + ": " + e.what());
+  }
+  // A results folder's config.yaml reruns the run, if this build writes its format.
+  if (settings.IsMap() && settings["format_version"]) {
+    const std::string version = YAML::Dump(settings["format_version"]);
+    if (version != std::to_string(Trainer::kFormatVersion))
+      throw std::invalid_argument("format_version: " + path + " has version " + version + ", this build reads " +
+                                  std::to_string(Trainer::kFormatVersion));
+    settings.remove("format_version");
+  }
+  return settings;
+}
+
 YAML::Node read_run_settings(const std::string& folder) {
   const std::string path = folder + "/config.yaml";
   if (!fs::exists(path)) throw std::invalid_argument(path + ": not found (not a results folder of the train tool?)");

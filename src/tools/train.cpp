@@ -49,11 +49,7 @@ int main(int argc, char** argv) {
     if (resume && config_file.empty() && std::filesystem::exists(out + "/config.yaml")) {
       settings = core::read_run_settings(out);
     } else if (!config_file.empty()) {
-      try {
-        settings = YAML::LoadFile(config_file);
-      } catch (const YAML::Exception& e) {
-        throw std::invalid_argument("config: cannot read " + config_file + ": " + e.what());
-      }
+      settings = core::read_settings_file(config_file);
     }
     if (!task.empty()) settings["task"] = task;
     if (!variant.empty()) settings["variant"] = variant;

@@ -74,7 +74,8 @@ class MujocoTask : public Task {
   // The forward position whose change over a step is the x-velocity (v4: qpos[0]).
   virtual double forward_position() const { return data_->qpos[0]; }
   // Fills reward_terms (the reward is their sum) and terminated for a step with this
-  // x-velocity and the (clipped) action; data_ holds the (finite) state after the step.
+  // x-velocity and the action as sent (not clamped: v4 charges the control cost on it);
+  // data_ holds the (finite) state after the step.
   virtual void score(double x_velocity, const std::vector<double>& action,
                      StepResult& result) const = 0;
 

@@ -1,6 +1,8 @@
 // PPO-clip (Schulman et al. 2017) as the paper runs it (Spinning Up): full-batch epochs of
 // steps_per_epoch steps, GAE(lambda) advantages with normalisation, Monte-Carlo value targets,
-// a state-independent log-std, target-KL early stopping of the policy iterations.
+// a state-independent log-std, target-KL early stopping of the policy iterations. The policy
+// mean is squashed by tanh into the action bounds as the authors' code does
+// (pi_output_activation=nn.Tanh); pi_output "linear" leaves it unbounded.
 // PPO(R(n), R(n)) (the paper's Hypothesis 2): the n-step bootstrapped return replaces both the
 // lambda-return of the advantage and the value target; n = 1 gives one-step returns.
 // Paths cut by the epoch boundary or a truncation are bootstrapped from V of their last
@@ -32,6 +34,7 @@ struct PpoConfig {
   std::vector<int> hidden = {256, 256};  // tanh layers
   PpoReturns returns = PpoReturns::kGae;
   int n = 5;                   // the n of R(n), with PpoReturns::kNStep
+  std::string pi_output = "tanh";  // the policy mean's output: "tanh" (into the bounds) or "linear"
 };
 
 // The advantages and value targets of one epoch (exposed for tests). Inputs per step t (T):
@@ -69,11 +72,15 @@ class Ppo : public Agent {
 
   // log pi(a | o) of the Gaussian policy, (B x obs), (B x act) -> (B).
   torch::Tensor log_prob(const torch::Tensor& observation, const torch::Tensor& action);
+  // The Gaussian's mean, (B x obs) -> (B x act): tanh-squashed into the bounds or linear.
+  torch::Tensor mean_action(const torch::Tensor& observation);
 
  private:
   AgentShape shape_;
   PpoConfig config_;
-  Mlp mean_{nullptr};           // o -> mean action
+  Mlp mean_{nullptr};           // o -> mean action (before the output squashing)
+  ActionScale scale_;           // maps tanh's [-1, 1] to the bounds
+  bool tanh_mean_ = true;       // pi_output == "tanh"
   torch::Tensor log_std_;       // (act_dim) state-independent
   Mlp value_{nullptr};          // o -> V(o)
   std::unique_ptr<torch::optim::Adam> pi_optimizer_, vf_optimizer_;

@@ -56,7 +56,8 @@ class Task {
   // Starts an episode with fresh reset noise drawn from `rng`; returns the first observation.
   virtual const std::vector<double>& reset(RandomStream& rng) = 0;
 
-  // Applies `action` (act_dim finite values, clipped to the action bounds) for frame_skip
+  // Applies `action` (act_dim finite values, clipped to the action bounds for the physics; the
+  // control cost is charged on the action as sent, as Gymnasium v4 does) for frame_skip
   // physics steps. Throws std::invalid_argument on a wrong length or a non-finite value,
   // before touching the simulation. The result stays valid until the next call.
   virtual const StepResult& step(const std::vector<double>& action) = 0;

@@ -60,6 +60,10 @@ struct EpisodeScore {
 };
 EpisodeScore run_deterministic_episode(Agent& agent, EnvironmentInterface& env);
 
+// The options in a YAML file of option: value, such as config/train/*.yaml or a results
+// folder's config.yaml (whose format_version must be this build's; it is checked and dropped).
+// Throws std::invalid_argument naming "config" or "format_version".
+YAML::Node read_settings_file(const std::string& path);
 // The options of the run in a results folder, from its config.yaml (without the format
 // version); throws std::invalid_argument when the folder holds no run.
 YAML::Node read_run_settings(const std::string& folder);
@@ -91,7 +95,7 @@ class Trainer {
   long step() const { return step_; }
   Agent& agent() { return *agent_; }
 
-  static constexpr int kFormatVersion = 1;
+  static constexpr int kFormatVersion = 2;
 
  private:
   EvaluationResult evaluate();
