@@ -77,6 +77,7 @@ add_library(pomdp_rl_nodelets SHARED
   src/ros/messages.cpp
   src/ros/graph_exit.cpp
   src/ros/served_queue.cpp
+  src/ros/single_publisher.cpp
   src/ros/ros_environment.cpp
   src/ros/sim_nodelet.cpp
   src/ros/degradation_nodelet.cpp
@@ -145,7 +146,7 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${name} PRIVATE
       POMDP_RL_TEST_DATA="${POMDP_RL_TEST_DATA}" POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
   endforeach()
-  foreach(name test_replay test_agents test_train_config test_learning)
+  foreach(name test_replay test_agents test_train_config test_resume test_learning)
     catkin_add_gtest(${name} test/${name}.cpp)
     target_link_libraries(${name} pomdp_rl_learning gtest_main)
   endforeach()

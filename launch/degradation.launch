@@ -9,7 +9,7 @@
   <arg name="input_topic" default="sim/observation"/>
   <arg name="output_topic" default="agent/observation"/>
 
-  <node pkg="pomdp_rl" type="degradation_chain" name="degradation_chain" output="screen"
+  <node pkg="pomdp_rl" type="degradation_chain" name="degradation_chain" clear_params="true" output="screen"
         required="$(eval manager == '')">
     <param name="variant" value="$(arg variant)"/>
     <param name="seed" value="$(arg seed)" type="int"/>

@@ -26,7 +26,7 @@
   <arg name="spin_us" default="100" doc="microseconds a lockstep node polls for its next message before it sleeps (0: never polls)"/>
 
   <group unless="$(arg separate_processes)">
-    <node pkg="pomdp_rl" type="manager" name="$(arg manager)" required="true" output="screen">
+    <node pkg="pomdp_rl" type="manager" name="$(arg manager)" required="true" clear_params="true" output="screen">
       <param name="num_worker_threads" value="2"/>
     </node>
   </group>
@@ -51,7 +51,8 @@
 
   <arg name="agent_args" value="load pomdp_rl/Agent $(arg manager)" unless="$(arg separate_processes)"/>
   <arg name="agent_args" value="standalone pomdp_rl/Agent" if="$(arg separate_processes)"/>
-  <node pkg="nodelet" type="nodelet" name="agent" args="$(arg agent_args)" required="true" output="screen">
+  <!-- clear_params: the agent starts from this launch's parameters only, never from a previous run's on the same roscore -->
+  <node pkg="nodelet" type="nodelet" name="agent" args="$(arg agent_args)" required="true" clear_params="true" output="screen">
     <param name="mode" value="$(arg mode)"/>
     <param name="task" value="$(arg task)"/>
     <param name="variant" value="$(arg variant)"/>
@@ -73,7 +74,7 @@
   <group if="$(arg bag)">
     <arg name="logger_args" value="load pomdp_rl/BagLogger $(arg manager)" unless="$(arg separate_processes)"/>
     <arg name="logger_args" value="standalone pomdp_rl/BagLogger" if="$(arg separate_processes)"/>
-    <node pkg="nodelet" type="nodelet" name="logger" args="$(arg logger_args)" output="screen">
+    <node pkg="nodelet" type="nodelet" name="logger" args="$(arg logger_args)" clear_params="true" output="screen">
       <param name="bag" value="$(arg out)/run.bag"/>
       <param name="config" value="$(arg out)/config.yaml"/>
     </node>

@@ -13,7 +13,7 @@
 
   <arg name="sim_args" value="load pomdp_rl/Sim $(arg manager)" if="$(eval manager != '')"/>
   <arg name="sim_args" value="standalone pomdp_rl/Sim" if="$(eval manager == '')"/>
-  <node pkg="nodelet" type="nodelet" name="sim" args="$(arg sim_args)" required="true" output="screen">
+  <node pkg="nodelet" type="nodelet" name="sim" args="$(arg sim_args)" required="true" clear_params="true" output="screen">
     <param name="task" value="$(arg task)"/>
     <param name="model_path" value="$(arg model_path)"/>
     <param name="seed" value="$(arg seed)" type="int"/>

@@ -49,7 +49,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Budget{"mtd3", "{steps: 40000, start_steps: 1000, n: 3}"},
                       Budget{"sac", "{steps: 30000, start_steps: 1000}"},
                       Budget{"msac", "{steps: 30000, start_steps: 1000, n: 3}"},
-                      Budget{"ppo", "{steps: 100000}"},
+                      Budget{"ppo", "{steps: 150000}"},
                       Budget{"lstm_td3", "{steps: 40000, start_steps: 1000, width: 32}"}),
     [](const ::testing::TestParamInfo<Budget>& info) { return info.param.algo; });
 

@@ -113,13 +113,4 @@ TEST(Replay, SaveAndLoadRoundTrip) {
   EXPECT_THROW(other.load(path), std::invalid_argument);
 }
 
-TEST(Replay, EndEpisodeCutsTheNewestEpisodeWithoutATerminal) {
-  auto replay = hand_built();
-  replay.end_episode();  // C ends at C1 (a resumed run starts a new episode)
-  replay.add({{300}, {0}, 1000, {301}, false, false});
-  const auto b = replay.windows({7}, 5, 0.5);
-  EXPECT_EQ(values(b.reward), (std::vector<float>{200}));
-  EXPECT_EQ(values(b.bootstrap_discount), (std::vector<float>{0.25f}));
-}
-
 }  // namespace

@@ -28,7 +28,26 @@ expect_error "history: must be >= 1" --algo lstm_td3 --set history=0 --out "$wor
 expect_error "act_noise: does not apply to algorithm 'sac'" --algo sac --set act_noise=0.1 --out "$work/x"
 expect_error "task: unknown task" --task humanoid --out "$work/x"
 expect_error "out: no run to resume" --out "$work/nothing" --resume
+expect_error "task: unknown task 'humanoid' \(allowed: ant, half_cheetah, hopper, walker2d, inverted_pendulum\)" \
+  --task humanoid --out "$work/x"
+expect_error "variant: 'rv\+' has an empty stage \(allowed: mdp, dly, flk, rn, rsm, rv" --variant "rv+" --out "$work/x"
+expect_error "variant: 'rv\+\+rn' has an empty stage" --variant "rv++rn" --out "$work/x"
+expect_error "variant: empty \(allowed: mdp" --variant "" --out "$work/x"
+expect_error "variant: expected key=value after ':' in 'rn:'" --variant "rn:" --out "$work/x"
+printf 'variant: rn\nstages: [{stage: rv}]\n' > "$work/both.yaml"
+expect_error "variant: YAML file .* has both 'variant' and 'stages'" --variant "$work/both.yaml" --out "$work/x"
+expect_error "seed: must be an integer in \[0, 2\^64 - 1\], got '-1'" --seed=-1 --out "$work/x"
+expect_error "steps: must be an integer >= 1, got '0'" --steps 0 --out "$work/x"
+expect_error "hidden: every layer needs at least 1 unit, got \[0\]" --set "hidden=[0]" --out "$work/x"
+expect_error "pi_lr: must be > 0, got -1" --set pi_lr=-1 --out "$work/x"
+expect_error "lr: must be > 0, got 0" --algo sac --set lr=0 --out "$work/x"
+expect_error "replay_size: 100000000000 transitions need [0-9.]+ GiB, more than this machine's" \
+  --set replay_size=100000000000 --out "$work/x"
 [ -e "$work/x" ] && fail "a results folder was created for bad input"
+touch "$work/a_file"
+expect_error "out: .*/a_file is a file, not a results folder" --task inverted_pendulum --steps 10 --out "$work/a_file"
+expect_error "out: cannot create /proc/pomdp_rl_nowhere/run" --task inverted_pendulum --steps 10 \
+  --out /proc/pomdp_rl_nowhere/run
 
 # Options from a YAML file under config/, flags overriding it.
 "$train" --config "$(dirname "$0")/../config/train/inverted_pendulum_smoke.yaml" --steps 600 --set eval_every=300 \
@@ -50,7 +69,35 @@ done
 [ -f "$work/a/COMPLETE" ] || fail "a finished run is not marked COMPLETE"
 expect_error "out: .* already holds a run" "${common[@]}" --out "$work/a"
 
-# Kill a run after its second checkpoint, then resume it.
+# A results folder's config.yaml reruns its run, for every algorithm: the same files again.
+for algo in ppo ppo_nstep td3 mtd3 sac msac lstm_td3; do
+  case $algo in
+    ppo*) extra=(--set steps_per_epoch=150) ;;
+    *) extra=(--set start_steps=100 --set update_after=100) ;;
+  esac
+  "$train" --task inverted_pendulum --algo $algo --steps 300 --set eval_every=150 --set eval_episodes=1 "${extra[@]}" \
+    --quiet --out "$work/rerun_$algo" || fail "the $algo run to rerun failed"
+  "$train" --config "$work/rerun_$algo/config.yaml" --quiet --out "$work/rerun_${algo}_again" ||
+    fail "train --config RUN/config.yaml failed for $algo"
+  for f in progress.csv episodes.csv; do
+    cmp -s <(strip_wall "$work/rerun_$algo/$f") <(strip_wall "$work/rerun_${algo}_again/$f") ||
+      fail "$algo: the rerun from config.yaml wrote another $f"
+  done
+done
+sed 's/^format_version: .*/format_version: 1/' "$work/rerun_td3/config.yaml" > "$work/old_config.yaml"
+expect_error "format_version: .*old_config.yaml has version 1, this build reads" --config "$work/old_config.yaml" \
+  --out "$work/x"
+
+# A second writer on a results folder is refused while the first runs, naming its process.
+"$train" --task inverted_pendulum --algo td3 --steps 100000 --quiet --out "$work/busy" &
+busy=$!
+for _ in $(seq 200); do [ -s "$work/busy/.lock" ] && break; sleep 0.05; done
+expect_error "out: .*/busy is being written by another run \(process $busy holds its lock\)" --out "$work/busy" --resume
+kill -9 "$busy" 2>/dev/null
+wait "$busy" 2>/dev/null
+
+# Kill a run after its second checkpoint, then resume it: it writes the uninterrupted run's
+# files (a's), even with a row cut off at the end of episodes.csv by the kill.
 "$train" "${common[@]}" --out "$work/c" &
 pid=$!
 for _ in $(seq 600); do
@@ -61,6 +108,7 @@ kill -9 "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 [ -f "$work/c/COMPLETE" ] && fail "a killed run looks complete"
 expect_error "seed: the run in" --out "$work/c" --resume --seed 4
+printf '1' >> "$work/c/episodes.csv"  # the first digits of a row the kill cut off
 "$train" --out "$work/c" --resume --quiet || fail "resume failed"
 [ -f "$work/c/COMPLETE" ] || fail "the resumed run is not marked COMPLETE"
 steps=$(cut -d, -f1 "$work/c/progress.csv" | tail -n +2 | tr '\n' ' ')
@@ -68,6 +116,30 @@ steps=$(cut -d, -f1 "$work/c/progress.csv" | tail -n +2 | tr '\n' ' ')
 sort -t, -k1,1n -c <(tail -n +2 "$work/c/episodes.csv") 2>/dev/null || fail "episodes.csv is out of order"
 dupes=$(tail -n +2 "$work/c/episodes.csv" | cut -d, -f2 | sort | uniq -d | wc -l)
 [ "$dupes" -eq 0 ] || fail "episodes.csv repeats episodes after the resume"
+for f in progress.csv episodes.csv; do
+  cmp -s <(strip_wall "$work/a/$f") <(strip_wall "$work/c/$f") || fail "the resumed run's $f differs from the uninterrupted run's"
+done
+
+# SIGUSR1 or SIGTERM (Slurm's warning before a time limit, a preemption): a checkpoint at the next
+# step and exit 75; the resumed run writes the uninterrupted run's files.
+for sig in USR1 TERM; do
+  "$train" "${common[@]}" --out "$work/signalled_$sig" &
+  pid=$!
+  for _ in $(seq 600); do
+    grep -qE "^step: [1-9][0-9]{3}$" "$work/signalled_$sig/checkpoint/trainer_state.yaml" 2>/dev/null && break
+    sleep 0.05
+  done
+  kill -$sig "$pid"
+  wait "$pid"
+  status=$?
+  [ "$status" -eq 75 ] || fail "SIG$sig: exit $status, expected 75"
+  [ -f "$work/signalled_$sig/COMPLETE" ] && fail "SIG$sig: a stopped run looks complete"
+  "$train" --out "$work/signalled_$sig" --resume --quiet || fail "SIG$sig: resume failed"
+  for f in progress.csv episodes.csv; do
+    cmp -s <(strip_wall "$work/a/$f") <(strip_wall "$work/signalled_$sig/$f") ||
+      fail "SIG$sig: the resumed run's $f differs from the uninterrupted run's"
+  done
+done
 
 echo "$failures failure(s)"
 [ "$failures" -eq 0 ]

@@ -8,11 +8,13 @@ they do not is refused, naming the runs and the option.
 """
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from functools import cached_property
 from pathlib import Path
 
 from .errors import BadInput
-from .results import DONE, find_run_folders, max_average_return, read_config, read_evaluations, run_state
+from .results import (DONE, find_run_folders, max_average_return, max_training_window_return, read_config,
+                      read_evaluations, run_state)
 
 # The exploration settings of the paper's table (and the train tool's defaults); other values
 # are the exploration study's and get their own cells.
@@ -26,6 +28,15 @@ VARIANT_ORDER = ["MDP", "P-FLK", "P-RN", "P-RSM", "P-RV"]  # the paper's row ord
 TASK_ORDER = ["ant", "half_cheetah", "hopper", "walker2d", "inverted_pendulum"]
 LABEL_ORDER = ["PPO", "TD3", "SAC", "MTD3(5)", "MSAC(5)", "LSTM-TD3(5)"]  # the paper's columns
 
+# How a PPO run is scored: "eval", the maximum average return of its deterministic evaluations
+# (the paper's stated protocol, for every algorithm), or "train", the authors' code's figure: the
+# maximum over PPO's 4000-step epochs of the mean return of the stochastic training episodes.
+PPO_STATISTICS = {
+    "eval": "PPO scored like every algorithm, by its deterministic evaluations",
+    "train": "PPO scored as the authors' code logs it, by the mean return of its stochastic training "
+             "episodes in each 4000-step epoch",
+}
+
 
 @dataclass
 class RunResult:
@@ -34,9 +45,14 @@ class RunResult:
     config: dict
     steps: list  # evaluation steps
     returns: list  # eval_return_mean of each evaluation
+    ppo_statistic: str = "eval"  # see PPO_STATISTICS
 
-    @property
+    @cached_property
     def max_return(self):
+        """The run's figure: the maximum average evaluation return, or for a PPO run under the
+        "train" statistic, the maximum mean training return of its epochs."""
+        if self.ppo_statistic == "train" and str(self.config.get("algo", "")).startswith("ppo"):
+            return max_training_window_return(self.folder, int(self.config.get("steps_per_epoch", 4000)))
         return max_average_return(self)
 
 
@@ -120,10 +136,14 @@ def read_results(root, exclude=()):
     return complete, incomplete
 
 
-def build_cells(runs):
-    """Groups runs into cells; refuses seeds of one cell that differ in another option."""
+def build_cells(runs, ppo_statistic="eval"):
+    """Groups runs into cells, scoring PPO runs by ppo_statistic (see PPO_STATISTICS); refuses seeds
+    of one cell that differ in another option."""
+    if ppo_statistic not in PPO_STATISTICS:
+        raise BadInput(f"ppo-statistic: unknown statistic {ppo_statistic!r} (allowed: {', '.join(PPO_STATISTICS)})")
     cells = {}
     for run in runs:
+        run = replace(run, ppo_statistic=ppo_statistic)
         task, variant, label, algorithm, main = cell_key(run.config)
         cell = cells.setdefault((task, variant, label), Cell(task, variant, label, algorithm, main))
         for other in cell.runs:

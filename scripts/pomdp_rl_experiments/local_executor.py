@@ -11,7 +11,8 @@ from pathlib import Path
 
 from .results import last_step, max_average_return, read_evaluations
 
-EXIT_MEANINGS = {2: "bad input", 3: "training fault: a non-finite loss"}
+EXIT_MEANINGS = {2: "bad input", 3: "training fault: a non-finite loss",
+                 75: "stopped by a signal with a checkpoint; the same sweep again resumes it"}
 
 
 @dataclass

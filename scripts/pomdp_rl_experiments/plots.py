@@ -1,5 +1,5 @@
-"""The report's figures: learning curves smoothed as in the paper (a 1-D Gaussian, sigma 20
-evaluations) and bar charts of the average return over tasks with 95% confidence intervals and
+"""The report's figures: learning curves smoothed as in the paper (a 1-D Gaussian, sigma 20 of
+its 625 evaluations, scaled to the run) and bar charts of the average return over tasks with 95% confidence intervals and
 t-test brackets."""
 
 import math
@@ -18,11 +18,31 @@ from .return_table import original_of  # noqa: E402
 from .stats import mean_ci95, stars, student_t_test  # noqa: E402
 
 
-def cell_curve(cell, sigma):
-    """(steps, smoothed mean, smoothed std) over the cell's seeds, on the steps all seeds have."""
+# The paper smooths its curves of 625 evaluations (2.5M steps, one every 4000) with sigma 20
+# evaluations. By default a run's curve is smoothed at the same share of its length, so that a
+# short run's curve is not flattened into a line.
+PAPER_SIGMA, PAPER_EVALUATIONS = 20.0, 625
+
+
+def scaled_sigma(evaluations):
+    """The paper's smoothing at the scale of a run of `evaluations` evaluations."""
+    return PAPER_SIGMA * evaluations / PAPER_EVALUATIONS
+
+
+def sigma_text(sigma):
+    if sigma is None:
+        return f"{100 * PAPER_SIGMA / PAPER_EVALUATIONS:g}% of the evaluations (the paper's {PAPER_SIGMA:g} of {PAPER_EVALUATIONS})"
+    return f"{sigma:g} evaluations"
+
+
+def cell_curve(cell, sigma=None):
+    """(steps, smoothed mean, smoothed std) over the cell's seeds, on the steps all seeds have;
+    sigma in evaluations, None for the paper's share of the run (scaled_sigma)."""
     common = sorted(set.intersection(*(set(r.steps) for r in cell.runs)))
     table = np.array([[dict(zip(r.steps, r.returns))[s] for s in common] for r in cell.runs])
     mean, std = table.mean(axis=0), table.std(axis=0)
+    if sigma is None:
+        sigma = scaled_sigma(len(common))
     if sigma > 0 and len(common) > 1:
         mean = gaussian_filter1d(mean, sigma, mode="nearest")
         std = gaussian_filter1d(std, sigma, mode="nearest")
@@ -59,7 +79,8 @@ def _plot_curves(cells, path, title, sigma):
         steps, mean, std = cell_curve(cell, sigma)
         line, = ax.plot(steps, mean, label=f"{cell.label} ({len(cell.runs)} seeds)")
         ax.fill_between(steps, mean - std / 2, mean + std / 2, color=line.get_color(), alpha=0.2)
-    ax.set_title(f"{title}: mean over seeds, ±½ std, Gaussian smoothing σ={sigma:g}")
+    smoothing = sigma_text(sigma)
+    ax.set_title(f"{title}: mean over seeds, ±½ std, Gaussian smoothing σ = {smoothing}")
     ax.title.set_fontsize(9)
     ax.set_xlabel("environment steps")
     ax.set_ylabel("average evaluation return")

@@ -7,8 +7,8 @@ import statistics
 import sys
 from pathlib import Path
 
-from . import plots
-from .cells import build_cells, read_results
+from . import baselines, plots
+from .cells import PPO_STATISTICS, build_cells, is_pomdp, read_results
 from .errors import BAD_INPUT_EXIT_CODE, BadInput
 from .hypotheses import summaries, verdicts
 from .paper_table import PAPER_TABLE, load_paper_table
@@ -21,6 +21,12 @@ the paper's Table 3 (Markdown, and LaTeX in table_max_avg_return.tex), the propo
 and the hypotheses, learning curves (curves/) and bar charts (bars/) as PNG, and cells.csv.
 Each figure of ours has the paper's beside it where the paper has one. The seeds of one cell
 must share every option but the seed; a results tree where they do not is refused (exit 2).
+
+PPO is scored by --ppo-statistic: eval (default), its deterministic evaluations as every
+algorithm; or train, the authors' code's figure, the mean return of its stochastic training
+episodes in each 4000-step epoch. The table of the other statistic and the claims under both are
+written too. Each cell gets the return of a random policy on its task (the rollout tool), whether
+it learned, and each POMDP the robustness ratio (R_MDP - R_POMDP) / R_MDP of each algorithm.
 """
 
 
@@ -29,8 +35,14 @@ def parse_arguments(argv):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("results", help="results tree (e.g. runs/paper), searched for run folders")
     parser.add_argument("--out", help="report folder (default: RESULTS/report)")
-    parser.add_argument("--sigma", type=float, default=20.0,
-                        help="Gaussian smoothing of the learning curves, in evaluations (default 20, the paper's)")
+    parser.add_argument("--sigma", type=float,
+                        help="Gaussian smoothing of the learning curves, in evaluations (default: the paper's 20 "
+                             "of 625 evaluations scaled to each run's length)")
+    parser.add_argument("--ppo-statistic", choices=sorted(PPO_STATISTICS), default="eval",
+                        help="how PPO runs are scored in the main table: eval (default, the paper's protocol) "
+                             "or train (the authors' code: mean training return per 4000-step epoch)")
+    parser.add_argument("--rollout", help="the rollout tool, for the random policy's returns "
+                                          "(default: <package>/devel/lib/pomdp_rl/rollout)")
     parser.add_argument("--paper-table", default=str(PAPER_TABLE),
                         help="the paper's table of returns (default: data/paper_table3_max_avg_return.csv)")
     return parser.parse_args(argv)
@@ -40,20 +52,31 @@ def main(argv=None):
     args = parse_arguments(sys.argv[1:] if argv is None else argv)
     try:
         return write_report(Path(args.results), Path(args.out) if args.out else Path(args.results) / "report",
-                            args.sigma, args.paper_table)
+                            args.sigma, args.paper_table, args.ppo_statistic, args.rollout)
     except BadInput as e:
         print(f"error: {e}", file=sys.stderr)
         return BAD_INPUT_EXIT_CODE
 
 
-def write_report(results, out, sigma, paper_table_path):
+def write_report(results, out, sigma, paper_table_path, ppo_statistic="eval", rollout=None):
     if not results.is_dir():
         raise BadInput(f"results: {results} is not a folder")
     runs, incomplete = read_results(results, exclude=[out])
     if not runs:
         raise BadInput(f"results: no complete run under {results}"
                        + (f" ({len(incomplete)} without COMPLETE)" if incomplete else ""))
-    cells = build_cells(runs)
+    cells = build_cells(runs, ppo_statistic)
+    for c in cells:
+        c.values  # scores every run now: a statistic a run cannot give stops here, before any file
+    other_statistic = next(s for s in PPO_STATISTICS if s != ppo_statistic)
+    try:
+        other_cells = build_cells(runs, other_statistic)
+        for c in other_cells:
+            c.values
+        other_problem = None
+    except BadInput as e:
+        other_cells, other_problem = None, str(e)
+    random = baselines.random_returns({c.task for c in cells}, baselines.find_rollout(rollout))
     paper = load_paper_table(paper_table_path)
     out.mkdir(parents=True, exist_ok=True)
     print(f"report: {len(runs)} complete runs in {len(cells)} cells from {results}", flush=True)
@@ -62,11 +85,17 @@ def write_report(results, out, sigma, paper_table_path):
     table_md = markdown(columns, blocks)
     (out / "table_max_avg_return.md").write_text(table_md)
     (out / "table_max_avg_return.tex").write_text(
-        latex(columns, blocks, f"Maximum average return ({budget(cells)}); the paper's in parentheses"))
-    write_cells_csv(cells, paper, out / "cells.csv")
+        latex(columns, blocks, f"Maximum average return ({budget(cells)}; {PPO_STATISTICS[ppo_statistic]}); "
+                               "the paper's in parentheses"))
+    other_md = None
+    if other_cells is not None:
+        other_md = markdown(*build_table(other_cells, paper))
+        (out / f"table_max_avg_return_ppo_{other_statistic}.md").write_text(other_md)
+    write_cells_csv(cells, paper, out / "cells.csv", random)
 
     sections = summaries(cells, paper)
     verdict_list = verdicts(sections)
+    claims = claims_by_task(cells, other_cells, paper, ppo_statistic, other_statistic)
     figures = {"bars": [], "curves": plots.learning_curves(cells, out / "curves", sigma)}
     (out / "bars").mkdir(exist_ok=True)
     for path in (plots.average_return_bars(cells, out / "bars" / "average_return_over_tasks.png"),
@@ -74,7 +103,8 @@ def write_report(results, out, sigma, paper_table_path):
         if path:
             figures["bars"].append(path)
 
-    text = report_text(results, out, cells, incomplete, table_md, sections, verdict_list, figures, sigma)
+    text = report_text(results, out, cells, incomplete, table_md, sections, verdict_list, figures, sigma,
+                       ppo_statistic, (other_statistic, other_md, other_problem, other_cells, paper), random, claims)
     (out / "report.md").write_text(text)
     print(f"report: wrote {out / 'report.md'}, {len(figures['curves'])} learning curves, "
           f"{len(figures['bars'])} bar charts", flush=True)
@@ -94,20 +124,49 @@ def budget(cells):
             f"evaluation every {values('eval_every')} steps over {values('eval_episodes')} episodes")
 
 
-def write_cells_csv(cells, paper, path):
+def write_cells_csv(cells, paper, path, random):
     with open(path, "w", newline="") as f:
         writer = csv.writer(f)
-        writer.writerow(["task", "variant", "label", "seeds", "mean", "std", "values", "paper", "steps", "runs"])
+        writer.writerow(["task", "variant", "label", "seeds", "mean", "std", "values", "paper", "steps", "runs",
+                         "random", "learned"])
         for c in cells:
             values = c.values
             std = statistics.stdev(values) if len(values) > 1 else math.nan
             writer.writerow([c.task, c.variant, c.label, " ".join(map(str, c.seeds)), f"{c.mean:.3f}",
                              f"{std:.3f}", " ".join(f"{v:.3f}" for v in values),
                              paper.get((c.task, c.variant, c.label), ""),
-                             c.runs[0].config.get("steps"), " ".join(r.name for r in c.runs)])
+                             c.runs[0].config.get("steps"), " ".join(r.name for r in c.runs),
+                             f"{random[c.task]:.3f}", "yes" if baselines.learned(c.mean, random[c.task]) else "no"])
 
 
-def report_text(results, out, cells, incomplete, table_md, sections, verdict_list, figures, sigma):
+def robustness_ratios(cells):
+    """{(task, label): {POMDP row: (R_MDP - R_POMDP) / R_MDP}} of the table's cells; 0 means as good
+    as on the MDP, 1 nothing left of it, below 0 better than on the MDP."""
+    main = [c for c in cells if c.main]
+    mdp = {(c.task, c.label): c.mean for c in main if not is_pomdp(c.variant)}
+    ratios = {}
+    for c in main:
+        base = mdp.get((c.task, c.label))
+        if is_pomdp(c.variant) and base:
+            ratios.setdefault((c.task, c.label), {})[c.variant] = (base - c.mean) / base
+    return ratios
+
+
+def claims_by_task(cells, other_cells, paper, statistic, other_statistic):
+    """[(task, statistic, [Verdict of H1, H2(1)])], per task and per PPO statistic."""
+    claims = []
+    for task in dict.fromkeys(c.task for c in cells):
+        for name, group in ((statistic, cells), (other_statistic, other_cells)):
+            if group is None:
+                continue
+            here = [c for c in group if c.task == task]
+            claims.append((task, name, [v for v in verdicts(summaries(here, paper)) if v.hypothesis in ("H1", "H2(1)")]))
+    return claims
+
+
+def report_text(results, out, cells, incomplete, table_md, sections, verdict_list, figures, sigma,
+                ppo_statistic, other, random, claims):
+    other_statistic, other_md, other_problem, other_cells, paper = other
     lines = [f"# Results of {results}", "",
              f"Budget: {budget(cells)}; {sum(len(c.runs) for c in cells)} complete runs in {len(cells)} cells. "
              "The paper's figures (in parentheses and in the paper columns) are from 2.5M steps and 3 seeds, "
@@ -122,7 +181,51 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
               "algorithm (TD3, SAC, PPO) against the column's variant of it; MDP vs: the column's algorithm "
               "on the MDP against this POMDP. Bold: the row's best return, or a test with p < 0.05. ✓/✗: "
               "better/worse than PPO; ★: better on this POMDP than on the MDP. LaTeX: "
-              "table_max_avg_return.tex; every cell, with its seeds' values: cells.csv.", "", table_md]
+              "table_max_avg_return.tex; every cell, with its seeds' values: cells.csv.", "",
+              f"Statistic: {PPO_STATISTICS[ppo_statistic]} (--ppo-statistic {ppo_statistic}); every other "
+              "algorithm by its deterministic evaluations.", "", table_md]
+    lines += [f"### The same table with {PPO_STATISTICS[other_statistic]}", ""]
+    if other_md is not None:
+        lines += [f"(--ppo-statistic {other_statistic}; table_max_avg_return_ppo_{other_statistic}.md)", "",
+                  other_md]
+    else:
+        lines += [f"Not available for these runs: {other_problem}", ""]
+
+    lines += ["## Random policy and learning", "",
+              "Random: the mean return of 20 episodes of a uniformly random policy on the task (rollout tool, seed "
+              "0); it ignores what it observes, so it is the task's whatever the variant. Learned: the cell's "
+              "figure is at least max(2 |random|, 100) above it.", "",
+              "| task | random | cells learned | cells that did not learn |", "|---|---:|---:|---|"]
+    main = [c for c in cells if c.main]
+    for task in dict.fromkeys(c.task for c in main):
+        here = [c for c in main if c.task == task]
+        failed = [f"{c.variant} {c.label} ({c.mean:.1f})" for c in here if not baselines.learned(c.mean, random[task])]
+        lines.append(f"| {task} | {random[task]:.1f} | {len(here) - len(failed)}/{len(here)} | "
+                     f"{', '.join(failed) or '–'} |")
+    lines.append("")
+
+    ratios = robustness_ratios(cells)
+    if ratios:
+        pomdps = sorted({v for r in ratios.values() for v in r})
+        lines += ["## Robustness ratio", "",
+                  "(R_MDP - R_POMDP) / R_MDP of each algorithm on each task, with the figures of the main table: "
+                  "0 keeps all of the MDP's return, 1 loses it all, below 0 does better than on the MDP.", "",
+                  "| task | algorithm | " + " | ".join(pomdps) + " |", "|---|---|" + "---:|" * len(pomdps)]
+        for (task, label), row in ratios.items():
+            lines.append(f"| {task} | {label} | " + " | ".join(f"{row[v]:.2f}" if v in row else "–" for v in pomdps)
+                         + " |")
+        lines.append("")
+
+    if claims:
+        lines += ["## The paper's claims per task, at this budget", "",
+                  "H1 and H2(1) with the rules of the Hypotheses section, on one task's cells at a time, under each "
+                  "PPO statistic (H2(1) does not involve PPO, so it reads the same under both).", "",
+                  "| task | PPO statistic | H1 (inversion) | H2(1) (multi-step gain) | evidence |", "|---|---|---|---|---|"]
+        for task, statistic, found in claims:
+            by = {v.hypothesis: v for v in found}
+            lines.append(f"| {task} | {statistic} | {by['H1'].text} | {by['H2(1)'].text} | "
+                         f"{by['H1'].evidence}; {by['H2(1)'].evidence} |")
+        lines.append("")
 
     lines += ["## Proportion summaries", "",
               "A < B: on how many of the conditions B's mean is above A's, and the two-sided Student t-test "
@@ -138,6 +241,9 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
     lines += ["## Hypotheses", "", "| hypothesis | claim | ours | paper | evidence |", "|---|---|---|---|---|"]
     for v in verdict_list:
         lines.append(f"| {v.hypothesis} | {v.claim} | {v.text} | {v.paper} | {v.evidence} |")
+    if other_cells is not None:
+        h1 = next(v for v in verdicts(summaries(other_cells, paper)) if v.hypothesis == "H1")
+        lines += ["", f"With {PPO_STATISTICS[other_statistic]}: H1 {h1.text} ({h1.evidence})."]
     lines += ["", "Rules: docs/experiments.md (Report).", ""]
 
     lines += ["## Average return", ""]
@@ -146,8 +252,8 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
     lines += ["Error bars: 95% confidence intervals over the tasks (or POMDPs); brackets: two-sided Student "
               "t-tests, ns p > 0.05, * p <= 0.05, ** <= 0.01, *** <= 0.001, **** <= 0.0001.", ""]
     lines += ["## Learning curves", "",
-              f"Mean over seeds of the average evaluation return, smoothed by a 1-D Gaussian of sigma {sigma:g} "
-              "evaluations; the band is ±½ standard deviation.", ""]
+              "Mean over seeds of the average evaluation return, smoothed by a 1-D Gaussian of sigma "
+              f"{plots.sigma_text(sigma)}; the band is ±½ standard deviation.", ""]
     for path in figures["curves"]:
         lines += [f"![{path.stem}]({path.relative_to(out)})", ""]
     return "\n".join(lines)

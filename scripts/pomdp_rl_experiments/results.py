@@ -1,6 +1,7 @@
 """Results folders of the train tool (docs/training.md): config.yaml, progress.csv, COMPLETE."""
 
 import csv
+import fcntl
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,6 +21,22 @@ def run_state(folder):
     if (folder / "config.yaml").is_file():
         return PARTIAL
     return NEW
+
+
+def lock_holder(folder):
+    """The PID (text) of the process that holds a run folder's lock (the train tool's flock on
+    .lock while it writes there), or None when no process holds it."""
+    path = Path(folder) / ".lock"
+    try:
+        with open(path, "r+") as f:
+            try:
+                fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                return f.read().strip() or "unknown"
+            fcntl.flock(f, fcntl.LOCK_UN)
+    except FileNotFoundError:
+        pass
+    return None
 
 
 def read_config(folder):
@@ -58,6 +75,30 @@ def max_average_return(evaluations):
     if not finite:
         return math.nan
     return max(finite)
+
+
+def max_training_window_return(folder, window):
+    """The authors' PPO statistic: the maximum over window-step spans of training (PPO's epochs)
+    of the mean return of the training episodes that ended in the span (episodes.csv). An episode
+    ending at step k * window belongs to span k, as progress.csv's train_return_mean counts it.
+    Raises BadInput when a span up to the run's last whole one has no episode to average."""
+    path = Path(folder) / "episodes.csv"
+    spans = {}
+    try:
+        with open(path, newline="") as f:
+            for row in csv.DictReader(f):
+                spans.setdefault((int(row["end_step"]) - 1) // window, []).append(float(row["return"]))
+    except (OSError, KeyError, ValueError) as e:
+        raise BadInput(f"{path}: cannot read the training episodes ({e})")
+    last = last_step(folder)
+    for k in range(last // window):
+        if k not in spans:
+            raise BadInput(f"{path}: no training episode ended in steps {k * window}-{(k + 1) * window}, so the "
+                           "authors' PPO statistic (the mean training return of every "
+                           f"{window}-step window) is not defined for this run; report it with --ppo-statistic eval")
+    if not spans:
+        raise BadInput(f"{path}: no training episode, so the authors' PPO statistic is not defined for this run")
+    return max(sum(v) / len(v) for v in spans.values())
 
 
 def last_step(folder):

@@ -3,6 +3,11 @@
 Every task runs the same train command; when the run's folder already holds a config.yaml (the
 task was preempted and requeued, or an earlier submission was cancelled) it adds --resume and
 continues from the last checkpoint. A finished run (COMPLETE) exits at once.
+
+Preemption and time limits: the script asks Slurm for SIGUSR1 five minutes before the time
+limit (--signal=B:USR1@300) and passes it, or a SIGTERM of a preemption, to the train process,
+which checkpoints at its next step and exits with STOPPED_BY_SIGNAL; the task then requeues
+itself, and its next start resumes the run where it stopped: no step is lost or taken twice.
 """
 
 import shlex
@@ -13,6 +18,8 @@ from pathlib import Path
 
 from .errors import BadInput
 from .results import DONE, run_state
+
+STOPPED_BY_SIGNAL = 75  # the train tool's exit code after a signal: checkpoint written
 
 
 def check_slurm():
@@ -35,6 +42,7 @@ def write_array_script(path, jobs, train, experiment_name, max_running=None, sba
         f"#SBATCH --job-name=pomdp_rl_{experiment_name}",
         f"#SBATCH --array={array}",
         "#SBATCH --requeue",
+        "#SBATCH --signal=B:USR1@300",  # to the script, which passes it on to train
         "#SBATCH --ntasks=1",
         "#SBATCH --cpus-per-task=1",
         f"#SBATCH --output={log}",
@@ -55,7 +63,19 @@ def write_array_script(path, jobs, train, experiment_name, max_running=None, sba
         "resume=()",
         '# a requeued task finds the config.yaml of its first start: continue from its last checkpoint',
         'if [ -f "$folder/config.yaml" ]; then resume=(--resume); fi',
-        f'exec {shlex.quote(train)} "${{arguments[@]}}" --out "$folder" "${{resume[@]}}"',
+        f'{shlex.quote(train)} "${{arguments[@]}}" --out "$folder" "${{resume[@]}}" &',
+        "child=$!",
+        "# Slurm's warning before the time limit (USR1) and a preemption (TERM) go to train, which",
+        "# checkpoints and exits; wait returns early on a trapped signal, so wait until train is gone.",
+        "trap 'kill -USR1 $child 2>/dev/null' USR1",
+        "trap 'kill -TERM $child 2>/dev/null' TERM",
+        "set +e",
+        'while :; do wait "$child"; code=$?; kill -0 "$child" 2>/dev/null || break; done',
+        f'if [ "$code" -eq {STOPPED_BY_SIGNAL} ]; then',
+        '  echo "stopped by a signal with a checkpoint: requeueing"',
+        '  scontrol requeue "${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}"',
+        "fi",
+        'exit "$code"',
     ]
     path.write_text("\n".join(lines) + "\n")
     path.chmod(0o755)

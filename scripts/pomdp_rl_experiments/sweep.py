@@ -9,7 +9,7 @@ from . import local_executor, slurm_executor
 from .errors import BadInput, exit_code_of
 from .experiment import load_experiment
 from .local_executor import Job
-from .results import DONE, NEW, PARTIAL, read_config, run_state
+from .results import DONE, NEW, PARTIAL, lock_holder, read_config, run_state
 from .train_tool import (algorithm_defaults, check_options, config_differences, expected_config,
                          find_train, train_command)
 
@@ -96,9 +96,14 @@ def run_experiment(experiment, out, train, jobs=None, executor="local", dry_run=
         f"{' or '.join(str(s) for s in steps)} steps, results in {out}: {count[DONE]} done, "
         f"{count[PARTIAL]} to resume, {count[NEW]} to start")
 
+    locked = {run.name: lock_holder(out / run.name) for run in runs if states[run.name] == PARTIAL}
+    for name, holder in locked.items():
+        if holder:
+            say(f"skipping {name}: another process ({holder}) is writing its folder; the same sweep again "
+                "picks it up once that process has ended")
     to_run = [Job(run.name, train_command(train, run, out / run.name, resume=states[run.name] == PARTIAL),
                   out / run.name, run.options["steps"], resume=states[run.name] == PARTIAL)
-              for run in runs if states[run.name] != DONE]
+              for run in runs if states[run.name] != DONE and not locked.get(run.name)]
     if dry_run:
         for run in runs:
             label = {DONE: "done", PARTIAL: "resume", NEW: "new"}[states[run.name]]
@@ -107,7 +112,8 @@ def run_experiment(experiment, out, train, jobs=None, executor="local", dry_run=
         say("dry run: nothing was started")
         return 0
     if not to_run:
-        say("every run is complete")
+        say("nothing to run here: the other runs are being written elsewhere" if any(locked.values())
+            else "every run is complete")
         return 0
     if executor == "slurm":
         return run_on_slurm(experiment, to_run, train, out, jobs, wait, sbatch_args, status_every)

@@ -91,6 +91,18 @@ std::string Delay::spec() const { return "dly:k=" + std::to_string(k_); }
 
 void Delay::begin_episode() { count_ = 0; }
 
+void Delay::save_episode(StateWriter& out) const {
+  out.put(count_);
+  out.put<std::uint64_t>(ring_.size());
+  for (const auto& entry : ring_) out.put_vector(entry);
+}
+
+void Delay::load_episode(StateReader& in) {
+  count_ = in.get<long>();
+  ring_.resize(in.get<std::uint64_t>());
+  for (auto& entry : ring_) entry = in.get_vector<double>();
+}
+
 // Output t is input max(t - k, 0). Slot (t + 1) % (k + 1) holds input t - k, or, while t < k,
 // the episode's first input, written to every slot at t = 0.
 void Delay::apply(const std::vector<double>& in, std::vector<double>& out) {

@@ -56,19 +56,33 @@ double parse_number(const std::string& field, const std::string& text) {
   return value;
 }
 
+// The pieces of `text` between separators, empty ones included ("a+" gives "a" and "").
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> pieces(1);
+  for (char c : text) {
+    if (c == separator) pieces.emplace_back();
+    else pieces.back() += c;
+  }
+  return pieces;
+}
+
 std::vector<StageSpec> parse_spec_string(const std::string& spec) {
   std::vector<StageSpec> stages;
-  if (spec == "mdp" || spec.empty()) return stages;
-  std::stringstream parts(spec);
-  std::string part;
-  while (std::getline(parts, part, '+')) {
+  if (spec == "mdp") return stages;
+  if (spec.empty())
+    throw std::invalid_argument("variant: empty (allowed: " + join_keys(stage_parameters()) +
+                                ", stages joined by '+')");
+  for (const std::string& part : split(spec, '+')) {
+    if (part.empty())
+      throw std::invalid_argument("variant: '" + spec + "' has an empty stage (allowed: " +
+                                  join_keys(stage_parameters()) + ", joined by '+')");
     StageSpec stage;
     const auto colon = part.find(':');
     stage.name = part.substr(0, colon);
     if (colon != std::string::npos) {
-      std::stringstream params(part.substr(colon + 1));
-      std::string param;
-      while (std::getline(params, param, ',')) {
+      if (colon + 1 == part.size())
+        throw std::invalid_argument("variant: expected key=value after ':' in '" + part + "'");
+      for (const std::string& param : split(part.substr(colon + 1), ',')) {
         const auto eq = param.find('=');
         if (eq == std::string::npos)
           throw std::invalid_argument("variant: expected key=value in '" + part + "', got '" +
@@ -103,6 +117,9 @@ std::vector<StageSpec> parse_variant(const std::string& spec) {
     } catch (const YAML::Exception& e) {
       throw std::invalid_argument("variant: cannot read YAML file '" + spec + "': " + e.what());
     }
+    if (root["variant"] && root["stages"])
+      throw std::invalid_argument("variant: YAML file '" + spec +
+                                  "' has both 'variant' and 'stages'; give one of them");
     if (root["variant"]) return parse_variant_yaml(root["variant"]);
     if (root["stages"]) return parse_variant_yaml(root["stages"]);
     throw std::invalid_argument("variant: YAML file '" + spec +

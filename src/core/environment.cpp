@@ -41,25 +41,52 @@ const Transition& Environment::step(const std::vector<double>& action) {
   return last_;
 }
 
-std::string Environment::random_state() const {
-  std::string state = reset_stream_.save_state() + "\n";
-  for (std::size_t i = 0; i < chain_.size(); ++i)
-    state += chain_.stage(i).random_stream().save_state() + "\n";
-  return state + std::to_string(episodes_started_) + "\n";
+std::string Environment::save_state() const {
+  StateWriter out;
+  out.put_string(reset_stream_.save_state());
+  out.put<std::uint64_t>(chain_.size());
+  for (std::size_t i = 0; i < chain_.size(); ++i) {
+    out.put_string(chain_.stage(i).random_stream().save_state());
+    chain_.stage(i).save_episode(out);
+  }
+  out.put(episodes_started_);
+  task_->save_state(out);
+  accumulator_.save_episode(out);
+  out.put_vector(last_.observation);
+  out.put_vector(last_.true_observation);
+  out.put(last_.reward);
+  out.put(last_.original_reward);
+  out.put_vector(last_.reward_terms);
+  out.put(last_.terminated);
+  out.put(last_.truncated);
+  out.put(last_.unstable);
+  out.put(last_.episode);
+  out.put(last_.step);
+  return out.bytes();
 }
 
-void Environment::load_random_state(const std::string& state) {
-  std::istringstream in(state);
-  std::string line;
-  std::getline(in, line);
-  reset_stream_.load_state(line);
+void Environment::load_state(const std::string& state) {
+  StateReader in(state, "the environment's state");
+  reset_stream_.load_state(in.get_string());
+  if (in.get<std::uint64_t>() != chain_.size()) in.fail("of another variant");
   for (std::size_t i = 0; i < chain_.size(); ++i) {
-    std::getline(in, line);
-    chain_.stage(i).random_stream().load_state(line);
+    chain_.stage(i).random_stream().load_state(in.get_string());
+    chain_.stage(i).load_episode(in);
   }
-  std::getline(in, line);
-  if (!in) throw std::invalid_argument("environment state: malformed text");
-  episodes_started_ = std::stoi(line);
+  episodes_started_ = in.get<int>();
+  task_->load_state(in);
+  accumulator_.load_episode(in);
+  last_.observation = in.get_vector<double>();
+  last_.true_observation = in.get_vector<double>();
+  last_.reward = in.get<double>();
+  last_.original_reward = in.get<double>();
+  last_.reward_terms = in.get_vector<double>();
+  last_.terminated = in.get<bool>();
+  last_.truncated = in.get<bool>();
+  last_.unstable = in.get<bool>();
+  last_.episode = in.get<int>();
+  last_.step = in.get<int>();
+  in.expect_end();
 }
 
 }  // namespace core

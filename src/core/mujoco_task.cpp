@@ -162,6 +162,29 @@ void MujocoTask::set_state(const std::vector<double>& qpos, const std::vector<do
   mj_forward(model_.get(), data_.get());
 }
 
+void MujocoTask::save_state(StateWriter& out) const {
+  out.put(data_->nbuffer);
+  out.put_bytes(data_->buffer, data_->nbuffer);
+  out.put(data_->time);
+  out.put(data_->ne);
+  out.put(data_->nf);
+  out.put(data_->nefc);
+  out.put(data_->ncon);
+  out.put(episode_step_);
+}
+
+void MujocoTask::load_state(StateReader& in) {
+  // Every array of mjData lives in its one buffer; its size tells a model of another shape.
+  if (in.get<int>() != data_->nbuffer) in.fail("of another " + spec_.name + " model");
+  in.get_bytes(data_->buffer, data_->nbuffer);
+  data_->time = in.get<mjtNum>();
+  data_->ne = in.get<int>();
+  data_->nf = in.get<int>();
+  data_->nefc = in.get<int>();
+  data_->ncon = in.get<int>();
+  episode_step_ = in.get<int>();
+}
+
 const std::vector<double>& MujocoTask::observation() {
   write_observation(result_.observation);
   return result_.observation;

@@ -55,10 +55,6 @@ void ReplayBuffer::add(const Experience& e) {
   size_ = std::min(size_ + 1, capacity_);
 }
 
-void ReplayBuffer::end_episode() {
-  if (size_ > 0) episode_end_[(next_ + capacity_ - 1) % capacity_] = 1;
-}
-
 std::size_t ReplayBuffer::slot(std::size_t age) const {
   const std::size_t oldest = size_ < capacity_ ? 0 : next_;
   return (oldest + age) % capacity_;

@@ -49,6 +49,20 @@ void RewardAccumulator::begin_episode() {
   sum_ = 0.0;
 }
 
+void RewardAccumulator::save_episode(StateWriter& out) const {
+  out.put_vector(window_);
+  out.put(count_);
+  out.put(sum_);
+}
+
+void RewardAccumulator::load_episode(StateReader& in) {
+  std::vector<double> window = in.get_vector<double>();
+  if (window.size() != window_.size()) in.fail("of another reward window");
+  window_ = std::move(window);
+  count_ = in.get<int>();
+  sum_ = in.get<double>();
+}
+
 double RewardAccumulator::push(double reward) {
   if (shaping_.mode == RewardMode::kOriginal) return reward;
   const int n = shaping_.n;

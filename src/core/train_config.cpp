@@ -1,6 +1,9 @@
 #include "pomdp_rl/core/train_config.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <functional>
 #include <set>
 #include <stdexcept>
@@ -22,6 +25,7 @@ const std::set<std::string> kPpo = {"ppo", "ppo_nstep"};
 
 // The off-policy loop settings of the config's algorithm.
 OffPolicyConfig& loop_of(TrainConfig& c) { return kSac.count(c.algo) ? c.sac.loop : c.td3.loop; }
+const OffPolicyConfig& loop_of(const TrainConfig& c) { return kSac.count(c.algo) ? c.sac.loop : c.td3.loop; }
 
 struct Option {
   std::string name;
@@ -150,7 +154,32 @@ TrainConfig make_train_config(const YAML::Node& settings) {
   }
 
   if (std::find(task_names().begin(), task_names().end(), config.task) == task_names().end())
-    throw std::invalid_argument("task: unknown task '" + config.task + "'");
+    throw std::invalid_argument("task: unknown task '" + config.task + "' (allowed: " + join(task_names()) + ")");
+  const auto positive = [](const std::string& name, double value) {
+    if (!(value > 0)) throw std::invalid_argument(name + ": must be > 0, got " + YAML::Dump(YAML::Node(value)));
+  };
+  const auto layers = [](const std::vector<int>& hidden) {
+    std::string sizes;
+    for (int units : hidden) sizes += (sizes.empty() ? "" : ", ") + std::to_string(units);
+    for (int units : hidden)
+      if (units < 1) throw std::invalid_argument("hidden: every layer needs at least 1 unit, got [" + sizes + "]");
+  };
+  if (kTd3.count(config.algo)) {
+    positive("pi_lr", config.td3.pi_lr);
+    positive("q_lr", config.td3.q_lr);
+    layers(config.td3.loop.hidden);
+  } else if (kSac.count(config.algo)) {
+    positive("lr", config.sac.lr);
+    layers(config.sac.loop.hidden);
+  } else {
+    positive("pi_lr", config.ppo.pi_lr);
+    positive("vf_lr", config.ppo.vf_lr);
+    layers(config.ppo.hidden);
+    if (config.ppo.pi_output != "tanh" && config.ppo.pi_output != "linear")
+      throw std::invalid_argument("pi_output: unknown output '" + config.ppo.pi_output + "' (allowed: tanh, linear)");
+  }
+  if (kOffPolicy.count(config.algo) && loop_of(config).replay_size < 1)
+    throw std::invalid_argument("replay_size: must be >= 1");
   if (config.steps < 1) throw std::invalid_argument("steps: must be >= 1");
   if (config.eval_every < 1) throw std::invalid_argument("eval_every: must be >= 1");
   if (config.eval_episodes < 1) throw std::invalid_argument("eval_episodes: must be >= 1");
@@ -174,7 +203,26 @@ YAML::Node to_yaml(const TrainConfig& config) {
   return node;
 }
 
+namespace {
+
+// Refuses a replay this machine cannot hold, before allocating it.
+void check_replay_fits(const TrainConfig& config, const AgentShape& shape) {
+  if (!kOffPolicy.count(config.algo)) return;
+  const double bytes_per_transition = 4.0 * (2 * shape.obs_dim + shape.act_dim + 1) + 2 + 8;
+  const double needed = bytes_per_transition * static_cast<double>(loop_of(config).replay_size);
+  const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  if (memory > 0 && needed > memory) {
+    char text[256];
+    std::snprintf(text, sizeof(text), "replay_size: %zu transitions need %.1f GiB, more than this machine's %.1f GiB",
+                  loop_of(config).replay_size, needed / (1 << 30), memory / (1 << 30));
+    throw std::invalid_argument(text);
+  }
+}
+
+}  // namespace
+
 std::unique_ptr<Agent> make_agent(const TrainConfig& config, const AgentShape& shape) {
+  check_replay_fits(config, shape);
   if (config.algo == "ppo" || config.algo == "ppo_nstep") return std::make_unique<Ppo>(shape, config.ppo, config.seed);
   if (config.algo == "sac" || config.algo == "msac") return std::make_unique<Sac>(shape, config.sac, config.seed);
   if (config.algo == "lstm_td3")

@@ -1,10 +1,20 @@
 #include "pomdp_rl/core/trainer.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <iterator>
 #include <sstream>
+
+#include "pomdp_rl/core/state_io.h"
 
 namespace pomdp_rl {
 namespace core {
@@ -28,16 +38,24 @@ YAML::Node config_file_node(const TrainConfig& config) {
   return node;
 }
 
-// Keeps the header and the rows whose first column (a step) is at most `step`.
+// Keeps the header and the whole rows whose first column (a step) is at most `step`. A row cut
+// off by a kill (no newline, or fewer columns than the header) goes, whatever its first field.
 void truncate_csv(const std::string& path, long step) {
   std::ifstream in(path);
-  std::string line, kept;
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (header || std::stol(line.substr(0, line.find(','))) <= step) kept += line + "\n";
-    header = false;
-  }
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   in.close();
+  std::string kept;
+  long columns = -1;
+  for (std::size_t begin = 0, end; (end = text.find('\n', begin)) != std::string::npos; begin = end + 1) {
+    const std::string line = text.substr(begin, end - begin);
+    const long fields = std::count(line.begin(), line.end(), ',') + 1;
+    if (columns < 0) {
+      columns = fields;
+      kept += line + "\n";
+      continue;
+    }
+    if (fields == columns && std::stol(line.substr(0, line.find(','))) <= step) kept += line + "\n";
+  }
   save_text(kept, path);
 }
 
@@ -60,6 +78,31 @@ std::unique_ptr<EnvironmentInterface> make_in_process_environment(const TrainCon
   return std::make_unique<Environment>(environment_config(config, role));
 }
 
+FolderLock::FolderLock(const std::string& folder) {
+  const std::string path = folder + "/.lock";
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::invalid_argument("out: cannot write in " + folder + ": " + std::strerror(errno));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    char holder[32] = "";
+    const ssize_t n = ::pread(fd_, holder, sizeof(holder) - 1, 0);
+    holder[std::max<ssize_t>(n, 0)] = '\0';
+    ::close(fd_);
+    fd_ = -1;
+    std::string pid(holder);
+    pid.erase(pid.find_last_not_of(" \n") + 1);
+    throw std::invalid_argument("out: " + folder + " is being written by another run (process " +
+                                (pid.empty() ? std::string("unknown") : pid) +
+                                " holds its lock); wait for it to end or use another folder");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size()))
+    throw std::invalid_argument("out: cannot write in " + folder + ": " + std::strerror(errno));
+}
+
+FolderLock::~FolderLock() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
 Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume,
                  const EnvironmentFactory& environments)
     : config_(config),
@@ -70,10 +113,13 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume,
       random_action_stream_(RandomStream::derived(config.seed, "train/random_actions")),
       history_(agent_->history_length()) {
   if (out.empty()) throw std::invalid_argument("out: a results folder is required");
+  if (fs::exists(out) && !fs::is_directory(out))
+    throw std::invalid_argument("out: " + out + " is a file, not a results folder");
   const std::string config_path = out + "/config.yaml";
   const std::string wanted = YAML::Dump(config_file_node(config));
   if (resume) {
     if (!fs::exists(config_path)) throw std::invalid_argument("out: no run to resume in " + out);
+    lock_ = std::make_unique<FolderLock>(out);
     const YAML::Node existing = YAML::LoadFile(config_path);
     const YAML::Node mine = config_file_node(config);
     for (const auto& kv : mine) {
@@ -88,9 +134,16 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume,
     progress_csv_.open(out + "/progress.csv", std::ios::app);
     episodes_csv_.open(out + "/episodes.csv", std::ios::app);
   } else {
-    if (fs::exists(config_path))
-      throw std::invalid_argument("out: " + out + " already holds a run; use --resume or another folder");
-    fs::create_directories(out);
+    const auto holds_a_run = [&] {
+      if (fs::exists(config_path))
+        throw std::invalid_argument("out: " + out + " already holds a run; use --resume or another folder");
+    };
+    holds_a_run();
+    std::error_code error;
+    fs::create_directories(out, error);
+    if (error) throw std::invalid_argument("out: cannot create " + out + ": " + error.message());
+    lock_ = std::make_unique<FolderLock>(out);
+    holds_a_run();  // a run that started here while this one was being set up
     save_text(wanted, config_path);
     progress_csv_.open(out + "/progress.csv", std::ios::trunc);
     progress_csv_ << "step,eval_return_mean,eval_return_std,eval_length_mean,train_return_mean,train_episodes";
@@ -174,6 +227,12 @@ void Trainer::run(std::ostream* progress, const std::function<bool(const Evaluat
       write_checkpoint();
       if (listener_.on_evaluation) listener_.on_evaluation(r, last_metrics_);
       if (stop_when && stop_when(r)) break;
+    }
+    if (stop_flag_ && *stop_flag_ && step_ < config_.steps) {
+      if (step_ % config_.eval_every != 0) write_checkpoint();  // else the evaluation just wrote it
+      preempted_ = true;
+      if (progress) *progress << "stopped at step " << step_ << " on request; checkpoint written" << std::endl;
+      return;
     }
     const auto now = std::chrono::steady_clock::now();
     if (progress && (std::chrono::duration<double>(now - last_print).count() > 10 || step_ == config_.steps)) {
@@ -269,6 +328,9 @@ EvaluationResult Trainer::evaluate() {
 }
 
 void Trainer::write_checkpoint() {
+  // The results files hold every row up to this step before the checkpoint that vouches for it.
+  progress_csv_.flush();
+  episodes_csv_.flush();
   const std::string next = out_ + "/checkpoint.new", current = out_ + "/checkpoint", old = out_ + "/checkpoint.old";
   fs::remove_all(next);
   fs::create_directories(next);
@@ -280,9 +342,11 @@ void Trainer::write_checkpoint() {
   state["train_return_sum"] = train_return_sum_;
   state["train_episodes"] = train_episodes_;
   state["wall_time_s"] = wall_time();
-  state["train_env"] = env_->random_state();
-  state["eval_env"] = eval_env_->random_state();
   state["random_actions"] = random_action_stream_.save_state();
+  save_text(env_->save_state(), next + "/train_env.state");
+  save_text(eval_env_->save_state(), next + "/eval_env.state");
+  save_text(episode_state(), next + "/episode.state");
+  // Written last: its presence marks the checkpoint complete.
   save_text(YAML::Dump(state), next + "/trainer_state.yaml");
   // Swap in the new checkpoint: a kill at any moment leaves a complete one in place.
   fs::remove_all(old);
@@ -312,16 +376,50 @@ void Trainer::resume_from_checkpoint() {
   train_return_sum_ = state["train_return_sum"].as<double>();
   train_episodes_ = state["train_episodes"].as<long>();
   wall_time_before_ = state["wall_time_s"].as<double>();
-  env_->load_random_state(state["train_env"].as<std::string>());
-  eval_env_->load_random_state(state["eval_env"].as<std::string>());
   random_action_stream_.load_state(state["random_actions"].as<std::string>());
+  // The episode in progress goes on where it was: the resumed run is the uninterrupted one.
+  env_->load_state(load_text(dir + "/train_env.state"));
+  eval_env_->load_state(load_text(dir + "/eval_env.state"));
+  load_episode_state(load_text(dir + "/episode.state"), dir + "/episode.state");
   truncate_csv(out_ + "/progress.csv", step_);
   truncate_csv(out_ + "/episodes.csv", step_);
   fs::remove(out_ + "/COMPLETE");
-  // The episode interrupted by the kill is dropped; training goes on with a fresh one, and the
-  // agent's stored part of it ends there (cut, not terminal).
-  agent_->interrupt_episode();
-  start_episode();
+}
+
+std::string Trainer::episode_state() const {
+  StateWriter out;
+  out.put_vector(observation_);
+  out.put<std::uint64_t>(history_.pairs().size());
+  for (const auto& [observation, action] : history_.pairs()) {
+    out.put_vector(observation);
+    out.put_vector(action);
+  }
+  out.put(episode_return_);
+  out.put(episode_learning_return_);
+  out.put<std::uint64_t>(last_metrics_.size());
+  for (const auto& [name, value] : last_metrics_) {
+    out.put_string(name);
+    out.put(value);
+  }
+  return out.bytes();
+}
+
+void Trainer::load_episode_state(const std::string& bytes, const std::string& path) {
+  StateReader in(bytes, path);
+  observation_ = in.get_vector<double>();
+  history_.clear();
+  for (auto n = in.get<std::uint64_t>(); n > 0; --n) {
+    const std::vector<double> observation = in.get_vector<double>();
+    history_.push(observation, in.get_vector<double>());
+  }
+  episode_return_ = in.get<double>();
+  episode_learning_return_ = in.get<double>();
+  last_metrics_.clear();
+  for (auto n = in.get<std::uint64_t>(); n > 0; --n) {
+    const std::string name = in.get_string();
+    last_metrics_[name] = in.get<double>();
+  }
+  in.expect_end();
 }
 
 }  // namespace core

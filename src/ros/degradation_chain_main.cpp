@@ -6,12 +6,14 @@
 //
 // With ~manager (default pomdp_rl_manager) the stages are loaded into that nodelet manager and
 // this node exits; with ~manager:="" each stage runs as its own process (nodelet standalone),
-// which this node watches and stops with itself.
+// which this node watches and stops with itself. A stage process also dies with this node when
+// this node is killed (SIGKILL included): it is never left behind to publish into a later run.
 #include <nodelet/NodeletLoad.h>
 #include <ros/ros.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstring>
 #include <iostream>
@@ -19,8 +21,6 @@
 #include "pomdp_rl/core/degradation_chain.h"
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/served_queue.h"
-
-extern char** environ;
 
 namespace {
 
@@ -32,11 +32,27 @@ std::string nodelet_type(const std::string& stage) {
   if (stage == "flk") return "pomdp_rl/Flicker";
   if (stage == "rsm") return "pomdp_rl/Dropout";
   if (stage == "dly") return "pomdp_rl/Delay";
-  return "pomdp_rl/PassThrough";
+  if (stage.empty()) return "pomdp_rl/PassThrough";  // mdp
+  throw std::invalid_argument("variant: stage '" + stage + "' has no nodelet");
 }
 
 volatile sig_atomic_t stop_signal = 0;
 void on_signal(int signal) { stop_signal = signal; }
+
+// Starts `args` (args[0] a path) as a child that the kernel sends SIGTERM when this process
+// dies, however it dies; returns its PID, or -1.
+pid_t spawn_bound_to_this_process(std::vector<std::string> args) {
+  std::vector<char*> c_args;
+  for (auto& a : args) c_args.push_back(a.data());
+  c_args.push_back(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  // In the child, only async-signal-safe calls until exec.
+  if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) _exit(127);  // parent already gone
+  execv(c_args[0], c_args.data());
+  _exit(127);
+}
 
 }  // namespace
 
@@ -67,7 +83,10 @@ int main(int argc, char** argv) {
   std::vector<StageSpec> stages;
   try {
     stages = pomdp_rl::core::parse_variant(variant);
-    for (const auto& stage : stages) pomdp_rl::core::make_stage(stage);  // checks each value's range
+    for (const auto& stage : stages) {
+      pomdp_rl::core::make_stage(stage);  // checks each value's range
+      nodelet_type(stage.name);
+    }
     if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
     if (spin_us < 0) throw std::invalid_argument("spin_us: " + std::to_string(spin_us) + "; allowed: an integer >= 0");
   } catch (const std::exception& e) {
@@ -93,13 +112,10 @@ int main(int argc, char** argv) {
     }
     const std::string type = nodelet_type(stage.name);
     if (manager.empty()) {
-      std::vector<std::string> args = {"nodelet", "standalone", type, "__name:=" + node.substr(node.rfind('/') + 1),
-                                       "__ns:=" + node.substr(0, node.rfind('/'))};
-      std::vector<char*> c_args;
-      for (auto& a : args) c_args.push_back(a.data());
-      c_args.push_back(nullptr);
-      pid_t pid = 0;
-      if (posix_spawnp(&pid, "/usr/lib/nodelet/nodelet", nullptr, nullptr, c_args.data(), environ) != 0) {
+      const pid_t pid = spawn_bound_to_this_process(
+          {"/usr/lib/nodelet/nodelet", "standalone", type, "__name:=" + node.substr(node.rfind('/') + 1),
+           "__ns:=" + node.substr(0, node.rfind('/'))});
+      if (pid < 0) {
         ROS_ERROR("degradation_chain: could not start /usr/lib/nodelet/nodelet for %s", node.c_str());
         return pomdp_rl::ros_graph::kGraphFailed;
       }

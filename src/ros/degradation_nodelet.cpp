@@ -24,6 +24,7 @@
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/served_queue.h"
+#include "pomdp_rl/ros/single_publisher.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -68,6 +69,7 @@ class DegradationNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle inbox_nh = nh;  // the lockstep input, served by the inbox's own thread
     inbox_nh.setCallbackQueue(inbox_.get());
+    input_publisher_ = std::make_unique<SinglePublisher>(input);
     input_sub_ =
         inbox_nh.subscribe(input, 1000, &DegradationNodelet::on_observation, this, ros::TransportHints().tcpNoDelay());
     inbox_.start(std::chrono::microseconds(spin_us));
@@ -82,28 +84,44 @@ class DegradationNodelet : public nodelet::Nodelet {
     });
     if (stage_name_ == "rn") {
       noise_server_ = std::make_unique<dynamic_reconfigure::Server<NoiseConfig>>(reconfigure_mutex_, pnh);
-      noise_server_->setCallback([this](NoiseConfig& c, uint32_t) { set_parameter("sigma", c.sigma); });
+      noise_server_->setCallback([this](NoiseConfig& c, uint32_t) { c.sigma = set_parameter("sigma", c.sigma); });
     } else if (stage_name_ == "flk" || stage_name_ == "rsm") {
       probability_server_ = std::make_unique<dynamic_reconfigure::Server<ProbabilityConfig>>(reconfigure_mutex_, pnh);
-      probability_server_->setCallback([this](ProbabilityConfig& c, uint32_t) { set_parameter("p", c.p); });
+      probability_server_->setCallback([this](ProbabilityConfig& c, uint32_t) { c.p = set_parameter("p", c.p); });
     }
     NODELET_INFO("%s: stage %d %s, %s -> %s", getName().c_str(), index_,
                  stage_name_.empty() ? "pass-through" : core::make_stage(spec_)->spec().c_str(), input.c_str(),
                  output.c_str());
   }
 
-  void set_parameter(const std::string& name, double value) {
+  // Applies a run-time value the core accepts and returns it. A value the core refuses (out of
+  // its range, NaN) is refused and logged, and the stage keeps its old value, which is returned
+  // (and so shown by dynamic_reconfigure): nothing is clamped.
+  double set_parameter(const std::string& name, double value) {
     std::lock_guard<std::mutex> lock(mutex_);
-    spec_.params[name] = value;
+    core::StageSpec candidate = spec_;
+    candidate.params[name] = value;
+    try {
+      core::make_stage(candidate);
+    } catch (const std::invalid_argument& e) {
+      const double kept = spec_.params.at(name);
+      NODELET_ERROR("%s: refused %s = %g (%s); it stays %g", getName().c_str(), name.c_str(), value, e.what(), kept);
+      return kept;
+    }
+    spec_ = candidate;
     for (auto& role : roles_) {
       if (!role.stage) continue;
       if (auto* noise = dynamic_cast<core::GaussianNoise*>(role.stage.get())) noise->set_sigma(value);
       if (auto* flicker = dynamic_cast<core::Flicker*>(role.stage.get())) flicker->set_p(value);
       if (auto* missing = dynamic_cast<core::SensorMissing*>(role.stage.get())) missing->set_p(value);
     }
+    return value;
   }
 
-  void on_observation(const Observation::ConstPtr& in) {
+
+  void on_observation(const ros::MessageEvent<Observation const>& event) {
+    if (!input_publisher_->accept(event.getPublisherName())) return;
+    const Observation::ConstPtr& in = event.getMessage();
     std::lock_guard<std::mutex> lock(mutex_);
     if (!output_pub_) {
       NODELET_ERROR("%s: observation before the chain was connected (episode %u, step %u) dropped", getName().c_str(),
@@ -172,6 +190,7 @@ class DegradationNodelet : public nodelet::Nodelet {
   std::unique_ptr<dynamic_reconfigure::Server<ProbabilityConfig>> probability_server_;
   ros::Publisher output_pub_;
   ServedQueue inbox_;  // before the subscription on it, which must go first
+  std::unique_ptr<SinglePublisher> input_publisher_;  // used by the inbox's thread only
   ros::Subscriber input_sub_;
   ros::WallTimer connect_timer_;
 };

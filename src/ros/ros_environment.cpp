@@ -37,9 +37,13 @@ SimLink::SimLink(ros::NodeHandle nh, double timeout, std::chrono::microseconds s
 void SimLink::connect() {
   reset_client_ = nh_.serviceClient<Reset>("sim/reset", true);
   action_pub_ = nh_.advertise<Action>("agent/action", 1000);
-  observation_sub_ = nh_.subscribe<Observation>(
-      "agent/observation", 1000, [this](const Observation::ConstPtr& m) { arrived_.push_back(m); },
-      ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+  observation_publisher_ = SinglePublisher(nh_.resolveName("agent/observation"));
+  const boost::function<void(const ros::MessageEvent<Observation const>&)> on_observation =
+      [this](const ros::MessageEvent<Observation const>& event) {
+        if (observation_publisher_.accept(event.getPublisherName())) arrived_.push_back(event.getMessage());
+      };
+  observation_sub_ = nh_.subscribe<Observation>("agent/observation", 1000, on_observation, ros::VoidConstPtr(),
+                                                ros::TransportHints().tcpNoDelay());
   // Lockstep: the simulator's first observation must not be published before this end listens.
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_);
   while (action_pub_.getNumSubscribers() == 0 || observation_sub_.getNumPublishers() == 0) {
@@ -128,7 +132,7 @@ const core::Transition& RosEnvironment::step(const std::vector<double>& action) 
   return last_;
 }
 
-void RosEnvironment::load_random_state(const std::string&) {
+void RosEnvironment::load_state(const std::string&) {
   throw std::invalid_argument("resume: a run on the ROS graph does not resume (its random streams live in sim_node "
                               "and the nodelets); start it again, or train in-process with the train tool");
 }

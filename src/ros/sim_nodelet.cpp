@@ -33,6 +33,7 @@
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/served_queue.h"
+#include "pomdp_rl/ros/single_publisher.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -96,6 +97,7 @@ class SimNodelet : public nodelet::Nodelet {
     // Actions and resets, the lockstep input, are served one at a time by the inbox's own thread.
     ros::NodeHandle inbox_nh = nh;
     inbox_nh.setCallbackQueue(inbox_.get());
+    action_publisher_ = std::make_unique<SinglePublisher>(nh.resolveName("agent/action"));
     action_sub_ = inbox_nh.subscribe("agent/action", 1000, &SimNodelet::on_action, this, ros::TransportHints().tcpNoDelay());
     reset_srv_ = inbox_nh.advertiseService("sim/reset", &SimNodelet::on_reset, this);
     describe_srv_ = inbox_nh.advertiseService("sim/describe", &SimNodelet::on_describe, this);
@@ -149,7 +151,9 @@ class SimNodelet : public nodelet::Nodelet {
     rejected_pub_.publish(message);
   }
 
-  void on_action(const Action::ConstPtr& action) {
+  void on_action(const ros::MessageEvent<Action const>& event) {
+    if (!action_publisher_->accept(event.getPublisherName())) return;
+    const Action::ConstPtr& action = event.getMessage();
     std::lock_guard<std::mutex> lock(mutex_);
     if (!instances_[0].env) return;
     Instance& instance = instances_[action->evaluation];
@@ -370,6 +374,7 @@ class SimNodelet : public nodelet::Nodelet {
   ros::WallTime last_publish_, last_markers_;
   ros::Publisher observation_pub_, rejected_pub_, joint_pub_, marker_pub_, tf_pub_, clock_pub_;
   ServedQueue inbox_;  // before the subscriptions on it, which must go first
+  std::unique_ptr<SinglePublisher> action_publisher_;  // used by the inbox's thread only
   ros::Subscriber action_sub_;
   ros::ServiceServer reset_srv_, describe_srv_;
   ros::WallTimer watchdog_, real_time_timer_;

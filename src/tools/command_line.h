@@ -27,6 +27,35 @@ inline int parse_command_line(CLI::App& app, int argc, char** argv) {
   return -1;
 }
 
+// Validators whose messages state the allowed values plainly.
+// An integer >= minimum.
+inline CLI::Validator at_least(long minimum) {
+  const std::string allowed = "an integer >= " + std::to_string(minimum);
+  return CLI::Validator(
+      [minimum, allowed](std::string& text) -> std::string {
+        std::size_t used = 0;
+        long value = 0;
+        try {
+          value = std::stol(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size() || value < minimum) return "must be " + allowed + ", got '" + text + "'";
+        return "";
+      },
+      allowed);
+}
+// A seed: an integer in [0, 2^64 - 1] (a minus sign would wrap around to a huge seed).
+inline CLI::Validator seed_value() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+          return "must be an integer in [0, 2^64 - 1], got '" + text + "'";
+        return "";
+      },
+      "SEED >= 0");
+}
+
 // Runs a tool's body and turns what it throws into the package's exit codes: bad input
 // (std::invalid_argument, whose message names the field) 2, any other error 1.
 template <typename Body>

@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Runs the deterministic policy of a trained run's last checkpoint, without learning, on the\n"
                "run's task and variant, and prints each episode's return (original reward)."};
   app.add_option("folder", folder, "Results folder of a train run (config.yaml and checkpoint/)")->required();
-  app.add_option("--episodes", episodes, "Episodes to run")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--episodes", episodes, "Episodes to run")->check(pomdp_rl::tools::at_least(1))->capture_default_str();
   if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;
 
   core::configure_training_process();  // one thread, as in training: the same arithmetic

@@ -142,9 +142,10 @@ int main(int argc, char** argv) {
                  "file, or 'all' to compare mdp, rv, flk, rn, rsm and dly side by side")
       ->capture_default_str();
   app.add_option("--episodes", options.episodes, "Number of episodes")
-      ->check(CLI::PositiveNumber)
+      ->check(pomdp_rl::tools::at_least(1))
       ->capture_default_str();
   app.add_option("--seed", options.seed, "Run seed; every random stream derives from it")
+      ->check(pomdp_rl::tools::seed_value())
       ->capture_default_str();
   app.add_option("--policy", options.policy, "random: uniform in the action bounds; zero: all 0")
       ->check(CLI::IsMember({"random", "zero"}))

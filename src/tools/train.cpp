@@ -5,11 +5,15 @@
 //   rosrun pomdp_rl train --config config/train/inverted_pendulum_td3.yaml --out runs/ip
 //   rosrun pomdp_rl train --out runs/hopper_rn_mtd3_5_s0 --resume   # after a kill
 //
+// SIGTERM, SIGUSR1 (what Slurm sends before a time limit or a preemption) and SIGINT stop the
+// run at the next step boundary with a checkpoint; --resume continues it exactly.
+//
 // Exit codes: 0 done, 2 bad input (named in the message), 3 training fault (non-finite loss),
-// 1 any other failure.
+// 75 stopped by a signal with a checkpoint written (resume it), 1 any other failure.
 #include <CLI/CLI.hpp>
 #include <torch/torch.h>
 
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
@@ -18,6 +22,15 @@
 #include "pomdp_rl/core/trainer.h"
 
 namespace core = pomdp_rl::core;
+
+namespace {
+
+constexpr int kStoppedBySignal = 75;  // EX_TEMPFAIL: try again (with --resume)
+volatile std::sig_atomic_t stop_requested = 0;
+
+void request_stop(int) { stop_requested = 1; }
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::string config_file, out, task, variant, algo, reward;
@@ -28,15 +41,17 @@ int main(int argc, char** argv) {
   bool resume = false, quiet = false;
   CLI::App app{"Trains PPO, TD3, SAC, their multi-step forms or LSTM-TD3 on a task seen through a\n"
                "partial-observability variant, with the paper's protocol (defaults: "
-               "docs/training.md).\nWrites config.yaml, progress.csv, episodes.csv and checkpoint/ to --out."};
+               "docs/training.md).\nWrites config.yaml, progress.csv, episodes.csv and checkpoint/ to --out.\n"
+               "SIGTERM, SIGUSR1 or SIGINT: checkpoint at the next step and exit 75 (--resume continues).\n"
+               "Exit codes: 0 done, 2 bad input, 3 non-finite loss, 75 stopped by a signal, 1 other failure."};
   app.add_option("--config", config_file, "YAML file of options (option: value); flags below override it");
   app.add_option("--out", out, "Results folder (required)")->required();
   app.add_option("--task", task, "Task: ant, half_cheetah, hopper, walker2d, inverted_pendulum");
   app.add_option("--variant", variant, "Partial-observability variant, e.g. mdp, rv, flk, rn, rsm, rv+flk:p=0.2");
   app.add_option("--algo", algo, "Algorithm: ppo, ppo_nstep, td3, mtd3, sac, msac, lstm_td3");
   app.add_option("--n", n, "n of the n-step targets (mtd3, msac default 5) or of PPO(R(n), R(n))");
-  app.add_option("--steps", steps, "Environment steps of training");
-  app.add_option("--seed", seed, "Run seed; every random stream derives from it");
+  app.add_option("--steps", steps, "Environment steps of training")->check(pomdp_rl::tools::at_least(1));
+  app.add_option("--seed", seed, "Run seed; every random stream derives from it")->check(pomdp_rl::tools::seed_value());
   app.add_option("--reward", reward, "Learning reward: original, avg:N, sum:N");
   app.add_option("--set", sets, "Any other option as name=value, e.g. --set act_noise=0.01 (repeatable)");
   app.add_flag("--resume", resume, "Continue the run in --out from its last checkpoint");
@@ -51,10 +66,11 @@ int main(int argc, char** argv) {
     } else if (!config_file.empty()) {
       settings = core::read_settings_file(config_file);
     }
-    if (!task.empty()) settings["task"] = task;
-    if (!variant.empty()) settings["variant"] = variant;
-    if (!algo.empty()) settings["algo"] = algo;
-    if (!reward.empty()) settings["reward"] = reward;
+    // A flag given is used as given, even empty (an empty variant is then refused by name).
+    if (app.count("--task")) settings["task"] = task;
+    if (app.count("--variant")) settings["variant"] = variant;
+    if (app.count("--algo")) settings["algo"] = algo;
+    if (app.count("--reward")) settings["reward"] = reward;
     if (app.count("--n")) settings["n"] = n;
     if (app.count("--steps")) settings["steps"] = steps;
     if (app.count("--seed")) settings["seed"] = seed;
@@ -65,6 +81,8 @@ int main(int argc, char** argv) {
     }
     const core::TrainConfig config = core::make_train_config(settings);
     core::Trainer trainer(config, out, resume);
+    for (int signal : {SIGTERM, SIGUSR1, SIGINT}) std::signal(signal, request_stop);
+    trainer.set_stop_flag(&stop_requested);
     if (!quiet)
       std::cout << config.algo << " on " << config.task << " (" << config.variant << "), seed " << config.seed
                 << ", " << config.steps << " steps -> " << out << std::endl;
@@ -73,6 +91,11 @@ int main(int argc, char** argv) {
     } catch (const core::TrainingFault& e) {  // a non-finite loss: its own exit code
       std::cerr << "training fault: " << e.what() << "\n";
       return 3;
+    }
+    if (trainer.preempted()) {
+      std::cout << "stopped by a signal at step " << trainer.step() << ": checkpoint written; continue with "
+                << "train --out " << out << " --resume" << std::endl;
+      return kStoppedBySignal;
     }
     if (!trainer.evaluations().empty() && !quiet) {
       double best = -1e300;

@@ -55,6 +55,13 @@ def tiny_experiment(steps=2000, seeds=(0,), algos=("td3", "ppo"), variants=("mdp
             "seeds": list(seeds)}
 
 
+def without_wall_columns(path):
+    """A results CSV's rows without the columns whose names start with wall_ (wall-clock time)."""
+    rows = [line.split(",") for line in Path(path).read_text().splitlines()]
+    keep = [i for i, name in enumerate(rows[0]) if not name.startswith("wall_")]
+    return [[row[i] for i in keep] for row in rows]
+
+
 def evaluation_steps(folder):
     lines = (Path(folder) / "progress.csv").read_text().strip().splitlines()[1:]
     return [int(line.split(",")[0]) for line in lines]

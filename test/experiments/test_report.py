@@ -6,7 +6,9 @@ the smoothing, the files, and the refusal of a tree whose seeds of one cell disa
 
 import csv
 import math
+import re
 import shutil
+import subprocess
 import tempfile
 import unittest
 from pathlib import Path
@@ -215,8 +217,93 @@ class ReportRefusesMismatchedSeeds(unittest.TestCase):
             make_run(runs, "d", config("hopper", "rn", "mtd3", 0, n=3), [7, 8])
             result = common.tool("report", runs, "--out", Path(work) / "report")
             self.assertEqual(result.returncode, 0, result.stderr)
-            labels = [r["label"] for r in csv.DictReader(open(Path(work) / "report" / "cells.csv"))]
+            with open(Path(work) / "report" / "cells.csv") as f:
+                labels = [r["label"] for r in csv.DictReader(f)]
             self.assertEqual(sorted(labels), ["MTD3(3)", "TD3", "TD3 σ=0.01", "TD3+avg(5)"])
+
+
+def write_episodes(folder, episodes):
+    """episodes.csv of (end_step, return) pairs."""
+    with open(Path(folder) / "episodes.csv", "w") as f:
+        f.write("end_step,episode,length,return,learning_return,terminated,truncated,unstable\n")
+        for i, (end, value) in enumerate(episodes):
+            f.write(f"{end},{i},100,{value},{value},1,0,0\n")
+
+
+def random_return(task):
+    out = subprocess.run([str(common.REPO / "devel" / "lib" / "pomdp_rl" / "rollout"), "--task", task, "--policy",
+                          "random", "--episodes", "20", "--seed", "0", "--quiet"], capture_output=True, text=True)
+    return float(re.search(r"return (-?[0-9.]+) \+- ", out.stdout).group(1))
+
+
+class ReportOnBothPpoStatistics(unittest.TestCase):
+    """PPO scored by its evaluations (default) or, as the authors' code logs it, by the mean return of
+    its training episodes in each 4000-step epoch; random baselines, learned cells, robustness."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.work = Path(tempfile.mkdtemp(prefix="report_ppo_"))
+        cls.runs = cls.work / "runs"
+        for variant, td3, ppo in (("mdp", 400, 300), ("rn", 100, 280)):
+            make_run(cls.runs, f"hopper_{variant}_td3_s0", config("hopper", variant, "td3", 0), series(td3))
+            make_run(cls.runs, f"hopper_{variant}_ppo_s0", config("hopper", variant, "ppo", 0), series(ppo))
+        # Epochs 0-4000 and 4000-8000: training means (10 + 30) / 2 = 20 and (50 + 950) / 2 = 500 on
+        # the MDP, 20 and 500 under noise.
+        write_episodes(cls.runs / "hopper_mdp_ppo_s0", [(1000, 10), (4000, 30), (6000, 50), (8000, 950)])
+        write_episodes(cls.runs / "hopper_rn_ppo_s0", [(1000, 10), (4000, 30), (6000, 500), (8000, 500)])
+        cls.results = {}
+        for statistic in ("eval", "train"):
+            out = cls.work / statistic
+            result = common.tool("report", cls.runs, "--out", out, "--ppo-statistic", statistic)
+            with open(out / "cells.csv") as f:
+                cells = {(r["variant"], r["label"]): r for r in csv.DictReader(f)}
+            cls.results[statistic] = (result, cells, (out / "report.md").read_text())
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.work, ignore_errors=True)
+
+    def test_ppo_figure_under_each_statistic(self):
+        for statistic in ("eval", "train"):
+            self.assertEqual(self.results[statistic][0].returncode, 0, self.results[statistic][0].stderr)
+        self.assertEqual(float(self.results["eval"][1][("MDP", "PPO")]["mean"]), 300.0)
+        self.assertEqual(float(self.results["train"][1][("MDP", "PPO")]["mean"]), 500.0)
+        self.assertEqual(float(self.results["train"][1][("P-RN", "PPO")]["mean"]), 500.0)
+        self.assertEqual(float(self.results["train"][1][("P-RN", "TD3")]["mean"]), 100.0)  # not PPO: evaluations
+
+    def test_tables_captions_and_claims_name_the_statistic(self):
+        report = self.results["eval"][2]
+        self.assertIn("Statistic: PPO scored like every algorithm, by its deterministic evaluations "
+                      "(--ppo-statistic eval)", report)
+        self.assertIn("### The same table with PPO scored as the authors' code logs it", report)
+        self.assertIn("| hopper | eval | supported |", report)  # TD3 400 > PPO 300 on the MDP, 100 < 280 under RN
+        self.assertIn("| hopper | train | rejected |", report)  # PPO's 500 beats TD3's 400 on the MDP too
+        tex = (self.work / "train" / "table_max_avg_return.tex").read_text()
+        self.assertIn("PPO scored as the authors", tex)
+
+    def test_random_baseline_learned_and_robustness(self):
+        cells = self.results["eval"][1]
+        random = random_return("hopper")
+        self.assertAlmostEqual(float(cells[("MDP", "TD3")]["random"]), random, places=3)
+        threshold = random + max(2 * abs(random), 100)
+        self.assertEqual(cells[("P-RN", "TD3")]["learned"], "yes" if 100 >= threshold else "no")
+        self.assertEqual(cells[("MDP", "TD3")]["learned"], "yes")
+        report = self.results["eval"][2]
+        self.assertIn("| hopper | TD3 | 0.75 |", report)  # (400 - 100) / 400
+        self.assertIn("| hopper | PPO | 0.07 |", report)  # (300 - 280) / 300
+
+    def test_a_statistic_a_run_cannot_give_is_refused(self):
+        with tempfile.TemporaryDirectory(prefix="report_no_window_") as work:
+            runs = Path(work) / "runs"
+            make_run(runs, "hopper_mdp_ppo_s0", config("hopper", "mdp", "ppo", 0), series(300))
+            write_episodes(runs / "hopper_mdp_ppo_s0", [(1000, 10)])  # nothing ends in 4000-8000
+            result = common.tool("report", runs, "--out", Path(work) / "report", "--ppo-statistic", "train")
+            self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+            self.assertIn("no training episode ended in steps 4000-8000", result.stderr)
+            self.assertFalse((Path(work) / "report").exists())
+            fallback = common.tool("report", runs, "--out", Path(work) / "report")
+            self.assertEqual(fallback.returncode, 0, fallback.stderr)
+            self.assertIn("Not available for these runs:", (Path(work) / "report" / "report.md").read_text())
 
 
 def paper_cells():
@@ -265,6 +352,13 @@ class Smoothing(unittest.TestCase):
         np.testing.assert_allclose(smoothed, by_hand, rtol=1e-10)
         _, unsmoothed, _ = cell_curve(Cell("t", "MDP", "TD3", "TD3", True, runs), sigma=0)
         np.testing.assert_allclose(unsmoothed, raw)
+
+    def test_by_default_the_papers_smoothing_at_the_runs_scale(self):
+        # The paper: sigma 20 of 625 evaluations; a run of 120 evaluations gets 20 * 120 / 625.
+        rng = np.random.default_rng(1)
+        runs = [RunResult(Path(), "s0", {"seed": 0}, list(range(1, 121)), list(rng.normal(size=120)))]
+        cell = Cell("t", "MDP", "TD3", "TD3", True, runs)
+        np.testing.assert_allclose(cell_curve(cell)[1], cell_curve(cell, sigma=20 * 120 / 625)[1], rtol=1e-12)
 
 
 if __name__ == "__main__":

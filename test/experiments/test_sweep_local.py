@@ -111,6 +111,31 @@ class SweepResumes(unittest.TestCase):
             self.assertEqual(len(episodes), len(set(episodes)), "episodes.csv repeats episodes")
 
 
+class SweepSkipsALockedFolder(unittest.TestCase):
+    def test_a_folder_another_process_writes_is_skipped(self):
+        with tempfile.TemporaryDirectory(prefix="sweep_locked_") as work:
+            work = Path(work)
+            experiment = common.write_experiment(work / "one.yaml", common.tiny_experiment(steps=100000, algos=("td3",)))
+            out = work / "runs"
+            folder = out / "inverted_pendulum_mdp_td3_s0"
+            first = common.tool("sweep", experiment, "--out", out, "--dry-run")
+            self.assertEqual(first.returncode, 0, first.stdout + first.stderr)
+            command = first.stdout.split("new    inverted_pendulum_mdp_td3_s0: ")[1].splitlines()[0].split()
+            writer = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            try:
+                deadline = time.monotonic() + 60
+                while time.monotonic() < deadline and not ((folder / ".lock").is_file() and (folder / "config.yaml").is_file()):
+                    time.sleep(0.05)
+                second = common.tool("sweep", experiment, "--out", out)
+                self.assertEqual(second.returncode, 0, second.stdout + second.stderr)
+                self.assertIn(f"skipping inverted_pendulum_mdp_td3_s0: another process ({writer.pid}) is writing "
+                              "its folder", second.stdout)
+                self.assertIsNone(writer.poll(), "the first writer was disturbed")
+            finally:
+                writer.kill()
+                writer.wait()
+
+
 class SweepRefusesBadInput(unittest.TestCase):
     def setUp(self):
         self.work = Path(tempfile.mkdtemp(prefix="sweep_bad_"))

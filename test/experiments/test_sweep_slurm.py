@@ -1,6 +1,7 @@
 """The sweep's Slurm executor on a real single-node Slurm started by the test: a two-run sweep of
-tiny runs as a job array, with one task requeued mid-run (as a preemption does) that resumes
-from its checkpoint; the daemons stop at the end, also when the test fails."""
+tiny runs as a job array. One task is signalled mid-run as Slurm does before a time limit or a
+preemption: it checkpoints, requeues itself and resumes, and its files equal those of a run that
+was never interrupted. The daemons stop at the end, also when the test fails."""
 
 import subprocess
 import sys
@@ -11,12 +12,14 @@ from pathlib import Path
 
 import common
 import local_slurm
+from pomdp_rl_experiments.experiment import load_experiment
+from pomdp_rl_experiments.train_options import train_arguments
 
 RUNS = ["inverted_pendulum_mdp_td3_s0", "inverted_pendulum_mdp_td3_s1"]
 
 
 class SweepOnSlurm(unittest.TestCase):
-    def test_job_array_trains_both_runs_and_a_requeued_task_resumes(self):
+    def test_job_array_trains_both_runs_and_a_signalled_task_requeues_and_resumes_exactly(self):
         missing = local_slurm.missing_programs()
         self.assertEqual(missing, [], "install slurm-wlm and munge (scripts/setup)")
         with local_slurm.LocalSlurm() as cluster, tempfile.TemporaryDirectory(prefix="sweep_slurm_") as work:
@@ -29,13 +32,16 @@ class SweepOnSlurm(unittest.TestCase):
                  "--executor", "slurm", "--wait", "--train", common.TRAIN],
                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=cluster.env)
             try:
-                # Preempt the first task once it has a checkpoint: Slurm kills it and requeues it.
+                # SIGTERM the first task once it has a checkpoint, as a preemption does:
+                # it checkpoints where it is, exits 75 and requeues itself.
                 state = out / RUNS[0] / "checkpoint" / "trainer_state.yaml"
                 deadline = time.monotonic() + 120
                 while time.monotonic() < deadline and not (state.is_file() and "step: 1000\n" in state.read_text()):
                     time.sleep(0.05)
                 job_id = self.job_id(cluster)
-                self.scontrol(cluster, "requeue", f"{job_id}_0")
+                signalled = subprocess.run(["scancel", "--signal=TERM", "--batch", f"{job_id}_0"], env=cluster.env,
+                                           capture_output=True, text=True)
+                self.assertEqual(signalled.returncode, 0, signalled.stderr)
                 self.wait_until_pending(cluster, f"{job_id}_0")
                 # A requeued task waits 2 minutes; start it at once, but in a later second than its
                 # cancellation (a credential of the same second counts as revoked).
@@ -52,6 +58,7 @@ class SweepOnSlurm(unittest.TestCase):
 
             text = script.read_text()
             for line in ("#SBATCH --array=0-1\n", "#SBATCH --requeue\n", "#SBATCH --cpus-per-task=1\n",
+                         "#SBATCH --signal=B:USR1@300",
                          'if [ -f "$folder/config.yaml" ]; then resume=(--resume); fi\n'):
                 self.assertIn(line, text)
             for name in RUNS:
@@ -62,7 +69,18 @@ class SweepOnSlurm(unittest.TestCase):
 
             first_log = (out / "slurm" / f"two_{job_id}_0.log").read_text()
             self.assertIn(f"run {RUNS[0]} (array task 0, restart 0)", first_log)
+            self.assertIn("stopped by a signal at step", first_log)
+            self.assertIn("stopped by a signal with a checkpoint: requeueing", first_log)
             self.assertIn(f"run {RUNS[0]} (array task 0, restart 1)", first_log)
+            # The preempted run is the same sample as one never interrupted.
+            run = next(r for r in load_experiment(experiment).runs if r.name == RUNS[0])
+            whole = work / "whole"
+            trained = subprocess.run([common.TRAIN] + train_arguments(run.options) + ["--quiet", "--out", str(whole)],
+                                     capture_output=True, text=True)
+            self.assertEqual(trained.returncode, 0, trained.stderr)
+            for name in ("progress.csv", "episodes.csv"):
+                self.assertEqual(common.without_wall_columns(whole / name),
+                                 common.without_wall_columns(out / RUNS[0] / name), name)
             second_log = (out / "slurm" / f"two_{job_id}_1.log").read_text()
             self.assertIn(f"run {RUNS[1]} (array task 1, restart 0)", second_log)
             self.assertIn("done: best evaluation", second_log)

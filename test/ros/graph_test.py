@@ -2,7 +2,12 @@
 """The ROS graph is the in-process trainer, bit for bit: the same short run through the graph and
 through the train tool gives identical episodes.csv and progress.csv (all but the wall_ columns);
 the bag read back with rosbag holds every topic, with no gap and no duplicate; and the graph's play
-mode runs the trained policy exactly as the in-process play tool does, without learning."""
+mode runs the trained policy exactly as the in-process play tool does, without learning.
+
+Nothing outside a run corrupts it: the experiment wrapper's exit code says what the run did, a run
+starts from its own parameters only (none left by an earlier launch on the same roscore), a
+second publisher on a lockstep topic stops the run naming it, and a stage process of a killed
+degradation_chain dies with it."""
 import csv
 import math
 import os
@@ -10,11 +15,15 @@ import re
 import shutil
 import subprocess
 import tempfile
+import time
 import unittest
 
 import rosbag
 import rospy
 import rostest
+import yaml
+
+from pomdp_rl.msg import Action
 
 RUN = {"task": "hopper", "variant": "rn", "algo": "td3", "steps": "5000", "seed": "3"}
 OPTIONS = {"start_steps": 1000, "update_after": 1000, "update_every": 50, "eval_every": 1000}
@@ -32,11 +41,10 @@ def read_csv(path):
 class GraphTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node("graph_test")
         cls.tmp = tempfile.mkdtemp(prefix="pomdp_rl_graph_")
         cls.ros_out, cls.local_out = cls.tmp + "/ros", cls.tmp + "/in_process"
         options = "{" + ", ".join("%s: %s" % kv for kv in OPTIONS.items()) + "}"
-        launch = ["roslaunch", "pomdp_rl", "experiment.launch", "out:=" + cls.ros_out, "options:=" + options]
+        launch = ["rosrun", "pomdp_rl", "experiment", "out:=" + cls.ros_out, "options:=" + options]
         launch += ["%s:=%s" % kv for kv in RUN.items()]
         cls.launch = subprocess.run(launch, capture_output=True, text=True, timeout=300)
         train = ["rosrun", "pomdp_rl", "train", "--out", cls.local_out, "--quiet"]
@@ -54,6 +62,7 @@ class GraphTest(unittest.TestCase):
         shutil.rmtree(cls.tmp)
 
     def test_both_runs_complete(self):
+        self.assertEqual(self.launch.returncode, 0, self.launch.stdout[-3000:])
         self.assertEqual(self.train.returncode, 0, self.train.stderr)
         self.assertTrue(os.path.exists(self.ros_out + "/COMPLETE"), self.launch.stdout[-3000:])
         self.assertTrue(os.path.exists(self.local_out + "/COMPLETE"))
@@ -123,5 +132,83 @@ class GraphTest(unittest.TestCase):
         self.assertAlmostEqual(sd, 0.1, delta=0.002)  # rn: sigma = 0.1
 
 
+class GraphHardeningTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="pomdp_rl_hardening_")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp)
+
+    def experiment(self, *arguments, timeout=120):
+        return subprocess.run(["rosrun", "pomdp_rl", "experiment", "bag:=false"] + list(arguments),
+                              capture_output=True, text=True, timeout=timeout)
+
+    def test_bad_input_exits_2(self):
+        r = self.experiment("variant:=bogus", "steps:=20", "out:=" + self.tmp + "/bad")
+        self.assertEqual(r.returncode, 2, r.stdout[-3000:])
+        self.assertIn("unknown stage 'bogus'", r.stdout)
+
+    def test_a_run_starts_from_its_own_parameters_only(self):
+        first = self.experiment("algo:=td3", "n:=3", "steps:=20", "options:={start_steps: 1000}",
+                                "out:=" + self.tmp + "/first")
+        self.assertEqual(first.returncode, 0, first.stdout[-3000:])
+        second = self.experiment("algo:=td3", "steps:=20", "out:=" + self.tmp + "/second")
+        self.assertEqual(second.returncode, 0, second.stdout[-3000:])
+        with open(self.tmp + "/first/config.yaml") as f:
+            first_config = yaml.safe_load(f)
+        with open(self.tmp + "/second/config.yaml") as f:
+            second_config = yaml.safe_load(f)
+        self.assertEqual((first_config["n"], first_config["start_steps"]), (3, 1000))
+        self.assertEqual((second_config["n"], second_config["start_steps"]), (1, 10000))
+
+    def test_a_stray_publisher_on_agent_action_stops_the_run_naming_it(self):
+        run = subprocess.Popen(["rosrun", "pomdp_rl", "experiment", "bag:=false", "steps:=200000",
+                                "out:=" + self.tmp + "/intruded"], stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True)
+        try:
+            stray = rospy.Publisher("/agent/action", Action, queue_size=10)
+            deadline = time.monotonic() + 60
+            while time.monotonic() < deadline and stray.get_num_connections() == 0:
+                time.sleep(0.05)
+            self.assertGreater(stray.get_num_connections(), 0, "the simulator never subscribed")
+            episodes = self.tmp + "/intruded/episodes.csv"  # training: the agent's actions come first
+            while time.monotonic() < deadline and not (os.path.exists(episodes) and len(open(episodes).readlines()) > 2):
+                time.sleep(0.05)
+            while run.poll() is None and time.monotonic() < deadline + 60:
+                stray.publish(Action(evaluation=False, episode=0, step=0, torques=[0.0, 0.0, 0.0]))
+                time.sleep(0.01)
+            output, _ = run.communicate(timeout=60)
+        finally:
+            if run.poll() is None:
+                run.kill()
+        self.assertEqual(run.returncode, 1, output[-3000:])
+        self.assertIn("a second publisher, /graph_test, besides", output)
+        self.assertFalse(os.path.exists(self.tmp + "/intruded/COMPLETE"))
+
+    def test_a_stage_process_dies_with_its_degradation_chain(self):
+        chain = subprocess.Popen(["rosrun", "pomdp_rl", "degradation_chain", "_variant:=rn", "_manager:=",
+                                  "__name:=orphan_test_chain", "__ns:=/orphan_test"],
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        stage = "__name:=stage_0_rn"
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and not self.processes(stage):
+            time.sleep(0.1)
+        self.assertTrue(self.processes(stage), "the stage process never started")
+        chain.kill()  # SIGKILL: the chain cannot stop its stages itself
+        chain.wait()
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline and self.processes(stage):
+            time.sleep(0.1)
+        self.assertEqual(self.processes(stage), [], "a stage process outlived its degradation_chain")
+
+    @staticmethod
+    def processes(pattern):
+        r = subprocess.run(["pgrep", "-f", "--", pattern], capture_output=True, text=True)
+        return r.stdout.split()
+
+
 if __name__ == "__main__":
-    rostest.rosrun("pomdp_rl", "graph", GraphTest)
+    rospy.init_node("graph_test")
+    rostest.rosrun("pomdp_rl", "graph", "__main__")  # both test classes

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The degradation nodelets on a real roscore: each output has its transform's layout and
-statistics, every other field passes through, and a dynamic_reconfigure change of sigma applies
-from the next message on."""
+statistics, every other field passes through, a dynamic_reconfigure change of sigma applies from
+the next message on, and a run-time value the core refuses (negative, NaN) is refused, not clamped."""
 import math
 import threading
 import unittest
@@ -147,6 +147,26 @@ class NodeletsTest(unittest.TestCase):
         self.assertAlmostEqual(s_before, 0.1, delta=0.1 * 0.1)
         self.assertAlmostEqual(s_after, 2.0, delta=2.0 * 0.1)
         self.assertEqual(rospy.get_param("/noise/sigma"), 2.0)
+
+    def test_b_run_time_values_are_the_cores_refused_not_clamped(self):
+        # Runs after test_a (sigma 2): sigma 20, which the core accepts, runs at 20; -1 and NaN,
+        # which the core refuses, are refused and leave sigma at 20.
+        graph = self.graph
+        names, kinds = make_layout(2000)
+        values = [0.0] * 2000
+        client = dynamic_reconfigure.client.Client("/noise", timeout=10)
+        self.assertEqual(client.update_configuration({"sigma": 20.0})["sigma"], 20.0)
+        for refused in (-1.0, float("nan"), -30.0):
+            self.assertEqual(client.update_configuration({"sigma": refused})["sigma"], 20.0, refused)
+        self.assertEqual(rospy.get_param("/noise/sigma"), 20.0)
+        before = len(graph.received["rn"])
+        graph.send(values, names, kinds, 2, evaluation=True)
+        graph.wait(before + 1, ["rn"])
+        s, _ = std(graph.received["rn"][before].observation)
+        self.assertAlmostEqual(s, 20.0, delta=20.0 * 0.1)
+        flicker = dynamic_reconfigure.client.Client("/flicker", timeout=10)
+        self.assertEqual(flicker.update_configuration({"p": 1.5})["p"], 0.3)
+        self.assertEqual(flicker.update_configuration({"p": 1.0})["p"], 1.0)
 
 
 if __name__ == "__main__":

@@ -50,9 +50,6 @@ class Agent {
                                   const EpisodeHistory& history, bool deterministic) = 0;
   // Records one training transition.
   virtual void observe(const Experience& experience) = 0;
-  // The ongoing training episode ends at the last observed transition without a terminal state
-  // (a resumed run drops the rest of it): nothing may chain it to the next episode.
-  virtual void interrupt_episode() = 0;
   // How many steps the loop takes uniformly random actions for before asking act().
   virtual long random_steps() const { return 0; }
   // Whether the loop should call update() now, `steps` environment steps into training.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pomdp_rl/core/random.h"
+#include "pomdp_rl/core/state_io.h"
 #include "pomdp_rl/core/task.h"
 
 namespace pomdp_rl {
@@ -33,6 +34,10 @@ class DegradationStage {
   virtual void begin_episode() {}
   // Transforms one observation; `out` is resized by the stage.
   virtual void apply(const std::vector<double>& in, std::vector<double>& out) = 0;
+  // What the stage holds of the episode in progress, beyond its random stream (which its owner
+  // saves): a checkpoint taken mid-episode resumes with it.
+  virtual void save_episode(StateWriter&) const {}
+  virtual void load_episode(StateReader&) {}
 
  protected:
   RandomStream rng_;
@@ -102,6 +107,8 @@ class Delay : public DegradationStage {
   std::string spec() const override;
   void begin_episode() override;
   void apply(const std::vector<double>& in, std::vector<double>& out) override;
+  void save_episode(StateWriter& out) const override;
+  void load_episode(StateReader& in) override;
   int k() const { return k_; }
 
  private:

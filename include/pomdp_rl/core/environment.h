@@ -51,9 +51,11 @@ class EnvironmentInterface {
   // One step; see Task::step for the action's contract.
   virtual const Transition& step(const std::vector<double>& action) = 0;
   virtual const Transition& last() const = 0;
-  // The state of every random stream (reset noise, degradation stages), for checkpoints.
-  virtual std::string random_state() const = 0;
-  virtual void load_random_state(const std::string& state) = 0;
+  // Everything a checkpoint needs to go on exactly: every random stream (reset noise,
+  // degradation stages), the episode counter and the episode in progress (simulation state,
+  // stage and reward-window contents, the last transition). Bytes, read back by load_state.
+  virtual std::string save_state() const = 0;
+  virtual void load_state(const std::string& state) = 0;
 };
 
 class Environment : public EnvironmentInterface {
@@ -68,8 +70,8 @@ class Environment : public EnvironmentInterface {
   const Transition& step(const std::vector<double>& action) override;
   const Transition& last() const override { return last_; }
 
-  std::string random_state() const override;
-  void load_random_state(const std::string& state) override;
+  std::string save_state() const override;
+  void load_state(const std::string& state) override;
 
   MujocoTask& task() { return *task_; }
   DegradationChain& chain() { return chain_; }

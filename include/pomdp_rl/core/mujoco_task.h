@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "pomdp_rl/core/state_io.h"
 #include "pomdp_rl/core/task.h"
 
 namespace pomdp_rl {
@@ -60,6 +61,12 @@ class MujocoTask : public Task {
   void set_state(const std::vector<double>& qpos, const std::vector<double>& qvel);
   // The current observation (obs_dim), as the next step or reset would report it.
   const std::vector<double>& observation();
+
+  // The whole simulation state (every array of mjData, as the last step left them, warm start
+  // and quantities computed before the last physics step included) and the episode's step
+  // count: a task loaded with it steps on exactly as this one would.
+  void save_state(StateWriter& out) const;
+  void load_state(StateReader& in);  // throws std::invalid_argument for another model
 
   const mjModel* model() const { return model_.get(); }
   const mjData* data() const { return data_.get(); }

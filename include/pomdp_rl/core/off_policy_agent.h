@@ -35,7 +35,6 @@ struct AgentShape {
 class OffPolicyAgent : public Agent {
  public:
   void observe(const Experience& experience) override { replay_.add(experience); }
-  void interrupt_episode() override { replay_.end_episode(); }
   long random_steps() const override { return loop_.start_steps; }
   bool update_due(long steps) const override {
     return steps >= loop_.update_after && steps % loop_.update_every == 0;

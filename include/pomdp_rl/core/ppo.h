@@ -59,9 +59,6 @@ class Ppo : public Agent {
   std::vector<double> act(const std::vector<double>& observation, const EpisodeHistory& history,
                           bool deterministic) override;
   void observe(const Experience& experience) override;
-  void interrupt_episode() override {
-    if (!path_end_.empty()) path_end_.back() = true;
-  }
   bool update_due(long steps) const override { return steps % config_.steps_per_epoch == 0 && !reward_.empty(); }
   Metrics update() override;
   std::vector<std::string> metric_names() const override {

@@ -50,8 +50,6 @@ class ReplayBuffer {
 
   // Appends one transition; episodes must be added in order, step by step.
   void add(const Experience& e);
-  // Marks the newest transition as the end of its episode (not terminal: windows bootstrap there).
-  void end_episode();
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return capacity_; }
 

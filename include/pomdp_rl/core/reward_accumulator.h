@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "pomdp_rl/core/state_io.h"
+
 namespace pomdp_rl {
 namespace core {
 
@@ -29,6 +31,9 @@ class RewardAccumulator {
   void begin_episode();
   // Adds this step's original reward; returns the reward to learn from.
   double push(double reward);
+  // The window of the episode in progress, for checkpoints.
+  void save_episode(StateWriter& out) const;
+  void load_episode(StateReader& in);
 
  private:
   RewardShaping shaping_;

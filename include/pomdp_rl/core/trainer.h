@@ -9,6 +9,7 @@
 #pragma once
 
 #include <chrono>
+#include <csignal>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -20,6 +21,21 @@
 
 namespace pomdp_rl {
 namespace core {
+
+// An exclusive lock on a results folder (flock on its .lock file, which holds the writer's PID),
+// held while a run writes there: a second writer is refused, naming the holder. The kernel
+// releases it when the process ends, however it ends.
+class FolderLock {
+ public:
+  // Throws std::invalid_argument naming "out" and the holder's PID when another process holds it.
+  explicit FolderLock(const std::string& folder);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 // A non-finite loss or action: training stops; the last checkpoint predates the fault.
 class TrainingFault : public std::runtime_error {
@@ -80,7 +96,8 @@ struct TrainerListener {
 class Trainer {
  public:
   // Creates `out` (it must not hold a run yet) or, with resume, continues the run there from
-  // its checkpoint; throws std::invalid_argument when `out` holds another config or version.
+  // its checkpoint, and holds the folder's lock until destroyed. Throws std::invalid_argument
+  // when `out` is a file, cannot be written, holds another config or version, or is locked.
   Trainer(const TrainConfig& config, const std::string& out, bool resume = false,
           const EnvironmentFactory& environments = make_in_process_environment);
 
@@ -91,21 +108,34 @@ class Trainer {
   void run(std::ostream* progress = nullptr,
            const std::function<bool(const EvaluationResult&)>& stop_when = nullptr);
 
+  // A flag (set by a signal handler) that asks the run to stop: at the next step boundary it
+  // writes a checkpoint and run() returns, the run not complete; preempted() then says so.
+  // `--resume` continues it exactly where it stopped.
+  void set_stop_flag(const volatile std::sig_atomic_t* flag) { stop_flag_ = flag; }
+  bool preempted() const { return preempted_; }
+
   const std::vector<EvaluationResult>& evaluations() const { return evaluations_; }
   long step() const { return step_; }
   Agent& agent() { return *agent_; }
 
+  // 2: the control cost on the action as sent, PPO's pi_output, checkpoints of the episode in
+  // progress (exact resume).
   static constexpr int kFormatVersion = 2;
 
  private:
   EvaluationResult evaluate();
   void write_checkpoint();
   void resume_from_checkpoint();
+  // The trainer's part of the episode in progress (observation, history, returns so far) and
+  // the last update's metrics, for checkpoints.
+  std::string episode_state() const;
+  void load_episode_state(const std::string& bytes, const std::string& path);
   void start_episode();
   double wall_time() const;  // seconds of training, resumed runs included
 
   TrainConfig config_;
   std::string out_;
+  std::unique_ptr<FolderLock> lock_;
   std::unique_ptr<EnvironmentInterface> env_, eval_env_;
   TrainerListener listener_;
   std::unique_ptr<Agent> agent_;
@@ -115,6 +145,8 @@ class Trainer {
   std::ofstream progress_csv_, episodes_csv_;
   std::vector<EvaluationResult> evaluations_;
   Metrics last_metrics_;
+  const volatile std::sig_atomic_t* stop_flag_ = nullptr;
+  bool preempted_ = false;
   long step_ = 0;
   long episodes_ = 0;
   double episode_return_ = 0, episode_learning_return_ = 0;

@@ -15,6 +15,7 @@
 
 #include "pomdp_rl/Observation.h"
 #include "pomdp_rl/core/environment.h"
+#include "pomdp_rl/ros/single_publisher.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -50,6 +51,7 @@ class SimLink {
  private:
   ros::NodeHandle nh_;
   ros::CallbackQueue queue_;  // served by the waiting thread itself
+  SinglePublisher observation_publisher_{"agent/observation"};
   ros::Subscriber observation_sub_;
   ros::Publisher action_pub_;
   ros::ServiceClient reset_client_;
@@ -74,8 +76,8 @@ class RosEnvironment : public core::EnvironmentInterface {
   const core::Transition& step(const std::vector<double>& action) override;
   const core::Transition& last() const override { return last_; }
   // The graph's random streams live in sim_node and the nodelets: a ROS run does not resume.
-  std::string random_state() const override { return "ros graph"; }
-  void load_random_state(const std::string& state) override;
+  std::string save_state() const override { return "ros graph"; }
+  void load_state(const std::string& state) override;
 
  private:
   void take(const Observation& message);

@@ -1,0 +1,150 @@
+// Exact resume: a run killed with SIGKILL mid-episode, mid-evaluation or mid-checkpoint and then
+// resumed writes the same progress.csv and episodes.csv as the run that was never interrupted,
+// but for the wall_ columns. The run trains in a child process whose environments kill it at
+// the chosen point; the parent resumes it from its folder as `train --resume` would.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "pomdp_rl/core/trainer.h"
+
+namespace core = pomdp_rl::core;
+namespace fs = std::filesystem;
+
+namespace {
+
+enum class KillPoint { kNever, kMidEpisode, kMidEvaluation, kMidCheckpoint };
+
+// An in-process environment that sends SIGKILL to its own process at the kill point.
+class KillingEnvironment : public core::EnvironmentInterface {
+ public:
+  KillingEnvironment(std::unique_ptr<core::EnvironmentInterface> inner, bool evaluation, KillPoint point)
+      : inner_(std::move(inner)), evaluation_(evaluation), point_(point) {}
+  const core::TaskSpec& task_spec() const override { return inner_->task_spec(); }
+  const core::ObservationLayout& observation_layout() const override { return inner_->observation_layout(); }
+  const std::vector<double>& reset() override {
+    ++resets_;
+    return inner_->reset();
+  }
+  const core::Transition& step(const std::vector<double>& action) override {
+    const core::Transition& t = inner_->step(action);
+    ++steps_;
+    const bool episode_goes_on = !t.terminated && !t.truncated;
+    // After the first checkpoint (step 500), inside an episode.
+    if (!evaluation_ && point_ == KillPoint::kMidEpisode && steps_ >= 700 && episode_goes_on) kill(getpid(), SIGKILL);
+    // Inside the first episode of the second evaluation (3 episodes each).
+    if (evaluation_ && point_ == KillPoint::kMidEvaluation && resets_ == 4 && t.step == 3) kill(getpid(), SIGKILL);
+    return t;
+  }
+  const core::Transition& last() const override { return inner_->last(); }
+  std::string save_state() const override {
+    // The second checkpoint: the agent and the training environment are written, this is not.
+    if (evaluation_ && point_ == KillPoint::kMidCheckpoint && ++saves_ == 2) kill(getpid(), SIGKILL);
+    return inner_->save_state();
+  }
+  void load_state(const std::string& state) override { inner_->load_state(state); }
+
+ private:
+  std::unique_ptr<core::EnvironmentInterface> inner_;
+  bool evaluation_;
+  KillPoint point_;
+  long steps_ = 0;
+  int resets_ = 0;
+  mutable int saves_ = 0;
+};
+
+core::TrainConfig config_of(const std::string& algo) {
+  // Hopper under noise and a delay, learning from an accumulated reward: every kind of state an
+  // episode carries (contacts and warm start, a stage's buffer, the reward window).
+  std::string yaml = "{task: hopper, variant: rn+dly:k=2, reward: avg:3, algo: " + algo +
+                     ", steps: 1500, eval_every: 500, eval_episodes: 3";
+  if (algo == "ppo") yaml += ", steps_per_epoch: 300, hidden: [16, 16]";
+  else yaml += ", start_steps: 200, update_after: 200, update_every: 50, batch_size: 16";
+  if (algo == "lstm_td3") yaml += ", width: 8";
+  else if (algo != "ppo") yaml += ", hidden: [16, 16]";
+  return core::make_train_config(YAML::Load(yaml + "}"));
+}
+
+void train(const core::TrainConfig& config, const std::string& out, KillPoint point) {
+  core::Trainer trainer(config, out, false, [point](const core::TrainConfig& c, const std::string& role) {
+    return std::make_unique<KillingEnvironment>(core::make_in_process_environment(c, role), role == "eval", point);
+  });
+  trainer.run();
+}
+
+// The file without the columns whose names start with wall_.
+std::string without_wall_columns(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, result;
+  std::vector<bool> keep;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+    if (keep.empty())
+      for (const auto& f : fields) keep.push_back(f.rfind("wall_", 0) != 0);
+    for (std::size_t i = 0; i < fields.size(); ++i)
+      if (i < keep.size() && keep[i]) result += fields[i] + ",";
+    result += "\n";
+  }
+  return result;
+}
+
+struct Case {
+  std::string algo;
+  KillPoint point;
+  std::string name;
+};
+
+class ExactResume : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ExactResume, WritesTheUninterruptedRunsFiles) {
+  core::configure_training_process();
+  const Case& c = GetParam();
+  const core::TrainConfig config = config_of(c.algo);
+  const std::string root = ::testing::TempDir() + "exact_resume_" + c.name;
+  fs::remove_all(root);
+  const std::string whole = root + "/whole", killed = root + "/killed";
+  train(config, whole, KillPoint::kNever);
+
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    train(config, killed, c.point);
+    _exit(0);  // not killed: the test below fails on the exit status
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the run was not killed, status " << status;
+  ASSERT_FALSE(fs::exists(killed + "/COMPLETE"));
+
+  core::Trainer resumed(config, killed, true);
+  resumed.run();
+  ASSERT_TRUE(fs::exists(killed + "/COMPLETE"));
+  for (const std::string file : {"progress.csv", "episodes.csv"})
+    EXPECT_EQ(without_wall_columns(whole + "/" + file), without_wall_columns(killed + "/" + file)) << file;
+  const std::string episodes = without_wall_columns(whole + "/episodes.csv");
+  EXPECT_GT(std::count(episodes.begin(), episodes.end(), '\n'), 20);  // many episodes, some cut by the kill
+  fs::remove_all(root);
+}
+
+std::vector<Case> cases() {
+  std::vector<Case> all;
+  for (const std::string algo : {"td3", "sac", "ppo", "lstm_td3"})
+    for (const auto& [point, name] : {std::pair{KillPoint::kMidEpisode, "mid_episode"},
+                                      std::pair{KillPoint::kMidEvaluation, "mid_evaluation"},
+                                      std::pair{KillPoint::kMidCheckpoint, "mid_checkpoint"}})
+      all.push_back({algo, point, algo + "_" + name});
+  return all;
+}
+
+INSTANTIATE_TEST_SUITE_P(Agents, ExactResume, ::testing::ValuesIn(cases()),
+                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+
+}  // namespace
