@@ -127,7 +127,12 @@ target_link_libraries(bench_update_speed pomdp_rl_learning CLI11::CLI11)
 target_compile_definitions(bench_update_speed PRIVATE POMDP_RL_BENCH_DIR="${PROJECT_SOURCE_DIR}/bench")
 set_target_properties(bench_update_speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
+add_executable(bench_checkpoint bench/checkpoint.cpp)
+target_link_libraries(bench_checkpoint pomdp_rl_learning CLI11::CLI11)
+set_target_properties(bench_checkpoint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
 install(TARGETS pomdp_rl_core pomdp_rl_learning pomdp_rl_nodelets rollout play train bench_task_step bench_update_speed
+  bench_checkpoint
   ${POMDP_RL_ROS_EXECUTABLES}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

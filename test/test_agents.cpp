@@ -240,7 +240,7 @@ TEST_P(CheckpointRoundTrip, ResumesToTheSameNextActionsAndUpdates) {
   const std::string dir = ::testing::TempDir() + "checkpoint_" + GetParam();
   fs::remove_all(dir);
   fs::create_directories(dir);
-  original->save(dir);
+  original->save(dir, "");
   feed(*original, 0);
 
   auto restored = core::make_agent(config, shape());
@@ -275,7 +275,7 @@ TEST(Sac, AutomaticAlphaMovesTowardsTheTargetEntropyAndIsCheckpointed) {
   const std::string dir = ::testing::TempDir() + "checkpoint_sac_automatic_alpha";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  sac.save(dir);
+  sac.save(dir, "");
   core::Sac restored(shape(), config, 2);
   restored.load(dir);
   EXPECT_DOUBLE_EQ(restored.alpha(), sac.alpha());

@@ -98,19 +98,75 @@ TEST(History, OverwrittenStepsAreNotRead) {
   EXPECT_EQ(values(replay.windows({1}, 1, 0.5, 3).history_observation[0]), (std::vector<float>{101, 0, 0}));
 }
 
-TEST(Replay, SaveAndLoadRoundTrip) {
-  const auto replay = hand_built(6);
-  const std::string path = ::testing::TempDir() + "replay_roundtrip.bin";
-  replay.save(path);
-  core::ReplayBuffer loaded(6, 1, 1);
-  loaded.load(path);
-  const std::vector<std::size_t> all = {0, 1, 2, 3, 4, 5};
-  const auto a = replay.windows(all, 3, 0.9, 2), b = loaded.windows(all, 3, 0.9, 2);
-  EXPECT_TRUE(torch::equal(a.reward, b.reward));
-  EXPECT_TRUE(torch::equal(a.bootstrap_discount, b.bootstrap_discount));
-  EXPECT_TRUE(torch::equal(a.history_observation, b.history_observation));
+void expect_same_windows(const core::ReplayBuffer& a, const core::ReplayBuffer& b) {
+  ASSERT_EQ(a.size(), b.size());
+  std::vector<std::size_t> all(a.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const auto x = a.windows(all, 3, 0.9, 2), y = b.windows(all, 3, 0.9, 2);
+  for (const auto& [p, q] : {std::pair{x.observation, y.observation}, {x.action, y.action}, {x.reward, y.reward},
+                             {x.bootstrap_observation, y.bootstrap_observation},
+                             {x.bootstrap_discount, y.bootstrap_discount}, {x.history_observation, y.history_observation},
+                             {x.history_length, y.history_length},
+                             {x.bootstrap_history_observation, y.bootstrap_history_observation}})
+    EXPECT_TRUE(torch::equal(p, q));
+}
+
+TEST(Replay, CheckpointsAreAppendOnlySegmentsThatLoadBackExactly) {
+  namespace fs = std::filesystem;
+  const std::string root = ::testing::TempDir() + "replay_segments";
+  fs::remove_all(root);
+  for (const char* d : {"/a", "/b", "/c"}) fs::create_directories(root + d);
+  // Capacity 6: the 9 transitions of hand_built and 4 more wrap the ring around.
+  auto replay = hand_built(6);
+  replay.save(root + "/a", "");
+  core::ReplayBuffer from_a(6, 1, 1);
+  from_a.load(root + "/a");
+  expect_same_windows(replay, from_a);
+
+  replay.add({{201}, {1}, 300, {202}, false, false});
+  replay.add({{202}, {2}, 400, {203}, false, true});
+  replay.save(root + "/b", root + "/a");
+  // b links a's segment (it still holds stored transitions) and writes only the two new ones.
+  std::size_t linked = 0, segments = 0;
+  for (const auto& entry : fs::directory_iterator(root + "/b")) {
+    if (entry.path().extension() != ".seg") continue;
+    ++segments;
+    linked += entry.hard_link_count() == 2;
+  }
+  EXPECT_EQ(segments, 2u);
+  EXPECT_EQ(linked, 1u);
+  core::ReplayBuffer from_b(6, 1, 1);
+  from_b.load(root + "/b");
+  expect_same_windows(replay, from_b);
+
+  // Six more: a's segment holds nothing stored any more and is left out; c loads alone.
+  for (int step = 0; step < 6; ++step) replay.add({{300.0 + step}, {0}, 1, {301.0 + step}, false, false});
+  replay.save(root + "/c", root + "/b");
+  fs::remove_all(root + "/a");
+  fs::remove_all(root + "/b");
+  core::ReplayBuffer from_c(6, 1, 1);
+  from_c.load(root + "/c");
+  expect_same_windows(replay, from_c);
+  // c holds one segment, transitions 11-16; a segment stores a next observation only where it
+  // is not the next transition's observation, here only for its last transition: 8 bytes of
+  // magic, 4 x 8 of header, 6 x (obs 4 + act 4 + reward 4 + 2 flags + step 8 + 1 flag) + 4.
+  std::vector<fs::path> c_segments;
+  for (const auto& entry : fs::directory_iterator(root + "/c"))
+    if (entry.path().extension() == ".seg") c_segments.push_back(entry.path());
+  ASSERT_EQ(c_segments.size(), 1u);
+  EXPECT_EQ(c_segments[0].filename(), "replay_000000000011_000000000017.seg");
+  EXPECT_EQ(fs::file_size(c_segments[0]), 8u + 32u + 6u * 23u + 4u);
+
   core::ReplayBuffer other(7, 1, 1);
-  EXPECT_THROW(other.load(path), std::invalid_argument);
+  EXPECT_THROW(other.load(root + "/c"), std::invalid_argument);
+  for (const auto& entry : fs::directory_iterator(root + "/c"))
+    if (entry.path().extension() == ".seg") fs::remove(entry.path());
+  try {
+    from_c.load(root + "/c");
+    FAIL() << "a replay with its segment removed loaded";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("replay_"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -276,3 +276,48 @@ TEST(TaskFactory, UnknownTaskNamesTheFieldAndTheAllowedValues) {
 }
 
 }  // namespace
+
+namespace {
+
+// A task loaded with another's saved state steps on exactly, bit for bit, as that one does:
+// what makes a run resumed in the middle of an episode the uninterrupted run.
+class SavedState : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SavedState, StepsOnExactlyAsTheOriginal) {
+  auto original = core::make_task({GetParam(), ""});
+  core::RandomStream rng(5);
+  original->reset(rng);
+  std::vector<double> action(original->spec().action_size());
+  const auto random_action = [&] {
+    for (double& a : action) a = rng.uniform(-1.2, 1.2);  // some outside the bounds, as PPO sends
+    return action;
+  };
+  for (int i = 0; i < 15; ++i) random_action(), original->step(action);
+  core::StateWriter saved;
+  original->save_state(saved);
+  std::vector<std::vector<double>> actions(40);
+  for (auto& a : actions) a = random_action();
+
+  auto restored = core::make_task({GetParam(), ""});
+  core::StateReader reader(saved.bytes(), "state");
+  restored->load_state(reader);
+  reader.expect_end();
+  EXPECT_EQ(restored->episode_step(), original->episode_step());
+  for (const auto& a : actions) {
+    const core::StepResult expected = original->step(a);
+    const core::StepResult& got = restored->step(a);
+    ASSERT_EQ(got.observation, expected.observation);
+    ASSERT_EQ(got.reward_terms, expected.reward_terms);
+    ASSERT_EQ(got.terminated, expected.terminated);
+    if (expected.terminated) break;
+  }
+  // The state of another robot is refused by name.
+  auto other = core::make_task({GetParam() == "hopper" ? "walker2d" : "hopper", ""});
+  core::StateReader wrong(saved.bytes(), "state");
+  EXPECT_THROW(other->load_state(wrong), std::invalid_argument);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tasks, SavedState,
+                         ::testing::Values("ant", "half_cheetah", "hopper", "walker2d", "inverted_pendulum"));
+
+}  // namespace

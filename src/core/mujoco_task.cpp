@@ -162,26 +162,37 @@ void MujocoTask::set_state(const std::vector<double>& qpos, const std::vector<do
   mj_forward(model_.get(), data_.get());
 }
 
+namespace {
+
+// The parts of mjData that the next step does not recompute: the state proper (qpos, qvel, act,
+// ctrl, time), the solver's warm start, and the body positions a task reads between steps
+// (Ant's torso x, as the last step left it). mj_step derives everything else from these.
+template <typename Visit>
+void visit_state(const mjModel* m, mjData* d, Visit visit) {
+  visit(d->qpos, m->nq);
+  visit(d->qvel, m->nv);
+  visit(d->act, m->na);
+  visit(d->ctrl, m->nu);
+  visit(d->qacc_warmstart, m->nv);
+  visit(d->xpos, 3 * m->nbody);
+  visit(&d->time, 1);
+}
+
+}  // namespace
+
 void MujocoTask::save_state(StateWriter& out) const {
-  out.put(data_->nbuffer);
-  out.put_bytes(data_->buffer, data_->nbuffer);
-  out.put(data_->time);
-  out.put(data_->ne);
-  out.put(data_->nf);
-  out.put(data_->nefc);
-  out.put(data_->ncon);
+  visit_state(model_.get(), data_.get(), [&](const mjtNum* values, int n) {
+    out.put(n);
+    out.put_bytes(values, n * sizeof(mjtNum));
+  });
   out.put(episode_step_);
 }
 
 void MujocoTask::load_state(StateReader& in) {
-  // Every array of mjData lives in its one buffer; its size tells a model of another shape.
-  if (in.get<int>() != data_->nbuffer) in.fail("of another " + spec_.name + " model");
-  in.get_bytes(data_->buffer, data_->nbuffer);
-  data_->time = in.get<mjtNum>();
-  data_->ne = in.get<int>();
-  data_->nf = in.get<int>();
-  data_->nefc = in.get<int>();
-  data_->ncon = in.get<int>();
+  visit_state(model_.get(), data_.get(), [&](mjtNum* values, int n) {
+    if (in.get<int>() != n) in.fail("of another " + spec_.name + " model");
+    in.get_bytes(values, n * sizeof(mjtNum));
+  });
   episode_step_ = in.get<int>();
 }
 

@@ -46,11 +46,11 @@ std::vector<double> OffPolicyAgent::to_vector(const torch::Tensor& action) {
   return std::vector<double>(a.data_ptr<double>(), a.data_ptr<double>() + a.numel());
 }
 
-void OffPolicyAgent::save(const std::string& directory) const {
+void OffPolicyAgent::save(const std::string& directory, const std::string& previous) const {
   for (const auto& [name, network] : checkpointed_networks()) save_module(*network, directory + "/" + name + ".pt");
   for (const auto& [name, optimizer] : checkpointed_optimizers()) optimizer->save(directory + "/" + name + ".pt");
   save_extra(directory);
-  replay_.save(directory + "/replay.bin");
+  replay_.save(directory, previous);
   save_text(explore_stream_.save_state() + "\n" + replay_stream_.save_state() + "\n" +
                 std::to_string(gradient_steps_) + "\n",
             directory + "/agent_state.txt");
@@ -65,7 +65,7 @@ void OffPolicyAgent::load(const std::string& directory) {
     optimizer->load(directory + "/" + name + ".pt");
   }
   load_extra(directory);
-  replay_.load(directory + "/replay.bin");
+  replay_.load(directory);
   std::istringstream state(load_text(directory + "/agent_state.txt"));
   std::string explore, replay, steps;
   std::getline(state, explore);

@@ -163,7 +163,7 @@ Metrics Ppo::update() {
           {"pi_iters", static_cast<double>(pi_iters)}, {"entropy", entropy}};
 }
 
-void Ppo::save(const std::string& d) const {
+void Ppo::save(const std::string& d, const std::string& /*previous: PPO's epoch is small*/) const {
   save_module(*mean_, d + "/pi_mean.pt");
   torch::save(log_std_, d + "/pi_log_std.pt");
   save_module(*value_, d + "/value.pt");

@@ -1,25 +1,20 @@
 #include "pomdp_rl/core/replay_buffer.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
-#include <fstream>
+#include <filesystem>
 #include <stdexcept>
+
+#include "pomdp_rl/core/agent.h"
+#include "pomdp_rl/core/state_io.h"
 
 namespace pomdp_rl {
 namespace core {
 namespace {
 
-constexpr char kMagic[8] = {'P', 'R', 'L', 'R', 'E', 'P', '0', '1'};
-
-template <typename T>
-void write_vector(std::ofstream& out, const std::vector<T>& v, std::size_t count) {
-  out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(count * sizeof(T)));
-}
-
-template <typename T>
-void read_vector(std::ifstream& in, std::vector<T>& v, std::size_t count) {
-  in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(count * sizeof(T)));
-}
+constexpr char kIndexMagic[8] = {'P', 'R', 'L', 'R', 'I', 'X', '0', '2'};
+constexpr char kSegmentMagic[8] = {'P', 'R', 'L', 'S', 'E', 'G', '0', '2'};
 
 }  // namespace
 
@@ -33,6 +28,7 @@ ReplayBuffer::ReplayBuffer(std::size_t capacity, int obs_dim, int act_dim)
   terminated_.resize(capacity);
   episode_end_.resize(capacity);
   episode_step_.resize(capacity);
+  next_stored_.resize(capacity);
 }
 
 void ReplayBuffer::add(const Experience& e) {
@@ -53,6 +49,7 @@ void ReplayBuffer::add(const Experience& e) {
   episode_step_[s] = size_ == 0 || episode_end_[previous] ? 0 : episode_step_[previous] + 1;
   next_ = (s + 1) % capacity_;
   size_ = std::min(size_ + 1, capacity_);
+  ++added_;
 }
 
 std::size_t ReplayBuffer::slot(std::size_t age) const {
@@ -144,45 +141,142 @@ NStepBatch ReplayBuffer::windows(const std::vector<std::size_t>& starts, int n, 
   return b;
 }
 
-void ReplayBuffer::save(const std::string& path) const {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("replay: cannot write " + path);
-  out.write(kMagic, sizeof(kMagic));
-  const std::uint64_t header[5] = {capacity_, static_cast<std::uint64_t>(obs_dim_),
-                                   static_cast<std::uint64_t>(act_dim_), size_, next_};
-  out.write(reinterpret_cast<const char*>(header), sizeof(header));
-  write_vector(out, observation_, size_ * obs_dim_);
-  write_vector(out, action_, size_ * act_dim_);
-  write_vector(out, reward_, size_);
-  write_vector(out, next_observation_, size_ * obs_dim_);
-  write_vector(out, terminated_, size_);
-  write_vector(out, episode_end_, size_);
-  write_vector(out, episode_step_, size_);
-  if (!out) throw std::runtime_error("replay: failed writing " + path);
+std::string ReplayBuffer::write_segment(const std::string& directory, std::uint64_t first,
+                                        std::uint64_t last) const {
+  char name[64];
+  std::snprintf(name, sizeof(name), "replay_%012llu_%012llu.seg", static_cast<unsigned long long>(first),
+                static_cast<unsigned long long>(last));
+  const std::string path = directory + "/" + name;
+  StateWriter out;
+  out.put_bytes(kSegmentMagic, sizeof(kSegmentMagic));
+  for (std::uint64_t value : {static_cast<std::uint64_t>(obs_dim_), static_cast<std::uint64_t>(act_dim_), first, last})
+    out.put(value);
+  std::vector<std::uint8_t> explicit_next;
+  for (std::uint64_t g = first; g < last; ++g) {
+    const std::size_t s = g % capacity_;
+    out.put_bytes(&observation_[s * obs_dim_], obs_dim_ * sizeof(float));
+    out.put_bytes(&action_[s * act_dim_], act_dim_ * sizeof(float));
+    out.put(reward_[s]);
+    out.put(terminated_[s]);
+    out.put(episode_end_[s]);
+    out.put(episode_step_[s]);
+    // The next observation is the next transition's observation, but at an episode's end or the
+    // segment's last transition (or wherever the two differ): then it is stored.
+    const std::size_t n = (g + 1) % capacity_;
+    const bool stored = g + 1 == last || episode_end_[s] ||
+                        std::memcmp(&next_observation_[s * obs_dim_], &observation_[n * obs_dim_],
+                                    obs_dim_ * sizeof(float)) != 0;
+    out.put<std::uint8_t>(stored);
+    if (stored) out.put_bytes(&next_observation_[s * obs_dim_], obs_dim_ * sizeof(float));
+  }
+  save_text(out.bytes(), path);
+  return name;
 }
 
-void ReplayBuffer::load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument("replay: cannot read " + path);
-  char magic[sizeof(kMagic)];
-  std::uint64_t header[5];
-  in.read(magic, sizeof(magic));
-  in.read(reinterpret_cast<char*>(header), sizeof(header));
-  if (!in || std::memcmp(magic, kMagic, sizeof(kMagic)) != 0)
-    throw std::invalid_argument("replay: " + path + " is not a replay file of this version");
-  if (header[0] != capacity_ || header[1] != static_cast<std::uint64_t>(obs_dim_) ||
-      header[2] != static_cast<std::uint64_t>(act_dim_))
+void ReplayBuffer::read_segment(const std::string& path, std::uint64_t first, std::uint64_t last) {
+  StateReader in(load_text(path), path);
+  char magic[sizeof(kSegmentMagic)];
+  in.get_bytes(magic, sizeof(magic));
+  if (std::memcmp(magic, kSegmentMagic, sizeof(magic)) != 0) in.fail("not a replay segment of this version");
+  if (in.get<std::uint64_t>() != static_cast<std::uint64_t>(obs_dim_) ||
+      in.get<std::uint64_t>() != static_cast<std::uint64_t>(act_dim_) || in.get<std::uint64_t>() != first ||
+      in.get<std::uint64_t>() != last)
+    in.fail("of another shape or range than its index says");
+  std::vector<float> skipped(obs_dim_ + act_dim_);
+  const std::uint64_t live = added_ - size_;  // older transitions are overwritten: read past them
+  for (std::uint64_t g = first; g < last; ++g) {
+    const std::size_t s = g % capacity_;
+    const bool keep = g >= live;
+    in.get_bytes(keep ? &observation_[s * obs_dim_] : skipped.data(), obs_dim_ * sizeof(float));
+    in.get_bytes(keep ? &action_[s * act_dim_] : skipped.data(), act_dim_ * sizeof(float));
+    const float reward = in.get<float>();
+    const std::uint8_t terminated = in.get<std::uint8_t>(), episode_end = in.get<std::uint8_t>();
+    const std::int64_t episode_step = in.get<std::int64_t>();
+    const bool stored = in.get<std::uint8_t>();
+    if (stored) in.get_bytes(keep ? &next_observation_[s * obs_dim_] : skipped.data(), obs_dim_ * sizeof(float));
+    if (!keep) continue;
+    reward_[s] = reward;
+    terminated_[s] = terminated;
+    episode_end_[s] = episode_end;
+    episode_step_[s] = episode_step;
+    next_stored_[s] = stored;
+  }
+  in.expect_end();
+}
+
+void ReplayBuffer::save(const std::string& directory, const std::string& previous) const {
+  const std::uint64_t live = added_ - size_;
+  std::vector<Segment> kept;
+  bool linked = !previous.empty();
+  for (const Segment& segment : segments_) {
+    if (segment.last <= live || !linked) continue;  // overwritten since, or nothing to link from
+    std::error_code error;
+    std::filesystem::create_hard_link(previous + "/" + segment.name, directory + "/" + segment.name, error);
+    if (error) std::filesystem::copy_file(previous + "/" + segment.name, directory + "/" + segment.name, error);
+    if (error) {
+      linked = false;  // rewrite everything stored below
+      break;
+    }
+    kept.push_back(segment);
+  }
+  std::uint64_t from = std::max(saved_, live);
+  if (!linked) {
+    kept.clear();
+    from = live;
+  }
+  if (added_ > from) kept.push_back({from, added_, write_segment(directory, from, added_)});
+
+  StateWriter index;
+  index.put_bytes(kIndexMagic, sizeof(kIndexMagic));
+  for (std::uint64_t value : {static_cast<std::uint64_t>(capacity_), static_cast<std::uint64_t>(obs_dim_),
+                              static_cast<std::uint64_t>(act_dim_), added_, static_cast<std::uint64_t>(size_)})
+    index.put(value);
+  index.put<std::uint64_t>(kept.size());
+  for (const Segment& segment : kept) {
+    index.put(segment.first);
+    index.put(segment.last);
+    index.put_string(segment.name);
+  }
+  save_text(index.bytes(), directory + "/replay.index");
+  segments_ = kept;
+  saved_ = added_;
+}
+
+void ReplayBuffer::load(const std::string& directory) {
+  const std::string path = directory + "/replay.index";
+  StateReader in(load_text(path), path);
+  char magic[sizeof(kIndexMagic)];
+  in.get_bytes(magic, sizeof(magic));
+  if (std::memcmp(magic, kIndexMagic, sizeof(magic)) != 0) in.fail("not a replay index of this version");
+  if (in.get<std::uint64_t>() != capacity_ || in.get<std::uint64_t>() != static_cast<std::uint64_t>(obs_dim_) ||
+      in.get<std::uint64_t>() != static_cast<std::uint64_t>(act_dim_))
     throw std::invalid_argument("replay: " + path + " holds another shape (capacity, obs, act)");
-  size_ = header[3];
-  next_ = header[4];
-  read_vector(in, observation_, size_ * obs_dim_);
-  read_vector(in, action_, size_ * act_dim_);
-  read_vector(in, reward_, size_);
-  read_vector(in, next_observation_, size_ * obs_dim_);
-  read_vector(in, terminated_, size_);
-  read_vector(in, episode_end_, size_);
-  read_vector(in, episode_step_, size_);
-  if (!in) throw std::invalid_argument("replay: " + path + " is truncated");
+  added_ = in.get<std::uint64_t>();
+  size_ = in.get<std::uint64_t>();
+  if (size_ > capacity_ || size_ > added_) in.fail("inconsistent");
+  next_ = added_ % capacity_;
+  std::vector<Segment> segments(in.get<std::uint64_t>());
+  for (Segment& segment : segments) {
+    segment.first = in.get<std::uint64_t>();
+    segment.last = in.get<std::uint64_t>();
+    segment.name = in.get_string();
+  }
+  in.expect_end();
+  std::uint64_t covered = added_ - size_;
+  for (const Segment& segment : segments) {
+    if (segment.first > covered || segment.last <= covered) in.fail("missing the segment of transition " + std::to_string(covered));
+    read_segment(directory + "/" + segment.name, segment.first, segment.last);
+    covered = segment.last;
+  }
+  if (covered != added_) in.fail("missing the newest transitions");
+  // The next observations a segment leaves out are the next transitions' observations.
+  for (std::uint64_t g = added_ - size_; g < added_; ++g) {
+    const std::size_t s = g % capacity_, n = (g + 1) % capacity_;
+    if (!next_stored_[s])
+      std::copy_n(&observation_[n * obs_dim_], obs_dim_, &next_observation_[s * obs_dim_]);
+  }
+  segments_ = segments;
+  saved_ = added_;
 }
 
 }  // namespace core

@@ -224,12 +224,12 @@ void Trainer::run(std::ostream* progress, const std::function<bool(const Evaluat
       episodes_csv_.flush();
       train_return_sum_ = 0;
       train_episodes_ = 0;
-      write_checkpoint();
+      if (checkpoint_every_ == 0 || step_ % checkpoint_every_ == 0 || step_ == config_.steps) write_checkpoint();
       if (listener_.on_evaluation) listener_.on_evaluation(r, last_metrics_);
       if (stop_when && stop_when(r)) break;
     }
     if (stop_flag_ && *stop_flag_ && step_ < config_.steps) {
-      if (step_ % config_.eval_every != 0) write_checkpoint();  // else the evaluation just wrote it
+      if (checkpointed_step_ != step_) write_checkpoint();
       preempted_ = true;
       if (progress) *progress << "stopped at step " << step_ << " on request; checkpoint written" << std::endl;
       return;
@@ -327,14 +327,22 @@ EvaluationResult Trainer::evaluate() {
   return r;
 }
 
+void Trainer::set_checkpoint_every(long steps) {
+  if (steps < 0 || (steps > 0 && steps % config_.eval_every != 0))
+    throw std::invalid_argument("checkpoint-every: must be 0 (every evaluation) or a multiple of eval_every (" +
+                                std::to_string(config_.eval_every) + "), got " + std::to_string(steps));
+  checkpoint_every_ = steps;
+}
+
 void Trainer::write_checkpoint() {
   // The results files hold every row up to this step before the checkpoint that vouches for it.
   progress_csv_.flush();
   episodes_csv_.flush();
+  const auto start = std::chrono::steady_clock::now();
   const std::string next = out_ + "/checkpoint.new", current = out_ + "/checkpoint", old = out_ + "/checkpoint.old";
   fs::remove_all(next);
   fs::create_directories(next);
-  agent_->save(next);
+  agent_->save(next, last_checkpoint_);
   YAML::Node state;
   state["format_version"] = kFormatVersion;
   state["step"] = step_;
@@ -348,11 +356,18 @@ void Trainer::write_checkpoint() {
   save_text(episode_state(), next + "/episode.state");
   // Written last: its presence marks the checkpoint complete.
   save_text(YAML::Dump(state), next + "/trainer_state.yaml");
+  // What this checkpoint wrote: its files but those linked from the last one.
+  for (const auto& entry : fs::directory_iterator(next))
+    if (entry.is_regular_file() && entry.hard_link_count() == 1) checkpoints_.bytes += entry.file_size();
   // Swap in the new checkpoint: a kill at any moment leaves a complete one in place.
   fs::remove_all(old);
   if (fs::exists(current)) fs::rename(current, old);
   fs::rename(next, current);
   fs::remove_all(old);
+  last_checkpoint_ = current;
+  checkpointed_step_ = step_;
+  ++checkpoints_.count;
+  checkpoints_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 void Trainer::resume_from_checkpoint() {
@@ -367,6 +382,8 @@ void Trainer::resume_from_checkpoint() {
     return;
   }
   const YAML::Node state = YAML::LoadFile(dir + "/trainer_state.yaml");
+  last_checkpoint_ = dir;
+  checkpointed_step_ = state["step"].as<long>();
   if (state["format_version"].as<int>() != kFormatVersion)
     throw std::invalid_argument("checkpoint: format version " + state["format_version"].as<std::string>() +
                                 ", this build reads " + std::to_string(kFormatVersion));
@@ -378,6 +395,9 @@ void Trainer::resume_from_checkpoint() {
   wall_time_before_ = state["wall_time_s"].as<double>();
   random_action_stream_.load_state(state["random_actions"].as<std::string>());
   // The episode in progress goes on where it was: the resumed run is the uninterrupted one.
+  if (!fs::exists(dir + "/episode.state"))
+    throw std::invalid_argument("checkpoint: " + dir + " holds no episode state (written by an older build); "
+                                "start the run again in a new folder");
   env_->load_state(load_text(dir + "/train_env.state"));
   eval_env_->load_state(load_text(dir + "/eval_env.state"));
   load_episode_state(load_text(dir + "/episode.state"), dir + "/episode.state");

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   long steps = 0;
   std::uint64_t seed = 0;
   bool resume = false, quiet = false;
+  long checkpoint_every = 0;
   CLI::App app{"Trains PPO, TD3, SAC, their multi-step forms or LSTM-TD3 on a task seen through a\n"
                "partial-observability variant, with the paper's protocol (defaults: "
                "docs/training.md).\nWrites config.yaml, progress.csv, episodes.csv and checkpoint/ to --out.\n"
@@ -55,6 +56,10 @@ int main(int argc, char** argv) {
   app.add_option("--reward", reward, "Learning reward: original, avg:N, sum:N");
   app.add_option("--set", sets, "Any other option as name=value, e.g. --set act_noise=0.01 (repeatable)");
   app.add_flag("--resume", resume, "Continue the run in --out from its last checkpoint");
+  app.add_option("--checkpoint-every", checkpoint_every,
+                 "Checkpoint at the evaluations every N steps (a multiple of eval_every) instead of at every one; "
+                 "results are the same, a kill recomputes more")
+      ->check(pomdp_rl::tools::at_least(0));
   app.add_flag("--quiet", quiet, "No progress lines");
   if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;
 
@@ -81,6 +86,7 @@ int main(int argc, char** argv) {
     }
     const core::TrainConfig config = core::make_train_config(settings);
     core::Trainer trainer(config, out, resume);
+    trainer.set_checkpoint_every(checkpoint_every);
     for (int signal : {SIGTERM, SIGUSR1, SIGINT}) std::signal(signal, request_stop);
     trainer.set_stop_flag(&stop_requested);
     if (!quiet)

@@ -31,7 +31,7 @@ class ExperimentFiles(unittest.TestCase):
         files = sorted(p.name for p in EXPERIMENTS.glob("*.yaml"))
         self.assertEqual(files, sorted(["paper.yaml", "reduced.yaml", "multistep.yaml", "accumulated_reward.yaml",
                                         "ppo_nstep.yaml", "exploration_td3.yaml", "exploration_sac.yaml",
-                                        "exploration_ppo.yaml", "smoke.yaml"]))
+                                        "exploration_ppo.yaml", "smoke.yaml", "matrix.yaml"]))
 
     def test_paper_design(self):
         runs = load_experiment(EXPERIMENTS / "paper.yaml").runs
@@ -45,6 +45,16 @@ class ExperimentFiles(unittest.TestCase):
         self.assertEqual(by_name["ant_rv_lstm_td3_5_s2"]["history"], 5)
         self.assertEqual(by_name["walker2d_flk_ppo_s1"],
                          {"steps": 2500000, "task": "walker2d", "variant": "flk", "algo": "ppo", "seed": 1})
+
+    def test_matrix_is_every_cell_of_the_papers_table_at_a_reduced_budget(self):
+        runs = load_experiment(EXPERIMENTS / "matrix.yaml").runs
+        algos = ["ppo", "td3", "sac", "mtd3_5", "msac_5", "lstm_td3_5"]
+        self.assertEqual([r.name for r in runs], product(TASKS, ["mdp"] + POMDPS, algos, ["s0"]))
+        paper = {r.name.removesuffix("_s0"): r.options for r in load_experiment(EXPERIMENTS / "paper.yaml").runs
+                 if r.name.endswith("_s0")}
+        for run in runs:  # the paper's cells, but for the budget
+            expected = dict(paper[run.name.removesuffix("_s0")], steps=50000 if "lstm" in run.name else 100000)
+            self.assertEqual(run.options, expected, run.name)
 
     def test_reduced_design(self):
         runs = load_experiment(EXPERIMENTS / "reduced.yaml").runs

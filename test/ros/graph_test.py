@@ -184,7 +184,7 @@ class GraphHardeningTest(unittest.TestCase):
             if run.poll() is None:
                 run.kill()
         self.assertEqual(run.returncode, 1, output[-3000:])
-        self.assertIn("a second publisher, /graph_test, besides", output)
+        self.assertIn("a second publisher, %s, besides" % rospy.get_name(), output)
         self.assertFalse(os.path.exists(self.tmp + "/intruded/COMPLETE"))
 
     def test_a_stage_process_dies_with_its_degradation_chain(self):

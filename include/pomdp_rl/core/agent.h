@@ -62,7 +62,9 @@ class Agent {
   virtual int history_length() const { return 0; }
 
   // Everything needed to continue exactly: networks, optimisers, replay, random streams.
-  virtual void save(const std::string& directory) const = 0;
+  // `previous` is the folder of the last checkpoint this agent saved (or ""): what has not
+  // changed since (the older part of a replay) is linked from there instead of written again.
+  virtual void save(const std::string& directory, const std::string& previous) const = 0;
   virtual void load(const std::string& directory) = 0;
 };
 

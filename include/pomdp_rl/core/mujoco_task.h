@@ -62,9 +62,9 @@ class MujocoTask : public Task {
   // The current observation (obs_dim), as the next step or reset would report it.
   const std::vector<double>& observation();
 
-  // The whole simulation state (every array of mjData, as the last step left them, warm start
-  // and quantities computed before the last physics step included) and the episode's step
-  // count: a task loaded with it steps on exactly as this one would.
+  // The simulation state that the next step builds on (qpos, qvel, act, ctrl, time, the
+  // solver's warm start, and the body positions as the last step left them) and the episode's
+  // step count: a task loaded with it steps on exactly, bit for bit, as this one would.
   void save_state(StateWriter& out) const;
   void load_state(StateReader& in);  // throws std::invalid_argument for another model
 

@@ -39,7 +39,7 @@ class OffPolicyAgent : public Agent {
   bool update_due(long steps) const override {
     return steps >= loop_.update_after && steps % loop_.update_every == 0;
   }
-  void save(const std::string& directory) const override;
+  void save(const std::string& directory, const std::string& previous) const override;
   void load(const std::string& directory) override;
   const ReplayBuffer& replay() const { return replay_; }
 

@@ -64,7 +64,7 @@ class Ppo : public Agent {
   std::vector<std::string> metric_names() const override {
     return {"loss_pi", "loss_v", "kl", "pi_iters", "entropy"};
   }
-  void save(const std::string& directory) const override;
+  void save(const std::string& directory, const std::string& previous) const override;
   void load(const std::string& directory) override;
 
   // log pi(a | o) of the Gaussian policy, (B x obs), (B x act) -> (B).

@@ -58,23 +58,43 @@ class ReplayBuffer {
   // The window starting at the given transitions (0 = oldest stored); for tests.
   NStepBatch windows(const std::vector<std::size_t>& starts, int n, double gamma, int history = 0) const;
 
-  void save(const std::string& path) const;
-  void load(const std::string& path);  // throws std::invalid_argument on another shape
+  // Checkpoints the replay into `directory` as append-only segments and an index
+  // (replay.index). The segments already saved into `previous` (the last checkpoint's folder,
+  // or "" for none) that still hold stored transitions are hard-linked (copied where links are
+  // not possible), so a checkpoint writes only the transitions added since the last one. A
+  // segment stores a transition's next observation only where it is not the next transition's
+  // observation (at episode ends), about half of a transition's bytes.
+  void save(const std::string& directory, const std::string& previous) const;
+  // Reads a checkpoint saved by save(); throws std::invalid_argument on another shape or a
+  // missing or truncated segment.
+  void load(const std::string& directory);
 
  private:
   std::size_t slot(std::size_t age) const;  // storage index of the age-th oldest transition
   void fill_history(std::size_t newest_slot, long length, int history, float* obs, float* act) const;
 
+  // Writes the stored transitions [first, last) (global indices) to a segment file in `directory`.
+  std::string write_segment(const std::string& directory, std::uint64_t first, std::uint64_t last) const;
+  void read_segment(const std::string& path, std::uint64_t first, std::uint64_t last);
+
   std::size_t capacity_;
   int obs_dim_, act_dim_;
   std::size_t size_ = 0;
   std::size_t next_ = 0;            // storage index the next transition goes to
+  std::uint64_t added_ = 0;         // transitions ever added: transition g is stored at g % capacity
+  struct Segment {
+    std::uint64_t first, last;      // the global indices it holds, [first, last)
+    std::string name;
+  };
+  mutable std::vector<Segment> segments_;  // of the last checkpoint, oldest first
+  mutable std::uint64_t saved_ = 0;        // transitions [0, saved_) are in segments_
   std::vector<float> observation_;       // (capacity x obs_dim)
   std::vector<float> action_;            // (capacity x act_dim)
   std::vector<float> reward_;            // (capacity)
   std::vector<float> next_observation_;  // (capacity x obs_dim)
   std::vector<std::uint8_t> terminated_, episode_end_;  // (capacity) flags
   std::vector<std::int64_t> episode_step_;  // (capacity) steps before this one in its episode
+  std::vector<std::uint8_t> next_stored_;    // (capacity) scratch of load(): next observation read
 };
 
 }  // namespace core

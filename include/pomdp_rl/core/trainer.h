@@ -112,9 +112,21 @@ class Trainer {
   // writes a checkpoint and run() returns, the run not complete; preempted() then says so.
   // `--resume` continues it exactly where it stopped.
   void set_stop_flag(const volatile std::sig_atomic_t* flag) { stop_flag_ = flag; }
+  // Checkpoints at every evaluation (0, the default) or at the evaluations every `steps` steps
+  // (a multiple of eval_every), and at the end. Fewer checkpoints write fewer network bytes; a
+  // kill then loses more steps to recompute (the results are the same: resume is exact), and a
+  // signal still checkpoints where the run is. Throws std::invalid_argument for other values.
+  void set_checkpoint_every(long steps);
   bool preempted() const { return preempted_; }
 
   const std::vector<EvaluationResult>& evaluations() const { return evaluations_; }
+  // What this process's checkpoints cost: how many, the bytes they wrote (files linked from the
+  // previous checkpoint not counted) and the seconds spent writing them.
+  struct CheckpointTotals {
+    long count = 0;
+    double bytes = 0, seconds = 0;
+  };
+  const CheckpointTotals& checkpoint_totals() const { return checkpoints_; }
   long step() const { return step_; }
   Agent& agent() { return *agent_; }
 
@@ -136,6 +148,10 @@ class Trainer {
   TrainConfig config_;
   std::string out_;
   std::unique_ptr<FolderLock> lock_;
+  std::string last_checkpoint_;  // the folder of the checkpoint written or loaded last ("" before any)
+  long checkpointed_step_ = -1;  // the step of that checkpoint
+  long checkpoint_every_ = 0;
+  CheckpointTotals checkpoints_;
   std::unique_ptr<EnvironmentInterface> env_, eval_env_;
   TrainerListener listener_;
   std::unique_ptr<Agent> agent_;
