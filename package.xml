@@ -16,7 +16,7 @@
   <build_depend>libqhull-dev</build_depend>
   <build_depend>yaml-cpp</build_depend>
   <build_depend>libcli11-dev</build_depend>
-  <build_depend>eigen</build_depend>
+  <depend>libtorch-dev</depend>
   <exec_depend>libmujoco-dev</exec_depend>
   <exec_depend>yaml-cpp</exec_depend>
 
@@ -32,12 +32,15 @@
   <depend>dynamic_reconfigure</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
-  <exec_depend>rospy</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <!-- the sweep, report and diagnose tools -->
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
 
   <test_depend>gtest</test_depend>
-  <test_depend>benchmark</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rospy</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -29,9 +29,10 @@ def scaled_sigma(evaluations):
     return PAPER_SIGMA * evaluations / PAPER_EVALUATIONS
 
 
-def sigma_text(sigma):
+def sigma_text(sigma, short=False):
     if sigma is None:
-        return f"{100 * PAPER_SIGMA / PAPER_EVALUATIONS:g}% of the evaluations (the paper's {PAPER_SIGMA:g} of {PAPER_EVALUATIONS})"
+        share = f"{100 * PAPER_SIGMA / PAPER_EVALUATIONS:g}% of the evaluations"
+        return share if short else f"{share} (the paper's {PAPER_SIGMA:g} of {PAPER_EVALUATIONS})"
     return f"{sigma:g} evaluations"
 
 
@@ -79,8 +80,7 @@ def _plot_curves(cells, path, title, sigma):
         steps, mean, std = cell_curve(cell, sigma)
         line, = ax.plot(steps, mean, label=f"{cell.label} ({len(cell.runs)} seeds)")
         ax.fill_between(steps, mean - std / 2, mean + std / 2, color=line.get_color(), alpha=0.2)
-    smoothing = sigma_text(sigma)
-    ax.set_title(f"{title}: mean over seeds, ±½ std, Gaussian smoothing σ = {smoothing}")
+    ax.set_title(f"{title}: mean over seeds, ±½ std, smoothing σ = {sigma_text(sigma, short=True)}")
     ax.title.set_fontsize(9)
     ax.set_xlabel("environment steps")
     ax.set_ylabel("average evaluation return")
