@@ -1,10 +1,11 @@
-"""The return of a uniformly random policy on each task, from the rollout tool: the floor a run
-must clear to count as learned. A random policy ignores what it observes, so its return is the
-task's whatever the variant; the report gives it beside every cell of the task.
+"""The returns of two trivial policies on each task, from the rollout tool: a uniformly random
+policy and the zero action (do nothing). Neither looks at what it observes, so each is the task's
+figure whatever the variant; the report gives both beside every cell of the task.
 
-A run learned when its figure clears the random return by max(2 |random|, 100): three times the
-random return where that is positive and large, and at least 100 above it everywhere (on
-HalfCheetah and Ant the random return is negative, from the control cost).
+A run learned when its figure is clearly above the better of the two, the floor: by at least
+max(|floor|, 100), so at least twice a positive floor. On Ant doing nothing earns the healthy
+reward for 1000 steps (about 1000), far above random (the control cost of random torques), and a
+policy that only stands has not learned to walk.
 """
 
 import os
@@ -17,6 +18,7 @@ from .errors import BadInput
 PACKAGE_ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_ROLLOUT = PACKAGE_ROOT / "devel" / "lib" / "pomdp_rl" / "rollout"
 EPISODES = 20
+POLICIES = ("random", "zero")
 _SUMMARY = re.compile(r"return (-?[0-9.]+(?:e[+-]?[0-9]+)?) \+- ")
 
 
@@ -28,24 +30,31 @@ def find_rollout(path=None):
     return str(rollout.resolve())
 
 
-def random_returns(tasks, rollout):
-    """{task: mean return of EPISODES episodes of the uniformly random policy, seed 0}."""
+def trivial_returns(tasks, rollout):
+    """{task: {"random": mean return, "zero": mean return}} over EPISODES episodes, seed 0."""
     returns = {}
     for task in sorted(set(tasks)):
-        command = [rollout, "--task", task, "--policy", "random", "--episodes", str(EPISODES), "--seed", "0",
-                   "--quiet"]
-        result = subprocess.run(command, capture_output=True, text=True)
-        match = _SUMMARY.search(result.stdout)
-        if result.returncode != 0 or not match:
-            raise BadInput(f"rollout: cannot measure the random policy on {task}: "
-                           f"{(result.stderr or result.stdout).strip()}")
-        returns[task] = float(match.group(1))
+        returns[task] = {}
+        for policy in POLICIES:
+            command = [rollout, "--task", task, "--policy", policy, "--episodes", str(EPISODES), "--seed", "0",
+                       "--quiet"]
+            result = subprocess.run(command, capture_output=True, text=True)
+            match = _SUMMARY.search(result.stdout)
+            if result.returncode != 0 or not match:
+                raise BadInput(f"rollout: cannot measure the {policy} policy on {task}: "
+                               f"{(result.stderr or result.stdout).strip()}")
+            returns[task][policy] = float(match.group(1))
     return returns
 
 
-def learned_threshold(random_return):
-    return random_return + max(2 * abs(random_return), 100.0)
+def floor(trivial):
+    """The better of the trivial policies' returns on a task."""
+    return max(trivial.values())
 
 
-def learned(value, random_return):
-    return value >= learned_threshold(random_return)
+def learned_threshold(trivial):
+    return floor(trivial) + max(abs(floor(trivial)), 100.0)
+
+
+def learned(value, trivial):
+    return value >= learned_threshold(trivial)

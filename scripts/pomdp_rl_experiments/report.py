@@ -76,7 +76,7 @@ def write_report(results, out, sigma, paper_table_path, ppo_statistic="eval", ro
         other_problem = None
     except BadInput as e:
         other_cells, other_problem = None, str(e)
-    random = baselines.random_returns({c.task for c in cells}, baselines.find_rollout(rollout))
+    random = baselines.trivial_returns({c.task for c in cells}, baselines.find_rollout(rollout))
     paper = load_paper_table(paper_table_path)
     out.mkdir(parents=True, exist_ok=True)
     print(f"report: {len(runs)} complete runs in {len(cells)} cells from {results}", flush=True)
@@ -128,7 +128,7 @@ def write_cells_csv(cells, paper, path, random):
     with open(path, "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(["task", "variant", "label", "seeds", "mean", "std", "values", "paper", "steps", "runs",
-                         "random", "learned"])
+                         "random", "zero_action", "learned"])
         for c in cells:
             values = c.values
             std = statistics.stdev(values) if len(values) > 1 else math.nan
@@ -136,7 +136,8 @@ def write_cells_csv(cells, paper, path, random):
                              f"{std:.3f}", " ".join(f"{v:.3f}" for v in values),
                              paper.get((c.task, c.variant, c.label), ""),
                              c.runs[0].config.get("steps"), " ".join(r.name for r in c.runs),
-                             f"{random[c.task]:.3f}", "yes" if baselines.learned(c.mean, random[c.task]) else "no"])
+                             f"{random[c.task]['random']:.3f}", f"{random[c.task]['zero']:.3f}",
+                             "yes" if baselines.learned(c.mean, random[c.task]) else "no"])
 
 
 def robustness_ratios(cells):
@@ -191,16 +192,20 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
     else:
         lines += [f"Not available for these runs: {other_problem}", ""]
 
-    lines += ["## Random policy and learning", "",
-              "Random: the mean return of 20 episodes of a uniformly random policy on the task (rollout tool, seed "
-              "0); it ignores what it observes, so it is the task's whatever the variant. Learned: the cell's "
-              "figure is at least max(2 |random|, 100) above it.", "",
-              "| task | random | cells learned | cells that did not learn |", "|---|---:|---:|---|"]
+    lines += ["## Trivial policies and learning", "",
+              "Random: the mean return of 20 episodes of a uniformly random policy on the task; zero: of the zero "
+              "action (do nothing); rollout tool, seed 0. Neither looks at what it observes, so each is the task's "
+              "whatever the variant. Learned: the cell's figure is above the better of the two (the floor) by at "
+              "least max(|floor|, 100), so at least twice a positive floor (on Ant doing nothing earns about 1000, "
+              "the healthy reward of 1000 steps).", "",
+              "| task | random | zero action | learned above | cells learned | cells that did not learn |",
+              "|---|---:|---:|---:|---:|---|"]
     main = [c for c in cells if c.main]
     for task in dict.fromkeys(c.task for c in main):
         here = [c for c in main if c.task == task]
         failed = [f"{c.variant} {c.label} ({c.mean:.1f})" for c in here if not baselines.learned(c.mean, random[task])]
-        lines.append(f"| {task} | {random[task]:.1f} | {len(here) - len(failed)}/{len(here)} | "
+        lines.append(f"| {task} | {random[task]['random']:.1f} | {random[task]['zero']:.1f} | "
+                     f"{baselines.learned_threshold(random[task]):.1f} | {len(here) - len(failed)}/{len(here)} | "
                      f"{', '.join(failed) or '–'} |")
     lines.append("")
 

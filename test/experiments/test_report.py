@@ -230,9 +230,9 @@ def write_episodes(folder, episodes):
             f.write(f"{end},{i},100,{value},{value},1,0,0\n")
 
 
-def random_return(task):
+def trivial_return(task, policy):
     out = subprocess.run([str(common.REPO / "devel" / "lib" / "pomdp_rl" / "rollout"), "--task", task, "--policy",
-                          "random", "--episodes", "20", "--seed", "0", "--quiet"], capture_output=True, text=True)
+                          policy, "--episodes", "20", "--seed", "0", "--quiet"], capture_output=True, text=True)
     return float(re.search(r"return (-?[0-9.]+) \+- ", out.stdout).group(1))
 
 
@@ -283,11 +283,13 @@ class ReportOnBothPpoStatistics(unittest.TestCase):
 
     def test_random_baseline_learned_and_robustness(self):
         cells = self.results["eval"][1]
-        random = random_return("hopper")
+        random, zero = trivial_return("hopper", "random"), trivial_return("hopper", "zero")
         self.assertAlmostEqual(float(cells[("MDP", "TD3")]["random"]), random, places=3)
-        threshold = random + max(2 * abs(random), 100)
-        self.assertEqual(cells[("P-RN", "TD3")]["learned"], "yes" if 100 >= threshold else "no")
-        self.assertEqual(cells[("MDP", "TD3")]["learned"], "yes")
+        self.assertAlmostEqual(float(cells[("MDP", "TD3")]["zero_action"]), zero, places=3)
+        floor = max(random, zero)
+        threshold = floor + max(abs(floor), 100)
+        for key, value in ((("P-RN", "TD3"), 100), (("MDP", "TD3"), 400), (("MDP", "PPO"), 300)):
+            self.assertEqual(cells[key]["learned"], "yes" if value >= threshold else "no", key)
         report = self.results["eval"][2]
         self.assertIn("| hopper | TD3 | 0.75 |", report)  # (400 - 100) / 400
         self.assertIn("| hopper | PPO | 0.07 |", report)  # (300 - 280) / 300
