@@ -154,10 +154,14 @@ std::unique_ptr<DegradationStage> make_stage(const StageSpec& given) {
   if (spec.name == "flk") return std::make_unique<Flicker>(spec.params.at("p"));
   if (spec.name == "rn") return std::make_unique<GaussianNoise>(spec.params.at("sigma"));
   if (spec.name == "rsm") return std::make_unique<SensorMissing>(spec.params.at("p"));
-  const double k = spec.params.at("k");  // "dly", the only other name complete() lets through
-  if (k != std::floor(k))
-    throw std::invalid_argument("dly:k must be an integer >= 0, got " + std::to_string(k));
-  return std::make_unique<Delay>(static_cast<int>(k));
+  if (spec.name == "dly") {
+    const double k = spec.params.at("k");
+    if (k != std::floor(k))
+      throw std::invalid_argument("dly:k must be an integer >= 0, got " + std::to_string(k));
+    return std::make_unique<Delay>(static_cast<int>(k));
+  }
+  // A name in stage_parameters() with no constructor here: never built as another stage.
+  throw std::logic_error("variant: stage '" + spec.name + "' is registered but cannot be built");
 }
 
 DegradationChain::DegradationChain(const std::vector<StageSpec>& stages,
