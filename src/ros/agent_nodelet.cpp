@@ -154,7 +154,7 @@ class AgentNodelet : public nodelet::Nodelet {
       auto environments = [link, layout](const core::TrainConfig&, const std::string& role) {
         return std::unique_ptr<core::EnvironmentInterface>(new RosEnvironment(link, role == "eval", layout));
       };
-      if (mode_ == "train") train(environments);
+      if (mode_ == "train") train(environments, *link);
       if (mode_ == "play") play(RosEnvironment(link, true, layout));
       if (mode_ == "random") random(RosEnvironment(link, false, layout));
       exit_graph(kGraphOk);
@@ -200,12 +200,13 @@ class AgentNodelet : public nodelet::Nodelet {
       NODELET_WARN("agent: the simulator runs in real time: steps the agent is too slow for are not learned from");
   }
 
-  void train(const core::EnvironmentFactory& environments) {
+  void train(const core::EnvironmentFactory& environments, const SimLink& link) {
     core::Trainer trainer(config_, out_, false, environments);
     core::TrainerListener listener;
-    listener.on_episode = [this](const core::EpisodeRecord& r) {
+    // Summaries are stamped with the simulation time of the step that ended them.
+    listener.on_episode = [this, &link](const core::EpisodeRecord& r) {
       EpisodeSummary::Ptr m(new EpisodeSummary);
-      m->header.stamp = ros::Time::now();
+      m->header.stamp = link.latest_stamp();
       m->end_step = r.end_step;
       m->episode = r.episode;
       m->length = r.length;
@@ -216,9 +217,9 @@ class AgentNodelet : public nodelet::Nodelet {
       m->unstable = r.unstable;
       episode_pub_.publish(m);
     };
-    listener.on_evaluation = [this](const core::EvaluationResult& r, const core::Metrics& metrics) {
+    listener.on_evaluation = [this, &link](const core::EvaluationResult& r, const core::Metrics& metrics) {
       EvaluationSummary::Ptr m(new EvaluationSummary);
-      m->header.stamp = ros::Time::now();
+      m->header.stamp = link.latest_stamp();
       m->step = r.step;
       m->return_mean = r.return_mean;
       m->return_std = r.return_std;

@@ -3,12 +3,17 @@
 // topic keeps its order); the bag is closed when the logger is unloaded: at a normal end, on
 // Ctrl-C, and when another node of the graph fails.
 //
+// Every message is recorded at its simulation time (its header's stamp; /clock's clock), so the
+// bag's clock is the run's one simulated clock, training and evaluation alike: a bag of N
+// simulated steps lasts N x dt, and `rosbag play --clock` replays the run at physical speed.
+//
 // Parameters (private): bag (the file, required), config (a file copied beside the bag when the
 // bag closes, normally the run's config.yaml; skipped when it is already in the same folder).
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <rosbag/bag.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Bool.h>
 #include <tf2_msgs/TFMessage.h>
@@ -27,6 +32,18 @@
 namespace pomdp_rl {
 namespace ros_graph {
 namespace fs = std::filesystem;
+namespace {
+
+// The simulation time a message carries (zero for one that carries none).
+template <class M>
+ros::Time stamp_of(const M& m) { return m.header.stamp; }
+ros::Time stamp_of(const rosgraph_msgs::Clock& m) { return m.clock; }
+ros::Time stamp_of(const tf2_msgs::TFMessage& m) { return m.transforms.empty() ? ros::Time() : m.transforms[0].header.stamp; }
+ros::Time stamp_of(const visualization_msgs::MarkerArray& m) {
+  return m.markers.empty() ? ros::Time() : m.markers[0].header.stamp;
+}
+
+}  // namespace
 
 class BagLoggerNodelet : public nodelet::Nodelet {
  public:
@@ -57,6 +74,7 @@ class BagLoggerNodelet : public nodelet::Nodelet {
     record<visualization_msgs::MarkerArray>(nh, "sim/markers");
     record<EpisodeSummary>(nh, "agent/episode");
     record<EvaluationSummary>(nh, "agent/evaluation");
+    record<rosgraph_msgs::Clock>(nh, "/clock");
     NODELET_INFO("logger: recording %zu topics to %s", subscribers_.size(), path_.c_str());
     // logger/ready (latched) says when every topic is connected; an agent started with
     // ~wait_for_logger waits for it, so the bag holds the run from its first message.
@@ -79,7 +97,10 @@ class BagLoggerNodelet : public nodelet::Nodelet {
         [this, name](const boost::shared_ptr<const M>& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           if (!open_) return;
-          bag_.write(name, ros::Time::now(), *m);
+          const ros::Time stamp = stamp_of(*m);
+          // A bag's times are strictly positive; a message without a time takes the latest one.
+          if (stamp > latest_) latest_ = stamp;
+          bag_.write(name, stamp.isZero() ? std::max(latest_, ros::Time(0, 1)) : stamp, *m);
           ++counts_[name];
         },
         ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
@@ -106,6 +127,7 @@ class BagLoggerNodelet : public nodelet::Nodelet {
   bool open_ = false;
   std::mutex mutex_;
   std::map<std::string, long> counts_;
+  ros::Time latest_;  // the latest simulation time recorded
   std::vector<ros::Subscriber> subscribers_;
   ros::Publisher ready_pub_;
   ros::WallTimer ready_timer_;

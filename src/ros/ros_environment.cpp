@@ -83,7 +83,10 @@ Observation::ConstPtr SimLink::wait_for(bool evaluation, std::uint32_t episode, 
       arrived_.pop_front();
       const bool match = m->evaluation == evaluation && m->episode == episode && m->step == step;
       const bool later = m->evaluation == evaluation && (m->episode > episode || (m->episode == episode && m->step > step));
-      if (match || (!lockstep_ && later)) return m;
+      if (match || (!lockstep_ && later)) {
+        latest_stamp_ = m->header.stamp;
+        return m;
+      }
       if (lockstep_)
         ROS_WARN("agent: ignored an observation nobody asked for (%s episode %u step %u; waiting for episode %u step %u)",
                  role_of(m->evaluation).c_str(), m->episode, m->step, episode, step);

@@ -283,10 +283,10 @@ class SimNodelet : public nodelet::Nodelet {
       }
       tf_pub_.publish(transforms);
     }
-    const ros::WallTime now = ros::WallTime::now();
+    // Markers at marker_rate of simulated time, so that a replay at physical speed shows them at it.
     if (marker_pub_.getNumSubscribers() > 0 && marker_rate_ > 0 &&
-        (now - last_markers_).toSec() >= 1.0 / marker_rate_) {
-      last_markers_ = now;
+        (last_markers_.isZero() || (stamp - last_markers_).toSec() >= 1.0 / marker_rate_ - 1e-9)) {
+      last_markers_ = stamp;
       publish_markers(m, d, stamp);
     }
   }
@@ -371,7 +371,8 @@ class SimNodelet : public nodelet::Nodelet {
   bool last_role_ = false;  // the role of the last published observation
   std::vector<double> latest_action_;
   Observation layout_cache_;
-  ros::WallTime last_publish_, last_markers_;
+  ros::WallTime last_publish_;
+  ros::Time last_markers_;  // simulation time of the last markers
   ros::Publisher observation_pub_, rejected_pub_, joint_pub_, marker_pub_, tf_pub_, clock_pub_;
   ServedQueue inbox_;  // before the subscriptions on it, which must go first
   std::unique_ptr<SinglePublisher> action_publisher_;  // used by the inbox's thread only

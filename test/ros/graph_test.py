@@ -28,7 +28,7 @@ from pomdp_rl.msg import Action
 RUN = {"task": "hopper", "variant": "rn", "algo": "td3", "steps": "5000", "seed": "3"}
 OPTIONS = {"start_steps": 1000, "update_after": 1000, "update_every": 50, "eval_every": 1000}
 TOPICS = ["/sim/observation", "/agent/observation", "/agent/action", "/sim/joint_states", "/tf", "/sim/markers",
-          "/agent/episode", "/agent/evaluation"]
+          "/agent/episode", "/agent/evaluation", "/clock"]
 
 
 def read_csv(path):
@@ -82,6 +82,24 @@ class GraphTest(unittest.TestCase):
         self.assertEqual(len(self.messages["/agent/episode"]), len(episodes))
         self.assertEqual(len(self.messages["/agent/evaluation"]), 5)
         self.assertEqual(len(self.messages["/sim/joint_states"]), len(self.messages["/sim/observation"]))
+
+    def test_the_bag_is_in_simulation_time(self):
+        # One clock for the run: every simulated tick (a step or a reset, training or evaluation)
+        # advances it by dt, and every message is recorded at its simulation time.
+        dt = 0.008
+        times = [(t.to_sec(), m.header.stamp.to_sec()) for _, m, t in self.bag.read_messages(topics=["/sim/observation"])]
+        self.assertEqual([a for a, _ in times], [b for _, b in times])
+        steps = [b - a for (a, _), (b, _) in zip(times, times[1:])]
+        self.assertAlmostEqual(min(steps), dt, places=6)
+        self.assertAlmostEqual(max(steps), dt, places=6)
+        span = self.bag.get_end_time() - self.bag.get_start_time()
+        self.assertAlmostEqual(span, (len(times) - 1) * dt, delta=1e-6)
+        self.assertEqual(len(self.messages["/clock"]), len(times))
+        # Replayed with --clock at rate 1, two seconds of the bag take two seconds.
+        start = time.monotonic()
+        subprocess.run(["rosbag", "play", "--clock", "--quiet", "-u", "2", self.ros_out + "/run.bag"],
+                       capture_output=True, timeout=60, check=True)
+        self.assertGreater(time.monotonic() - start, 1.9)
 
     def check_sequence(self, messages, first_step, what):
         """Per role: episodes 0, 1, 2, ... each with steps first_step, first_step + 1, ... in order."""

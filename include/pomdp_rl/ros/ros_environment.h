@@ -47,6 +47,8 @@ class SimLink {
   // The observation of (evaluation, episode, step), or in real time the first one of the role
   // after it; older ones are skipped. Throws std::runtime_error after the timeout.
   Observation::ConstPtr wait_for(bool evaluation, std::uint32_t episode, std::uint32_t step);
+  // The simulation time of the last observation wait_for returned (the run's one clock).
+  ros::Time latest_stamp() const { return latest_stamp_; }
 
  private:
   ros::NodeHandle nh_;
@@ -56,6 +58,7 @@ class SimLink {
   ros::Publisher action_pub_;
   ros::ServiceClient reset_client_;
   std::deque<Observation::ConstPtr> arrived_;
+  ros::Time latest_stamp_;
   core::TaskSpec spec_;
   std::string reward_shaping_;
   std::uint64_t seed_ = 0;
