@@ -8,26 +8,19 @@ reward for 1000 steps (about 1000), far above random (the control cost of random
 policy that only stands has not learned to walk.
 """
 
-import os
 import re
 import subprocess
-from pathlib import Path
 
 from .errors import BadInput
+from .train_tool import find_tool
 
-PACKAGE_ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_ROLLOUT = PACKAGE_ROOT / "devel" / "lib" / "pomdp_rl" / "rollout"
 EPISODES = 20
 POLICIES = ("random", "zero")
 _SUMMARY = re.compile(r"return (-?[0-9.]+(?:e[+-]?[0-9]+)?) \+- ")
 
 
 def find_rollout(path=None):
-    rollout = Path(path) if path else DEFAULT_ROLLOUT
-    if not (rollout.is_file() and os.access(rollout, os.X_OK)):
-        how = "" if path else " (build it with scripts/build, or name it with --rollout PATH)"
-        raise BadInput(f"rollout: no rollout tool at {rollout}{how}")
-    return str(rollout.resolve())
+    return find_tool("rollout", path)
 
 
 def trivial_returns(tasks, rollout):

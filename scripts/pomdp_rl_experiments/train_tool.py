@@ -18,19 +18,23 @@ from .errors import BAD_INPUT_EXIT_CODE, BadInput
 from .train_options import train_arguments
 
 PACKAGE_ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_TRAIN = PACKAGE_ROOT / "devel" / "lib" / "pomdp_rl" / "train"
 
 # The options that a defaults run of an algorithm gives values of its own (see algorithm_defaults).
 _DEFAULTS_RUN_OPTIONS = {"task": "inverted_pendulum", "steps": 1}
 
 
+def find_tool(name, path=None):
+    """A tool of the package: --NAME PATH, else the one built into the package's devel space."""
+    tool = Path(path) if path else PACKAGE_ROOT / "devel" / "lib" / "pomdp_rl" / name
+    if not (tool.is_file() and os.access(tool, os.X_OK)):
+        how = "" if path else f" (build it with scripts/build, or name it with --{name} PATH)"
+        raise BadInput(f"{name}: no {name} tool at {tool}{how}")
+    return str(tool.resolve())
+
+
 def find_train(path=None):
     """The train tool: --train PATH, else the one built into the package's devel space."""
-    train = Path(path) if path else DEFAULT_TRAIN
-    if not (train.is_file() and os.access(train, os.X_OK)):
-        how = "" if path else " (build it with scripts/build, or name it with --train PATH)"
-        raise BadInput(f"train: no train tool at {train}{how}")
-    return str(train.resolve())
+    return find_tool("train", path)
 
 
 def train_command(train, run, run_folder, resume):
