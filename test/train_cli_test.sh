@@ -98,12 +98,20 @@ wait "$busy" 2>/dev/null
 
 # Kill a run after its second checkpoint, then resume it: it writes the uninterrupted run's
 # files (a's), even with a row cut off at the end of episodes.csv by the kill.
+wait_for_checkpoint() {  # wait_for_checkpoint FOLDER: until it holds a checkpoint of step 1000 or later
+  for _ in $(seq 600); do
+    grep -qE "^step: [1-9][0-9]{3}$" "$1/checkpoint/trainer_state.yaml" 2>/dev/null && return
+    sleep 0.05
+  done
+}
+same_as_uninterrupted() {  # same_as_uninterrupted FOLDER WHAT: its results files equal run a's
+  for f in progress.csv episodes.csv; do
+    cmp -s <(strip_wall "$work/a/$f") <(strip_wall "$1/$f") || fail "$2: the resumed run's $f differs from the uninterrupted run's"
+  done
+}
 "$train" "${common[@]}" --out "$work/c" &
 pid=$!
-for _ in $(seq 600); do
-  grep -qE "^step: (1[0-9]{3}|[2-9][0-9]{3})$" "$work/c/checkpoint/trainer_state.yaml" 2>/dev/null && break
-  sleep 0.05
-done
+wait_for_checkpoint "$work/c"
 kill -9 "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 [ -f "$work/c/COMPLETE" ] && fail "a killed run looks complete"
@@ -116,29 +124,21 @@ steps=$(cut -d, -f1 "$work/c/progress.csv" | tail -n +2 | tr '\n' ' ')
 sort -t, -k1,1n -c <(tail -n +2 "$work/c/episodes.csv") 2>/dev/null || fail "episodes.csv is out of order"
 dupes=$(tail -n +2 "$work/c/episodes.csv" | cut -d, -f2 | sort | uniq -d | wc -l)
 [ "$dupes" -eq 0 ] || fail "episodes.csv repeats episodes after the resume"
-for f in progress.csv episodes.csv; do
-  cmp -s <(strip_wall "$work/a/$f") <(strip_wall "$work/c/$f") || fail "the resumed run's $f differs from the uninterrupted run's"
-done
+same_as_uninterrupted "$work/c" "SIGKILL"
 
 # SIGUSR1 or SIGTERM (Slurm's warning before a time limit, a preemption): a checkpoint at the next
 # step and exit 75; the resumed run writes the uninterrupted run's files.
 for sig in USR1 TERM; do
   "$train" "${common[@]}" --out "$work/signalled_$sig" &
   pid=$!
-  for _ in $(seq 600); do
-    grep -qE "^step: [1-9][0-9]{3}$" "$work/signalled_$sig/checkpoint/trainer_state.yaml" 2>/dev/null && break
-    sleep 0.05
-  done
+  wait_for_checkpoint "$work/signalled_$sig"
   kill -$sig "$pid"
   wait "$pid"
   status=$?
   [ "$status" -eq 75 ] || fail "SIG$sig: exit $status, expected 75"
   [ -f "$work/signalled_$sig/COMPLETE" ] && fail "SIG$sig: a stopped run looks complete"
   "$train" --out "$work/signalled_$sig" --resume --quiet || fail "SIG$sig: resume failed"
-  for f in progress.csv episodes.csv; do
-    cmp -s <(strip_wall "$work/a/$f") <(strip_wall "$work/signalled_$sig/$f") ||
-      fail "SIG$sig: the resumed run's $f differs from the uninterrupted run's"
-  done
+  same_as_uninterrupted "$work/signalled_$sig" "SIG$sig"
 done
 
 echo "$failures failure(s)"
