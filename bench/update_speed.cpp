@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -48,11 +49,11 @@ double mlp_flops(const std::vector<int>& sizes, int batch) {
   return flops;
 }
 
-// Gradient steps per second of TD3 if a step did nothing but its matrix products, at their real
-// shapes and transposes (x W^T forward; dy W and dy^T x backward; no weight gradients for the
-// frozen critic in the actor update, no input gradient for data), back to back into
+// Gradient steps per second of TD3 or SAC if a step did nothing but its matrix products, at their
+// real shapes and transposes (x W^T forward; dy W and dy^T x backward; no weight gradients for the
+// frozen critics in the actor update, no input gradient for data), back to back into
 // preallocated outputs: the ceiling that OpenBLAS sets for any implementation of the step.
-double td3_products_only_steps_per_second(int obs_dim, int act_dim, int hidden, int batch) {
+double products_alone_steps_per_second(const std::string& family, int obs_dim, int act_dim, int hidden, int batch) {
   struct Product {
     torch::Tensor a, b, out;
   };
@@ -67,20 +68,27 @@ double td3_products_only_steps_per_second(int obs_dim, int act_dim, int hidden, 
     products.push_back({torch::randn({batch, out}).t(), torch::randn({batch, in}), torch::empty({out, in})});
   };
   const int o = obs_dim, a = act_dim, n = hidden;
-  const auto actor = [&] { forward(o, n), forward(n, n), forward(n, a); };
+  const bool sac = family == "sac";
+  // SAC's actor: a trunk and two heads (mean, log_std); TD3's: one output layer.
+  const auto actor = [&] {
+    forward(o, n), forward(n, n), forward(n, a);
+    if (sac) forward(n, a);
+  };
   const auto critic = [&] { forward(o + a, n), forward(n, n), forward(n, 1); };
+  const auto critic_action_grad = [&] { input_grad(n, 1), input_grad(n, n), input_grad(o + a, n); };
   actor(), critic(), critic();  // the target
   for (int q = 0; q < 2; ++q) {  // both critics, forward and backward
     critic();
     input_grad(n, 1), weight_grad(n, 1), input_grad(n, n), weight_grad(n, n), weight_grad(o + a, n);
   }
   const std::size_t every_step = products.size();
-  actor(), critic();  // every second step: the actor through Q1
-  input_grad(n, 1), input_grad(n, n), input_grad(o + a, n);
+  // The actor update through Q1 (TD3, every second step) or both critics (SAC, every step).
+  actor(), critic(), critic_action_grad();
+  if (sac) critic(), critic_action_grad(), input_grad(n, a), weight_grad(n, a);
   input_grad(n, a), weight_grad(n, a), input_grad(n, n), weight_grad(n, n), weight_grad(o, n);
   const auto run = [&](int steps) {
     for (int k = 0; k < steps; ++k)
-      for (std::size_t i = 0; i < (k % 2 == 0 ? products.size() : every_step); ++i)
+      for (std::size_t i = 0; i < (sac || k % 2 == 0 ? products.size() : every_step); ++i)
         torch::mm_out(products[i].out, products[i].a, products[i].b);
   };
   run(200);  // warm-up
@@ -198,29 +206,47 @@ int main(int argc, char** argv) {
     std::printf("| %s | epoch (4000 steps, up to 80 + 80 iterations) | %.0f ms per epoch | | | |\n", algo,
                 1000 * total / epochs);
   }
-  if (!pytorch_script.empty() && wanted("td3")) {
-    // Interleaved rounds, since this machine's speed drifts by several percent between runs.
-    std::printf("\nTD3 gradient step, same shapes, %d interleaved rounds: pomdp_rl, plain PyTorch (CleanRL style, "
-                "%s), and TD3's matrix products alone at their shapes with nothing else (the ceiling OpenBLAS "
-                "sets for any implementation)\n\n",
-                rounds, pytorch_script.c_str());
-    std::printf("| round | pomdp_rl (steps/s) | PyTorch (steps/s) | ratio | products alone (steps/s) | "
-                "products alone / PyTorch | pomdp_rl / products alone |\n|---|---|---|---|---|---|---|\n");
-    const auto row = [](const std::string& name, double ours, double pytorch, double ceiling) {
-      std::printf("| %s | %.0f | %.0f | %.2fx | %.0f | %.2fx | %.0f%% |\n", name.c_str(), ours, pytorch,
-                  ours / pytorch, ceiling, ceiling / pytorch, 100 * ours / ceiling);
+  // Interleaved rounds, since this machine's speed drifts by several percent between runs: each
+  // agent next to the products alone of its own step, and TD3 next to plain PyTorch.
+  std::vector<std::string> compared;
+  for (const char* algo : {"td3", "mtd3", "sac", "msac"})
+    if (wanted(algo)) compared.push_back(algo);
+  if (compared.empty()) return 0;
+  const bool with_pytorch = !pytorch_script.empty() && wanted("td3");
+  std::printf("\n%d interleaved rounds: gradient steps/s of each agent and of the matrix products of its step "
+              "alone at their shapes (the ceiling OpenBLAS sets for any implementation)%s\n\n",
+              rounds, with_pytorch ? ", and TD3's step in plain PyTorch (CleanRL style)" : "");
+  std::map<std::string, std::vector<double>> ours, ceilings;
+  std::vector<double> pytorch;
+  for (int r = 0; r < rounds; ++r) {
+    for (const auto& algo : compared) {
+      const std::string family = algo == "sac" || algo == "msac" ? "sac" : "td3";
+      ours[algo].push_back(gradient_steps_per_second(bench_config(algo), shape, updates));
+      ceilings[algo].push_back(products_alone_steps_per_second(family, obs_dim, act_dim, 256, batch));
+      std::printf("round %d %s: %.0f steps/s, products alone %.0f (%.0f%%)\n", r + 1, algo.c_str(), ours[algo].back(),
+                  ceilings[algo].back(), 100 * ours[algo].back() / ceilings[algo].back());
       std::fflush(stdout);
-    };
-    std::vector<double> ours, theirs, ceilings;
-    for (int r = 0; r < rounds; ++r) {
-      ours.push_back(gradient_steps_per_second(bench_config("td3"), shape, updates));
-      theirs.push_back(pytorch_steps_per_second(pytorch_script, updates * 50));
-      ceilings.push_back(td3_products_only_steps_per_second(obs_dim, act_dim, 256, batch));
-      row(std::to_string(r + 1), ours.back(), theirs.back(), ceilings.back());
     }
-    const auto best = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
-    row("median", median(ours), median(theirs), median(ceilings));
-    row("best", best(ours), best(theirs), best(ceilings));
+    if (with_pytorch) {
+      pytorch.push_back(pytorch_steps_per_second(pytorch_script, updates * 50));
+      std::printf("round %d pytorch td3: %.0f steps/s\n", r + 1, pytorch.back());
+      std::fflush(stdout);
+    }
   }
+  const auto best = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  std::vector<double> shares_of_td3;
+  std::printf("\n| agent | steps/s median | best | products alone median | best | share median | best | "
+              "vs PyTorch median |\n|---|---|---|---|---|---|---|---|\n");
+  for (const auto& algo : compared) {
+    std::vector<double> shares;
+    for (std::size_t r = 0; r < ours[algo].size(); ++r) shares.push_back(ours[algo][r] / ceilings[algo][r]);
+    const std::string versus = algo == "td3" && with_pytorch
+                                   ? std::to_string(median(ours[algo]) / median(pytorch)).substr(0, 4) + "x"
+                                   : "";
+    std::printf("| %s | %.0f | %.0f | %.0f | %.0f | %.0f%% | %.0f%% | %s |\n", algo.c_str(), median(ours[algo]),
+                best(ours[algo]), median(ceilings[algo]), best(ceilings[algo]), 100 * median(shares),
+                100 * best(shares), versus.c_str());
+  }
+  if (with_pytorch) std::printf("| pytorch td3 | %.0f | %.0f | | | | | |\n", median(pytorch), best(pytorch));
   return 0;
 }

@@ -114,6 +114,132 @@ TEST(SquashedGaussian, LogProbabilityMatchesTheDensityComputedDirectly) {
               gaussian - 2 * (std::log(2.0) - 40), 1e-9);
 }
 
+// The written-out forward_pass and backward_pass against autograd on the same modules: the same
+// values and the same gradients (parameters and, for a critic, its action), in float32 as the
+// agents run and in float64, where rounding cannot hide a wrong formula.
+std::vector<torch::Tensor> gradients_of(torch::nn::Module& module) {
+  std::vector<torch::Tensor> g;
+  for (const auto& p : module.parameters()) g.push_back(p.grad().clone());
+  for (auto& p : module.parameters()) p.mutable_grad() = torch::Tensor();
+  return g;
+}
+
+void expect_close(const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b, double tolerance) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_TRUE(torch::allclose(a[i], b[i], tolerance, tolerance))
+        << "tensor " << i << ": largest difference " << (a[i] - b[i]).abs().max().item<double>();
+}
+
+class WrittenOutPasses : public ::testing::TestWithParam<torch::Dtype> {
+ protected:
+  double tolerance() const { return GetParam() == torch::kFloat64 ? 1e-12 : 1e-6; }
+  torch::Tensor randn(std::vector<long> sizes) const { return torch::randn(sizes, torch::dtype(GetParam())); }
+  const int B = 64, obs = 11, act = 3;
+  const std::vector<int> hidden = {256, 256};
+  const core::ActionScale scale{{-1.0, -0.4, 0.0}, {1.0, 0.4, 2.0}};
+};
+
+TEST_P(WrittenOutPasses, OfTheCriticEqualAutograd) {
+  torch::manual_seed(1);
+  core::QCritic critic(obs, act, hidden);
+  critic->to(GetParam());
+  const torch::Tensor o = randn({B, obs}), a = randn({B, act}), weights = randn({B});
+  const torch::Tensor leaf = a.clone().requires_grad_(true);
+  const torch::Tensor q = critic->forward(o, leaf);
+  (q * weights).sum().backward();
+  const torch::Tensor action_grad = leaf.grad();
+  const auto expected = gradients_of(*critic);
+
+  EXPECT_TRUE(torch::equal(critic->forward_pass(o, a), q.detach()));
+  const torch::Tensor written_action_grad = critic->backward_pass(weights, true, true);
+  EXPECT_TRUE(torch::allclose(written_action_grad, action_grad, tolerance(), tolerance()));
+  expect_close(gradients_of(*critic), expected, tolerance());
+  // Held fixed (as in the actor's update): the action's gradient alone, no parameter gradients.
+  critic->forward_pass(o, a);
+  EXPECT_TRUE(torch::allclose(critic->backward_pass(weights, false, true), action_grad, tolerance(), tolerance()));
+  for (const auto& p : critic->parameters()) EXPECT_FALSE(p.grad().defined());
+}
+
+TEST_P(WrittenOutPasses, OfTheDeterministicActorEqualAutograd) {
+  torch::manual_seed(2);
+  core::DeterministicActor actor(obs, act, hidden, scale);
+  actor->to(GetParam());
+  const torch::Tensor o = randn({B, obs}), weights = randn({B, act});
+  const torch::Tensor action = actor->forward(o);
+  (action * weights).sum().backward();
+  const auto expected = gradients_of(*actor);
+  EXPECT_TRUE(torch::equal(actor->forward_pass(o), action.detach()));
+  // Written, not added to: a second backward_pass leaves the same gradients.
+  actor->backward_pass(weights);
+  actor->backward_pass(weights);
+  expect_close(gradients_of(*actor), expected, tolerance());
+}
+
+TEST_P(WrittenOutPasses, OfTheSquashedGaussianActorEqualAutogradInDoublePrecision) {
+  torch::manual_seed(3);
+  core::SquashedGaussianActor actor(obs, act, hidden, scale);
+  {
+    // Push two log_std entries outside [-20, 2], where the clamp stops their gradient.
+    torch::NoGradGuard no_grad;
+    for (auto& p : actor->named_parameters())
+      if (p.key() == "log_std.bias") p.value().copy_(torch::tensor({0.0, 30.0, -40.0}));
+  }
+  actor->to(GetParam());
+  const torch::Tensor o = randn({B, obs}), eps = randn({B, act});
+  const torch::Tensor action_weights = randn({B, act}), log_prob_weights = randn({B});
+  const core::SquashedSample sample = actor->forward(o, eps);
+  const core::SquashedSample written = actor->forward_pass(o, eps);
+  EXPECT_TRUE(torch::equal(written.action, sample.action.detach()));
+  EXPECT_TRUE(torch::equal(written.log_prob, sample.log_prob.detach()));
+  actor->backward_pass(action_weights, log_prob_weights);
+  const auto written_gradients = gradients_of(*actor);
+  // The reference is autograd in float64 on the same weights: SAC's backward is derived (z = eps
+  // exactly), while autograd's chain differentiates z = (u - mean) exp(-log_std), which in
+  // float32 cancels terms as large as exp(20) at a clamped log_std of -20.
+  actor->to(torch::kFloat64);
+  const auto as_double = [](const torch::Tensor& t) { return t.to(torch::kFloat64); };
+  const core::SquashedSample reference = actor->forward(as_double(o), as_double(eps));
+  ((reference.action * as_double(action_weights)).sum() + (reference.log_prob * as_double(log_prob_weights)).sum())
+      .backward();
+  std::vector<torch::Tensor> expected = gradients_of(*actor);
+  for (auto& g : expected) g = g.to(GetParam());
+  expect_close(written_gradients, expected, GetParam() == torch::kFloat64 ? 1e-6 : 1e-4);
+  // Parameters: the trunk's two layers, then the mean's and log_std's weight and bias.
+  ASSERT_EQ(written_gradients.size(), 8u);
+  EXPECT_TRUE(torch::equal(written_gradients[7].narrow(0, 1, 2), torch::zeros({2}, GetParam())));  // clamped
+  EXPECT_TRUE(torch::equal(written_gradients[6].narrow(0, 1, 2), torch::zeros({2, 256}, GetParam())));
+}
+
+// LSTM-TD3's networks take the autograd defaults, with the same semantics: gradients written.
+TEST(WrittenOutPasses, AutogradDefaultsWriteTheGradientsAndTheActionsGradient) {
+  torch::manual_seed(4);
+  core::LstmCritic critic(3, 2, 8);
+  core::PolicyInput in;
+  in.observation = torch::randn({4, 3});
+  in.history_observation = torch::randn({4, 2, 3});
+  in.history_action = torch::randn({4, 2, 2});
+  in.history_length = torch::tensor({2, 1, 0, 2}, torch::kInt64);
+  const torch::Tensor a = torch::randn({4, 2}), weights = torch::randn({4});
+  const torch::Tensor leaf = a.clone().requires_grad_(true);
+  (critic.forward(in, leaf) * weights).sum().backward();
+  const torch::Tensor action_grad = leaf.grad();
+  const auto expected = gradients_of(critic);
+  for (int twice = 0; twice < 2; ++twice) {
+    critic.forward_pass(in, a);
+    EXPECT_TRUE(torch::allclose(critic.backward_pass(weights, true, true), action_grad));
+  }
+  expect_close(gradients_of(critic), expected, 1e-6);
+  critic.forward_pass(in, a);
+  EXPECT_TRUE(torch::allclose(critic.backward_pass(weights, false, true), action_grad));
+  for (const auto& p : critic.parameters()) EXPECT_FALSE(p.grad().defined());
+}
+
+INSTANTIATE_TEST_SUITE_P(Dtypes, WrittenOutPasses, ::testing::Values(torch::kFloat32, torch::kFloat64),
+                         [](const ::testing::TestParamInfo<torch::Dtype>& info) {
+                           return info.param == torch::kFloat32 ? "float32" : "float64";
+                         });
+
 core::PolicyInput history_input(const std::vector<std::vector<float>>& steps, int H, long length,
                                 float padding) {
   core::PolicyInput in;

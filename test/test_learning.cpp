@@ -1,12 +1,14 @@
 // Real learning: on InvertedPendulum (a random policy scores under 10) each algorithm reaches a
 // mean evaluation return of at least 500 within a small budget. The budgets shorten start_steps
 // and evaluate more often than the paper; every other setting is the paper's default.
-// LSTM-TD3 is the exception: at the paper's width of 128 it first passes 500 after 14k-16k steps
-// (seeds 1 and 0), about 260 s on this machine; three minutes would need 84-97% of the update's
-// arithmetic bound (bench/RESULTS.md), where it runs at 61-75%. Its test runs the same
-// architecture and protocol at width 32.
+// TD3 runs on seeds 0, 1 and 2, so that its pass does not rest on one seed's last bits.
+// LSTM-TD3 runs the same architecture and protocol at width 32; at the paper's width of 128 it
+// first passes 500 after 14k-16k steps (seeds 1 and 0), several minutes on this machine: that
+// case carries the ctest label `long`, which the test command skips (`scripts/test -L long`
+// runs it).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 
 #include "pomdp_rl/core/trainer.h"
@@ -18,6 +20,7 @@ namespace {
 struct Budget {
   std::string algo;
   std::string settings;  // YAML
+  std::uint64_t seed = 0;
 };
 
 class LearnsInvertedPendulum : public ::testing::TestWithParam<Budget> {};
@@ -25,19 +28,24 @@ class LearnsInvertedPendulum : public ::testing::TestWithParam<Budget> {};
 TEST_P(LearnsInvertedPendulum, ReachesFiveHundred) {
   core::configure_training_process();
   const Budget& b = GetParam();
+  const std::string suite = ::testing::UnitTest::GetInstance()->current_test_info()->test_suite_name();
+  const bool long_case = suite.rfind("Long/", 0) == 0;
+  if (long_case && !std::getenv("POMDP_RL_LONG_TESTS")) GTEST_SKIP() << "a long case: run with scripts/test -L long";
   YAML::Node settings = YAML::Load(b.settings);
+  settings["seed"] = b.seed;
   settings["task"] = "inverted_pendulum";
   settings["algo"] = b.algo;
   settings["eval_every"] = 2000;
   const core::TrainConfig config = core::make_train_config(settings);
-  const std::string out = ::testing::TempDir() + "learning_" + b.algo;
+  const std::string out = ::testing::TempDir() + "learning_" + b.algo + "_" + std::to_string(b.seed);
   std::filesystem::remove_all(out);
   core::Trainer trainer(config, out);
   trainer.run(nullptr, [](const core::EvaluationResult& r) { return r.return_mean >= 500; });
   ASSERT_FALSE(trainer.evaluations().empty());
   double best = 0;
   for (const auto& e : trainer.evaluations()) best = std::max(best, e.return_mean);
-  std::printf("%s: best evaluation %.1f after %ld steps\n", b.algo.c_str(), best, trainer.step());
+  std::printf("%s seed %lu: best evaluation %.1f after %ld steps\n", b.algo.c_str(),
+              static_cast<unsigned long>(b.seed), best, trainer.step());
   EXPECT_GE(best, 500.0);
   EXPECT_LT(trainer.evaluations().front().return_mean, 100.0);  // it learned: it did not start there
   std::filesystem::remove_all(out);
@@ -45,12 +53,21 @@ TEST_P(LearnsInvertedPendulum, ReachesFiveHundred) {
 
 INSTANTIATE_TEST_SUITE_P(
     Algorithms, LearnsInvertedPendulum,
-    ::testing::Values(Budget{"td3", "{steps: 40000, start_steps: 1000}"},
+    ::testing::Values(Budget{"td3", "{steps: 40000, start_steps: 1000}", 0},
+                      Budget{"td3", "{steps: 40000, start_steps: 1000}", 1},
+                      Budget{"td3", "{steps: 40000, start_steps: 1000}", 2},
                       Budget{"mtd3", "{steps: 40000, start_steps: 1000, n: 3}"},
                       Budget{"sac", "{steps: 30000, start_steps: 1000}"},
                       Budget{"msac", "{steps: 30000, start_steps: 1000, n: 3}"},
                       Budget{"ppo", "{steps: 150000}"},
                       Budget{"lstm_td3", "{steps: 40000, start_steps: 1000, width: 32}"}),
-    [](const ::testing::TestParamInfo<Budget>& info) { return info.param.algo; });
+    [](const ::testing::TestParamInfo<Budget>& info) {
+      return info.param.algo + (info.param.algo == "td3" ? "_seed" + std::to_string(info.param.seed) : "");
+    });
+
+// The paper's LSTM-TD3 width (label `long`).
+INSTANTIATE_TEST_SUITE_P(Long, LearnsInvertedPendulum,
+                         ::testing::Values(Budget{"lstm_td3", "{steps: 40000, start_steps: 1000, width: 128}"}),
+                         [](const ::testing::TestParamInfo<Budget>& info) { return info.param.algo + "_width128"; });
 
 }  // namespace

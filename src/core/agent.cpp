@@ -47,12 +47,15 @@ PolicyInput single_input(const std::vector<double>& observation, const EpisodeHi
   return input;
 }
 
-void polyak_update(torch::nn::Module& target, const torch::nn::Module& source, double polyak) {
+void polyak_update(torch::Tensor& target, const torch::Tensor& source, double polyak) {
   torch::NoGradGuard no_grad;
-  const auto target_params = target.parameters();
-  const auto source_params = source.parameters();
-  at::_foreach_mul_(target_params, polyak);
-  at::_foreach_add_(target_params, source_params, 1.0 - polyak);
+  target.mul_(polyak).add_(source, 1.0 - polyak);
+}
+
+std::vector<torch::Tensor> joined_parameters(const torch::nn::Module& a, const torch::nn::Module& b) {
+  std::vector<torch::Tensor> params = a.parameters();
+  for (const auto& p : b.parameters()) params.push_back(p);
+  return params;
 }
 
 void copy_parameters(torch::nn::Module& target, const torch::nn::Module& source) {
@@ -62,20 +65,38 @@ void copy_parameters(torch::nn::Module& target, const torch::nn::Module& source)
   for (std::size_t i = 0; i < target_params.size(); ++i) target_params[i].copy_(source_params[i]);
 }
 
-void set_requires_grad(torch::nn::Module& module, bool requires_grad) {
-  for (auto& p : module.parameters()) p.set_requires_grad(requires_grad);
-}
-
 void save_module(const torch::nn::Module& module, const std::string& path) {
   torch::serialize::OutputArchive archive;
   module.save(archive);
   archive.save_to(path);
 }
 
+namespace {
+
+void load_into(torch::nn::Module& module, torch::serialize::InputArchive& archive, const std::string& path) {
+  torch::NoGradGuard no_grad;
+  const auto copy = [&](const std::string& name, torch::Tensor& into, bool is_buffer) {
+    torch::Tensor value;
+    archive.read(name, value, is_buffer);
+    if (!value.sizes().equals(into.sizes()))
+      throw std::invalid_argument("checkpoint: " + path + " holds " + name + " of another size (other networks)");
+    into.copy_(value);
+  };
+  for (auto& p : module.named_parameters(/*recurse=*/false)) copy(p.key(), p.value(), false);
+  for (auto& b : module.named_buffers(/*recurse=*/false)) copy(b.key(), b.value(), true);
+  for (const auto& child : module.named_children()) {
+    torch::serialize::InputArchive child_archive;
+    archive.read(child.key(), child_archive);
+    load_into(*child.value(), child_archive, path);
+  }
+}
+
+}  // namespace
+
 void load_module(torch::nn::Module& module, const std::string& path) {
   torch::serialize::InputArchive archive;
   archive.load_from(path);
-  module.load(archive);
+  load_into(module, archive, path);
 }
 
 void save_text(const std::string& text, const std::string& path) {

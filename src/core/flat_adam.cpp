@@ -11,24 +11,37 @@ FlatAdam::FlatAdam(std::vector<torch::Tensor> parameters, double lr, double beta
   if (!(lr > 0)) throw std::invalid_argument("learning rate: must be > 0");
   long total = 0;
   for (const auto& p : parameters_) total += p.numel();
-  flat_ = torch::empty({total});
   grad_ = torch::zeros({total});
   exp_avg_ = torch::zeros({total});
   exp_avg_sq_ = torch::zeros({total});
   regather();
 }
 
-void FlatAdam::regather() {
+void gather_into(std::vector<torch::Tensor>& parameters, torch::Tensor& flat) {
   torch::NoGradGuard no_grad;
+  if (!flat.defined()) {
+    long total = 0;
+    for (const auto& p : parameters) total += p.numel();
+    flat = torch::empty({total});
+  }
   long offset = 0;
-  for (auto& p : parameters_) {
+  for (auto& p : parameters) {
     const long n = p.numel();
-    torch::Tensor values = flat_.narrow(0, offset, n).view(p.sizes());
+    torch::Tensor values = flat.narrow(0, offset, n).view(p.sizes());
     values.copy_(p);
     p.set_data(values);
-    // A defined gradient is accumulated into in place by autograd, so this view collects it.
-    p.mutable_grad() = grad_.narrow(0, offset, n).view(p.sizes());
     offset += n;
+  }
+}
+
+void FlatAdam::regather() {
+  gather_into(parameters_, flat_);
+  long offset = 0;
+  for (auto& p : parameters_) {
+    // Autograd accumulates into a defined gradient in place, and the written-out backward passes
+    // write into it, so this view collects it.
+    p.mutable_grad() = grad_.narrow(0, offset, p.numel()).view(p.sizes());
+    offset += p.numel();
   }
 }
 

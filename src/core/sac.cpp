@@ -20,10 +20,10 @@ Sac::Sac(const AgentShape& shape, const SacConfig& config, std::uint64_t seed)
   q2_target_ = QCritic(shape.obs_dim, shape.act_dim, h);
   copy_parameters(*q1_target_, *q1_);
   copy_parameters(*q2_target_, *q2_);
-  std::vector<torch::Tensor> q_params = q1_->parameters();
-  for (const auto& p : q2_->parameters()) q_params.push_back(p);
   pi_optimizer_ = std::make_unique<FlatAdam>(actor_->parameters(), config.lr);
-  q_optimizer_ = std::make_unique<FlatAdam>(q_params, config.lr);
+  q_optimizer_ = std::make_unique<FlatAdam>(joined_parameters(*q1_, *q2_), config.lr);
+  std::vector<torch::Tensor> critic_target_params = joined_parameters(*q1_target_, *q2_target_);
+  gather_into(critic_target_params, critic_target_values_);  // in q_optimizer_'s order
   log_alpha_ = torch::full({1}, std::log(std::max(config.alpha, 1e-12)), torch::requires_grad(config.automatic_alpha));
   if (config.automatic_alpha)
     alpha_optimizer_ = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha_},
@@ -48,8 +48,8 @@ torch::Tensor Sac::critic_target(const NStepBatch& batch) {
   torch::NoGradGuard no_grad;
   const torch::Tensor eps = torch::randn({batch.bootstrap_observation.size(0), shape_.act_dim}, update_noise_);
   const SquashedSample next = actor_->forward(batch.bootstrap_observation, eps);
-  const torch::Tensor q_target = torch::min(q1_target_->forward(batch.bootstrap_observation, next.action),
-                                            q2_target_->forward(batch.bootstrap_observation, next.action));
+  const torch::Tensor q_target = torch::min(q1_target_->forward_pass(batch.bootstrap_observation, next.action),
+                                            q2_target_->forward_pass(batch.bootstrap_observation, next.action));
   return batch.reward + batch.bootstrap_discount * (q_target - alpha() * next.log_prob);
 }
 
@@ -58,37 +58,40 @@ Metrics Sac::update() {
   for (int j = 0; j < loop_.update_every; ++j) {
     const NStepBatch batch = replay_.sample(loop_.batch_size, loop_.n, loop_.gamma, replay_stream_);
     const torch::Tensor y = critic_target(batch);
-    const torch::Tensor q_loss = (q1_->forward(batch.observation, batch.action) - y).pow(2).mean() +
-                                 (q2_->forward(batch.observation, batch.action) - y).pow(2).mean();
-    q_optimizer_->zero_grad();
-    q_loss.backward();
+    const double batch_size = static_cast<double>(batch.reward.size(0));
+    // The critics' loss mean((Q1 - y)^2) + mean((Q2 - y)^2), and its gradient 2 (Q_j - y) / B.
+    const torch::Tensor error1 = q1_->forward_pass(batch.observation, batch.action) - y;
+    const torch::Tensor error2 = q2_->forward_pass(batch.observation, batch.action) - y;
+    q1_->backward_pass(error1 * (2.0 / batch_size), /*weight_gradients=*/true, /*action_gradient=*/false);
+    q2_->backward_pass(error2 * (2.0 / batch_size), /*weight_gradients=*/true, /*action_gradient=*/false);
     q_optimizer_->step();
 
-    // The policy is updated at every gradient step, against the (fixed) online critics.
-    set_requires_grad(*q1_, false);
-    set_requires_grad(*q2_, false);
+    // The policy is updated at every gradient step against the online critics, held fixed:
+    // loss mean(alpha log pi(a|o) - min(Q1, Q2)(o, a)), a = the reparameterised sample.
     const torch::Tensor eps = torch::randn({batch.observation.size(0), shape_.act_dim}, update_noise_);
-    const SquashedSample sample = actor_->forward(batch.observation, eps);
-    const torch::Tensor q = torch::min(q1_->forward(batch.observation, sample.action),
-                                       q2_->forward(batch.observation, sample.action));
-    const torch::Tensor pi_loss = (alpha() * sample.log_prob - q).mean();
-    pi_optimizer_->zero_grad();
-    pi_loss.backward();
+    const SquashedSample sample = actor_->forward_pass(batch.observation, eps);
+    const torch::Tensor qa1 = q1_->forward_pass(batch.observation, sample.action);
+    const torch::Tensor qa2 = q2_->forward_pass(batch.observation, sample.action);
+    const torch::Tensor pi_loss = (alpha() * sample.log_prob - torch::min(qa1, qa2)).mean();
+    // The minimum's gradient goes to the smaller critic (half to each on a tie, as autograd's).
+    const torch::Tensor to_q1 = (qa1 < qa2).to(qa1.dtype()) + 0.5 * (qa1 == qa2).to(qa1.dtype());
+    const torch::Tensor grad_q = torch::full_like(qa1, -1.0 / batch_size);
+    const torch::Tensor grad_action =
+        q1_->backward_pass(grad_q * to_q1, /*weight_gradients=*/false, /*action_gradient=*/true) +
+        q2_->backward_pass(grad_q * (1.0 - to_q1), /*weight_gradients=*/false, /*action_gradient=*/true);
+    actor_->backward_pass(grad_action, torch::full_like(qa1, alpha() / batch_size));
     pi_optimizer_->step();
-    set_requires_grad(*q1_, true);
-    set_requires_grad(*q2_, true);
 
     if (config_.automatic_alpha) {
       const double target_entropy = -shape_.act_dim;
-      const torch::Tensor alpha_loss = -(log_alpha_ * (sample.log_prob.detach() + target_entropy)).mean();
+      const torch::Tensor alpha_loss = -(log_alpha_ * (sample.log_prob + target_entropy)).mean();
       alpha_optimizer_->zero_grad();
       alpha_loss.backward();
       alpha_optimizer_->step();
     }
-    polyak_update(*q1_target_, *q1_, loop_.polyak);
-    polyak_update(*q2_target_, *q2_, loop_.polyak);
+    polyak_update(critic_target_values_, q_optimizer_->values(), loop_.polyak);
     ++gradient_steps_;
-    q_loss_sum += q_loss.item<double>();
+    q_loss_sum += (error1.pow(2).mean() + error2.pow(2).mean()).item<double>();
     pi_loss_sum += pi_loss.item<double>();
     entropy_sum += -sample.log_prob.mean().item<double>();
   }

@@ -15,11 +15,6 @@ PolicyInput bootstrap_input(const NStepBatch& b) {
           b.bootstrap_history_length};
 }
 
-std::vector<torch::Tensor> joined_parameters(torch::nn::Module& a, torch::nn::Module& b) {
-  std::vector<torch::Tensor> params = a.parameters();
-  for (const auto& p : b.parameters()) params.push_back(p);
-  return params;
-}
 
 }  // namespace
 
@@ -51,6 +46,11 @@ Td3::Td3(const AgentShape& shape, const Td3Config& config, std::uint64_t seed, c
   copy_parameters(*q2_target_, *q2_);
   pi_optimizer_ = std::make_unique<FlatAdam>(actor_->parameters(), config.pi_lr);
   q_optimizer_ = std::make_unique<FlatAdam>(joined_parameters(*q1_, *q2_), config.q_lr);
+  // The targets in the order of the online parameters' buffers, for Polyak averaging.
+  std::vector<torch::Tensor> actor_target_params = actor_target_->parameters();
+  std::vector<torch::Tensor> critic_target_params = joined_parameters(*q1_target_, *q2_target_);
+  gather_into(actor_target_params, actor_target_values_);
+  gather_into(critic_target_params, critic_target_values_);
 }
 
 std::vector<double> Td3::act(const std::vector<double>& observation, const EpisodeHistory& history,
@@ -84,29 +84,29 @@ Metrics Td3::update() {
     const NStepBatch batch = replay_.sample(loop_.batch_size, loop_.n, loop_.gamma, replay_stream_, config_.history);
     const PolicyInput now = current_input(batch);
     const torch::Tensor y = critic_target(batch);
-    const torch::Tensor q1 = q1_->forward(now, batch.action);
-    const torch::Tensor q2 = q2_->forward(now, batch.action);
-    const torch::Tensor q_loss = (q1 - y).pow(2).mean() + (q2 - y).pow(2).mean();
-    q_optimizer_->zero_grad();
-    q_loss.backward();
+    const double batch_size = static_cast<double>(batch.reward.size(0));
+    // The critics' loss mean((Q1 - y)^2) + mean((Q2 - y)^2), and its gradient 2 (Q_j - y) / B.
+    const torch::Tensor q1 = q1_->forward_pass(now, batch.action);
+    const torch::Tensor error1 = q1 - y;
+    const torch::Tensor error2 = q2_->forward_pass(now, batch.action) - y;
+    q1_->backward_pass(error1 * (2.0 / batch_size), /*weight_gradients=*/true, /*action_gradient=*/false);
+    q2_->backward_pass(error2 * (2.0 / batch_size), /*weight_gradients=*/true, /*action_gradient=*/false);
     q_optimizer_->step();
-    q_loss_sum += q_loss.item<double>();
+    q_loss_sum += (error1.pow(2).mean() + error2.pow(2).mean()).item<double>();
     q_sum += q1.mean().item<double>();
     ++gradient_steps_;
 
     if (gradient_steps_ % config_.policy_delay == 0) {
-      // The critics are held fixed while the actor climbs Q1.
-      set_requires_grad(*q1_, false);
-      const torch::Tensor pi_loss = -q1_->forward(now, actor_->forward(now)).mean();
-      pi_optimizer_->zero_grad();
-      pi_loss.backward();
+      // The actor climbs Q1, -mean(Q1(o, mu(o))); Q1 is held fixed (no gradients of its own).
+      const torch::Tensor q = q1_->forward_pass(now, actor_->forward_pass(now));
+      const torch::Tensor grad_action = q1_->backward_pass(torch::full_like(q, -1.0 / batch_size),
+                                                           /*weight_gradients=*/false, /*action_gradient=*/true);
+      actor_->backward_pass(grad_action);
       pi_optimizer_->step();
-      set_requires_grad(*q1_, true);
-      pi_loss_sum += pi_loss.item<double>();
+      pi_loss_sum += -q.mean().item<double>();
       ++pi_updates;
-      polyak_update(*actor_target_, *actor_, loop_.polyak);
-      polyak_update(*q1_target_, *q1_, loop_.polyak);
-      polyak_update(*q2_target_, *q2_, loop_.polyak);
+      polyak_update(actor_target_values_, pi_optimizer_->values(), loop_.polyak);
+      polyak_update(critic_target_values_, q_optimizer_->values(), loop_.polyak);
     }
   }
   return {{"loss_q", q_loss_sum / loop_.update_every},

@@ -78,14 +78,18 @@ void configure_training_process();
 PolicyInput single_input(const std::vector<double>& observation, const EpisodeHistory& history,
                          int obs_dim, int act_dim);
 
-// target <- polyak * target + (1 - polyak) * source, parameter by parameter.
-void polyak_update(torch::nn::Module& target, const torch::nn::Module& source, double polyak);
+// target <- polyak * target + (1 - polyak) * source, over parameters gathered into flat buffers
+// of the same order (gather_into, FlatAdam::values): two passes instead of two per tensor.
+void polyak_update(torch::Tensor& target, const torch::Tensor& source, double polyak);
+// The parameters of a, then those of b (twin critics, optimised and averaged together).
+std::vector<torch::Tensor> joined_parameters(const torch::nn::Module& a, const torch::nn::Module& b);
 // target <- source, parameter by parameter.
 void copy_parameters(torch::nn::Module& target, const torch::nn::Module& source);
-void set_requires_grad(torch::nn::Module& module, bool requires_grad);
 
 // Checkpoint pieces.
 void save_module(const torch::nn::Module& module, const std::string& path);
+// Loads the saved values into the module's own parameter and buffer tensors (by name, sizes
+// checked), so that views of them (flat buffers of optimisers and targets) stay valid.
 void load_module(torch::nn::Module& module, const std::string& path);
 template <typename Optimizer>
 void save_optimizer(const Optimizer& optimizer, const std::string& path) {

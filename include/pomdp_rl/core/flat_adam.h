@@ -12,6 +12,10 @@
 namespace pomdp_rl {
 namespace core {
 
+// Copies the parameters into `flat` (allocated to their total size when undefined) and makes
+// each parameter a view of it.
+void gather_into(std::vector<torch::Tensor>& parameters, torch::Tensor& flat);
+
 class FlatAdam {
  public:
   FlatAdam(std::vector<torch::Tensor> parameters, double lr, double beta1 = 0.9, double beta2 = 0.999,
@@ -22,6 +26,8 @@ class FlatAdam {
   // Gathers the parameters into the buffer again; call it after loading a module, which gives
   // the parameters storage of their own.
   void regather();
+
+  const torch::Tensor& values() const { return flat_; }  // the parameters, gathered
 
   void save(const std::string& path) const;
   void load(const std::string& path);

@@ -43,6 +43,7 @@ class Sac : public OffPolicyAgent {
   QCritic q1_{nullptr}, q2_{nullptr}, q1_target_{nullptr}, q2_target_{nullptr};
   torch::Tensor log_alpha_;  // (1)
   std::unique_ptr<FlatAdam> pi_optimizer_, q_optimizer_;
+  torch::Tensor critic_target_values_;  // the target critics' parameters, gathered
   std::unique_ptr<torch::optim::Adam> alpha_optimizer_;
 };
 

@@ -55,6 +55,7 @@ class Td3 : public OffPolicyAgent {
   std::shared_ptr<ActorNetwork> actor_, actor_target_;
   std::shared_ptr<CriticNetwork> q1_, q2_, q1_target_, q2_target_;
   std::unique_ptr<FlatAdam> pi_optimizer_, q_optimizer_;
+  torch::Tensor actor_target_values_, critic_target_values_;  // the targets' parameters, gathered
 };
 
 }  // namespace core
