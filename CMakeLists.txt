@@ -158,7 +158,8 @@ if(CATKIN_ENABLE_TESTING)
   # the paper-width LSTM-TD3 learning case, minutes long: `scripts/test -L long` (the test command skips it)
   add_test(NAME test_learning_long COMMAND test_learning --gtest_filter=Long*)
   set_tests_properties(test_learning_long PROPERTIES LABELS long ENVIRONMENT POMDP_RL_LONG_TESTS=1)
-  add_test(NAME test_train_cli COMMAND ${PROJECT_SOURCE_DIR}/test/train_cli_test.sh $<TARGET_FILE:train>)
+  add_test(NAME test_train_cli
+    COMMAND ${PROJECT_SOURCE_DIR}/test/train_cli_test.sh $<TARGET_FILE:train> ${POMDP_RL_TEST_DATA})
   add_test(NAME test_rollout_cli
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
   # the ROS graph on a real roscore (rostest)

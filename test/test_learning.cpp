@@ -47,7 +47,9 @@ TEST_P(LearnsInvertedPendulum, ReachesFiveHundred) {
   std::printf("%s seed %lu: best evaluation %.1f after %ld steps\n", b.algo.c_str(),
               static_cast<unsigned long>(b.seed), best, trainer.step());
   EXPECT_GE(best, 500.0);
-  EXPECT_LT(trainer.evaluations().front().return_mean, 100.0);  // it learned: it did not start there
+  // It learned: it was far from 500 at its first evaluation (after at most 1000 updates, when
+  // SAC already balances for about a hundred steps at times).
+  EXPECT_LT(trainer.evaluations().front().return_mean, 250.0);
   std::filesystem::remove_all(out);
 }
 

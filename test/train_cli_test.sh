@@ -3,6 +3,7 @@
 # run killed with SIGKILL that resumes from its checkpoint to a complete, consistent folder.
 set -u
 train=$1
+data=$2  # test/data
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failures=0
@@ -139,6 +140,20 @@ for sig in USR1 TERM; do
   [ -f "$work/signalled_$sig/COMPLETE" ] && fail "SIG$sig: a stopped run looks complete"
   "$train" --out "$work/signalled_$sig" --resume --quiet || fail "SIG$sig: resume failed"
   same_as_uninterrupted "$work/signalled_$sig" "SIG$sig"
+done
+
+# A checkpoint written before the update passes were written out (results format 2, stopped by
+# SIGUSR1 at step 550) loads and runs on. TD3's passes are autograd's, bit for bit, so its run
+# ends with the very files its uninterrupted run wrote then; SAC's derived backward rounds
+# differently, so its run only has to complete.
+for algo in td3 sac; do
+  cp -r "$data/format2_checkpoint/$algo" "$work/format2_$algo"
+  "$train" --out "$work/format2_$algo" --resume --quiet || fail "$algo: a format 2 checkpoint did not resume"
+  [ -f "$work/format2_$algo/COMPLETE" ] || fail "$algo: the run resumed from a format 2 checkpoint is not COMPLETE"
+done
+for f in progress.csv episodes.csv; do
+  cmp -s <(strip_wall "$data/format2_checkpoint/td3_uninterrupted_$f") <(strip_wall "$work/format2_td3/$f") ||
+    fail "td3: the run resumed from a format 2 checkpoint wrote another $f than its uninterrupted run"
 done
 
 echo "$failures failure(s)"

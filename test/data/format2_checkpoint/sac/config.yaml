@@ -1,0 +1,24 @@
+task: inverted_pendulum
+model_path: ""
+variant: mdp
+reward: original
+algo: sac
+seed: 3
+steps: 1500
+eval_every: 500
+eval_episodes: 2
+start_steps: 300
+update_after: 300
+update_every: 50
+batch_size: 64
+replay_size: 1000000
+gamma: 0.98999999999999999
+polyak: 0.995
+n: 1
+hidden:
+  - 16
+  - 16
+lr: 0.001
+alpha: 0.20000000000000001
+automatic_alpha: false
+format_version: 2
