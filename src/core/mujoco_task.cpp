@@ -84,6 +84,16 @@ std::string to_string(EntryKind kind) {
   }
 }
 
+std::string layout_mismatch(const ObservationLayout& expected, const ObservationLayout& got) {
+  if (expected.size() != got.size())
+    return std::to_string(got.size()) + " entries where " + std::to_string(expected.size()) + " were expected";
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    if (expected[i].name != got[i].name || expected[i].kind != got[i].kind)
+      return "entry " + std::to_string(i) + " is " + got[i].name + " (" + to_string(got[i].kind) + ") where " +
+             expected[i].name + " (" + to_string(expected[i].kind) + ") was expected";
+  return "";
+}
+
 ModelPtr load_model(const std::string& path, const std::string& field) {
   char error[1024] = "";
   ModelPtr model(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
@@ -130,11 +140,12 @@ ObservationLayout MujocoTask::make_layout() const {
   return layout;
 }
 
-void MujocoTask::write_observation(std::vector<double>& out) const {
+void MujocoTask::observation_of(const double* qpos, const double* qvel, std::vector<double>& out) const {
+  out.resize(spec_.observation_size());
   double* o = out.data();
-  for (int i = observed_qpos_from_; i < model_->nq; ++i) *o++ = data_->qpos[i];
+  for (int i = observed_qpos_from_; i < model_->nq; ++i) *o++ = qpos[i];
   for (int i = 0; i < model_->nv; ++i) {
-    const double v = data_->qvel[i];
+    const double v = qvel[i];
     *o++ = velocity_clip_ > 0.0 ? std::clamp(v, -velocity_clip_, velocity_clip_) : v;
   }
 }

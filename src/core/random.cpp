@@ -6,16 +6,16 @@
 
 namespace pomdp_rl {
 namespace core {
-namespace {
-
-std::uint64_t fnv1a64(const std::string& text) {
+std::uint64_t fnv1a64(const std::string& bytes) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
+  for (unsigned char c : bytes) {
     hash ^= c;
     hash *= 0x100000001b3ULL;
   }
   return hash;
 }
+
+namespace {
 
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ULL;

@@ -45,16 +45,6 @@ core::ObservationLayout layout_of(const std::vector<std::string>& names, const s
   return layout;
 }
 
-std::string layout_mismatch(const core::ObservationLayout& expected, const core::ObservationLayout& got) {
-  if (expected.size() != got.size())
-    return std::to_string(got.size()) + " entries where " + std::to_string(expected.size()) + " were expected";
-  for (std::size_t i = 0; i < expected.size(); ++i)
-    if (expected[i].name != got[i].name || expected[i].kind != got[i].kind)
-      return "entry " + std::to_string(i) + " is " + got[i].name + " (" + core::to_string(got[i].kind) +
-             ") where " + expected[i].name + " (" + core::to_string(expected[i].kind) + ") was expected";
-  return "";
-}
-
 std::string seconds_text(double seconds) {
   char text[32];
   std::snprintf(text, sizeof(text), "%g s", seconds);

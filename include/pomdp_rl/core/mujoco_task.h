@@ -61,6 +61,9 @@ class MujocoTask : public Task {
   void set_state(const std::vector<double>& qpos, const std::vector<double>& qvel);
   // The current observation (obs_dim), as the next step or reset would report it.
   const std::vector<double>& observation();
+  // The observation (obs_dim) of the state (qpos, qvel) (nq and nv values), computed as for the
+  // current state but without touching the simulation: for joint states of another simulator.
+  void observation_of(const double* qpos, const double* qvel, std::vector<double>& out) const;
 
   // The simulation state that the next step builds on (qpos, qvel, act, ctrl, time, the
   // solver's warm start, and the body positions as the last step left them) and the episode's
@@ -98,7 +101,7 @@ class MujocoTask : public Task {
 
  private:
   ObservationLayout make_layout() const;
-  void write_observation(std::vector<double>& out) const;
+  void write_observation(std::vector<double>& out) const { observation_of(data_->qpos, data_->qvel, out); }
   bool state_is_finite() const;
   int warning_count() const;
 

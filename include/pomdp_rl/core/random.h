@@ -16,6 +16,9 @@
 namespace pomdp_rl {
 namespace core {
 
+// FNV-1a, 64 bits, of `bytes`: the hash in the seed rule, and the checksum of policy files.
+std::uint64_t fnv1a64(const std::string& bytes);
+
 // Derives the seed of the stream called `stream_name` from the run seed.
 std::uint64_t derive_seed(std::uint64_t run_seed, const std::string& stream_name);
 

@@ -23,6 +23,9 @@ struct ObservationEntry {
 
 using ObservationLayout = std::vector<ObservationEntry>;
 
+// Empty when `got` equals `expected`, else what differs (the first entry), for an error message.
+std::string layout_mismatch(const ObservationLayout& expected, const ObservationLayout& got);
+
 struct TaskSpec {
   std::string name;                       // "hopper", ...
   ObservationLayout observation_layout;   // (obs_dim)

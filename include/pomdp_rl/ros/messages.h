@@ -16,7 +16,7 @@ void set_layout(const core::ObservationLayout& layout, Observation& message);
 // unknown kind.
 core::ObservationLayout layout_of(const std::vector<std::string>& names, const std::vector<std::uint8_t>& kinds);
 // Empty when `got` equals `expected`, else what differs, for an error message.
-std::string layout_mismatch(const core::ObservationLayout& expected, const core::ObservationLayout& got);
+using core::layout_mismatch;
 
 // A duration in seconds for messages: "60 s", "0.5 s".
 std::string seconds_text(double seconds);
