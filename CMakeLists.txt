@@ -16,10 +16,11 @@ if(NOT CATKIN_DEVEL_PREFIX)
 endif()
 file(MAKE_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/python3/dist-packages)
 find_package(catkin REQUIRED COMPONENTS
-  roscpp nodelet pluginlib rosbag std_msgs sensor_msgs tf2_msgs visualization_msgs rosgraph_msgs
+  roscpp nodelet pluginlib rosbag std_msgs sensor_msgs nav_msgs tf2_msgs visualization_msgs rosgraph_msgs
   message_generation dynamic_reconfigure)
 find_package(mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Torch REQUIRED)
 
@@ -34,7 +35,7 @@ catkin_package(
   CATKIN_DEPENDS message_runtime std_msgs
 )
 
-# ---- ROS-free core: tasks, degradation, reward shaping ----
+# ---- ROS-free core: tasks, degradation, reward shaping, joint states ----
 add_library(pomdp_rl_core
   src/core/random.cpp
   src/core/mujoco_task.cpp
@@ -48,10 +49,11 @@ add_library(pomdp_rl_core
   src/core/degradation_chain.cpp
   src/core/reward_accumulator.cpp
   src/core/environment.cpp
+  src/core/joint_states.cpp
 )
 target_include_directories(pomdp_rl_core PUBLIC include)
 target_compile_definitions(pomdp_rl_core PRIVATE POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
-target_link_libraries(pomdp_rl_core PUBLIC mujoco::mujoco yaml-cpp)
+target_link_libraries(pomdp_rl_core PUBLIC mujoco::mujoco yaml-cpp Eigen3::Eigen)
 set_target_properties(pomdp_rl_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- ROS-free learning core: networks, replay, agents, trainer (libtorch) ----
@@ -83,13 +85,16 @@ add_library(pomdp_rl_nodelets SHARED
   src/ros/degradation_nodelet.cpp
   src/ros/agent_nodelet.cpp
   src/ros/bag_logger_nodelet.cpp
+  src/ros/joint_state_input.cpp
+  src/ros/joint_state_adapter_nodelet.cpp
 )
 target_include_directories(pomdp_rl_nodelets PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(pomdp_rl_nodelets PUBLIC pomdp_rl_learning ${catkin_LIBRARIES})
 add_dependencies(pomdp_rl_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 set_target_properties(pomdp_rl_nodelets PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib)
 
-foreach(node sim_node:pomdp_rl/Sim agent_node:pomdp_rl/Agent bag_logger:pomdp_rl/BagLogger)
+foreach(node sim_node:pomdp_rl/Sim agent_node:pomdp_rl/Agent bag_logger:pomdp_rl/BagLogger
+             joint_state_adapter:pomdp_rl/JointStateAdapter)
   string(REPLACE ":" ";" parts ${node})
   list(GET parts 0 name)
   list(GET parts 1 type)
@@ -131,8 +136,8 @@ add_executable(bench_checkpoint bench/checkpoint.cpp)
 target_link_libraries(bench_checkpoint pomdp_rl_learning CLI11::CLI11)
 set_target_properties(bench_checkpoint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS pomdp_rl_core pomdp_rl_learning pomdp_rl_nodelets rollout play train bench_task_step bench_update_speed
-  bench_checkpoint
+install(TARGETS pomdp_rl_core pomdp_rl_learning pomdp_rl_nodelets rollout play train bench_task_step
+  bench_update_speed bench_checkpoint
   ${POMDP_RL_ROS_EXECUTABLES}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -145,7 +150,7 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 if(CATKIN_ENABLE_TESTING)
   enable_testing()
   set(POMDP_RL_TEST_DATA ${PROJECT_SOURCE_DIR}/test/data)
-  foreach(name test_models test_tasks test_degradation test_reward_accumulator test_environment)
+  foreach(name test_models test_tasks test_degradation test_reward_accumulator test_environment test_joint_states)
     catkin_add_gtest(${name} test/${name}.cpp)
     target_link_libraries(${name} pomdp_rl_core gtest_main)
     target_compile_definitions(${name} PRIVATE
@@ -160,8 +165,9 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
   # the ROS graph on a real roscore (rostest)
   find_package(rostest REQUIRED)
-  foreach(name nodelets sim graph)
-    add_rostest(test/ros/${name}.test DEPENDENCIES pomdp_rl_nodelets manager sim_node agent_node degradation_chain train)
+  foreach(name nodelets sim graph joint_states joint_state_adapter)
+    add_rostest(test/ros/${name}.test DEPENDENCIES pomdp_rl_nodelets manager sim_node agent_node degradation_chain train
+                joint_state_adapter)
   endforeach()
   # sweeps, reports and the diagnostic (Python)
   include(test/experiments/tests.cmake OPTIONAL)

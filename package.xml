@@ -16,6 +16,7 @@
   <build_depend>libqhull-dev</build_depend>
   <build_depend>yaml-cpp</build_depend>
   <build_depend>libcli11-dev</build_depend>
+  <build_depend>libeigen3-dev</build_depend>
   <depend>libtorch-dev</depend>
   <exec_depend>libmujoco-dev</exec_depend>
   <exec_depend>yaml-cpp</exec_depend>
@@ -26,6 +27,7 @@
   <depend>rosbag</depend>
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
   <depend>tf2_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>rosgraph_msgs</depend>

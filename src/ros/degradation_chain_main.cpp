@@ -2,7 +2,8 @@
 // ~input_topic (sim/observation) and ~output_topic (agent/observation). The variant is the
 // core's spec ("rv+flk:p=0.2", see degradation_chain.h); each stage gets the run ~seed and its
 // index, so its random stream is the one the in-process chain uses. The fully observed variant
-// ("mdp") gets a pass-through.
+// ("mdp") gets a pass-through. With ~message:=joint_states the stages act on
+// sensor_msgs/JointState (its ~arrays) instead of Observation.
 //
 // With ~manager (default pomdp_rl_manager) the stages are loaded into that nodelet manager and
 // this node exits; with ~manager:="" each stage runs as its own process (nodelet standalone),
@@ -19,6 +20,7 @@
 #include <iostream>
 
 #include "pomdp_rl/core/degradation_chain.h"
+#include "pomdp_rl/core/joint_states.h"
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/served_queue.h"
 
@@ -62,21 +64,25 @@ int main(int argc, char** argv) {
       std::cout << "Usage: rosrun pomdp_rl degradation_chain _variant:=rv+flk:p=0.2 [_seed:=0]\n"
                    "           [_manager:=pomdp_rl_manager | _manager:=\"\"] [_input_topic:=sim/observation]\n"
                    "           [_output_topic:=agent/observation] [_spin_us:=100]\n"
+                   "           [_message:=observation | _message:=joint_states] [_arrays:=position,velocity,effort]\n"
                    "Loads one degradation nodelet per stage of the variant, in order (stages: rv, flk[:p=],\n"
                    "rn[:sigma=], rsm[:p=], dly[:k=]; mdp: a pass-through). An empty manager runs each stage\n"
                    "as its own process. spin_us: microseconds each stage polls for its next message\n"
-                   "before it sleeps (0: never polls).\n";
+                   "before it sleeps (0: never polls). message:=joint_states: the stages act on\n"
+                   "sensor_msgs/JointState, on the listed arrays.\n";
       return 0;
     }
   ros::init(argc, argv, "degradation_chain", ros::init_options::NoSigintHandler);
   ros::NodeHandle pnh("~"), nh;
-  std::string variant, manager, input, output;
+  std::string variant, manager, input, output, message, arrays;
   int seed = 0, spin_us = 0;
   pnh.param<std::string>("variant", variant, "mdp");
   pnh.param<std::string>("manager", manager, "pomdp_rl_manager");
   pnh.param<std::string>("input_topic", input, "sim/observation");
   pnh.param<std::string>("output_topic", output, "agent/observation");
   pnh.param("seed", seed, 0);
+  pnh.param<std::string>("message", message, "observation");
+  pnh.param<std::string>("arrays", arrays, "position,velocity,effort");
   pnh.param("spin_us", spin_us, pomdp_rl::ros_graph::kDefaultSpinMicroseconds);
   input = nh.resolveName(input);  // the stages live in the degradation/ namespace
   output = nh.resolveName(output);
@@ -88,6 +94,9 @@ int main(int argc, char** argv) {
       nodelet_type(stage.name);
     }
     if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
+    if (message != "observation" && message != "joint_states")
+      throw std::invalid_argument("message: '" + message + "'; allowed: observation, joint_states");
+    pomdp_rl::core::parse_joint_arrays(arrays);
     if (spin_us < 0) throw std::invalid_argument("spin_us: " + std::to_string(spin_us) + "; allowed: an integer >= 0");
   } catch (const std::exception& e) {
     ROS_ERROR("degradation_chain: %s", e.what());
@@ -95,17 +104,21 @@ int main(int argc, char** argv) {
   }
   if (stages.empty()) stages.push_back(StageSpec{"", {}});  // mdp: pass the observation through
 
+  // Joint-state stages get a namespace of their own, so that both chains can run beside each other.
+  const std::string group = message == "joint_states" ? "joint_state_degradation/" : "degradation/";
   std::vector<pid_t> children;
   for (std::size_t i = 0; i < stages.size(); ++i) {
     const StageSpec& stage = stages[i];
-    const std::string name = "degradation/stage_" + std::to_string(i) + (stage.name.empty() ? "" : "_" + stage.name);
+    const std::string name = group + "stage_" + std::to_string(i) + (stage.name.empty() ? "" : "_" + stage.name);
     const std::string node = nh.resolveName(name);
     ros::NodeHandle params(node);
     params.setParam("seed", seed);
     params.setParam("index", static_cast<int>(i));
     params.setParam("spin_us", spin_us);
-    params.setParam("input_topic", i == 0 ? input : nh.resolveName("degradation/stage_" + std::to_string(i - 1)));
-    params.setParam("output_topic", i + 1 == stages.size() ? output : nh.resolveName("degradation/stage_" + std::to_string(i)));
+    params.setParam("message", message);
+    params.setParam("arrays", arrays);
+    params.setParam("input_topic", i == 0 ? input : nh.resolveName(group + "stage_" + std::to_string(i - 1)));
+    params.setParam("output_topic", i + 1 == stages.size() ? output : nh.resolveName(group + "stage_" + std::to_string(i)));
     for (const auto& kv : stage.params) {
       if (kv.first == "k") params.setParam(kv.first, static_cast<int>(kv.second));
       else params.setParam(kv.first, kv.second);

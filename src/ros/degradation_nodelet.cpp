@@ -9,10 +9,19 @@
 // Parameters (private): seed, index (its place in the chain), input_topic, output_topic, and
 // the stage's own (sigma, p or k). Noise sigma and the probabilities can be changed at run time
 // with dynamic_reconfigure; a change applies from the next message on.
+//
+// With ~message:=joint_states the same stage runs on sensor_msgs/JointState instead (a robot's,
+// Gazebo's or the simulator's /joint_states): the core's JointStateStage maps the ~arrays
+// (position, velocity, effort: the present ones of those listed) to the entries every stage
+// knows, by kind, runs the stage and maps its output back, keeping the header, the names and
+// their order. There is one role, seeded "train/degrade/<index>/<stage>", whose episode begins at
+// the first message. A message whose arrays disagree with its names, or whose names or present
+// arrays differ from the first message's, is dropped with an error naming it.
 #include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
 
 #include <memory>
 #include <mutex>
@@ -21,6 +30,7 @@
 #include "pomdp_rl/Observation.h"
 #include "pomdp_rl/ProbabilityConfig.h"
 #include "pomdp_rl/core/degradation_chain.h"
+#include "pomdp_rl/core/joint_states.h"
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/served_queue.h"
@@ -45,7 +55,14 @@ class DegradationNodelet : public nodelet::Nodelet {
     pnh.param("spin_us", spin_us, kDefaultSpinMicroseconds);
     pnh.param<std::string>("input_topic", input, "sim/observation");
     pnh.param<std::string>("output_topic", output, "agent/observation");
+    std::string message, arrays;
+    pnh.param<std::string>("message", message, "observation");
+    pnh.param<std::string>("arrays", arrays, "position,velocity,effort");
     try {
+      if (message != "observation" && message != "joint_states")
+        throw std::invalid_argument("message: '" + message + "'; allowed: observation, joint_states");
+      joint_states_ = message == "joint_states";
+      joint_arrays_ = core::parse_joint_arrays(arrays);
       if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
       if (index < 0) throw std::invalid_argument("index: " + std::to_string(index) + "; allowed: an integer >= 0");
       if (spin_us < 0) throw std::invalid_argument("spin_us: " + std::to_string(spin_us) + "; allowed: an integer >= 0");
@@ -70,14 +87,19 @@ class DegradationNodelet : public nodelet::Nodelet {
     ros::NodeHandle inbox_nh = nh;  // the lockstep input, served by the inbox's own thread
     inbox_nh.setCallbackQueue(inbox_.get());
     input_publisher_ = std::make_unique<SinglePublisher>(input);
-    input_sub_ =
-        inbox_nh.subscribe(input, 1000, &DegradationNodelet::on_observation, this, ros::TransportHints().tcpNoDelay());
+    if (joint_states_)
+      input_sub_ = inbox_nh.subscribe(input, 1000, &DegradationNodelet::on_joint_state, this,
+                                      ros::TransportHints().tcpNoDelay());
+    else
+      input_sub_ = inbox_nh.subscribe(input, 1000, &DegradationNodelet::on_observation, this,
+                                      ros::TransportHints().tcpNoDelay());
     inbox_.start(std::chrono::microseconds(spin_us));
     // The output is offered only once the input is connected: so when the agent sees the last
     // stage's output, the whole chain up to the simulator is connected and nothing is lost.
     connect_timer_ = nh.createWallTimer(ros::WallDuration(0.01), [this, output](const ros::WallTimerEvent&) {
       if (input_sub_.getNumPublishers() == 0) return;
-      ros::Publisher publisher = getNodeHandle().advertise<Observation>(output, 1000);
+      ros::Publisher publisher = joint_states_ ? getNodeHandle().advertise<sensor_msgs::JointState>(output, 1000)
+                                               : getNodeHandle().advertise<Observation>(output, 1000);
       std::lock_guard<std::mutex> lock(mutex_);  // the inbox's thread reads it
       output_pub_ = publisher;
       connect_timer_.stop();
@@ -89,8 +111,9 @@ class DegradationNodelet : public nodelet::Nodelet {
       probability_server_ = std::make_unique<dynamic_reconfigure::Server<ProbabilityConfig>>(reconfigure_mutex_, pnh);
       probability_server_->setCallback([this](ProbabilityConfig& c, uint32_t) { c.p = set_parameter("p", c.p); });
     }
-    NODELET_INFO("%s: stage %d %s, %s -> %s", getName().c_str(), index_,
-                 stage_name_.empty() ? "pass-through" : core::make_stage(spec_)->spec().c_str(), input.c_str(),
+    NODELET_INFO("%s: stage %d %s on %s, %s -> %s", getName().c_str(), index_,
+                 stage_name_.empty() ? "pass-through" : core::make_stage(spec_)->spec().c_str(),
+                 joint_states_ ? ("joint states (" + arrays + ")").c_str() : "observations", input.c_str(),
                  output.c_str());
   }
 
@@ -109,13 +132,54 @@ class DegradationNodelet : public nodelet::Nodelet {
       return kept;
     }
     spec_ = candidate;
-    for (auto& role : roles_) {
-      if (!role.stage) continue;
-      if (auto* noise = dynamic_cast<core::GaussianNoise*>(role.stage.get())) noise->set_sigma(value);
-      if (auto* flicker = dynamic_cast<core::Flicker*>(role.stage.get())) flicker->set_p(value);
-      if (auto* missing = dynamic_cast<core::SensorMissing*>(role.stage.get())) missing->set_p(value);
+    std::vector<core::DegradationStage*> stages;
+    for (auto& role : roles_)
+      if (role.stage) stages.push_back(role.stage.get());
+    if (joint_stage_) stages.push_back(&joint_stage_->stage());
+    for (core::DegradationStage* stage : stages) {
+      if (auto* noise = dynamic_cast<core::GaussianNoise*>(stage)) noise->set_sigma(value);
+      if (auto* flicker = dynamic_cast<core::Flicker*>(stage)) flicker->set_p(value);
+      if (auto* missing = dynamic_cast<core::SensorMissing*>(stage)) missing->set_p(value);
     }
     return value;
+  }
+
+  void on_joint_state(const ros::MessageEvent<sensor_msgs::JointState const>& event) {
+    if (!input_publisher_->accept(event.getPublisherName())) return;
+    const sensor_msgs::JointState::ConstPtr& in = event.getMessage();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!output_pub_) {
+      NODELET_ERROR("%s: joint state before the chain was connected (seq %u) dropped", getName().c_str(),
+                    in->header.seq);
+      return;
+    }
+    if (stage_name_.empty()) {
+      output_pub_.publish(in);
+      return;
+    }
+    if (!joint_stage_) {
+      std::unique_ptr<core::DegradationStage> stage = core::make_stage(spec_);
+      stage->seed(core::derive_seed(seed_, role_of(false) + "/degrade/" + std::to_string(index_) + "/" + stage->name()));
+      joint_stage_ = std::make_unique<core::JointStateStage>(std::move(stage), joint_arrays_);
+    }
+    joint_in_.name = in->name;
+    joint_in_.position = in->position;
+    joint_in_.velocity = in->velocity;
+    joint_in_.effort = in->effort;
+    sensor_msgs::JointState::Ptr out(new sensor_msgs::JointState);
+    out->header = in->header;
+    try {
+      joint_stage_->apply(joint_in_, joint_out_);
+    } catch (const std::exception& e) {
+      NODELET_ERROR_THROTTLE(1.0, "%s: joint state dropped (seq %u, stamp %.6f): %s", getName().c_str(), in->header.seq,
+                             in->header.stamp.toSec(), e.what());
+      return;
+    }
+    out->name.swap(joint_out_.name);
+    out->position.swap(joint_out_.position);
+    out->velocity.swap(joint_out_.velocity);
+    out->effort.swap(joint_out_.effort);
+    output_pub_.publish(out);
   }
 
 
@@ -181,6 +245,10 @@ class DegradationNodelet : public nodelet::Nodelet {
 
   std::string stage_name_;
   core::StageSpec spec_;
+  bool joint_states_ = false;  // ~message: joint_states
+  core::JointArraySelection joint_arrays_;
+  std::unique_ptr<core::JointStateStage> joint_stage_;  // made at the first joint state
+  core::JointArrays joint_in_, joint_out_;              // scratch
   std::uint64_t seed_ = 0;
   int index_ = 0;
   Role roles_[2];  // [0] train, [1] eval

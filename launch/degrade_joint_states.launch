@@ -1,0 +1,26 @@
+<!-- A variant's degradation stages on any sensor_msgs/JointState (a robot's, Gazebo's, mujoco_ros'
+     or the simulator's sim/joint_states):
+       roslaunch pomdp_rl degrade_joint_states.launch input:=/joint_states variant:=rv+rn
+     RV empties velocity; RN, FLK, RSM and DLY act on the listed arrays (those of them present).
+     The header, the names and their order are kept. One process per stage, or a manager's. -->
+<launch>
+  <arg name="input" default="/joint_states"/>
+  <arg name="output" default="/joint_states_degraded"/>
+  <arg name="variant" default="mdp"/>
+  <arg name="seed" default="0"/>
+  <arg name="arrays" default="position,velocity,effort" doc="the arrays the stages act on (comma-separated)"/>
+  <arg name="manager" default="" doc="a nodelet manager to load the stages into; empty: one process each"/>
+  <arg name="spin_us" default="100"/>
+
+  <node pkg="pomdp_rl" type="degradation_chain" name="joint_state_degradation" clear_params="true" output="screen"
+        required="$(eval manager == '')">
+    <param name="variant" value="$(arg variant)"/>
+    <param name="seed" value="$(arg seed)" type="int"/>
+    <param name="manager" value="$(arg manager)"/>
+    <param name="spin_us" value="$(arg spin_us)" type="int"/>
+    <param name="input_topic" value="$(arg input)"/>
+    <param name="output_topic" value="$(arg output)"/>
+    <param name="message" value="joint_states"/>
+    <param name="arrays" value="$(arg arrays)"/>
+  </node>
+</launch>

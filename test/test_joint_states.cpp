@@ -1,0 +1,196 @@
+// Joint states in the core: each stage acts on the joint arrays exactly as the core stage acts on
+// their entry vector (same stream, same numbers), by kind; and a task's observation rebuilt from
+// its joints' states and its root's odometry equals the task's own, for every task.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "pomdp_rl/core/degradation_chain.h"
+#include "pomdp_rl/core/joint_states.h"
+#include "pomdp_rl/core/tasks.h"
+
+namespace core = pomdp_rl::core;
+
+namespace {
+
+core::JointArrays three_joints(double t) {
+  core::JointArrays j;
+  j.name = {"hip", "knee", "ankle"};
+  for (int i = 0; i < 3; ++i) {
+    j.position.push_back(1.0 + i + std::sin(t + i));
+    j.velocity.push_back(10.0 + i + std::cos(t + i));
+    j.effort.push_back(20.0 + i);
+  }
+  return j;
+}
+
+std::unique_ptr<core::DegradationStage> stage(const std::string& spec, std::uint64_t seed = 5) {
+  auto s = core::make_stage(core::parse_variant(spec).at(0));
+  s->seed(seed);
+  return s;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(JointStateStage, RemoveVelocityEmptiesVelocityAndKeepsTheRest) {
+  core::JointStateStage rv(stage("rv"), {});
+  const core::JointArrays in = three_joints(0.3);
+  core::JointArrays out;
+  rv.apply(in, out);
+  EXPECT_EQ(out.name, in.name);
+  EXPECT_EQ(out.position, in.position);
+  EXPECT_TRUE(out.velocity.empty());
+  EXPECT_EQ(out.effort, in.effort);
+}
+
+// The same numbers as the core stage on the entry vector position, velocity, effort: the
+// JointState path is the core stage, not a copy of it.
+TEST(JointStateStage, IsTheCoreStageOnTheEntryVector) {
+  for (const std::string spec : {"rn:sigma=0.3", "flk:p=0.5", "rsm:p=0.4", "dly:k=2"}) {
+    core::JointStateStage on_joints(stage(spec), {});
+    auto reference = stage(spec);
+    core::ObservationLayout layout;
+    for (const char* kind : {".pos", ".vel", ".effort"})
+      for (const char* joint : {"hip", "knee", "ankle"})
+        layout.push_back({std::string(joint) + kind, core::EntryKind::kPosition});
+    reference->configure(layout);
+    reference->begin_episode();
+    for (int t = 0; t < 50; ++t) {
+      const core::JointArrays in = three_joints(0.1 * t);
+      core::JointArrays out;
+      on_joints.apply(in, out);
+      std::vector<double> entries = in.position, expected;
+      entries.insert(entries.end(), in.velocity.begin(), in.velocity.end());
+      entries.insert(entries.end(), in.effort.begin(), in.effort.end());
+      reference->apply(entries, expected);
+      std::vector<double> got = out.position;
+      got.insert(got.end(), out.velocity.begin(), out.velocity.end());
+      got.insert(got.end(), out.effort.begin(), out.effort.end());
+      ASSERT_EQ(got, expected) << spec << " at message " << t;
+    }
+  }
+}
+
+TEST(JointStateStage, ActsOnTheSelectedArraysOnly) {
+  core::JointStateStage noise(stage("rn:sigma=1"), core::parse_joint_arrays("velocity"));
+  const core::JointArrays in = three_joints(0.0);
+  core::JointArrays out;
+  noise.apply(in, out);
+  EXPECT_EQ(out.position, in.position);
+  EXPECT_EQ(out.effort, in.effort);
+  EXPECT_NE(out.velocity, in.velocity);
+  EXPECT_EQ(out.velocity.size(), 3u);
+  // Absent arrays are neither made up nor required.
+  core::JointStateStage flicker(stage("flk:p=1"), {});
+  core::JointArrays positions_only;
+  positions_only.name = in.name;
+  positions_only.position = in.position;
+  flicker.apply(positions_only, out);
+  EXPECT_EQ(out.position, std::vector<double>(3, 0.0));
+  EXPECT_TRUE(out.velocity.empty());
+  EXPECT_TRUE(out.effort.empty());
+}
+
+TEST(JointStateStage, RefusesArraysThatDisagreeWithTheNames) {
+  core::JointStateStage noise(stage("rn"), {});
+  core::JointArrays in = three_joints(0.0);
+  in.velocity.pop_back();
+  core::JointArrays out;
+  EXPECT_EQ(error_of([&] { noise.apply(in, out); }), "joint state: velocity has 2 values but name has 3 joints");
+  EXPECT_TRUE(noise.input_layout().empty());  // nothing configured by a bad message
+  noise.apply(three_joints(0.0), out);
+  core::JointArrays renamed = three_joints(0.0);
+  renamed.name[1] = "elbow";
+  EXPECT_NE(error_of([&] { noise.apply(renamed, out); }).find("the names changed from [hip, knee, ankle] to [hip, elbow, ankle]"),
+            std::string::npos);
+  core::JointArrays no_effort = three_joints(0.0);
+  no_effort.effort.clear();
+  EXPECT_NE(error_of([&] { noise.apply(no_effort, out); }).find("effort is empty"), std::string::npos);
+  EXPECT_EQ(error_of([] { core::parse_joint_arrays("position,torque"); }),
+            "arrays: unknown array 'torque' (allowed: position, velocity, effort, comma-separated)");
+}
+
+// The joint states the simulator publishes (every hinge and slide joint) and Ant's odometry
+// (the free joint, twist in the body frame), from a task's state.
+core::JointArrays joints_of(const core::MujocoTask& task, core::RootState& root) {
+  const mjModel* m = task.model();
+  const mjData* d = task.data();
+  core::JointArrays j;
+  for (int k = 0; k < m->njnt; ++k) {
+    if (m->jnt_type[k] == mjJNT_FREE) {
+      const double* q = d->qpos + m->jnt_qposadr[k];
+      const double* v = d->qvel + m->jnt_dofadr[k];
+      std::copy(q, q + 3, root.position);
+      std::copy(q + 3, q + 7, root.orientation);
+      double inverse[4];
+      mju_negQuat(inverse, q + 3);
+      mju_rotVecQuat(root.linear_velocity, v, inverse);
+      std::copy(v + 3, v + 6, root.angular_velocity);
+      continue;
+    }
+    j.name.push_back(mj_id2name(m, mjOBJ_JOINT, k));
+    j.position.push_back(d->qpos[m->jnt_qposadr[k]]);
+    j.velocity.push_back(d->qvel[m->jnt_dofadr[k]]);
+  }
+  return j;
+}
+
+TEST(JointStateObserver, ReproducesEveryTasksObservation) {
+  for (const std::string& name : core::task_names()) {
+    auto task = core::make_task({name, ""});
+    core::JointStateObserver observer({name, ""});
+    EXPECT_EQ(observer.needs_root(), name == "ant") << name;
+    core::RandomStream rng(11), reset(12);
+    task->reset(reset);
+    double largest = 0;
+    for (int t = 0; t < 200; ++t) {
+      std::vector<double> action(task->spec().action_size());
+      for (auto& a : action) a = rng.uniform(-1, 1);
+      const core::StepResult& r = task->step(action);
+      if (r.terminated || r.truncated) task->reset(reset);
+      core::RootState root;
+      core::JointArrays joints = joints_of(*task, root);
+      // Any order of the names will do.
+      std::reverse(joints.name.begin(), joints.name.end());
+      std::reverse(joints.position.begin(), joints.position.end());
+      std::reverse(joints.velocity.begin(), joints.velocity.end());
+      const std::vector<double> expected = task->observation();
+      const std::vector<double>& got = observer.observe(joints, &root);
+      ASSERT_EQ(got.size(), expected.size()) << name;
+      for (std::size_t i = 0; i < got.size(); ++i) largest = std::max(largest, std::abs(got[i] - expected[i]));
+    }
+    // Exact but for Ant's linear velocity, rotated into the body frame and back.
+    EXPECT_LE(largest, 1e-12) << name;
+  }
+}
+
+TEST(JointStateObserver, NamesTheMissingAndUnexpectedJoints) {
+  core::JointStateObserver hopper({"hopper", ""});
+  core::JointArrays j;
+  j.name = {"rootx", "rootz", "rooty", "thigh_joint", "leg_joint", "wrist"};
+  j.position.assign(6, 0.0);
+  j.velocity.assign(6, 0.0);
+  const std::string error = error_of([&] { hopper.observe(j, nullptr); });
+  EXPECT_NE(error.find("missing foot_joint; unexpected wrist"), std::string::npos) << error;
+  j.name.back() = "foot_joint";
+  j.velocity.clear();
+  EXPECT_NE(error_of([&] { hopper.observe(j, nullptr); }).find("velocity is empty"), std::string::npos);
+  core::JointStateObserver ant({"ant", ""});
+  core::JointArrays ant_joints;
+  ant_joints.name = ant.joint_names();
+  ant_joints.position.assign(8, 0.0);
+  ant_joints.velocity.assign(8, 0.0);
+  EXPECT_NE(error_of([&] { ant.observe(ant_joints, nullptr); }).find("needs the pose and twist of its free joint"),
+            std::string::npos);
+}
+
+}  // namespace
