@@ -1,5 +1,5 @@
 <!-- The simulator alone: roslaunch pomdp_rl sim.launch task:=walker2d
-     Publishes sim/observation, sim/joint_states, /tf, sim/markers and /clock; answers sim/reset
+     Publishes sim/observation, sim/joint_states, sim/odometry (Ant), /tf, sim/markers and /clock; answers sim/reset
      and sim/describe; steps on agent/action. With manager:="" it runs as its own process. -->
 <launch>
   <arg name="task" default="hopper"/>

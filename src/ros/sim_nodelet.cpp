@@ -8,10 +8,13 @@
 // rejected on sim/rejected and the simulation does not advance. A missing answer times out.
 // Real-time: the training instance runs at its own rate with the latest action held.
 //
-// Also published: sim/joint_states, /tf (every body, in the world frame), sim/markers (the geoms,
-// so rviz shows the robot with no URDF) and /clock (simulation time). These are built only while
-// someone subscribes, so lockstep runs pay nothing for them.
+// Also published: sim/joint_states (every hinge and slide joint), sim/odometry (a robot whose root
+// is a free joint, Ant: its pose and twist, nav_msgs' conventions, the twist in the body frame),
+// /tf (every body, in the world frame), sim/markers (the geoms, so rviz shows the robot with no
+// URDF) and /clock (simulation time). These are built only while someone subscribes, so lockstep
+// runs pay nothing for them.
 #include <mujoco/mujoco.h>
+#include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
@@ -91,6 +94,10 @@ class SimNodelet : public nodelet::Nodelet {
     observation_pub_ = nh.advertise<Observation>("sim/observation", 1000);
     rejected_pub_ = nh.advertise<std_msgs::String>("sim/rejected", 100);
     joint_pub_ = nh.advertise<sensor_msgs::JointState>("sim/joint_states", 1000);
+    const mjModel* model = instances_[0].env->task().model();
+    for (int j = 0; j < model->njnt; ++j)
+      if (model->jnt_type[j] == mjJNT_FREE) free_joint_ = j;
+    if (free_joint_ >= 0) odometry_pub_ = nh.advertise<nav_msgs::Odometry>("sim/odometry", 1000);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("sim/markers", 10);
     tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 1000);
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 100);
@@ -265,6 +272,33 @@ class SimNodelet : public nodelet::Nodelet {
       }
       joint_pub_.publish(joints);
     }
+    if (free_joint_ >= 0 && odometry_pub_.getNumSubscribers() > 0) {
+      // The free joint's qpos is the root body's position and orientation in the world; its qvel
+      // is the linear velocity in the world frame and the angular one in the body frame.
+      const double* q = d->qpos + m->jnt_qposadr[free_joint_];
+      const double* v = d->qvel + m->jnt_dofadr[free_joint_];
+      double inverse[4], linear_body[3];
+      mju_negQuat(inverse, q + 3);
+      mju_rotVecQuat(linear_body, v, inverse);
+      nav_msgs::Odometry::Ptr odometry(new nav_msgs::Odometry);
+      odometry->header.stamp = stamp;
+      odometry->header.frame_id = frame_id_;
+      odometry->child_frame_id = mj_id2name(m, mjOBJ_BODY, m->jnt_bodyid[free_joint_]);
+      odometry->pose.pose.position.x = q[0];
+      odometry->pose.pose.position.y = q[1];
+      odometry->pose.pose.position.z = q[2];
+      odometry->pose.pose.orientation.w = q[3];
+      odometry->pose.pose.orientation.x = q[4];
+      odometry->pose.pose.orientation.y = q[5];
+      odometry->pose.pose.orientation.z = q[6];
+      odometry->twist.twist.linear.x = linear_body[0];
+      odometry->twist.twist.linear.y = linear_body[1];
+      odometry->twist.twist.linear.z = linear_body[2];
+      odometry->twist.twist.angular.x = v[3];
+      odometry->twist.twist.angular.y = v[4];
+      odometry->twist.twist.angular.z = v[5];
+      odometry_pub_.publish(odometry);
+    }
     if (tf_pub_.getNumSubscribers() > 0) {
       tf2_msgs::TFMessage::Ptr transforms(new tf2_msgs::TFMessage);
       for (int b = 1; b < m->nbody; ++b) {
@@ -373,7 +407,8 @@ class SimNodelet : public nodelet::Nodelet {
   Observation layout_cache_;
   ros::WallTime last_publish_;
   ros::Time last_markers_;  // simulation time of the last markers
-  ros::Publisher observation_pub_, rejected_pub_, joint_pub_, marker_pub_, tf_pub_, clock_pub_;
+  ros::Publisher observation_pub_, rejected_pub_, joint_pub_, odometry_pub_, marker_pub_, tf_pub_, clock_pub_;
+  int free_joint_ = -1;  // the model's free joint (Ant's root), -1 for none
   ServedQueue inbox_;  // before the subscriptions on it, which must go first
   std::unique_ptr<SinglePublisher> action_publisher_;  // used by the inbox's thread only
   ros::Subscriber action_sub_;

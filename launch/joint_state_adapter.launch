@@ -1,0 +1,20 @@
+<!-- A robot's (or another simulator's) joint states as a task's Observation, in place of sim_node:
+       roslaunch pomdp_rl joint_state_adapter.launch task:=hopper joint_states:=/joint_states
+     Ant also needs its root's nav_msgs/Odometry (odometry:=...). -->
+<launch>
+  <arg name="task" default="hopper"/>
+  <arg name="model_path" default="" doc="your own MJCF of the same robot"/>
+  <arg name="joint_states" default="/joint_states"/>
+  <arg name="odometry" default="/odometry" doc="the root's pose and twist (Ant only)"/>
+  <arg name="sync_tolerance" default="0.005" doc="seconds between the stamps of a joint state and its odometry"/>
+  <arg name="output" default="sim/observation"/>
+
+  <node pkg="pomdp_rl" type="joint_state_adapter" name="joint_state_adapter" clear_params="true" output="screen">
+    <param name="task" value="$(arg task)"/>
+    <param name="model_path" value="$(arg model_path)"/>
+    <param name="joint_states_topic" value="$(arg joint_states)"/>
+    <param name="odometry_topic" value="$(arg odometry)"/>
+    <param name="sync_tolerance" value="$(arg sync_tolerance)" type="double"/>
+    <param name="output_topic" value="$(arg output)"/>
+  </node>
+</launch>
