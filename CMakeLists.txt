@@ -35,7 +35,7 @@ catkin_package(
   CATKIN_DEPENDS message_runtime std_msgs
 )
 
-# ---- ROS-free core: tasks, degradation, reward shaping, joint states ----
+# ---- ROS-free core: tasks, degradation, reward shaping, joint states, the deployable policy ----
 add_library(pomdp_rl_core
   src/core/random.cpp
   src/core/mujoco_task.cpp
@@ -50,6 +50,7 @@ add_library(pomdp_rl_core
   src/core/reward_accumulator.cpp
   src/core/environment.cpp
   src/core/joint_states.cpp
+  src/core/eigen_policy.cpp
 )
 target_include_directories(pomdp_rl_core PUBLIC include)
 target_compile_definitions(pomdp_rl_core PRIVATE POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
@@ -70,6 +71,7 @@ add_library(pomdp_rl_learning
   src/core/lstm_td3.cpp
   src/core/train_config.cpp
   src/core/trainer.cpp
+  src/core/policy_export.cpp
 )
 target_include_directories(pomdp_rl_learning PUBLIC include)
 target_link_libraries(pomdp_rl_learning PUBLIC pomdp_rl_core ${TORCH_LIBRARIES})
@@ -87,13 +89,14 @@ add_library(pomdp_rl_nodelets SHARED
   src/ros/bag_logger_nodelet.cpp
   src/ros/joint_state_input.cpp
   src/ros/joint_state_adapter_nodelet.cpp
+  src/ros/policy_nodelet.cpp
 )
 target_include_directories(pomdp_rl_nodelets PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(pomdp_rl_nodelets PUBLIC pomdp_rl_learning ${catkin_LIBRARIES})
 add_dependencies(pomdp_rl_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 set_target_properties(pomdp_rl_nodelets PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib)
 
-foreach(node sim_node:pomdp_rl/Sim agent_node:pomdp_rl/Agent bag_logger:pomdp_rl/BagLogger
+foreach(node sim_node:pomdp_rl/Sim agent_node:pomdp_rl/Agent bag_logger:pomdp_rl/BagLogger policy_node:pomdp_rl/Policy
              joint_state_adapter:pomdp_rl/JointStateAdapter)
   string(REPLACE ":" ";" parts ${node})
   list(GET parts 0 name)
@@ -118,6 +121,10 @@ set_target_properties(rollout PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL
 add_executable(play src/tools/play.cpp)
 target_link_libraries(play pomdp_rl_learning CLI11::CLI11)
 set_target_properties(play PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+# `export` is a CMake command: the target has another name, the program this one.
+add_executable(export_tool src/tools/export.cpp)
+target_link_libraries(export_tool pomdp_rl_learning CLI11::CLI11)
+set_target_properties(export_tool PROPERTIES OUTPUT_NAME export RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 add_executable(train src/tools/train.cpp)
 target_link_libraries(train pomdp_rl_learning CLI11::CLI11)
 set_target_properties(train PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -132,12 +139,16 @@ target_link_libraries(bench_update_speed pomdp_rl_learning CLI11::CLI11)
 target_compile_definitions(bench_update_speed PRIVATE POMDP_RL_BENCH_DIR="${PROJECT_SOURCE_DIR}/bench")
 set_target_properties(bench_update_speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
+add_executable(bench_policy bench/policy.cpp)
+target_link_libraries(bench_policy pomdp_rl_core CLI11::CLI11)
+set_target_properties(bench_policy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
 add_executable(bench_checkpoint bench/checkpoint.cpp)
 target_link_libraries(bench_checkpoint pomdp_rl_learning CLI11::CLI11)
 set_target_properties(bench_checkpoint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS pomdp_rl_core pomdp_rl_learning pomdp_rl_nodelets rollout play train bench_task_step
-  bench_update_speed bench_checkpoint
+install(TARGETS pomdp_rl_core pomdp_rl_learning pomdp_rl_nodelets rollout play train export_tool bench_task_step
+  bench_update_speed bench_checkpoint bench_policy
   ${POMDP_RL_ROS_EXECUTABLES}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -156,7 +167,7 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${name} PRIVATE
       POMDP_RL_TEST_DATA="${POMDP_RL_TEST_DATA}" POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
   endforeach()
-  foreach(name test_replay test_agents test_train_config test_resume test_learning)
+  foreach(name test_replay test_agents test_train_config test_resume test_learning test_eigen_policy)
     catkin_add_gtest(${name} test/${name}.cpp)
     target_link_libraries(${name} pomdp_rl_learning gtest_main)
   endforeach()
@@ -165,9 +176,9 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
   # the ROS graph on a real roscore (rostest)
   find_package(rostest REQUIRED)
-  foreach(name nodelets sim graph joint_states joint_state_adapter)
+  foreach(name nodelets sim graph joint_states joint_state_adapter policy)
     add_rostest(test/ros/${name}.test DEPENDENCIES pomdp_rl_nodelets manager sim_node agent_node degradation_chain train
-                joint_state_adapter)
+                policy_node joint_state_adapter export_tool play)
   endforeach()
   # sweeps, reports and the diagnostic (Python)
   include(test/experiments/tests.cmake OPTIONAL)

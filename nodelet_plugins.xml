@@ -29,4 +29,7 @@
   <class name="pomdp_rl/JointStateAdapter" type="pomdp_rl::ros_graph::JointStateAdapterNodelet" base_class_type="nodelet::Nodelet">
     <description>A task's Observation from sensor_msgs/JointState (and nav_msgs/Odometry for a floating root): a robot or another simulator in place of Sim.</description>
   </class>
+  <class name="pomdp_rl/Policy" type="pomdp_rl::ros_graph::PolicyNodelet" base_class_type="nodelet::Nodelet">
+    <description>A deployed policy file on Eigen (no libtorch): Action and Float64MultiArray torques per observation or at a rate; zero torque on stale or bad input.</description>
+  </class>
 </library>

@@ -1,0 +1,27 @@
+<!-- A policy file (rosrun pomdp_rl export RUN_DIR) deployed on Eigen, without libtorch:
+       roslaunch pomdp_rl policy.launch policy:=hopper.policy input:=joint_states rate:=125
+     Publishes pomdp_rl/Action on action and std_msgs/Float64MultiArray on command; zero torque
+     on bad input and while no input has come for timeout seconds. -->
+<launch>
+  <arg name="policy"/>
+  <arg name="input" default="observation" doc="observation (pomdp_rl/Observation) or joint_states"/>
+  <arg name="input_topic" default="agent/observation" doc="with input:=observation"/>
+  <arg name="joint_states" default="/joint_states" doc="with input:=joint_states"/>
+  <arg name="odometry" default="/odometry" doc="with input:=joint_states, Ant only"/>
+  <arg name="action_topic" default="agent/action"/>
+  <arg name="command_topic" default="command"/>
+  <arg name="rate" default="0" doc="actions per second on the latest input; 0: one per input message"/>
+  <arg name="timeout" default="0.5" doc="seconds without input before zero torque; 0: no watchdog"/>
+
+  <node pkg="pomdp_rl" type="policy_node" name="policy" clear_params="true" output="screen">
+    <param name="policy" value="$(arg policy)"/>
+    <param name="input" value="$(arg input)"/>
+    <param name="input_topic" value="$(arg input_topic)"/>
+    <param name="joint_states_topic" value="$(arg joint_states)"/>
+    <param name="odometry_topic" value="$(arg odometry)"/>
+    <param name="action_topic" value="$(arg action_topic)"/>
+    <param name="command_topic" value="$(arg command_topic)"/>
+    <param name="rate" value="$(arg rate)" type="double"/>
+    <param name="timeout" value="$(arg timeout)" type="double"/>
+  </node>
+</launch>

@@ -1,0 +1,166 @@
+// pomdp_rl/Policy: a trained actor deployed, with no libtorch and no learning. It loads a policy
+// file (`rosrun pomdp_rl export RUN_DIR`), runs it with the core's EigenPolicy and publishes each
+// action as pomdp_rl/Action (carrying the answered observation's episode, step and evaluation, so
+// a lockstep sim_node steps on it) and as std_msgs/Float64MultiArray (what ros_control's effort
+// controllers take).
+//
+// Input (~input): "observation", pomdp_rl/Observation on ~input_topic, whose layout must be the
+// policy's; or "joint_states", sensor_msgs/JointState (and nav_msgs/Odometry for Ant) through
+// JointStateInput, with the task of the policy file.
+// Timing: ~rate 0 answers each input message; ~rate > 0 acts at that rate on the latest input.
+//
+// A deploy node that is not sure of its input sends zero torque, never a stale or garbage action:
+// an input of the wrong layout, with a non-finite value, or that cannot be read gets zero torque
+// (and an error naming what is wrong); so does every tick while no input has come for
+// ~timeout seconds (the watchdog; 0 turns it off, for lockstep runs whose simulator times out).
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <std_msgs/Float64MultiArray.h>
+
+#include <memory>
+#include <mutex>
+
+#include "pomdp_rl/Action.h"
+#include "pomdp_rl/Observation.h"
+#include "pomdp_rl/core/eigen_policy.h"
+#include "pomdp_rl/ros/graph_exit.h"
+#include "pomdp_rl/ros/joint_state_input.h"
+#include "pomdp_rl/ros/messages.h"
+
+namespace pomdp_rl {
+namespace ros_graph {
+
+class PolicyNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    std::string path, input, input_topic, action_topic, command_topic;
+    pnh.param<std::string>("policy", path, "");
+    pnh.param<std::string>("input", input, "observation");
+    pnh.param<std::string>("input_topic", input_topic, "agent/observation");
+    pnh.param<std::string>("action_topic", action_topic, "agent/action");
+    pnh.param<std::string>("command_topic", command_topic, "command");
+    pnh.param("rate", rate_, 0.0);
+    pnh.param("timeout", timeout_, 0.5);
+    try {
+      if (path.empty()) throw std::invalid_argument("policy: required (a file written by `rosrun pomdp_rl export`)");
+      if (input != "observation" && input != "joint_states")
+        throw std::invalid_argument("input: '" + input + "'; allowed: observation, joint_states");
+      if (!(rate_ >= 0)) throw std::invalid_argument("rate: must be >= 0 (0: on each message)");
+      if (!(timeout_ >= 0)) throw std::invalid_argument("timeout: must be >= 0 seconds (0: no watchdog)");
+      policy_ = std::make_unique<core::EigenPolicy>(core::EigenPolicy::load(path));
+      Observation layout;
+      set_layout(policy_->file().observation_layout, layout);
+      expected_names_ = layout.entry_names;
+      expected_kinds_ = layout.entry_kinds;
+      zero_.assign(policy_->action_size(), 0.0);
+      action_pub_ = nh.advertise<Action>(action_topic, 100);
+      command_pub_ = nh.advertise<std_msgs::Float64MultiArray>(command_topic, 100);
+      if (input == "joint_states") {
+        joint_input_ = std::make_unique<JointStateInput>(
+            nh, pnh, policy_->file().task, [this](const Observation::Ptr& o) { on_input(o); },
+            [this](const std::string& error) { on_bad_input(error); });
+        input_topic = joint_input_->topics();
+      } else {
+        input_sub_ = nh.subscribe<Observation>(input_topic, 100, [this](const Observation::ConstPtr& o) { on_input(o); },
+                                               ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+        input_topic = nh.resolveName(input_topic);
+      }
+    } catch (const std::exception& e) {
+      NODELET_ERROR("%s: %s", getName().c_str(), e.what());
+      exit_graph(kGraphBadInput);
+      return;
+    }
+    if (rate_ > 0) timer_ = nh.createWallTimer(ros::WallDuration(1.0 / rate_), &PolicyNodelet::on_tick, this);
+    else if (timeout_ > 0)
+      timer_ = nh.createWallTimer(ros::WallDuration(std::max(0.01, timeout_ / 4)), &PolicyNodelet::on_tick, this);
+    const core::PolicyFile& f = policy_->file();
+    NODELET_INFO("%s: %s policy for %s (%s), %zu -> %zu; %s -> %s, %s; %s, watchdog %s", getName().c_str(),
+                 f.algorithm.c_str(), f.task.c_str(), f.variant.c_str(), policy_->observation_size(),
+                 policy_->action_size(), input_topic.c_str(), nh.resolveName(action_topic).c_str(),
+                 nh.resolveName(command_topic).c_str(),
+                 rate_ > 0 ? ("at " + std::to_string(rate_) + " Hz").c_str() : "on each message",
+                 timeout_ > 0 ? seconds_text(timeout_).c_str() : "off");
+  }
+
+  void on_input(const Observation::ConstPtr& observation) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_input_ = ros::WallTime::now();
+    latest_ = observation;
+    if (rate_ == 0) answer(*observation);
+  }
+
+  void on_bad_input(const std::string& error) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    latest_.reset();  // nothing to act on until a good input comes
+    NODELET_ERROR_THROTTLE(1.0, "%s: zero torque: %s", getName().c_str(), error.c_str());
+    publish(nullptr, zero_);
+  }
+
+  // Rate mode: acts on the latest input. Both modes: zero torque while the input is stale.
+  void on_tick(const ros::WallTimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const bool stale = timeout_ > 0 && (last_input_.isZero() || (ros::WallTime::now() - last_input_).toSec() > timeout_);
+    if (stale) {
+      NODELET_ERROR_THROTTLE(5.0, "%s: zero torque: no input for more than %s (timeout)", getName().c_str(),
+                             seconds_text(timeout_).c_str());
+      publish(latest_.get(), zero_);
+      return;
+    }
+    if (rate_ > 0 && latest_) answer(*latest_);
+  }
+
+  // The policy's action for `o`, or zero torque when `o` is not what the policy reads. The last
+  // observation of an episode (terminated or truncated) awaits no action: it gets none.
+  void answer(const Observation& o) {
+    if (o.terminated || o.truncated) return;
+    try {
+      if (o.entry_names != expected_names_ || o.entry_kinds != expected_kinds_)
+        policy_->check_layout(layout_of(o.entry_names, o.entry_kinds));  // throws, naming the difference
+      publish(&o, policy_->act(o.observation));
+    } catch (const std::exception& e) {
+      NODELET_ERROR_THROTTLE(1.0, "%s: zero torque for the observation of episode %u step %u: %s", getName().c_str(),
+                             o.episode, o.step, e.what());
+      publish(&o, zero_);
+    }
+  }
+
+  void publish(const Observation* answered, const std::vector<double>& torques) {
+    Action::Ptr action(new Action);
+    if (answered) {
+      action->header.stamp = answered->header.stamp;
+      action->episode = answered->episode;
+      action->step = answered->step;
+      action->evaluation = answered->evaluation;
+    }
+    action->torques = torques;
+    action_pub_.publish(action);
+    std_msgs::Float64MultiArray::Ptr command(new std_msgs::Float64MultiArray);
+    command->layout.dim.resize(1);
+    command->layout.dim[0].label = "torques";
+    command->layout.dim[0].size = static_cast<unsigned>(torques.size());
+    command->layout.dim[0].stride = static_cast<unsigned>(torques.size());
+    command->data = torques;
+    command_pub_.publish(command);
+  }
+
+  std::unique_ptr<core::EigenPolicy> policy_;
+  std::vector<std::string> expected_names_;  // the policy's layout, as messages carry it
+  std::vector<std::uint8_t> expected_kinds_;
+  std::vector<double> zero_;  // (act_dim)
+  double rate_ = 0, timeout_ = 0.5;
+  std::mutex mutex_;  // the input's and the timer's callbacks
+  Observation::ConstPtr latest_;
+  ros::WallTime last_input_;
+  ros::Publisher action_pub_, command_pub_;
+  ros::Subscriber input_sub_;
+  std::unique_ptr<JointStateInput> joint_input_;
+  ros::WallTimer timer_;
+};
+
+}  // namespace ros_graph
+}  // namespace pomdp_rl
+
+PLUGINLIB_EXPORT_CLASS(pomdp_rl::ros_graph::PolicyNodelet, nodelet::Nodelet)

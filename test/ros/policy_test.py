@@ -1,0 +1,183 @@
+#!/usr/bin/env python3
+"""The deployable policy on a real roscore. A short TD3 run is trained and exported with the
+tools; policy_node runs the policy file (Eigen, no libtorch) answering sim_node's evaluation
+episodes in lockstep, and gives the returns and lengths that `play` gives for the run; a second
+policy_node, fed by the test, answers an observation of the right layout with the policy's
+action on both of its outputs, sends zero torque for an observation of another layout naming the
+difference, and zero torque with an error once no input has come for its timeout."""
+import queue
+import re
+import shutil
+import subprocess
+import tempfile
+import threading
+import time
+import unittest
+
+import rosgraph
+import rospy
+import rostest
+from pomdp_rl.msg import Action, Observation
+from pomdp_rl.srv import Describe, Reset
+from rosgraph_msgs.msg import Log
+from std_msgs.msg import Float64MultiArray
+
+EPISODES = 3
+TRAIN = ["--task", "hopper", "--algo", "td3", "--seed", "3", "--steps", "1000", "--quiet"]
+OPTIONS = {"start_steps": 300, "update_after": 300, "update_every": 50, "eval_every": 1000, "eval_episodes": 1}
+
+
+def tool(name, *args):
+    return subprocess.run(["rosrun", "pomdp_rl", name] + list(args), capture_output=True, text=True, timeout=300)
+
+
+def start_node(name, **params):
+    args = ["rosrun", "pomdp_rl", "policy_node", "__name:=" + name] + ["_%s:=%s" % kv for kv in params.items()]
+    return subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+class PolicyTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("policy_test")
+        cls.errors = []
+        cls.cond = threading.Condition()
+        rospy.Subscriber("/rosout", Log, cls.on_log, queue_size=1000)
+        cls.tmp = tempfile.mkdtemp(prefix="pomdp_rl_policy_")
+        cls.run_dir, cls.file = cls.tmp + "/run", cls.tmp + "/hopper.policy"
+        options = ["--set=%s=%s" % kv for kv in OPTIONS.items()]
+        trained = tool("train", "--out", cls.run_dir, *(TRAIN + options))
+        assert trained.returncode == 0, trained.stdout + trained.stderr
+        exported = tool("export", cls.run_dir, "--out", cls.file)
+        assert exported.returncode == 0, exported.stdout + exported.stderr
+        cls.nodes = [
+            start_node("lockstep_policy", policy=cls.file, input_topic="/sim/observation",
+                       action_topic="/agent/action", command_topic="/lockstep/command", timeout=0),
+            start_node("watched_policy", policy=cls.file, input_topic="/watched/observation",
+                       action_topic="/watched/action", command_topic="/watched/command", timeout=0.3),
+        ]
+
+    @classmethod
+    def tearDownClass(cls):
+        for node in cls.nodes:
+            node.terminate()
+            node.wait(timeout=20)
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    @classmethod
+    def on_log(cls, log):
+        if log.level >= Log.ERROR:
+            with cls.cond:
+                cls.errors.append(log.msg)
+                cls.cond.notify_all()
+
+    def wait_for_error(self, text, timeout=20):
+        deadline = rospy.get_time() + timeout
+        with self.cond:
+            while not any(text in e for e in self.errors):
+                self.assertGreater(deadline - rospy.get_time(), 0, "no error with %r in %s" % (text, self.errors))
+                self.cond.wait(deadline - rospy.get_time())
+
+    def test_the_export_tool_refuses_bad_input(self):
+        self.assertEqual(tool("export", "--help").returncode, 0)
+        missing = tool("export", self.tmp + "/no_such_run")
+        self.assertEqual(missing.returncode, 2, missing.stderr)
+        self.assertIn("no_such_run", missing.stderr)
+
+    def test_in_lockstep_it_plays_the_returns_of_play(self):
+        played = tool("play", self.run_dir, "--episodes", str(EPISODES))
+        self.assertEqual(played.returncode, 0, played.stderr)
+        expected = [(float(r), int(n)) for r, n in re.findall(r"return (\S+), (\d+) steps", played.stdout)]
+        self.assertEqual(len(expected), EPISODES, played.stdout)
+
+        observations = queue.Queue()
+        rospy.Subscriber("/sim/observation", Observation, observations.put, queue_size=1000)
+        rospy.wait_for_service("/sim/describe", 30)
+        self.assertEqual(rospy.ServiceProxy("/sim/describe", Describe)().seed, 3)
+        wait_subscribed("/sim/observation", "/lockstep_policy")
+        wait_subscribed("/agent/action", "/sim")
+        wait_subscribed("/sim/observation", rospy.get_name())
+        rospy.sleep(0.5)  # the connections themselves follow the registrations
+        reset = rospy.ServiceProxy("/sim/reset", Reset)
+        got = []
+        for _ in range(EPISODES):
+            reset(True)
+            total, steps = 0.0, 0
+            while True:
+                o = observations.get(timeout=30)
+                if o.step > 0:
+                    total += o.original_reward
+                    steps = o.step
+                if o.terminated or o.truncated:
+                    break
+            got.append((total, steps))
+        for (r_play, n_play), (r_graph, n_graph) in zip(expected, got):
+            self.assertEqual(n_graph, n_play, (expected, got))
+            # float32 (libtorch) against double (Eigen) arithmetic: actions agree to ~1e-7
+            self.assertAlmostEqual(r_graph, r_play, delta=1e-3 * max(1.0, abs(r_play)), msg=(expected, got))
+
+    def test_watched_policy_answers_refuses_and_times_out(self):
+        commands = queue.Queue()
+        actions = queue.Queue()
+        rospy.Subscriber("/watched/command", Float64MultiArray, commands.put, queue_size=1000)
+        rospy.Subscriber("/watched/action", Action, actions.put, queue_size=1000)
+        pub = rospy.Publisher("/watched/observation", Observation, queue_size=10)
+        wait_subscribed("/watched/observation", "/watched_policy")
+        deadline = rospy.get_time() + 30
+        while pub.get_num_connections() == 0:
+            self.assertGreater(deadline - rospy.get_time(), 0, "the watched policy_node did not connect")
+            rospy.sleep(0.1)
+        describe = rospy.ServiceProxy("/sim/describe", Describe)()
+        good = Observation()
+        good.episode, good.step = 4, 7
+        good.entry_names, good.entry_kinds = describe.entry_names, describe.entry_kinds
+        good.observation = [1.25, 0.01, -0.02, 0.03, 0.1, 0.5, -0.2, 0.1, 0.3, -0.4, 0.2]
+        # Before any input, and after its timeout, it sends zero torque.
+        self.wait_for_error("no input for more than 0.3 s")
+
+        def next_answer(step):
+            deadline = rospy.get_time() + 10
+            while True:
+                a = actions.get(timeout=10)
+                if a.step == step and a.episode == 4:
+                    return a
+                self.assertGreater(deadline - rospy.get_time(), 0)
+
+        pub.publish(good)
+        answer = next_answer(7)
+        self.assertEqual(len(answer.torques), 3)
+        self.assertTrue(any(t != 0 for t in answer.torques), answer.torques)
+        self.assertTrue(all(-1 <= t <= 1 for t in answer.torques))
+
+        bad = Observation()
+        bad.episode, bad.step = 4, 8
+        bad.entry_names = list(describe.entry_names)[:5]  # velocities stripped: another layout
+        bad.entry_kinds = list(describe.entry_kinds)[:5]
+        bad.observation = good.observation[:5]
+        pub.publish(bad)
+        self.assertEqual(list(next_answer(8).torques), [0.0] * 3)
+        self.wait_for_error("5 entries where 11 were expected")
+
+        # The input stops: zero torque on both outputs, with an error.
+        rospy.sleep(0.5)
+        while not commands.empty():
+            commands.get()
+        command = commands.get(timeout=5)
+        self.assertEqual(list(command.data), [0.0] * 3)
+
+
+def wait_subscribed(topic, node, timeout=60):
+    """Waits until the master lists `node` among the subscribers of `topic`."""
+    master = rosgraph.Master(rospy.get_name())
+    deadline = time.time() + timeout
+    while True:
+        _, subscribers, _ = master.getSystemState()
+        if node in dict(subscribers).get(topic, []):
+            return
+        if time.time() > deadline:
+            raise AssertionError("%s did not subscribe to %s" % (node, topic))
+        time.sleep(0.1)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("pomdp_rl", "policy", PolicyTest)

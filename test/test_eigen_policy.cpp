@@ -1,0 +1,186 @@
+// The deployable policy: for each exportable algorithm, a quickly trained run's exported actor,
+// read back and run on Eigen, gives libtorch's deterministic actions (the agent's own act()) to
+// 1e-6 on 1000 observations of the run's task and variant; and a policy file of another format
+// version, a truncated or corrupt one, and an observation of another layout are refused by name.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "pomdp_rl/core/eigen_policy.h"
+#include "pomdp_rl/core/policy_export.h"
+#include "pomdp_rl/core/trainer.h"
+
+namespace core = pomdp_rl::core;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string temp_folder() {
+  char name[] = "/tmp/pomdp_rl_policy_XXXXXX";
+  return mkdtemp(name);
+}
+
+// A short run that updates its networks (or a PPO epoch), checkpointed at its end.
+std::string quick_run(const std::string& folder, const std::string& settings_yaml) {
+  const core::TrainConfig config = core::make_train_config(YAML::Load(settings_yaml));
+  core::Trainer trainer(config, folder);
+  trainer.run();
+  return folder;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+struct Case {
+  std::string name, settings;
+};
+
+class ExportedPolicy : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ExportedPolicy, GivesLibtorchsDeterministicActions) {
+  core::configure_training_process();
+  const std::string root = temp_folder();
+  const std::string run = quick_run(root + "/run", GetParam().settings);
+  const std::string path = root + "/policy.bin";
+  core::write_policy_file(core::export_policy(run), path);
+  core::EigenPolicy policy = core::EigenPolicy::load(path);
+
+  const core::TrainConfig config = core::make_train_config(core::read_run_settings(run));
+  const auto env = core::make_in_process_environment(config, "eval");
+  const auto agent = core::load_trained_agent(run, config, core::agent_shape(*env));
+  EXPECT_EQ(policy.file().task, config.task);
+  EXPECT_EQ(policy.file().algorithm, config.algo);
+  policy.check_layout(env->observation_layout());  // the layout after the variant's stages
+
+  double largest = 0;
+  int observations = 0;
+  core::EpisodeHistory no_history;
+  while (observations < 1000) {
+    std::vector<double> o = env->reset();
+    for (;;) {
+      const std::vector<double> expected = agent->act(o, no_history, true);
+      const std::vector<double>& got = policy.act(o);
+      ASSERT_EQ(got.size(), expected.size());
+      for (std::size_t i = 0; i < got.size(); ++i) largest = std::max(largest, std::abs(got[i] - expected[i]));
+      if (++observations == 1000) break;
+      const core::Transition& t = env->step(expected);
+      if (t.terminated || t.truncated) break;
+      o = t.observation;
+    }
+  }
+  EXPECT_LE(largest, 1e-6) << GetParam().name;
+  std::printf("%s: largest difference %.3g over 1000 observations\n", GetParam().name.c_str(), largest);
+  fs::remove_all(root);
+}
+
+const char* const kOffPolicy = "start_steps: 200, update_after: 200, update_every: 50, steps: 600, eval_every: 600, "
+                               "eval_episodes: 1";
+const char* const kPpo = "steps_per_epoch: 300, pi_iters: 5, vf_iters: 5, steps: 600, eval_every: 600, eval_episodes: 1";
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryExportableAlgorithm, ExportedPolicy,
+    ::testing::Values(Case{"td3", std::string("{task: hopper, algo: td3, ") + kOffPolicy + "}"},
+                      Case{"mtd3", std::string("{task: walker2d, variant: rv, algo: mtd3, ") + kOffPolicy + "}"},
+                      Case{"sac", std::string("{task: half_cheetah, variant: rn, algo: sac, ") + kOffPolicy + "}"},
+                      Case{"msac", std::string("{task: ant, algo: msac, ") + kOffPolicy + "}"},
+                      Case{"ppo", std::string("{task: inverted_pendulum, algo: ppo, ") + kPpo + "}"},
+                      Case{"ppo_nstep_linear",
+                           std::string("{task: hopper, algo: ppo_nstep, pi_output: linear, ") + kPpo + "}"}),
+    [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+
+// A small valid policy, written to a file, for the refusals.
+core::PolicyFile small_policy() {
+  core::PolicyFile p;
+  p.task = "hopper";
+  p.algorithm = "td3";
+  p.variant = "mdp";
+  p.observation_layout = {{"a.pos", core::EntryKind::kPosition}, {"a.vel", core::EntryKind::kVelocity}};
+  p.action_low = {-1};
+  p.action_high = {1};
+  core::PolicyLayer hidden{2, 3, core::LayerActivation::kRelu, {1, 2, 3, 4, 5, 6}, {0.1f, 0.2f, 0.3f}};
+  core::PolicyLayer out{3, 1, core::LayerActivation::kNone, {0.5f, -0.5f, 0.25f}, {0.0f}};
+  p.layers = {hidden, out};
+  return p;
+}
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+void write_bytes(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
+
+TEST(PolicyFile, ComputesTheDocumentedFunction) {
+  const std::string root = temp_folder();
+  core::write_policy_file(small_policy(), root + "/p.bin");
+  core::EigenPolicy policy = core::EigenPolicy::load(root + "/p.bin");
+  // h = relu(W1 o + b1) with o = (1, -1): (1-2+0.1, 3-4+0.2, 5-6+0.3) -> all negative -> 0; a = tanh(0) = 0.
+  EXPECT_EQ(policy.act({1, -1})[0], 0.0);
+  // o = (1, 0): h = (1.1, 3.2, 5.3), z = 0.55 - 1.6 + 1.325 = 0.275.
+  EXPECT_NEAR(policy.act({1, 0})[0], std::tanh(0.55 - 1.6 + 1.325), 1e-6);
+  fs::remove_all(root);
+}
+
+TEST(PolicyFile, RefusesOtherVersionsTruncatedAndCorruptFiles) {
+  const std::string root = temp_folder(), path = root + "/p.bin";
+  core::write_policy_file(small_policy(), path);
+  const std::string good = read_bytes(path);
+
+  std::string other_version = good;
+  other_version.replace(0, std::string("pomdp_rl_policy 1").size(), "pomdp_rl_policy 7");
+  write_bytes(path, other_version);
+  EXPECT_NE(error_of([&] { core::read_policy_file(path); }).find("format version 7; this build reads version 1"),
+            std::string::npos);
+
+  write_bytes(path, good.substr(0, good.size() - 5));
+  EXPECT_NE(error_of([&] { core::read_policy_file(path); }).find("truncated"), std::string::npos);
+  write_bytes(path, good.substr(0, good.find("layers")));
+  EXPECT_NE(error_of([&] { core::read_policy_file(path); }).find("ends before its 'layers' line: truncated"),
+            std::string::npos);
+
+  std::string corrupt = good;
+  corrupt[corrupt.size() - 3] ^= 0x10;  // one bit of a weight
+  write_bytes(path, corrupt);
+  EXPECT_NE(error_of([&] { core::read_policy_file(path); }).find("checksum"), std::string::npos);
+
+  write_bytes(path, "PK\x03\x04 a zip archive");
+  EXPECT_NE(error_of([&] { core::read_policy_file(path); }).find("not a pomdp_rl policy file"), std::string::npos);
+  EXPECT_NE(error_of([&] { core::read_policy_file(root + "/none.bin"); }).find("cannot open"), std::string::npos);
+  fs::remove_all(root);
+}
+
+TEST(PolicyFile, RefusesAnObservationOfAnotherLayout) {
+  core::EigenPolicy policy(small_policy());
+  const std::string error = error_of([&] {
+    policy.check_layout({{"a.pos", core::EntryKind::kPosition}, {"b.vel", core::EntryKind::kVelocity}});
+  });
+  EXPECT_NE(error.find("entry 1 is b.vel (velocity) where a.vel (velocity) was expected"), std::string::npos) << error;
+  EXPECT_NE(error_of([&] { policy.act({1.0}); }).find("1 entries; the policy reads 2"), std::string::npos);
+  EXPECT_NE(error_of([&] { policy.act({1.0, NAN}); }).find("observation[1] (a.vel) is not finite"), std::string::npos);
+}
+
+TEST(PolicyExport, RefusesLstmTd3AndAFolderWithoutARun) {
+  core::configure_training_process();
+  const std::string root = temp_folder();
+  EXPECT_NE(error_of([&] { core::export_policy(root); }).find("config.yaml"), std::string::npos)
+      << error_of([&] { core::export_policy(root); });
+  // No update: the run only needs a checkpoint.
+  const std::string run = quick_run(root + "/lstm", "{task: hopper, algo: lstm_td3, start_steps: 100, "
+                                                    "update_after: 1000, steps: 200, eval_every: 200, eval_episodes: 1}");
+  EXPECT_NE(error_of([&] { core::export_policy(run); }).find("algorithm lstm_td3 cannot be exported"), std::string::npos);
+  fs::remove_all(root);
+}
+
+}  // namespace
