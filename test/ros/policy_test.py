@@ -20,6 +20,7 @@ import rostest
 from pomdp_rl.msg import Action, Observation
 from pomdp_rl.srv import Describe, Reset
 from rosgraph_msgs.msg import Log
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 EPISODES = 3
@@ -55,6 +56,8 @@ class PolicyTest(unittest.TestCase):
                        action_topic="/agent/action", command_topic="/lockstep/command", timeout=0),
             start_node("watched_policy", policy=cls.file, input_topic="/watched/observation",
                        action_topic="/watched/action", command_topic="/watched/command", timeout=0.3),
+            start_node("joint_policy", policy=cls.file, input="joint_states", joint_states_topic="/joint/joint_states",
+                       action_topic="/joint/action", command_topic="/joint/command", timeout=0),
         ]
 
     @classmethod
@@ -116,6 +119,42 @@ class PolicyTest(unittest.TestCase):
             # float32 (libtorch) against double (Eigen) arithmetic: actions agree to ~1e-7
             self.assertAlmostEqual(r_graph, r_play, delta=1e-3 * max(1.0, abs(r_play)), msg=(expected, got))
 
+    def test_joint_state_input_gives_the_action_of_the_same_observation(self):
+        # Hopper's joints in another order, rootx (not observed) anywhere; velocities unclipped (< 10).
+        commands = queue.Queue()
+        rospy.Subscriber("/joint/command", Float64MultiArray, commands.put, queue_size=100)
+        pub = rospy.Publisher("/joint/joint_states", JointState, queue_size=10)
+        wait_subscribed("/joint/joint_states", "/joint_policy")
+        while pub.get_num_connections() == 0:
+            rospy.sleep(0.1)
+        js = JointState()
+        js.name = ["foot_joint", "rootx", "rootz", "rooty", "thigh_joint", "leg_joint"]
+        js.position = [GOOD[4], 0.7, GOOD[0], GOOD[1], GOOD[2], GOOD[3]]
+        js.velocity = [GOOD[10], GOOD[5], GOOD[6], GOOD[7], GOOD[8], GOOD[9]]
+        pub.publish(js)
+        command = list(commands.get(timeout=10).data)
+        # The same observation through the Observation input (the watched node).
+        answers = queue.Queue()
+        rospy.Subscriber("/watched/action", Action, answers.put, queue_size=1000)
+        obs_pub = rospy.Publisher("/watched/observation", Observation, queue_size=10)
+        while obs_pub.get_num_connections() == 0:
+            rospy.sleep(0.1)
+        describe = rospy.ServiceProxy("/sim/describe", Describe)()
+        o = Observation()
+        o.episode, o.step = 9, 1
+        o.entry_names, o.entry_kinds, o.observation = describe.entry_names, describe.entry_kinds, GOOD
+        obs_pub.publish(o)
+        while True:
+            a = answers.get(timeout=10)
+            if (a.episode, a.step) == (9, 1):
+                break
+        self.assertEqual(command, list(a.torques))
+        self.assertTrue(any(t != 0 for t in command))
+        js.name[0] = "toe_joint"
+        pub.publish(js)
+        self.assertEqual(list(commands.get(timeout=10).data), [0.0] * 3)
+        self.wait_for_error("missing foot_joint; unexpected toe_joint")
+
     def test_watched_policy_answers_refuses_and_times_out(self):
         commands = queue.Queue()
         actions = queue.Queue()
@@ -131,7 +170,7 @@ class PolicyTest(unittest.TestCase):
         good = Observation()
         good.episode, good.step = 4, 7
         good.entry_names, good.entry_kinds = describe.entry_names, describe.entry_kinds
-        good.observation = [1.25, 0.01, -0.02, 0.03, 0.1, 0.5, -0.2, 0.1, 0.3, -0.4, 0.2]
+        good.observation = GOOD
         # Before any input, and after its timeout, it sends zero torque.
         self.wait_for_error("no input for more than 0.3 s")
 
@@ -164,6 +203,9 @@ class PolicyTest(unittest.TestCase):
             commands.get()
         command = commands.get(timeout=5)
         self.assertEqual(list(command.data), [0.0] * 3)
+
+
+GOOD = [1.25, 0.01, -0.02, 0.03, 0.1, 0.5, -0.2, 0.1, 0.3, -0.4, 0.2]  # a Hopper observation
 
 
 def wait_subscribed(topic, node, timeout=60):
