@@ -13,7 +13,7 @@
 //   high 1 1 1
 //   output tanh                      tanh: a = (high+low)/2 + (high-low)/2 tanh(z); linear: a = z
 //   layers 3                         then one line per layer "<inputs> <outputs> <relu|tanh|none>"
-//   weights 70915 9f3c...            the count of float32 values and the FNV-1a 64 hash (hex) of their bytes
+//   weights 69635 9f3c...            the count of float32 values and the FNV-1a 64 hash (hex) of their bytes
 // followed by a newline and the values, little-endian float32: for each layer its weight
 // (outputs x inputs, row-major) then its bias (outputs). Nothing follows them.
 // The action is then clipped to [low, high], as the agents' act() does.
