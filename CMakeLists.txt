@@ -51,6 +51,7 @@ add_library(pomdp_rl_core
   src/core/environment.cpp
   src/core/joint_states.cpp
   src/core/eigen_policy.cpp
+  src/core/ghost.cpp
 )
 target_include_directories(pomdp_rl_core PUBLIC include)
 target_compile_definitions(pomdp_rl_core PRIVATE POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
@@ -90,6 +91,8 @@ add_library(pomdp_rl_nodelets SHARED
   src/ros/joint_state_input.cpp
   src/ros/joint_state_adapter_nodelet.cpp
   src/ros/policy_nodelet.cpp
+  src/ros/markers.cpp
+  src/ros/ghost_nodelet.cpp
 )
 target_include_directories(pomdp_rl_nodelets PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(pomdp_rl_nodelets PUBLIC pomdp_rl_learning ${catkin_LIBRARIES})
@@ -97,7 +100,8 @@ add_dependencies(pomdp_rl_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJE
 set_target_properties(pomdp_rl_nodelets PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib)
 
 foreach(node sim_node:pomdp_rl/Sim agent_node:pomdp_rl/Agent bag_logger:pomdp_rl/BagLogger policy_node:pomdp_rl/Policy
-             joint_state_adapter:pomdp_rl/JointStateAdapter)
+             joint_state_adapter:pomdp_rl/JointStateAdapter
+             ghost_node:pomdp_rl/Ghost)
   string(REPLACE ":" ";" parts ${node})
   list(GET parts 0 name)
   list(GET parts 1 type)
@@ -161,7 +165,8 @@ install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION
 if(CATKIN_ENABLE_TESTING)
   enable_testing()
   set(POMDP_RL_TEST_DATA ${PROJECT_SOURCE_DIR}/test/data)
-  foreach(name test_models test_tasks test_degradation test_reward_accumulator test_environment test_joint_states)
+  foreach(name test_models test_tasks test_degradation test_reward_accumulator test_environment test_joint_states
+               test_ghost)
     catkin_add_gtest(${name} test/${name}.cpp)
     target_link_libraries(${name} pomdp_rl_core gtest_main)
     target_compile_definitions(${name} PRIVATE
@@ -176,9 +181,9 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
   # the ROS graph on a real roscore (rostest)
   find_package(rostest REQUIRED)
-  foreach(name nodelets sim graph joint_states joint_state_adapter policy)
+  foreach(name nodelets sim graph joint_states joint_state_adapter policy ghost)
     add_rostest(test/ros/${name}.test DEPENDENCIES pomdp_rl_nodelets manager sim_node agent_node degradation_chain train
-                policy_node joint_state_adapter export_tool play)
+                policy_node joint_state_adapter ghost_node export_tool play)
   endforeach()
   # sweeps, reports and the diagnostic (Python)
   include(test/experiments/tests.cmake OPTIONAL)

@@ -26,6 +26,9 @@
   <class name="pomdp_rl/Delay" type="pomdp_rl::ros_graph::DelayNodelet" base_class_type="nodelet::Nodelet">
     <description>DLY(k): delivers each observation k steps late.</description>
   </class>
+  <class name="pomdp_rl/Ghost" type="pomdp_rl::ros_graph::GhostNodelet" base_class_type="nodelet::Nodelet">
+    <description>The robot as the agent sees it: geom markers posed from the degraded observation's positions, translucent.</description>
+  </class>
   <class name="pomdp_rl/JointStateAdapter" type="pomdp_rl::ros_graph::JointStateAdapterNodelet" base_class_type="nodelet::Nodelet">
     <description>A task's Observation from sensor_msgs/JointState (and nav_msgs/Odometry for a floating root): a robot or another simulator in place of Sim.</description>
   </class>

@@ -18,6 +18,8 @@
   <arg name="checkpoint" default="" doc="play: the results folder of a trained run"/>
   <arg name="episodes" default="5" doc="play: episodes to run"/>
   <arg name="bag" default="true" doc="record the run to out/run.bag"/>
+  <arg name="record" default="" doc="the topics to record, space- or comma-separated (empty: all but agent/ghost_markers, which ghost:=true adds), e.g. record:='sim/observation agent/observation agent/action agent/episode agent/evaluation /clock'"/>
+  <arg name="ghost" default="false" doc="publish agent/ghost_markers: the robot posed from the degraded observation (and record it)"/>
   <arg name="rviz" default="false"/>
   <arg name="separate_processes" default="false" doc="every node its own process, instead of one nodelet manager"/>
   <arg name="lockstep" default="true" doc="false: the simulation runs in real time with the latest action held"/>
@@ -74,11 +76,20 @@
   <group if="$(arg bag)">
     <arg name="logger_args" value="load pomdp_rl/BagLogger $(arg manager)" unless="$(arg separate_processes)"/>
     <arg name="logger_args" value="standalone pomdp_rl/BagLogger" if="$(arg separate_processes)"/>
-    <node pkg="nodelet" type="nodelet" name="logger" args="$(arg logger_args)" clear_params="true" output="screen">
+    <!-- required: a logger that refuses its record list stops the graph -->
+    <node pkg="nodelet" type="nodelet" name="logger" args="$(arg logger_args)" required="true" clear_params="true" output="screen">
       <param name="bag" value="$(arg out)/run.bag"/>
       <param name="config" value="$(arg out)/config.yaml"/>
+      <param name="record" value="$(arg record)"/>
+      <param name="ghost" value="$(arg ghost)"/>
     </node>
   </group>
+
+  <include file="$(find pomdp_rl)/launch/ghost.launch" if="$(arg ghost)">
+    <arg name="task" value="$(arg task)"/>
+    <arg name="manager" value="$(arg manager)" unless="$(arg separate_processes)"/>
+    <arg name="manager" value="" if="$(arg separate_processes)"/>
+  </include>
 
   <include file="$(find pomdp_rl)/launch/rviz.launch" if="$(arg rviz)"/>
 </launch>

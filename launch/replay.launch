@@ -1,11 +1,18 @@
 <!-- Replays a run's bag into rviz: roslaunch pomdp_rl replay.launch bag:=runs/x/run.bag
-     The true (sim/observation) and degraded (agent/observation) observations play side by side. -->
+     The true (sim/observation) and degraded (agent/observation) observations play side by side, and
+     the robot (sim/markers) with its ghost (agent/ghost_markers, from a run with ghost:=true; or
+     recomputed here from the bag with ghost:=true task:=...). -->
 <launch>
   <arg name="bag" doc="the bag to replay"/>
   <arg name="rate" default="1.0"/>
   <arg name="rviz" default="true"/>
+  <arg name="ghost" default="false" doc="recompute the ghost (agent/ghost_markers) from the bag's agent/observation and sim/joint_states, for a bag recorded without it"/>
+  <arg name="task" default="hopper" doc="with ghost:=true: the run's task"/>
   <!-- The bag is in simulation time; rviz and every node follow the /clock it replays. -->
   <param name="/use_sim_time" value="true"/>
   <node pkg="rosbag" type="play" name="player" args="--clock --rate $(arg rate) $(arg bag)" required="true" output="screen"/>
+  <include file="$(find pomdp_rl)/launch/ghost.launch" if="$(arg ghost)">
+    <arg name="task" value="$(arg task)"/>
+  </include>
   <include file="$(find pomdp_rl)/launch/rviz.launch" if="$(arg rviz)"/>
 </launch>

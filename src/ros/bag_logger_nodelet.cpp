@@ -8,7 +8,11 @@
 // simulated steps lasts N x dt, and `rosbag play --clock` replays the run at physical speed.
 //
 // Parameters (private): bag (the file, required), config (a file copied beside the bag when the
-// bag closes, normally the run's config.yaml; skipped when it is already in the same folder).
+// bag closes, normally the run's config.yaml; skipped when it is already in the same folder),
+// record (the topics to record, separated by spaces or commas, each as in kTopics with or without
+// its leading '/'; empty: the default ones), ghost (false; true adds agent/ghost_markers to the
+// default topics). A topic not in kTopics stops the graph at start with exit code 2, naming it
+// and the known ones.
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <rosbag/bag.h>
@@ -21,6 +25,8 @@
 
 #include <filesystem>
 #include <map>
+#include <string>
+#include <vector>
 #include <mutex>
 
 #include "pomdp_rl/Action.h"
@@ -43,6 +49,52 @@ ros::Time stamp_of(const visualization_msgs::MarkerArray& m) {
   return m.markers.empty() ? ros::Time() : m.markers[0].header.stamp;
 }
 
+// The topics the logger knows: name (as resolved in the run's namespace), and whether it is
+// recorded by default. agent/ghost_markers comes with ~ghost.
+struct KnownTopic {
+  const char* name;
+  bool by_default;
+};
+const KnownTopic kTopics[] = {
+    {"sim/observation", true}, {"agent/observation", true},   {"agent/action", true},   {"sim/joint_states", true},
+    {"/tf", true},             {"sim/markers", true},         {"agent/ghost_markers", false},
+    {"agent/episode", true},   {"agent/evaluation", true},    {"/clock", true},
+};
+
+std::string known_topics() {
+  std::string text;
+  for (const KnownTopic& t : kTopics) text += (text.empty() ? "" : ", ") + std::string(t.name);
+  return text;
+}
+
+std::string without_slash(const std::string& topic) { return !topic.empty() && topic[0] == '/' ? topic.substr(1) : topic; }
+
+// The topics of a record list, in kTopics' order; throws std::invalid_argument naming an unknown one.
+std::vector<std::string> record_list(const std::string& text, bool ghost) {
+  std::vector<std::string> wanted;
+  std::string word;
+  for (char c : text + " ") {
+    if (c == ' ' || c == ',' || c == '\t' || c == '\n' || c == '[' || c == ']') {
+      if (!word.empty()) wanted.push_back(word);
+      word.clear();
+    } else {
+      word += c;
+    }
+  }
+  for (const std::string& w : wanted) {
+    bool known = false;
+    for (const KnownTopic& t : kTopics) known = known || without_slash(w) == without_slash(t.name);
+    if (!known) throw std::invalid_argument("record: unknown topic '" + w + "'; known: " + known_topics());
+  }
+  std::vector<std::string> topics;
+  for (const KnownTopic& t : kTopics) {
+    bool chosen = wanted.empty() ? t.by_default || (ghost && std::string(t.name) == "agent/ghost_markers") : false;
+    for (const std::string& w : wanted) chosen = chosen || without_slash(w) == without_slash(t.name);
+    if (chosen) topics.push_back(t.name);
+  }
+  return topics;
+}
+
 }  // namespace
 
 class BagLoggerNodelet : public nodelet::Nodelet {
@@ -54,6 +106,18 @@ class BagLoggerNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     pnh.param<std::string>("bag", path_, "");
     pnh.param<std::string>("config", config_, "");
+    std::string record_text;
+    bool ghost = false;
+    pnh.param<std::string>("record", record_text, "");
+    pnh.param("ghost", ghost, false);
+    std::vector<std::string> topics;
+    try {
+      topics = record_list(record_text, ghost);
+    } catch (const std::exception& e) {
+      NODELET_ERROR("logger: %s", e.what());
+      exit_graph(kGraphBadInput);
+      return;
+    }
     try {
       if (path_.empty()) throw std::invalid_argument("bag: the file to record to is required");
       const fs::path folder = fs::path(path_).parent_path();
@@ -66,16 +130,19 @@ class BagLoggerNodelet : public nodelet::Nodelet {
     }
     open_ = true;
     ros::NodeHandle& nh = getNodeHandle();
-    record<Observation>(nh, "sim/observation");
-    record<Observation>(nh, "agent/observation");
-    record<Action>(nh, "agent/action");
-    record<sensor_msgs::JointState>(nh, "sim/joint_states");
-    record<tf2_msgs::TFMessage>(nh, "/tf");
-    record<visualization_msgs::MarkerArray>(nh, "sim/markers");
-    record<EpisodeSummary>(nh, "agent/episode");
-    record<EvaluationSummary>(nh, "agent/evaluation");
-    record<rosgraph_msgs::Clock>(nh, "/clock");
-    NODELET_INFO("logger: recording %zu topics to %s", subscribers_.size(), path_.c_str());
+    std::string names;
+    for (const std::string& topic : topics) {
+      names += " " + topic;
+      if (topic == "sim/observation" || topic == "agent/observation") record<Observation>(nh, topic);
+      else if (topic == "agent/action") record<Action>(nh, topic);
+      else if (topic == "sim/joint_states") record<sensor_msgs::JointState>(nh, topic);
+      else if (topic == "/tf") record<tf2_msgs::TFMessage>(nh, topic);
+      else if (topic == "sim/markers" || topic == "agent/ghost_markers") record<visualization_msgs::MarkerArray>(nh, topic);
+      else if (topic == "agent/episode") record<EpisodeSummary>(nh, topic);
+      else if (topic == "agent/evaluation") record<EvaluationSummary>(nh, topic);
+      else if (topic == "/clock") record<rosgraph_msgs::Clock>(nh, topic);
+    }
+    NODELET_INFO("logger: recording %zu topics to %s:%s", subscribers_.size(), path_.c_str(), names.c_str());
     // logger/ready (latched) says when every topic is connected; an agent started with
     // ~wait_for_logger waits for it, so the bag holds the run from its first message.
     ready_pub_ = nh.advertise<std_msgs::Bool>("logger/ready", 1, true);

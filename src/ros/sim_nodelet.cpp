@@ -11,7 +11,8 @@
 // Also published: sim/joint_states (every hinge and slide joint), sim/odometry (a robot whose root
 // is a free joint, Ant: its pose and twist, nav_msgs' conventions, the twist in the body frame),
 // /tf (every body, in the world frame), sim/markers (the geoms, so rviz shows the robot with no
-// URDF) and /clock (simulation time). These are built only while someone subscribes, so lockstep
+// URDF; both posed by forward kinematics of the current qpos, so they show the state the
+// observation reports) and /clock (simulation time). These are built only while someone subscribes, so lockstep
 // runs pay nothing for them.
 #include <mujoco/mujoco.h>
 #include <nav_msgs/Odometry.h>
@@ -34,6 +35,7 @@
 #include "pomdp_rl/Reset.h"
 #include "pomdp_rl/core/environment.h"
 #include "pomdp_rl/ros/graph_exit.h"
+#include "pomdp_rl/ros/markers.h"
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/served_queue.h"
 #include "pomdp_rl/ros/single_publisher.h"
@@ -299,6 +301,16 @@ class SimNodelet : public nodelet::Nodelet {
       odometry->twist.twist.angular.z = v[5];
       odometry_pub_.publish(odometry);
     }
+    const bool want_markers = marker_pub_.getNumSubscribers() > 0 && marker_rate_ > 0 &&
+                              (last_markers_.isZero() || (stamp - last_markers_).toSec() >= 1.0 / marker_rate_ - 1e-9);
+    if (tf_pub_.getNumSubscribers() == 0 && !want_markers) return;
+    // The body and geom poses of the state as it is now: after mj_step, mjData's poses are those of
+    // the start of the last physics step. The task's own data is left alone (its poses are part of
+    // the state it steps on), so the kinematics run on a copy.
+    if (!view_) view_.reset(mj_makeData(m));
+    mju_copy(view_->qpos, d->qpos, m->nq);
+    mj_kinematics(m, view_.get());
+    d = view_.get();
     if (tf_pub_.getNumSubscribers() > 0) {
       tf2_msgs::TFMessage::Ptr transforms(new tf2_msgs::TFMessage);
       for (int b = 1; b < m->nbody; ++b) {
@@ -318,80 +330,16 @@ class SimNodelet : public nodelet::Nodelet {
       tf_pub_.publish(transforms);
     }
     // Markers at marker_rate of simulated time, so that a replay at physical speed shows them at it.
-    if (marker_pub_.getNumSubscribers() > 0 && marker_rate_ > 0 &&
-        (last_markers_.isZero() || (stamp - last_markers_).toSec() >= 1.0 / marker_rate_ - 1e-9)) {
+    if (want_markers) {
       last_markers_ = stamp;
       publish_markers(m, d, stamp);
     }
   }
 
   void publish_markers(const mjModel* m, const mjData* d, const ros::Time& stamp) {
-    visualization_msgs::MarkerArray::Ptr markers(new visualization_msgs::MarkerArray);
-    auto add = [&](int type, const double* pos, const double* quat, double sx, double sy, double sz, const float* rgba) {
-      visualization_msgs::Marker marker;
-      marker.header.stamp = stamp;
-      marker.header.frame_id = frame_id_;
-      marker.ns = "geoms";
-      marker.id = static_cast<int>(markers->markers.size());
-      marker.type = type;
-      marker.action = visualization_msgs::Marker::ADD;
-      marker.pose.position.x = pos[0];
-      marker.pose.position.y = pos[1];
-      marker.pose.position.z = pos[2];
-      marker.pose.orientation.w = quat[0];
-      marker.pose.orientation.x = quat[1];
-      marker.pose.orientation.y = quat[2];
-      marker.pose.orientation.z = quat[3];
-      marker.scale.x = sx;
-      marker.scale.y = sy;
-      marker.scale.z = sz;
-      marker.color.r = rgba[0];
-      marker.color.g = rgba[1];
-      marker.color.b = rgba[2];
-      marker.color.a = rgba[3] > 0 ? rgba[3] : 1.0f;
-      markers->markers.push_back(marker);
-    };
-    for (int g = 0; g < m->ngeom; ++g) {
-      const double* size = m->geom_size + 3 * g;
-      const double* pos = d->geom_xpos + 3 * g;
-      const float* rgba = m->geom_rgba + 4 * g;
-      double quat[4];
-      mju_mat2Quat(quat, d->geom_xmat + 9 * g);
-      switch (m->geom_type[g]) {
-        case mjGEOM_PLANE: {
-          const float floor[4] = {0.55f, 0.6f, 0.65f, 1.0f};
-          const double extent = size[0] > 0 ? 2 * size[0] : 40.0;
-          const double below[3] = {pos[0], pos[1], pos[2] - 0.005};
-          add(visualization_msgs::Marker::CUBE, below, quat, extent, size[1] > 0 ? 2 * size[1] : 40.0, 0.01, floor);
-          break;
-        }
-        case mjGEOM_SPHERE:
-          add(visualization_msgs::Marker::SPHERE, pos, quat, 2 * size[0], 2 * size[0], 2 * size[0], rgba);
-          break;
-        case mjGEOM_ELLIPSOID:
-          add(visualization_msgs::Marker::SPHERE, pos, quat, 2 * size[0], 2 * size[1], 2 * size[2], rgba);
-          break;
-        case mjGEOM_BOX:
-          add(visualization_msgs::Marker::CUBE, pos, quat, 2 * size[0], 2 * size[1], 2 * size[2], rgba);
-          break;
-        case mjGEOM_CYLINDER:
-          add(visualization_msgs::Marker::CYLINDER, pos, quat, 2 * size[0], 2 * size[0], 2 * size[1], rgba);
-          break;
-        case mjGEOM_CAPSULE: {  // rviz has no capsule: a cylinder and a sphere at each end
-          add(visualization_msgs::Marker::CYLINDER, pos, quat, 2 * size[0], 2 * size[0], 2 * size[1], rgba);
-          const double* axis = d->geom_xmat + 9 * g;  // the local z axis is the third column
-          for (int end : {-1, 1}) {
-            const double cap[3] = {pos[0] + end * size[1] * axis[2], pos[1] + end * size[1] * axis[5],
-                                   pos[2] + end * size[1] * axis[8]};
-            add(visualization_msgs::Marker::SPHERE, cap, quat, 2 * size[0], 2 * size[0], 2 * size[0], rgba);
-          }
-          break;
-        }
-        default:
-          break;  // meshes and height fields: none in the package's models
-      }
-    }
-    marker_pub_.publish(markers);
+    MarkerStyle style;
+    style.frame_id = frame_id_;
+    marker_pub_.publish(geom_markers(m, d, stamp, style));
   }
 
   core::EnvironmentConfig config_;
@@ -408,6 +356,7 @@ class SimNodelet : public nodelet::Nodelet {
   ros::WallTime last_publish_;
   ros::Time last_markers_;  // simulation time of the last markers
   ros::Publisher observation_pub_, rejected_pub_, joint_pub_, odometry_pub_, marker_pub_, tf_pub_, clock_pub_;
+  core::DataPtr view_;   // the poses of the current state, for tf and the markers
   int free_joint_ = -1;  // the model's free joint (Ant's root), -1 for none
   ServedQueue inbox_;  // before the subscriptions on it, which must go first
   std::unique_ptr<SinglePublisher> action_publisher_;  // used by the inbox's thread only

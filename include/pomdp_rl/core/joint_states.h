@@ -91,6 +91,9 @@ class JointStateObserver {
   // array whose length disagrees, an empty position or velocity array, a missing root, or a
   // non-finite value.
   const std::vector<double>& observe(const JointArrays& joints, const RootState* root);
+  // The state (nq) the last successful observe() read: every hinge and slide joint's position and
+  // the free joint's pose, in MuJoCo's qpos order (what the ghost takes the unobserved root from).
+  const std::vector<double>& qpos() const { return qpos_; }
 
  private:
   void map_names(const std::vector<std::string>& names);

@@ -1,0 +1,32 @@
+<!-- The ghost: the robot posed from the degraded observation's positions (pomdp_rl/Ghost):
+       roslaunch pomdp_rl ghost.launch task:=hopper
+     agent/observation + sim/joint_states (+ sim/odometry for Ant) -> agent/ghost_markers, drawn
+     translucent over the robot of sim/markers. With manager:="" it runs as its own process. -->
+<launch>
+  <arg name="task" default="hopper"/>
+  <arg name="model_path" default="" doc="your own MJCF of the same robot"/>
+  <arg name="observation" default="agent/observation" doc="the degraded observation"/>
+  <arg name="joint_states" default="sim/joint_states" doc="the true state"/>
+  <arg name="odometry" default="sim/odometry" doc="the true root (Ant only)"/>
+  <arg name="markers" default="agent/ghost_markers"/>
+  <arg name="marker_rate" default="30" doc="Hz of simulated time, as sim_node's markers (0: every observation)"/>
+  <arg name="color" default="0.2 0.6 1.0"/>
+  <arg name="alpha" default="0.4"/>
+  <arg name="offset_y" default="0" doc="metres along y: 0 draws the ghost over the robot"/>
+  <arg name="manager" default=""/>
+
+  <arg name="ghost_args" value="load pomdp_rl/Ghost $(arg manager)" if="$(eval manager != '')"/>
+  <arg name="ghost_args" value="standalone pomdp_rl/Ghost" if="$(eval manager == '')"/>
+  <node pkg="nodelet" type="nodelet" name="ghost" args="$(arg ghost_args)" clear_params="true" output="screen">
+    <param name="task" value="$(arg task)"/>
+    <param name="model_path" value="$(arg model_path)"/>
+    <param name="observation_topic" value="$(arg observation)"/>
+    <param name="joint_states_topic" value="$(arg joint_states)"/>
+    <param name="odometry_topic" value="$(arg odometry)"/>
+    <param name="markers_topic" value="$(arg markers)"/>
+    <param name="marker_rate" value="$(arg marker_rate)" type="double"/>
+    <param name="color" value="$(arg color)"/>
+    <param name="alpha" value="$(arg alpha)" type="double"/>
+    <param name="offset_y" value="$(arg offset_y)" type="double"/>
+  </node>
+</launch>
