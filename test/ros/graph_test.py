@@ -168,6 +168,24 @@ class GraphHardeningTest(unittest.TestCase):
         self.assertEqual(r.returncode, 2, r.stdout[-3000:])
         self.assertIn("unknown stage 'bogus'", r.stdout)
 
+    def test_a_record_list_naming_an_unknown_topic_stops_the_run_naming_it(self):
+        r = self.experiment("bag:=true", "mode:=random", "steps:=200", "record:=sim/observation, sim/bogus",
+                            "out:=" + self.tmp + "/bad_record")
+        self.assertEqual(r.returncode, 2, r.stdout[-3000:])
+        self.assertIn("record: unknown topic 'sim/bogus'; known: sim/observation, agent/observation", r.stdout)
+        self.assertFalse(os.path.exists(self.tmp + "/bad_record/run.bag"))
+
+    def test_the_bag_holds_the_record_list_only(self):
+        out = self.tmp + "/recorded"
+        r = self.experiment("bag:=true", "mode:=random", "steps:=300", "record:=/agent/observation agent/action /clock",
+                            "out:=" + out)
+        self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+        with rosbag.Bag(out + "/run.bag") as bag:
+            counts = {t: i.message_count for t, i in bag.get_type_and_topic_info().topics.items()}
+        self.assertEqual(set(counts), {"/agent/observation", "/agent/action", "/clock"})
+        self.assertEqual(counts["/agent/action"], 300)
+        self.assertEqual(counts["/agent/observation"], counts["/clock"])
+
     def test_a_run_starts_from_its_own_parameters_only(self):
         first = self.experiment("algo:=td3", "n:=3", "steps:=20", "options:={start_steps: 1000}",
                                 "out:=" + self.tmp + "/first")
