@@ -195,8 +195,8 @@ void SquashedGaussianActorImpl::backward_pass(const torch::Tensor& grad_action, 
   trunk_->backward_pass(grad_features, /*weight_gradients=*/true, /*input_gradient=*/false);
 }
 
+// The autograd defaults record a graph only where grad mode is on (not for targets).
 torch::Tensor ActorNetwork::forward_pass(const PolicyInput& input) {
-  torch::AutoGradMode grad_mode(true);
   output_ = forward(input);
   return output_.detach();
 }
@@ -208,8 +208,7 @@ void ActorNetwork::backward_pass(const torch::Tensor& grad_action) {
 }
 
 torch::Tensor CriticNetwork::forward_pass(const PolicyInput& input, const torch::Tensor& action) {
-  torch::AutoGradMode grad_mode(true);
-  action_ = action.detach().requires_grad_(true);
+  action_ = action.detach().requires_grad_(at::GradMode::is_enabled());
   output_ = forward(input, action_);
   return output_.detach();
 }

@@ -67,12 +67,14 @@ std::vector<double> Td3::act(const std::vector<double>& observation, const Episo
 torch::Tensor Td3::critic_target(const NStepBatch& batch) {
   torch::NoGradGuard no_grad;
   const PolicyInput next = bootstrap_input(batch);
-  const torch::Tensor target_action = actor_target_->forward(next);
+  // The targets' forward passes reuse their networks' buffers (no backward follows).
+  const torch::Tensor target_action = actor_target_->forward_pass(next);
   const torch::Tensor noise =
       torch::clamp(torch::randn(target_action.sizes(), update_noise_) * config_.target_noise,
                    -config_.noise_clip, config_.noise_clip) * scale_.half_range;
   const torch::Tensor smoothed = torch::max(torch::min(target_action + noise, high_), low_);
-  const torch::Tensor q_target = torch::min(q1_target_->forward(next, smoothed), q2_target_->forward(next, smoothed));
+  const torch::Tensor q_target =
+      torch::min(q1_target_->forward_pass(next, smoothed), q2_target_->forward_pass(next, smoothed));
   // The paper's n-step target; the discount is 0 past a terminal transition.
   return batch.reward + batch.bootstrap_discount * q_target;
 }
