@@ -19,6 +19,7 @@
   <arg name="episodes" default="5" doc="play: episodes to run"/>
   <arg name="bag" default="true" doc="record the run to out/run.bag"/>
   <arg name="record" default="" doc="the topics to record, space- or comma-separated (empty: all but agent/ghost_markers, which ghost:=true adds), e.g. record:='sim/observation agent/observation agent/action agent/episode agent/evaluation /clock'"/>
+  <arg name="record_every" default="1" doc="record every N-th training episode (and every evaluation episode), whole; 1: all"/>
   <arg name="ghost" default="false" doc="publish agent/ghost_markers: the robot posed from the degraded observation (and record it)"/>
   <arg name="rviz" default="false"/>
   <arg name="separate_processes" default="false" doc="every node its own process, instead of one nodelet manager"/>
@@ -81,6 +82,7 @@
       <param name="bag" value="$(arg out)/run.bag"/>
       <param name="config" value="$(arg out)/config.yaml"/>
       <param name="record" value="$(arg record)"/>
+      <param name="record_every" value="$(arg record_every)"/>
       <param name="ghost" value="$(arg ghost)"/>
     </node>
   </group>

@@ -11,8 +11,14 @@
 // bag closes, normally the run's config.yaml; skipped when it is already in the same folder),
 // record (the topics to record, separated by spaces or commas, each as in kTopics with or without
 // its leading '/'; empty: the default ones), ghost (false; true adds agent/ghost_markers to the
-// default topics). A topic not in kTopics stops the graph at start with exit code 2, naming it
-// and the known ones.
+// default topics), record_every (1; N > 1 records the training episodes whose number is a
+// multiple of N, and every evaluation episode, whole: each step's messages of every topic, and
+// always the episode and evaluation summaries). A topic not in kTopics, or a record_every below
+// 1, stops the graph at start with exit code 2, naming it.
+//
+// Decimation decides by stamp: every message of a step carries that step's stamp, and the step's
+// sim/observation says its episode. Topics arrive in no fixed order across one another, so a
+// message whose step is not known yet waits until its sim/observation comes.
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <rosbag/bag.h>
@@ -24,6 +30,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -110,9 +117,13 @@ class BagLoggerNodelet : public nodelet::Nodelet {
     bool ghost = false;
     pnh.param<std::string>("record", record_text, "");
     pnh.param("ghost", ghost, false);
+    pnh.param("record_every", record_every_, 1);
     std::vector<std::string> topics;
     try {
       topics = record_list(record_text, ghost);
+      if (record_every_ < 1)
+        throw std::invalid_argument("record_every: must be an integer >= 1 (1: every episode), got " +
+                                    std::to_string(record_every_));
     } catch (const std::exception& e) {
       NODELET_ERROR("logger: %s", e.what());
       exit_graph(kGraphBadInput);
@@ -130,6 +141,8 @@ class BagLoggerNodelet : public nodelet::Nodelet {
     }
     open_ = true;
     ros::NodeHandle& nh = getNodeHandle();
+    summary_topics_[0] = nh.resolveName("agent/episode");
+    summary_topics_[1] = nh.resolveName("agent/evaluation");
     std::string names;
     for (const std::string& topic : topics) {
       names += " " + topic;
@@ -141,6 +154,12 @@ class BagLoggerNodelet : public nodelet::Nodelet {
       else if (topic == "agent/episode") record<EpisodeSummary>(nh, topic);
       else if (topic == "agent/evaluation") record<EvaluationSummary>(nh, topic);
       else if (topic == "/clock") record<rosgraph_msgs::Clock>(nh, topic);
+    }
+    if (record_every_ > 1) {
+      steps_sub_ = nh.subscribe<Observation>(
+          "sim/observation", 0, [this](const Observation::ConstPtr& o) { decide(*o); }, ros::VoidConstPtr(),
+          ros::TransportHints().tcpNoDelay());
+      names += " (training episodes: every " + std::to_string(record_every_) + ")";
     }
     NODELET_INFO("logger: recording %zu topics to %s:%s", subscribers_.size(), path_.c_str(), names.c_str());
     // logger/ready (latched) says when every topic is connected; an agent started with
@@ -165,12 +184,39 @@ class BagLoggerNodelet : public nodelet::Nodelet {
           std::lock_guard<std::mutex> lock(mutex_);
           if (!open_) return;
           const ros::Time stamp = stamp_of(*m);
-          // A bag's times are strictly positive; a message without a time takes the latest one.
-          if (stamp > latest_) latest_ = stamp;
-          bag_.write(name, stamp.isZero() ? std::max(latest_, ros::Time(0, 1)) : stamp, *m);
-          ++counts_[name];
+          const bool summary = name == summary_topics_[0] || name == summary_topics_[1];
+          if (record_every_ == 1 || summary || stamp.isZero()) return write(name, stamp, *m);
+          const auto decided = keep_.find(stamp);
+          if (decided == keep_.end())
+            waiting_.emplace(stamp, [this, name, stamp, m](bool keep) {
+              if (keep) write(name, stamp, *m);
+            });
+          else if (decided->second)
+            write(name, stamp, *m);
         },
         ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+  }
+
+  template <class M>
+  void write(const std::string& name, const ros::Time& stamp, const M& m) {
+    // A bag's times are strictly positive; a message without a time takes the latest one.
+    if (stamp > latest_) latest_ = stamp;
+    bag_.write(name, stamp.isZero() ? std::max(latest_, ros::Time(0, 1)) : stamp, m);
+    ++counts_[name];
+  }
+
+  // The step of `o` is recorded when it belongs to an evaluation or to every record_every-th
+  // training episode; the messages that waited for it are written or dropped.
+  void decide(const Observation& o) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!open_) return;
+    const bool keep = o.evaluation || o.episode % record_every_ == 0;
+    keep_[o.header.stamp] = keep;
+    const auto range = waiting_.equal_range(o.header.stamp);
+    for (auto it = range.first; it != range.second; ++it) it->second(keep);
+    waiting_.erase(range.first, range.second);
+    // Stamps only grow: a step's messages come within a few steps of its observation.
+    while (keep_.size() > 10000) keep_.erase(keep_.begin());
   }
 
   void close() {
@@ -178,6 +224,7 @@ class BagLoggerNodelet : public nodelet::Nodelet {
     if (!open_) return;
     open_ = false;
     subscribers_.clear();
+    steps_sub_.shutdown();
     bag_.close();
     std::string summary;
     for (const auto& kv : counts_) summary += " " + kv.first + ":" + std::to_string(kv.second);
@@ -196,6 +243,11 @@ class BagLoggerNodelet : public nodelet::Nodelet {
   std::map<std::string, long> counts_;
   ros::Time latest_;  // the latest simulation time recorded
   std::vector<ros::Subscriber> subscribers_;
+  int record_every_ = 1;
+  std::map<ros::Time, bool> keep_;                                  // stamp: its step is recorded
+  std::multimap<ros::Time, std::function<void(bool)>> waiting_;     // messages of steps not decided yet
+  ros::Subscriber steps_sub_;                                       // sim/observation, for the decisions
+  std::string summary_topics_[2];                                   // never decimated
   ros::Publisher ready_pub_;
   ros::WallTimer ready_timer_;
 };

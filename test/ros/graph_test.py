@@ -186,6 +186,40 @@ class GraphHardeningTest(unittest.TestCase):
         self.assertEqual(counts["/agent/action"], 300)
         self.assertEqual(counts["/agent/observation"], counts["/clock"])
 
+    def test_record_every_keeps_every_nth_training_episode_whole_and_every_evaluation(self):
+        out = self.tmp + "/decimated"
+        r = self.experiment("bag:=true", "steps:=1500", "record_every:=3", "out:=" + out,
+                            "options:={start_steps: 1000, update_after: 1000, eval_every: 500, eval_episodes: 2}")
+        self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+        messages = {}
+        with rosbag.Bag(out + "/run.bag") as bag:
+            for topic, message, _ in bag.read_messages():
+                messages.setdefault(topic, []).append(message)
+        lengths = {s.episode: s.length for s in messages["/agent/episode"]}  # summaries: all of them
+        self.assertGreater(len(lengths), 9)
+        steps = {}
+        for m in messages["/sim/observation"]:
+            steps.setdefault((m.evaluation, m.episode), []).append(m.step)
+        training = sorted(e for evaluation, e in steps if not evaluation)
+        self.assertTrue(all(e % 3 == 0 for e in training), training)
+        self.assertEqual([e for e in training if e in lengths], [e for e in sorted(lengths) if e % 3 == 0])
+        for e in training:  # whole: from the reset to the last step (the run's last episode may be cut)
+            expected = lengths.get(e, len(steps[(False, e)]) - 1) + 1
+            self.assertEqual(steps[(False, e)], list(range(expected)), "training episode %d" % e)
+        self.assertEqual(sorted(e for evaluation, e in steps if evaluation), list(range(6)))  # 3 x 2 episodes
+        # Every topic records the same steps: the sim/observation's stamps.
+        stamps = sorted(m.header.stamp for m in messages["/sim/observation"])
+        self.assertEqual(sorted(m.header.stamp for m in messages["/sim/joint_states"]), stamps)
+        self.assertEqual(sorted(m.clock for m in messages["/clock"]), stamps)
+        self.assertEqual(sorted(m.header.stamp for m in messages["/agent/observation"]), stamps)
+        self.assertTrue(set(m.header.stamp for m in messages["/agent/action"]) <= set(stamps))
+        self.assertEqual(len(messages["/agent/evaluation"]), 3)
+
+    def test_a_record_every_below_one_stops_the_run_naming_it(self):
+        r = self.experiment("bag:=true", "mode:=random", "steps:=200", "record_every:=0", "out:=" + self.tmp + "/bad_every")
+        self.assertEqual(r.returncode, 2, r.stdout[-3000:])
+        self.assertIn("record_every: must be an integer >= 1 (1: every episode), got 0", r.stdout)
+
     def test_a_run_starts_from_its_own_parameters_only(self):
         first = self.experiment("algo:=td3", "n:=3", "steps:=20", "options:={start_steps: 1000}",
                                 "out:=" + self.tmp + "/first")
