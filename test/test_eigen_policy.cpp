@@ -14,6 +14,7 @@
 #include "pomdp_rl/core/eigen_policy.h"
 #include "pomdp_rl/core/policy_export.h"
 #include "pomdp_rl/core/trainer.h"
+#include "error_of.h"
 
 namespace core = pomdp_rl::core;
 namespace fs = std::filesystem;
@@ -31,15 +32,6 @@ std::string quick_run(const std::string& folder, const std::string& settings_yam
   core::Trainer trainer(config, folder);
   trainer.run();
   return folder;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
 }
 
 struct Case {

@@ -10,6 +10,7 @@
 #include "pomdp_rl/core/degradation_chain.h"
 #include "pomdp_rl/core/joint_states.h"
 #include "pomdp_rl/core/tasks.h"
+#include "error_of.h"
 
 namespace core = pomdp_rl::core;
 
@@ -30,15 +31,6 @@ std::unique_ptr<core::DegradationStage> stage(const std::string& spec, std::uint
   auto s = core::make_stage(core::parse_variant(spec).at(0));
   s->seed(seed);
   return s;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(JointStateStage, RemoveVelocityEmptiesVelocityAndKeepsTheRest) {
