@@ -35,44 +35,45 @@ catkin_package(
   CATKIN_DEPENDS message_runtime std_msgs
 )
 
-# ---- ROS-free core: tasks, degradation, reward shaping, joint states, the deployable policy ----
+# ---- ROS-free core (no libtorch): the top-level pieces, the tasks, the degradation stages and the
+# robot side (the deployable policy, the ghost) ----
 add_library(pomdp_rl_core
   src/core/random.cpp
-  src/core/mujoco_task.cpp
-  src/core/ant_task.cpp
-  src/core/half_cheetah_task.cpp
-  src/core/hopper_task.cpp
-  src/core/walker2d_task.cpp
-  src/core/inverted_pendulum_task.cpp
-  src/core/tasks.cpp
-  src/core/degradation.cpp
-  src/core/degradation_chain.cpp
-  src/core/reward_accumulator.cpp
   src/core/environment.cpp
-  src/core/joint_states.cpp
-  src/core/eigen_policy.cpp
-  src/core/ghost.cpp
+  src/core/reward_accumulator.cpp
+  src/tasks/mujoco_task.cpp
+  src/tasks/ant_task.cpp
+  src/tasks/half_cheetah_task.cpp
+  src/tasks/hopper_task.cpp
+  src/tasks/walker2d_task.cpp
+  src/tasks/inverted_pendulum_task.cpp
+  src/tasks/tasks.cpp
+  src/degradation/stages.cpp
+  src/degradation/chain.cpp
+  src/degradation/joint_states.cpp
+  src/robot/eigen_policy.cpp
+  src/robot/ghost.cpp
 )
 target_include_directories(pomdp_rl_core PUBLIC include)
 target_compile_definitions(pomdp_rl_core PRIVATE POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 target_link_libraries(pomdp_rl_core PUBLIC mujoco::mujoco yaml-cpp Eigen3::Eigen)
 set_target_properties(pomdp_rl_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# ---- ROS-free learning core: networks, replay, agents, trainer (libtorch) ----
+# ---- ROS-free learning (libtorch): networks and their optimiser, replay, the agents, training ----
 add_library(pomdp_rl_learning
-  src/core/networks.cpp
-  src/core/agent.cpp
-  src/core/flat_adam.cpp
-  src/core/replay_buffer.cpp
-  src/core/off_policy_agent.cpp
-  src/core/td3.cpp
-  src/core/sac.cpp
-  src/core/ppo.cpp
-  src/core/lstm_sequence.cpp
-  src/core/lstm_td3.cpp
-  src/core/train_config.cpp
-  src/core/trainer.cpp
-  src/core/policy_export.cpp
+  src/learning/networks.cpp
+  src/learning/flat_adam.cpp
+  src/learning/lstm_sequence.cpp
+  src/learning/replay_buffer.cpp
+  src/agents/agent.cpp
+  src/agents/off_policy_agent.cpp
+  src/agents/td3.cpp
+  src/agents/sac.cpp
+  src/agents/ppo.cpp
+  src/agents/lstm_td3.cpp
+  src/training/train_config.cpp
+  src/training/trainer.cpp
+  src/training/policy_export.cpp
 )
 target_include_directories(pomdp_rl_learning PUBLIC include)
 target_link_libraries(pomdp_rl_learning PUBLIC pomdp_rl_core ${TORCH_LIBRARIES})

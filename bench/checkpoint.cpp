@@ -18,9 +18,9 @@
 #include <string>
 
 #include "pomdp_rl/core/random.h"
-#include "pomdp_rl/core/replay_buffer.h"
-#include "pomdp_rl/core/tasks.h"
-#include "pomdp_rl/core/trainer.h"
+#include "pomdp_rl/learning/replay_buffer.h"
+#include "pomdp_rl/tasks/tasks.h"
+#include "pomdp_rl/training/trainer.h"
 #include "timing.h"
 
 namespace core = pomdp_rl::core;

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "timing.h"
-#include "pomdp_rl/core/eigen_policy.h"
-#include "pomdp_rl/core/joint_states.h"
-#include "pomdp_rl/core/tasks.h"
+#include "pomdp_rl/robot/eigen_policy.h"
+#include "pomdp_rl/degradation/joint_states.h"
+#include "pomdp_rl/tasks/tasks.h"
 
 namespace core = pomdp_rl::core;
 using pomdp_rl::bench::median;

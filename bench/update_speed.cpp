@@ -12,7 +12,7 @@
 #include <string>
 
 #include "timing.h"
-#include "pomdp_rl/core/train_config.h"
+#include "pomdp_rl/training/train_config.h"
 
 namespace core = pomdp_rl::core;
 

@@ -4,12 +4,12 @@
 #include <cmath>
 #include <filesystem>
 
-#include "pomdp_rl/core/lstm_sequence.h"
-#include "pomdp_rl/core/lstm_td3.h"
-#include "pomdp_rl/core/ppo.h"
-#include "pomdp_rl/core/sac.h"
-#include "pomdp_rl/core/td3.h"
-#include "pomdp_rl/core/train_config.h"
+#include "pomdp_rl/learning/lstm_sequence.h"
+#include "pomdp_rl/agents/lstm_td3.h"
+#include "pomdp_rl/agents/ppo.h"
+#include "pomdp_rl/agents/sac.h"
+#include "pomdp_rl/agents/td3.h"
+#include "pomdp_rl/training/train_config.h"
 
 namespace core = pomdp_rl::core;
 namespace fs = std::filesystem;
@@ -410,7 +410,7 @@ TEST(Sac, AutomaticAlphaMovesTowardsTheTargetEntropyAndIsCheckpointed) {
 
 }  // namespace
 
-#include "pomdp_rl/core/flat_adam.h"
+#include "pomdp_rl/learning/flat_adam.h"
 
 namespace {
 

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <map>
 
-#include "pomdp_rl/core/degradation_chain.h"
-#include "pomdp_rl/core/tasks.h"
+#include "pomdp_rl/degradation/chain.h"
+#include "pomdp_rl/tasks/tasks.h"
 
 namespace core = pomdp_rl::core;
 

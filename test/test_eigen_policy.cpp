@@ -11,9 +11,9 @@
 #include <functional>
 #include <sstream>
 
-#include "pomdp_rl/core/eigen_policy.h"
-#include "pomdp_rl/core/policy_export.h"
-#include "pomdp_rl/core/trainer.h"
+#include "pomdp_rl/robot/eigen_policy.h"
+#include "pomdp_rl/training/policy_export.h"
+#include "pomdp_rl/training/trainer.h"
 #include "error_of.h"
 
 namespace core = pomdp_rl::core;

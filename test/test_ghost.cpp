@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "pomdp_rl/core/degradation_chain.h"
-#include "pomdp_rl/core/ghost.h"
-#include "pomdp_rl/core/tasks.h"
+#include "pomdp_rl/degradation/chain.h"
+#include "pomdp_rl/robot/ghost.h"
+#include "pomdp_rl/tasks/tasks.h"
 
 namespace core = pomdp_rl::core;
 

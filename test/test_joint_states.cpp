@@ -7,9 +7,9 @@
 #include <cmath>
 #include <functional>
 
-#include "pomdp_rl/core/degradation_chain.h"
-#include "pomdp_rl/core/joint_states.h"
-#include "pomdp_rl/core/tasks.h"
+#include "pomdp_rl/degradation/chain.h"
+#include "pomdp_rl/degradation/joint_states.h"
+#include "pomdp_rl/tasks/tasks.h"
 #include "error_of.h"
 
 namespace core = pomdp_rl::core;

@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "pomdp_rl/core/trainer.h"
+#include "pomdp_rl/training/trainer.h"
 
 namespace core = pomdp_rl::core;
 

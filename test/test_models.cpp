@@ -11,7 +11,7 @@
 #include <regex>
 #include <set>
 
-#include "pomdp_rl/core/tasks.h"
+#include "pomdp_rl/tasks/tasks.h"
 
 namespace core = pomdp_rl::core;
 

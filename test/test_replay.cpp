@@ -3,7 +3,7 @@
 
 #include <filesystem>
 
-#include "pomdp_rl/core/replay_buffer.h"
+#include "pomdp_rl/learning/replay_buffer.h"
 
 namespace core = pomdp_rl::core;
 

@@ -12,7 +12,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "pomdp_rl/core/trainer.h"
+#include "pomdp_rl/training/trainer.h"
 
 namespace core = pomdp_rl::core;
 namespace fs = std::filesystem;

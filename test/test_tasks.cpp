@@ -5,7 +5,7 @@
 #include <limits>
 #include <numeric>
 
-#include "pomdp_rl/core/tasks.h"
+#include "pomdp_rl/tasks/tasks.h"
 
 namespace core = pomdp_rl::core;
 

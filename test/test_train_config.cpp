@@ -6,7 +6,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "pomdp_rl/core/trainer.h"
+#include "pomdp_rl/training/trainer.h"
 
 namespace core = pomdp_rl::core;
 

@@ -26,8 +26,8 @@
 
 #include "pomdp_rl/EpisodeSummary.h"
 #include "pomdp_rl/EvaluationSummary.h"
-#include "pomdp_rl/core/agent.h"
-#include "pomdp_rl/core/trainer.h"
+#include "pomdp_rl/agents/agent.h"
+#include "pomdp_rl/training/trainer.h"
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/ros_environment.h"

@@ -19,8 +19,8 @@
 #include <cstring>
 #include <iostream>
 
-#include "pomdp_rl/core/degradation_chain.h"
-#include "pomdp_rl/core/joint_states.h"
+#include "pomdp_rl/degradation/chain.h"
+#include "pomdp_rl/degradation/joint_states.h"
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/served_queue.h"
 

@@ -24,7 +24,7 @@
 #include <sstream>
 
 #include "pomdp_rl/Observation.h"
-#include "pomdp_rl/core/ghost.h"
+#include "pomdp_rl/robot/ghost.h"
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/joint_state_input.h"
 #include "pomdp_rl/ros/markers.h"

@@ -23,7 +23,7 @@
 
 #include "pomdp_rl/Action.h"
 #include "pomdp_rl/Observation.h"
-#include "pomdp_rl/core/eigen_policy.h"
+#include "pomdp_rl/robot/eigen_policy.h"
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/joint_state_input.h"
 #include "pomdp_rl/ros/messages.h"

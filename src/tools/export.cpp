@@ -1,6 +1,6 @@
 // export: writes the deterministic actor of a trained run (the last checkpoint of its results
 // folder) to a policy file, which the Policy nodelet and core::EigenPolicy run without libtorch.
-// The format is described in include/pomdp_rl/core/eigen_policy.h and docs/ros.md.
+// The format is described in include/pomdp_rl/robot/eigen_policy.h and docs/ros.md.
 //
 //   rosrun pomdp_rl export runs/hopper_rn_mtd3_5_s0 [--out hopper.policy]
 //
@@ -11,8 +11,8 @@
 #include <string>
 
 #include "command_line.h"
-#include "pomdp_rl/core/agent.h"
-#include "pomdp_rl/core/policy_export.h"
+#include "pomdp_rl/agents/agent.h"
+#include "pomdp_rl/training/policy_export.h"
 
 namespace core = pomdp_rl::core;
 

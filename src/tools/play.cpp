@@ -14,8 +14,8 @@
 #include <string>
 
 #include "command_line.h"
-#include "pomdp_rl/core/agent.h"
-#include "pomdp_rl/core/trainer.h"
+#include "pomdp_rl/agents/agent.h"
+#include "pomdp_rl/training/trainer.h"
 
 namespace core = pomdp_rl::core;
 

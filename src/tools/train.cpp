@@ -18,8 +18,8 @@
 #include <iostream>
 
 #include "command_line.h"
-#include "pomdp_rl/core/train_config.h"
-#include "pomdp_rl/core/trainer.h"
+#include "pomdp_rl/training/train_config.h"
+#include "pomdp_rl/training/trainer.h"
 
 namespace core = pomdp_rl::core;
 

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "pomdp_rl/core/degradation_chain.h"
+#include "pomdp_rl/degradation/chain.h"
 #include "pomdp_rl/core/reward_accumulator.h"
-#include "pomdp_rl/core/tasks.h"
+#include "pomdp_rl/tasks/tasks.h"
 
 namespace pomdp_rl {
 namespace core {

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "pomdp_rl/Observation.h"
-#include "pomdp_rl/core/task.h"
+#include "pomdp_rl/tasks/task.h"
 
 namespace pomdp_rl {
 namespace ros_graph {

@@ -1,0 +1,119 @@
+// MujocoTask: the shared machinery of the MuJoCo tasks (model loading and validation, action
+// checks, frame skipping, instability detection, truncation). Each robot derives from it and
+// implements only its reset noise, observation and reward/termination, as in Gymnasium v4.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pomdp_rl/core/state_io.h"
+#include "pomdp_rl/tasks/task.h"
+
+namespace pomdp_rl {
+namespace core {
+
+struct MjModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct MjDataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using ModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
+using DataPtr = std::unique_ptr<mjData, MjDataDeleter>;
+
+// Loads an MJCF file; throws std::invalid_argument naming `field` and the loader's message.
+ModelPtr load_model(const std::string& path, const std::string& field = "model_path");
+
+// What a model must have to be the named robot (a user's own MJCF must match it too).
+struct RobotSignature {
+  std::string robot;
+  int nq = 0;
+  int nv = 0;
+  int nu = 0;
+  std::vector<int> joint_types;         // mjtJoint of every joint, in order
+  std::vector<std::string> bodies;      // bodies that tell this robot from others of its size
+};
+
+// The per-robot figures the shared machinery needs.
+struct TaskDefinition {
+  std::string name;                       // "hopper", ...
+  int frame_skip = 1;
+  RobotSignature signature;
+  std::vector<std::string> reward_terms;  // names, in the order score() fills them
+  // The observation is qpos[observed_qpos_from:] then qvel, the velocities clipped to
+  // [-velocity_clip, velocity_clip] (0: no clipping), as every v4 task here defines it.
+  int observed_qpos_from = 0;
+  double velocity_clip = 0.0;
+};
+
+class MujocoTask : public Task {
+ public:
+  const TaskSpec& spec() const override { return spec_; }
+  const std::vector<double>& reset(RandomStream& rng) override;
+  const StepResult& step(const std::vector<double>& action) override;
+  int episode_step() const override { return episode_step_; }
+
+  // Sets the physical state (nq and nv values) and recomputes derived quantities, as
+  // Gymnasium's set_state does; the episode step count is kept. For constructed-state tests.
+  void set_state(const std::vector<double>& qpos, const std::vector<double>& qvel);
+  // The current observation (obs_dim), as the next step or reset would report it.
+  const std::vector<double>& observation();
+  // The observation (obs_dim) of the state (qpos, qvel) (nq and nv values), computed as for the
+  // current state but without touching the simulation: for joint states of another simulator.
+  void observation_of(const double* qpos, const double* qvel, std::vector<double>& out) const;
+
+  // The simulation state that the next step builds on (qpos, qvel, act, ctrl, time, the
+  // solver's warm start, and the body positions as the last step left them) and the episode's
+  // step count: a task loaded with it steps on exactly, bit for bit, as this one would.
+  void save_state(StateWriter& out) const;
+  void load_state(StateReader& in);  // throws std::invalid_argument for another model
+
+  const mjModel* model() const { return model_.get(); }
+  const mjData* data() const { return data_.get(); }
+
+ protected:
+  // Loads `model_path` and checks it against definition.signature; throws
+  // std::invalid_argument naming "model_path" when it does not load or is another robot.
+  MujocoTask(const TaskDefinition& definition, const std::string& model_path);
+
+  // Reset noise: adds the episode's noise to qpos (nq, holding qpos0) and qvel (nv, zeros).
+  virtual void add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const = 0;
+  // The forward position whose change over a step is the x-velocity (v4: qpos[0]).
+  virtual double forward_position() const { return data_->qpos[0]; }
+  // Fills reward_terms (the reward is their sum) and terminated for a step with this
+  // x-velocity and the action as sent (not clamped: v4 charges the control cost on it);
+  // data_ holds the (finite) state after the step.
+  virtual void score(double x_velocity, const std::vector<double>& action,
+                     StepResult& result) const = 0;
+
+  // The sum of squares of `action`, the usual control cost.
+  static double squared_norm(const std::vector<double>& action);
+  // Adds U(-scale, scale) to each of the n values.
+  static void add_uniform_noise(RandomStream& rng, double scale, int n, double* values);
+  // Adds scale * N(0, 1) to each of the n values.
+  static void add_normal_noise(RandomStream& rng, double scale, int n, double* values);
+
+  ModelPtr model_;
+  DataPtr data_;
+
+ private:
+  ObservationLayout make_layout() const;
+  void write_observation(std::vector<double>& out) const { observation_of(data_->qpos, data_->qvel, out); }
+  bool state_is_finite() const;
+  int warning_count() const;
+
+  TaskSpec spec_;
+  int observed_qpos_from_;
+  double velocity_clip_;
+  StepResult result_;
+  std::vector<double> ctrl_;     // (act_dim) the clipped action
+  std::vector<double> qpos_init_;  // (nq) scratch for reset
+  std::vector<double> qvel_init_;  // (nv) scratch for reset
+  int episode_step_ = 0;
+};
+
+}  // namespace core
+}  // namespace pomdp_rl

@@ -1,0 +1,81 @@
+#include "pomdp_rl/agents/off_policy_agent.h"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace pomdp_rl {
+namespace core {
+
+void seed_network_init(std::uint64_t seed) {
+  torch::manual_seed(derive_seed(seed, "train/network_init"));
+}
+
+OffPolicyAgent::OffPolicyAgent(const AgentShape& shape, const OffPolicyConfig& loop, std::uint64_t seed)
+    : shape_(shape),
+      loop_(loop),
+      scale_(shape.action_low, shape.action_high),
+      replay_(loop.replay_size, shape.obs_dim, shape.act_dim),
+      explore_stream_(RandomStream::derived(seed, "train/explore")),
+      replay_stream_(RandomStream::derived(seed, "train/replay")),
+      update_noise_(at::detail::createCPUGenerator(derive_seed(seed, "train/update_noise"))) {
+  if (loop.n < 1) throw std::invalid_argument("n: must be >= 1, got " + std::to_string(loop.n));
+  if (loop.batch_size < 1) throw std::invalid_argument("batch_size: must be >= 1");
+  if (loop.update_every < 1) throw std::invalid_argument("update_every: must be >= 1");
+  if (loop.start_steps < 0 || loop.update_after < 0)
+    throw std::invalid_argument("start_steps, update_after: must be >= 0");
+  if (!(loop.gamma >= 0 && loop.gamma <= 1)) throw std::invalid_argument("gamma: must be in [0, 1]");
+  if (!(loop.polyak >= 0 && loop.polyak <= 1)) throw std::invalid_argument("polyak: must be in [0, 1]");
+  if (loop.hidden.empty()) throw std::invalid_argument("hidden: needs at least one layer");
+  std::vector<float> low(shape.action_low.begin(), shape.action_low.end());
+  std::vector<float> high(shape.action_high.begin(), shape.action_high.end());
+  low_ = torch::tensor(low);
+  high_ = torch::tensor(high);
+}
+
+std::vector<double> OffPolicyAgent::clip_to_bounds(std::vector<double> action) const {
+  for (std::size_t i = 0; i < action.size(); ++i)
+    action[i] = std::clamp(action[i], shape_.action_low[i], shape_.action_high[i]);
+  return action;
+}
+
+std::vector<double> OffPolicyAgent::to_vector(const torch::Tensor& action) {
+  const torch::Tensor a = action.reshape({-1}).to(torch::kFloat64).contiguous();
+  return std::vector<double>(a.data_ptr<double>(), a.data_ptr<double>() + a.numel());
+}
+
+void OffPolicyAgent::save(const std::string& directory, const std::string& previous) const {
+  for (const auto& [name, network] : checkpointed_networks()) save_module(*network, directory + "/" + name + ".pt");
+  for (const auto& [name, optimizer] : checkpointed_optimizers()) optimizer->save(directory + "/" + name + ".pt");
+  save_extra(directory);
+  replay_.save(directory, previous);
+  save_text(explore_stream_.save_state() + "\n" + replay_stream_.save_state() + "\n" +
+                std::to_string(gradient_steps_) + "\n",
+            directory + "/agent_state.txt");
+  save_generator(update_noise_, directory + "/update_noise.pt");
+}
+
+void OffPolicyAgent::load(const std::string& directory) {
+  for (const auto& [name, network] : checkpointed_networks()) load_module(*network, directory + "/" + name + ".pt");
+  // Loading gave the parameters storage of their own: gather them into the optimisers again.
+  for (const auto& [name, optimizer] : checkpointed_optimizers()) {
+    optimizer->regather();
+    optimizer->load(directory + "/" + name + ".pt");
+  }
+  load_extra(directory);
+  replay_.load(directory);
+  std::istringstream state(load_text(directory + "/agent_state.txt"));
+  std::string explore, replay, steps;
+  std::getline(state, explore);
+  std::getline(state, replay);
+  std::getline(state, steps);
+  explore_stream_.load_state(explore);
+  replay_stream_.load_state(replay);
+  gradient_steps_ = std::stol(steps);
+  load_generator(update_noise_, directory + "/update_noise.pt");
+}
+
+}  // namespace core
+}  // namespace pomdp_rl

@@ -1,0 +1,129 @@
+#include "pomdp_rl/agents/sac.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pomdp_rl {
+namespace core {
+
+Sac::Sac(const AgentShape& shape, const SacConfig& config, std::uint64_t seed)
+    : OffPolicyAgent(shape, config.loop, seed), config_(config) {
+  if (!(config.alpha >= 0)) throw std::invalid_argument("alpha: must be >= 0");
+  if (config.automatic_alpha && !(config.alpha > 0))
+    throw std::invalid_argument("alpha: the initial alpha of automatic_alpha must be > 0");
+  seed_network_init(seed);
+  const auto& h = config.loop.hidden;
+  actor_ = SquashedGaussianActor(shape.obs_dim, shape.act_dim, h, scale_);
+  q1_ = QCritic(shape.obs_dim, shape.act_dim, h);
+  q2_ = QCritic(shape.obs_dim, shape.act_dim, h);
+  q1_target_ = QCritic(shape.obs_dim, shape.act_dim, h);
+  q2_target_ = QCritic(shape.obs_dim, shape.act_dim, h);
+  copy_parameters(*q1_target_, *q1_);
+  copy_parameters(*q2_target_, *q2_);
+  pi_optimizer_ = std::make_unique<FlatAdam>(actor_->parameters(), config.lr);
+  q_optimizer_ = std::make_unique<FlatAdam>(joined_parameters(*q1_, *q2_), config.lr);
+  std::vector<torch::Tensor> critic_target_params = joined_parameters(*q1_target_, *q2_target_);
+  gather_into(critic_target_params, critic_target_values_);  // in q_optimizer_'s order
+  log_alpha_ = torch::full({1}, std::log(std::max(config.alpha, 1e-12)), torch::requires_grad(config.automatic_alpha));
+  if (config.automatic_alpha)
+    alpha_optimizer_ = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha_},
+                                                            torch::optim::AdamOptions(config.lr));
+}
+
+double Sac::alpha() const { return config_.automatic_alpha ? std::exp(log_alpha_.item<double>()) : config_.alpha; }
+
+std::vector<double> Sac::act(const std::vector<double>& observation, const EpisodeHistory& history,
+                             bool deterministic) {
+  torch::NoGradGuard no_grad;
+  const PolicyInput input = single_input(observation, history, shape_.obs_dim, shape_.act_dim);
+  // Only exploring actions draw noise: evaluations leave the training stream untouched.
+  torch::Tensor eps = torch::zeros({1, shape_.act_dim});
+  float* e = eps.data_ptr<float>();
+  if (!deterministic)
+    for (int i = 0; i < shape_.act_dim; ++i) e[i] = static_cast<float>(explore_stream_.normal());
+  return clip_to_bounds(to_vector(actor_->forward(input.observation, eps, deterministic).action));
+}
+
+torch::Tensor Sac::critic_target(const NStepBatch& batch) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor eps = torch::randn({batch.bootstrap_observation.size(0), shape_.act_dim}, update_noise_);
+  const SquashedSample next = actor_->forward(batch.bootstrap_observation, eps);
+  const torch::Tensor q_target = torch::min(q1_target_->forward_pass(batch.bootstrap_observation, next.action),
+                                            q2_target_->forward_pass(batch.bootstrap_observation, next.action));
+  return batch.reward + batch.bootstrap_discount * (q_target - alpha() * next.log_prob);
+}
+
+Metrics Sac::update() {
+  double q_loss_sum = 0, pi_loss_sum = 0, entropy_sum = 0;
+  for (int j = 0; j < loop_.update_every; ++j) {
+    const NStepBatch batch = replay_.sample(loop_.batch_size, loop_.n, loop_.gamma, replay_stream_);
+    const torch::Tensor y = critic_target(batch);
+    const double batch_size = static_cast<double>(batch.reward.size(0));
+    // The critics' loss mean((Q1 - y)^2) + mean((Q2 - y)^2), and its gradient 2 (Q_j - y) / B.
+    const torch::Tensor error1 = q1_->forward_pass(batch.observation, batch.action) - y;
+    const torch::Tensor error2 = q2_->forward_pass(batch.observation, batch.action) - y;
+    q1_->backward_pass(error1 * (2.0 / batch_size), /*weight_gradients=*/true, /*action_gradient=*/false);
+    q2_->backward_pass(error2 * (2.0 / batch_size), /*weight_gradients=*/true, /*action_gradient=*/false);
+    q_optimizer_->step();
+
+    // The policy is updated at every gradient step against the online critics, held fixed:
+    // loss mean(alpha log pi(a|o) - min(Q1, Q2)(o, a)), a = the reparameterised sample.
+    const torch::Tensor eps = torch::randn({batch.observation.size(0), shape_.act_dim}, update_noise_);
+    const SquashedSample sample = actor_->forward_pass(batch.observation, eps);
+    const torch::Tensor qa1 = q1_->forward_pass(batch.observation, sample.action);
+    const torch::Tensor qa2 = q2_->forward_pass(batch.observation, sample.action);
+    const torch::Tensor pi_loss = (alpha() * sample.log_prob - torch::min(qa1, qa2)).mean();
+    // The minimum's gradient goes to the smaller critic (half to each on a tie, as autograd's).
+    const torch::Tensor to_q1 = (qa1 < qa2).to(qa1.dtype()) + 0.5 * (qa1 == qa2).to(qa1.dtype());
+    const torch::Tensor grad_q = torch::full_like(qa1, -1.0 / batch_size);
+    const torch::Tensor grad_action =
+        q1_->backward_pass(grad_q * to_q1, /*weight_gradients=*/false, /*action_gradient=*/true) +
+        q2_->backward_pass(grad_q * (1.0 - to_q1), /*weight_gradients=*/false, /*action_gradient=*/true);
+    actor_->backward_pass(grad_action, torch::full_like(qa1, alpha() / batch_size));
+    pi_optimizer_->step();
+
+    if (config_.automatic_alpha) {
+      const double target_entropy = -shape_.act_dim;
+      const torch::Tensor alpha_loss = -(log_alpha_ * (sample.log_prob + target_entropy)).mean();
+      alpha_optimizer_->zero_grad();
+      alpha_loss.backward();
+      alpha_optimizer_->step();
+    }
+    polyak_update(critic_target_values_, q_optimizer_->values(), loop_.polyak);
+    ++gradient_steps_;
+    q_loss_sum += (error1.pow(2).mean() + error2.pow(2).mean()).item<double>();
+    pi_loss_sum += pi_loss.item<double>();
+    entropy_sum += -sample.log_prob.mean().item<double>();
+  }
+  return {{"loss_q", q_loss_sum / loop_.update_every},
+          {"loss_pi", pi_loss_sum / loop_.update_every},
+          {"entropy", entropy_sum / loop_.update_every},
+          {"alpha", alpha()}};
+}
+
+std::vector<std::pair<std::string, torch::nn::Module*>> Sac::checkpointed_networks() const {
+  return {{"actor", actor_.ptr().get()}, {"q1", q1_.ptr().get()}, {"q2", q2_.ptr().get()},
+          {"q1_target", q1_target_.ptr().get()}, {"q2_target", q2_target_.ptr().get()}};
+}
+
+std::vector<std::pair<std::string, FlatAdam*>> Sac::checkpointed_optimizers() const {
+  return {{"pi_optimizer", pi_optimizer_.get()}, {"q_optimizer", q_optimizer_.get()}};
+}
+
+void Sac::save_extra(const std::string& d) const {
+  torch::save(log_alpha_, d + "/log_alpha.pt");
+  if (alpha_optimizer_) save_optimizer(*alpha_optimizer_, d + "/alpha_optimizer.pt");
+}
+
+void Sac::load_extra(const std::string& d) {
+  torch::Tensor log_alpha;
+  torch::load(log_alpha, d + "/log_alpha.pt");
+  {
+    torch::NoGradGuard no_grad;
+    log_alpha_.copy_(log_alpha);
+  }
+  if (alpha_optimizer_) load_optimizer(*alpha_optimizer_, d + "/alpha_optimizer.pt");
+}
+
+}  // namespace core
+}  // namespace pomdp_rl

@@ -1,0 +1,206 @@
+#include "pomdp_rl/degradation/chain.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace pomdp_rl {
+namespace core {
+namespace {
+
+std::string join_keys(const std::map<std::string, std::map<std::string, double>>& m) {
+  std::string text = "mdp";
+  for (const auto& entry : m) text += ", " + entry.first;
+  return text;
+}
+
+std::string join_keys(const std::map<std::string, double>& m) {
+  std::string text;
+  for (const auto& entry : m) text += (text.empty() ? "" : ", ") + entry.first;
+  return text.empty() ? "none" : text;
+}
+
+bool ends_with(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// Checks the stage name and parameter names, fills in the defaults.
+StageSpec complete(StageSpec spec) {
+  const auto& known = stage_parameters();
+  const auto found = known.find(spec.name);
+  if (found == known.end())
+    throw std::invalid_argument("variant: unknown stage '" + spec.name +
+                                "' (allowed: " + join_keys(known) + ")");
+  for (const auto& param : spec.params)
+    if (!found->second.count(param.first))
+      throw std::invalid_argument("variant: stage '" + spec.name + "' has no parameter '" +
+                                  param.first + "' (allowed: " + join_keys(found->second) + ")");
+  for (const auto& param : found->second) spec.params.emplace(param.first, param.second);
+  return spec;
+}
+
+double parse_number(const std::string& field, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || !std::isfinite(value))
+    throw std::invalid_argument("variant: " + field + " must be a finite number, got '" + text +
+                                "'");
+  return value;
+}
+
+// The pieces of `text` between separators, empty ones included ("a+" gives "a" and "").
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> pieces(1);
+  for (char c : text) {
+    if (c == separator) pieces.emplace_back();
+    else pieces.back() += c;
+  }
+  return pieces;
+}
+
+std::vector<StageSpec> parse_spec_string(const std::string& spec) {
+  std::vector<StageSpec> stages;
+  if (spec == "mdp") return stages;
+  if (spec.empty())
+    throw std::invalid_argument("variant: empty (allowed: " + join_keys(stage_parameters()) +
+                                ", stages joined by '+')");
+  for (const std::string& part : split(spec, '+')) {
+    if (part.empty())
+      throw std::invalid_argument("variant: '" + spec + "' has an empty stage (allowed: " +
+                                  join_keys(stage_parameters()) + ", joined by '+')");
+    StageSpec stage;
+    const auto colon = part.find(':');
+    stage.name = part.substr(0, colon);
+    if (colon != std::string::npos) {
+      if (colon + 1 == part.size())
+        throw std::invalid_argument("variant: expected key=value after ':' in '" + part + "'");
+      for (const std::string& param : split(part.substr(colon + 1), ',')) {
+        const auto eq = param.find('=');
+        if (eq == std::string::npos)
+          throw std::invalid_argument("variant: expected key=value in '" + part + "', got '" +
+                                      param + "'");
+        const std::string key = param.substr(0, eq);
+        stage.params[key] = parse_number(stage.name + ":" + key, param.substr(eq + 1));
+      }
+    }
+    stages.push_back(complete(stage));
+  }
+  return stages;
+}
+
+}  // namespace
+
+const std::map<std::string, std::map<std::string, double>>& stage_parameters() {
+  static const std::map<std::string, std::map<std::string, double>> parameters = {
+      {"rv", {}},
+      {"flk", {{"p", 0.2}}},
+      {"rn", {{"sigma", 0.1}}},
+      {"rsm", {{"p", 0.1}}},
+      {"dly", {{"k", 1}}},
+  };
+  return parameters;
+}
+
+std::vector<StageSpec> parse_variant(const std::string& spec) {
+  if (ends_with(spec, ".yaml") || ends_with(spec, ".yml")) {
+    YAML::Node root;
+    try {
+      root = YAML::LoadFile(spec);
+    } catch (const YAML::Exception& e) {
+      throw std::invalid_argument("variant: cannot read YAML file '" + spec + "': " + e.what());
+    }
+    if (root["variant"] && root["stages"])
+      throw std::invalid_argument("variant: YAML file '" + spec +
+                                  "' has both 'variant' and 'stages'; give one of them");
+    if (root["variant"]) return parse_variant_yaml(root["variant"]);
+    if (root["stages"]) return parse_variant_yaml(root["stages"]);
+    throw std::invalid_argument("variant: YAML file '" + spec +
+                                "' needs a 'variant' string or a 'stages' list");
+  }
+  return parse_spec_string(spec);
+}
+
+std::vector<StageSpec> parse_variant_yaml(const YAML::Node& node) {
+  if (node.IsScalar()) return parse_spec_string(node.as<std::string>());
+  if (!node.IsSequence())
+    throw std::invalid_argument("variant: expected a spec string or a list of stages");
+  std::vector<StageSpec> stages;
+  for (const auto& item : node) {
+    if (!item.IsMap() || !item["stage"])
+      throw std::invalid_argument("variant: each stage needs a 'stage' name, e.g. {stage: rn}");
+    StageSpec stage;
+    stage.name = item["stage"].as<std::string>();
+    for (const auto& kv : item) {
+      const std::string key = kv.first.as<std::string>();
+      if (key != "stage")
+        stage.params[key] = parse_number(stage.name + ":" + key, kv.second.as<std::string>());
+    }
+    stages.push_back(complete(stage));
+  }
+  return stages;
+}
+
+std::unique_ptr<DegradationStage> make_stage(const StageSpec& given) {
+  const StageSpec spec = complete(given);
+  if (spec.name == "rv") return std::make_unique<RemoveVelocity>();
+  if (spec.name == "flk") return std::make_unique<Flicker>(spec.params.at("p"));
+  if (spec.name == "rn") return std::make_unique<GaussianNoise>(spec.params.at("sigma"));
+  if (spec.name == "rsm") return std::make_unique<SensorMissing>(spec.params.at("p"));
+  if (spec.name == "dly") {
+    const double k = spec.params.at("k");
+    if (k != std::floor(k))
+      throw std::invalid_argument("dly:k must be an integer >= 0, got " + std::to_string(k));
+    return std::make_unique<Delay>(static_cast<int>(k));
+  }
+  // A name in stage_parameters() with no constructor here: never built as another stage.
+  throw std::logic_error("variant: stage '" + spec.name + "' is registered but cannot be built");
+}
+
+DegradationChain::DegradationChain(const std::vector<StageSpec>& stages,
+                                   const ObservationLayout& input_layout, std::uint64_t run_seed,
+                                   const std::string& role)
+    : input_layout_(input_layout), output_layout_(input_layout) {
+  for (const auto& spec : stages) {
+    stages_.push_back(make_stage(spec));
+    output_layout_ = stages_.back()->configure(output_layout_);
+  }
+  buffers_.resize(stages_.size());
+  seed(run_seed, role);
+}
+
+void DegradationChain::seed(std::uint64_t run_seed, const std::string& role) {
+  for (std::size_t i = 0; i < stages_.size(); ++i)
+    stages_[i]->seed(derive_seed(
+        run_seed, role + "/degrade/" + std::to_string(i) + "/" + stages_[i]->name()));
+}
+
+void DegradationChain::begin_episode() {
+  for (auto& stage : stages_) stage->begin_episode();
+}
+
+const std::vector<double>& DegradationChain::apply(const std::vector<double>& observation) {
+  const std::vector<double>* current = &observation;
+  for (std::size_t i = 0; i < stages_.size(); ++i) {
+    stages_[i]->apply(*current, buffers_[i]);
+    current = &buffers_[i];
+  }
+  return *current;
+}
+
+std::string DegradationChain::spec() const {
+  if (stages_.empty()) return "mdp";
+  std::string text;
+  for (const auto& stage : stages_) text += (text.empty() ? "" : "+") + stage->spec();
+  return text;
+}
+
+}  // namespace core
+}  // namespace pomdp_rl

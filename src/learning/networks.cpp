@@ -1,0 +1,242 @@
+#include "pomdp_rl/learning/networks.h"
+
+#include <cmath>
+
+namespace pomdp_rl {
+namespace core {
+
+MlpImpl::MlpImpl(int input, const std::vector<int>& hidden, int output, Activation activation)
+    : activation_(activation) {
+  int in = input;
+  std::vector<int> sizes = hidden;
+  sizes.push_back(output);
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    layers_.push_back(register_module("linear" + std::to_string(i), torch::nn::Linear(in, sizes[i])));
+    in = sizes[i];
+  }
+}
+
+torch::Tensor MlpImpl::forward(torch::Tensor x) {
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    x = layers_[i]->forward(x);
+    if (i + 1 < layers_.size()) x = activation_ == Activation::kRelu ? torch::relu(x) : torch::tanh(x);
+  }
+  return x;
+}
+
+namespace {
+
+// `buffer` as a (rows x cols) tensor like `like`, reallocated only when the batch size changes.
+torch::Tensor& sized(torch::Tensor& buffer, long rows, long cols, const torch::Tensor& like) {
+  if (!buffer.defined() || buffer.size(0) != rows || buffer.size(1) != cols)
+    buffer = torch::empty({rows, cols}, like.options().requires_grad(false));
+  return buffer;
+}
+
+// The gradient of a parameter, created when none is gathered yet (a module outside an optimiser).
+torch::Tensor& gradient_of(torch::Tensor& parameter) {
+  torch::Tensor& grad = parameter.mutable_grad();
+  if (!grad.defined()) grad = torch::zeros_like(parameter);
+  return grad;
+}
+
+// Writes dL/dW = dy^T x and dL/db = sum of dy over the batch, the products autograd computes for
+// a Linear layer of input x.
+void write_linear_gradients(torch::nn::Linear& layer, const torch::Tensor& grad_output, const torch::Tensor& input) {
+  at::mm_out(gradient_of(layer->weight), grad_output.t(), input);
+  at::sum_out(gradient_of(layer->bias), grad_output, {0});
+}
+
+void zero_gradients(torch::nn::Module& module) {
+  for (auto& p : module.parameters())
+    if (p.grad().defined()) p.mutable_grad().zero_();
+}
+
+}  // namespace
+
+const torch::Tensor& MlpImpl::forward_pass(const torch::Tensor& x) {
+  torch::NoGradGuard no_grad;
+  const long batch = x.size(0);
+  outputs_.resize(layers_.size());
+  input_ = x;
+  const torch::Tensor* in = &x;
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    torch::Tensor& out = sized(outputs_[i], batch, layers_[i]->weight.size(0), x);
+    at::addmm_out(out, layers_[i]->bias, *in, layers_[i]->weight.t());  // torch::nn::Linear's product
+    if (i + 1 < layers_.size()) activation_ == Activation::kRelu ? out.relu_() : out.tanh_();
+    in = &out;
+  }
+  return outputs_.back();
+}
+
+torch::Tensor MlpImpl::backward_pass(const torch::Tensor& grad_output, bool weight_gradients, bool input_gradient) {
+  torch::NoGradGuard no_grad;
+  const long batch = grad_output.size(0);
+  input_grads_.resize(layers_.size());
+  torch::Tensor grad = grad_output;
+  for (std::size_t i = layers_.size(); i-- > 0;) {
+    const torch::Tensor& input = i == 0 ? input_ : outputs_[i - 1];
+    if (weight_gradients) write_linear_gradients(layers_[i], grad, input);
+    if (i == 0 && !input_gradient) return {};
+    torch::Tensor& grad_input = sized(input_grads_[i], batch, layers_[i]->weight.size(1), grad_output);
+    at::mm_out(grad_input, grad, layers_[i]->weight);
+    if (i > 0) {  // through the activation, from its output as autograd does
+      if (activation_ == Activation::kRelu)
+        at::threshold_backward_out(grad_input, grad_input, input, 0);
+      else
+        at::tanh_backward_out(grad_input, grad_input, input);
+    }
+    grad = grad_input;
+  }
+  return grad;
+}
+
+ActionScale::ActionScale(const std::vector<double>& low, const std::vector<double>& high) {
+  std::vector<float> c, h;
+  for (std::size_t i = 0; i < low.size(); ++i) {
+    c.push_back(static_cast<float>((high[i] + low[i]) / 2));
+    h.push_back(static_cast<float>((high[i] - low[i]) / 2));
+  }
+  center = torch::tensor(c);
+  half_range = torch::tensor(h);
+}
+
+DeterministicActorImpl::DeterministicActorImpl(int obs_dim, int act_dim, const std::vector<int>& hidden,
+                                               ActionScale scale)
+    : net_(register_module("net", Mlp(obs_dim, hidden, act_dim, Activation::kRelu))), scale_(scale) {}
+
+torch::Tensor DeterministicActorImpl::forward(torch::Tensor obs) {
+  return scale_.to_bounds(torch::tanh(net_->forward(obs)));
+}
+
+const torch::Tensor& DeterministicActorImpl::forward_pass(const torch::Tensor& obs) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor& pre = net_->forward_pass(obs);
+  at::tanh_out(sized(unit_, pre.size(0), pre.size(1), pre), pre);
+  at::mul_out(sized(action_, pre.size(0), pre.size(1), pre), unit_, scale_.half_range);
+  return action_.add_(scale_.center);
+}
+
+void DeterministicActorImpl::backward_pass(const torch::Tensor& grad_action) {
+  torch::NoGradGuard no_grad;
+  torch::Tensor& grad = sized(grad_unit_, grad_action.size(0), grad_action.size(1), grad_action);
+  at::mul_out(grad, grad_action, scale_.half_range);
+  at::tanh_backward_out(grad, grad, unit_);
+  net_->backward_pass(grad, /*weight_gradients=*/true, /*input_gradient=*/false);
+}
+
+QCriticImpl::QCriticImpl(int obs_dim, int act_dim, const std::vector<int>& hidden)
+    : net_(register_module("net", Mlp(obs_dim + act_dim, hidden, 1, Activation::kRelu))),
+      obs_dim_(obs_dim),
+      act_dim_(act_dim) {}
+
+torch::Tensor QCriticImpl::forward(torch::Tensor obs, torch::Tensor act) {
+  return net_->forward(torch::cat({obs, act}, -1)).squeeze(-1);
+}
+
+torch::Tensor QCriticImpl::forward_pass(const torch::Tensor& obs, const torch::Tensor& act) {
+  torch::NoGradGuard no_grad;
+  torch::Tensor& input = sized(input_, obs.size(0), obs_dim_ + act_dim_, obs);
+  input.narrow(1, 0, obs_dim_).copy_(obs);
+  input.narrow(1, obs_dim_, act_dim_).copy_(act);
+  return net_->forward_pass(input).squeeze(-1);
+}
+
+torch::Tensor QCriticImpl::backward_pass(const torch::Tensor& grad_q, bool weight_gradients, bool action_gradient) {
+  const torch::Tensor grad_input = net_->backward_pass(grad_q.unsqueeze(-1), weight_gradients, action_gradient);
+  return action_gradient ? grad_input.narrow(1, obs_dim_, act_dim_) : torch::Tensor();
+}
+
+SquashedGaussianActorImpl::SquashedGaussianActorImpl(int obs_dim, int act_dim,
+                                                     const std::vector<int>& hidden, ActionScale scale)
+    : scale_(scale) {
+  const int last = hidden.back();
+  std::vector<int> inner(hidden.begin(), hidden.end() - 1);
+  // The trunk ends with an activation: its last layer is a hidden layer of its own.
+  trunk_ = register_module("trunk", Mlp(obs_dim, inner, last, Activation::kRelu));
+  mean_ = register_module("mean", torch::nn::Linear(last, act_dim));
+  log_std_ = register_module("log_std", torch::nn::Linear(last, act_dim));
+}
+
+SquashedSample SquashedGaussianActorImpl::forward(torch::Tensor obs, torch::Tensor eps, bool deterministic) {
+  const torch::Tensor features = torch::relu(trunk_->forward(obs));
+  const torch::Tensor mean = mean_->forward(features);
+  const torch::Tensor log_std = torch::clamp(log_std_->forward(features), -20.0, 2.0);
+  const torch::Tensor u = deterministic ? mean : mean + torch::exp(log_std) * eps;
+  return {scale_.to_bounds(torch::tanh(u)), squashed_gaussian_log_prob(u, mean, log_std)};
+}
+
+SquashedSample SquashedGaussianActorImpl::forward_pass(const torch::Tensor& obs, const torch::Tensor& eps) {
+  torch::NoGradGuard no_grad;
+  features_ = torch::relu(trunk_->forward_pass(obs));
+  const torch::Tensor mean = mean_->forward(features_);
+  raw_log_std_ = log_std_->forward(features_);
+  const torch::Tensor log_std = torch::clamp(raw_log_std_, -20.0, 2.0);
+  std_ = torch::exp(log_std);
+  eps_ = eps;
+  const torch::Tensor u = mean + std_ * eps;
+  unit_ = torch::tanh(u);
+  return {scale_.to_bounds(unit_), squashed_gaussian_log_prob(u, mean, log_std)};
+}
+
+void SquashedGaussianActorImpl::backward_pass(const torch::Tensor& grad_action, const torch::Tensor& grad_log_prob) {
+  torch::NoGradGuard no_grad;
+  // With u = mean + std eps, z = (u - mean) / std is eps whatever mean and log_std are, so the
+  // Gaussian term of log_prob depends on them only through -log_std, and the tanh correction
+  // contributes d log_prob / du = 2 tanh(u).
+  const torch::Tensor g = grad_log_prob.unsqueeze(-1);
+  const torch::Tensor grad_u = at::tanh_backward(grad_action * scale_.half_range, unit_) + 2.0 * g * unit_;
+  const torch::Tensor inside = (raw_log_std_ >= -20.0).logical_and_(raw_log_std_ <= 2.0);  // clamp's gradient
+  const torch::Tensor grad_log_std = (grad_u * std_ * eps_ - g) * inside;
+  write_linear_gradients(mean_, grad_u, features_);
+  write_linear_gradients(log_std_, grad_log_std, features_);
+  torch::Tensor grad_features = grad_u.mm(mean_->weight).addmm_(grad_log_std, log_std_->weight);
+  at::threshold_backward_out(grad_features, grad_features, features_, 0);
+  trunk_->backward_pass(grad_features, /*weight_gradients=*/true, /*input_gradient=*/false);
+}
+
+// The autograd defaults record a graph only where grad mode is on (not for targets).
+torch::Tensor ActorNetwork::forward_pass(const PolicyInput& input) {
+  output_ = forward(input);
+  return output_.detach();
+}
+
+void ActorNetwork::backward_pass(const torch::Tensor& grad_action) {
+  zero_gradients(*this);  // written, not added to, as the written-out passes do
+  output_.backward(grad_action);
+  output_ = torch::Tensor();
+}
+
+torch::Tensor CriticNetwork::forward_pass(const PolicyInput& input, const torch::Tensor& action) {
+  action_ = action.detach().requires_grad_(at::GradMode::is_enabled());
+  output_ = forward(input, action_);
+  return output_.detach();
+}
+
+torch::Tensor CriticNetwork::backward_pass(const torch::Tensor& grad_q, bool weight_gradients, bool action_gradient) {
+  torch::Tensor grad_action;
+  if (weight_gradients) {
+    zero_gradients(*this);
+    output_.backward(grad_q);
+    if (action_gradient) grad_action = action_.grad();
+  } else if (action_gradient) {
+    // Only the path to the action: no parameter gradients for a critic held fixed.
+    grad_action = torch::autograd::grad({output_}, {action_}, {grad_q})[0];
+  }
+  output_ = torch::Tensor();
+  action_ = torch::Tensor();
+  return grad_action;
+}
+
+torch::Tensor squashed_gaussian_log_prob(const torch::Tensor& u, const torch::Tensor& mean,
+                                         const torch::Tensor& log_std) {
+  const double half_log_two_pi = 0.5 * std::log(2.0 * M_PI);
+  const torch::Tensor z = (u - mean) * torch::exp(-log_std);
+  const torch::Tensor gaussian = (-0.5 * z * z - log_std - half_log_two_pi).sum(-1);
+  // log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)), stable for large |u|.
+  const torch::Tensor correction = (2.0 * (std::log(2.0) - u - torch::softplus(-2.0 * u))).sum(-1);
+  return gaussian - correction;
+}
+
+}  // namespace core
+}  // namespace pomdp_rl

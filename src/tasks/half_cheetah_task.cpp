@@ -1,0 +1,35 @@
+#include "pomdp_rl/tasks/tasks.h"
+
+namespace pomdp_rl {
+namespace core {
+namespace {
+
+TaskDefinition half_cheetah_definition() {
+  TaskDefinition d;
+  d.name = "half_cheetah";
+  d.frame_skip = 5;
+  d.signature = {"half_cheetah", 9, 9, 6, std::vector<int>(9, mjJNT_HINGE), {"torso", "bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"}};
+  d.signature.joint_types[0] = d.signature.joint_types[1] = mjJNT_SLIDE;
+  d.reward_terms = {"forward", "ctrl_cost"};
+  d.observed_qpos_from = 1;
+  return d;
+}
+
+}  // namespace
+
+HalfCheetahTask::HalfCheetahTask(const std::string& model_path)
+    : MujocoTask(half_cheetah_definition(), model_path) {}
+
+void HalfCheetahTask::add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const {
+  add_uniform_noise(rng, 0.1, model_->nq, qpos);
+  add_normal_noise(rng, 0.1, model_->nv, qvel);
+}
+
+void HalfCheetahTask::score(double x_velocity, const std::vector<double>& action,
+                            StepResult& result) const {
+  result.reward_terms = {x_velocity, -0.1 * squared_norm(action)};
+  result.terminated = false;
+}
+
+}  // namespace core
+}  // namespace pomdp_rl

@@ -1,0 +1,284 @@
+#include "pomdp_rl/tasks/mujoco_task.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace pomdp_rl {
+namespace core {
+namespace {
+
+const char* joint_type_name(int type) {
+  switch (type) {
+    case mjJNT_FREE: return "free";
+    case mjJNT_BALL: return "ball";
+    case mjJNT_SLIDE: return "slide";
+    case mjJNT_HINGE: return "hinge";
+    default: return "unknown";
+  }
+}
+
+std::string joint_types_text(const std::vector<int>& types) {
+  std::string text;
+  for (int t : types) text += (text.empty() ? "" : ",") + std::string(joint_type_name(t));
+  return "[" + text + "]";
+}
+
+// The joint that owns coordinate `index` of qpos (use_qvel false) or qvel (use_qvel true).
+int owning_joint(const mjModel* m, int index, bool use_qvel) {
+  const int* address = use_qvel ? m->jnt_dofadr : m->jnt_qposadr;
+  int owner = 0;
+  for (int j = 0; j < m->njnt; ++j)
+    if (address[j] <= index) owner = j;
+  return owner;
+}
+
+std::string entry_name(const mjModel* m, int index, bool use_qvel) {
+  static const char* free_pos[] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+  static const char* free_vel[] = {"vx", "vy", "vz", "wx", "wy", "wz"};
+  static const char* ball_pos[] = {"qw", "qx", "qy", "qz"};
+  static const char* ball_vel[] = {"wx", "wy", "wz"};
+  const int j = owning_joint(m, index, use_qvel);
+  const int offset = index - (use_qvel ? m->jnt_dofadr[j] : m->jnt_qposadr[j]);
+  const char* joint = mj_id2name(m, mjOBJ_JOINT, j);
+  std::string name = joint ? joint : "joint" + std::to_string(j);
+  switch (m->jnt_type[j]) {
+    case mjJNT_FREE: return name + "." + (use_qvel ? free_vel : free_pos)[offset];
+    case mjJNT_BALL: return name + "." + (use_qvel ? ball_vel : ball_pos)[offset];
+    default: return name + (use_qvel ? ".vel" : ".pos");
+  }
+}
+
+void check_signature(const mjModel* m, const RobotSignature& sig, const std::string& path) {
+  std::vector<int> types(m->jnt_type, m->jnt_type + m->njnt);
+  std::ostringstream problem;
+  if (m->nq != sig.nq) problem << "nq is " << m->nq << ", expected " << sig.nq;
+  else if (m->nv != sig.nv) problem << "nv is " << m->nv << ", expected " << sig.nv;
+  else if (m->nu != sig.nu) problem << "nu is " << m->nu << ", expected " << sig.nu;
+  else if (types != sig.joint_types)
+    problem << "joints are " << joint_types_text(types) << ", expected "
+            << joint_types_text(sig.joint_types);
+  else
+    for (const auto& body : sig.bodies)
+      if (mj_name2id(m, mjOBJ_BODY, body.c_str()) < 0) {
+        problem << "it has no body named '" << body << "'";
+        break;
+      }
+  if (problem.tellp() > 0)
+    throw std::invalid_argument("model_path: '" + path + "' is not a " + sig.robot + " model: " +
+                                problem.str());
+  for (int u = 0; u < m->nu; ++u)
+    if (!m->actuator_ctrllimited[u])
+      throw std::invalid_argument("model_path: '" + path + "': actuator " + std::to_string(u) +
+                                  " has no ctrlrange; every actuator needs ctrllimited=\"true\"");
+}
+
+}  // namespace
+
+std::string to_string(EntryKind kind) {
+  switch (kind) {
+    case EntryKind::kPosition: return "position";
+    case EntryKind::kVelocity: return "velocity";
+    default: return "other";
+  }
+}
+
+std::string layout_mismatch(const ObservationLayout& expected, const ObservationLayout& got) {
+  if (expected.size() != got.size())
+    return std::to_string(got.size()) + " entries where " + std::to_string(expected.size()) + " were expected";
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    if (expected[i].name != got[i].name || expected[i].kind != got[i].kind)
+      return "entry " + std::to_string(i) + " is " + got[i].name + " (" + to_string(got[i].kind) + ") where " +
+             expected[i].name + " (" + to_string(expected[i].kind) + ") was expected";
+  return "";
+}
+
+ModelPtr load_model(const std::string& path, const std::string& field) {
+  char error[1024] = "";
+  ModelPtr model(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
+  if (!model)
+    throw std::invalid_argument(field + ": cannot load MJCF file '" + path + "': " + error);
+  return model;
+}
+
+MujocoTask::MujocoTask(const TaskDefinition& definition, const std::string& model_path)
+    : model_(load_model(model_path)),
+      observed_qpos_from_(definition.observed_qpos_from),
+      velocity_clip_(definition.velocity_clip) {
+  check_signature(model_.get(), definition.signature, model_path);
+  data_.reset(mj_makeData(model_.get()));
+  if (!data_) throw std::runtime_error("MuJoCo could not allocate data for " + model_path);
+
+  spec_.name = definition.name;
+  spec_.observation_layout = make_layout();
+  for (int u = 0; u < model_->nu; ++u) {
+    spec_.action_low.push_back(model_->actuator_ctrlrange[2 * u]);
+    spec_.action_high.push_back(model_->actuator_ctrlrange[2 * u + 1]);
+  }
+  spec_.reward_terms = definition.reward_terms;
+  spec_.timestep = model_->opt.timestep;
+  spec_.frame_skip = definition.frame_skip;
+  spec_.dt = spec_.timestep * spec_.frame_skip;
+  spec_.max_episode_steps = 1000;
+
+  result_.observation.assign(spec_.observation_size(), 0.0);
+  result_.reward_terms.assign(spec_.reward_terms.size(), 0.0);
+  ctrl_.assign(spec_.action_size(), 0.0);
+  qpos_init_.assign(model_->nq, 0.0);
+  qvel_init_.assign(model_->nv, 0.0);
+  mj_forward(model_.get(), data_.get());
+  write_observation(result_.observation);
+}
+
+ObservationLayout MujocoTask::make_layout() const {
+  ObservationLayout layout;
+  for (int i = observed_qpos_from_; i < model_->nq; ++i)
+    layout.push_back({entry_name(model_.get(), i, false), EntryKind::kPosition});
+  for (int i = 0; i < model_->nv; ++i)
+    layout.push_back({entry_name(model_.get(), i, true), EntryKind::kVelocity});
+  return layout;
+}
+
+void MujocoTask::observation_of(const double* qpos, const double* qvel, std::vector<double>& out) const {
+  out.resize(spec_.observation_size());
+  double* o = out.data();
+  for (int i = observed_qpos_from_; i < model_->nq; ++i) *o++ = qpos[i];
+  for (int i = 0; i < model_->nv; ++i) {
+    const double v = qvel[i];
+    *o++ = velocity_clip_ > 0.0 ? std::clamp(v, -velocity_clip_, velocity_clip_) : v;
+  }
+}
+
+const std::vector<double>& MujocoTask::reset(RandomStream& rng) {
+  mj_resetData(model_.get(), data_.get());
+  std::copy(model_->qpos0, model_->qpos0 + model_->nq, qpos_init_.begin());
+  std::fill(qvel_init_.begin(), qvel_init_.end(), 0.0);
+  add_reset_noise(rng, qpos_init_.data(), qvel_init_.data());
+  std::copy(qpos_init_.begin(), qpos_init_.end(), data_->qpos);
+  std::copy(qvel_init_.begin(), qvel_init_.end(), data_->qvel);
+  mj_forward(model_.get(), data_.get());
+  episode_step_ = 0;
+  write_observation(result_.observation);
+  return result_.observation;
+}
+
+void MujocoTask::set_state(const std::vector<double>& qpos, const std::vector<double>& qvel) {
+  if (qpos.size() != static_cast<std::size_t>(model_->nq) ||
+      qvel.size() != static_cast<std::size_t>(model_->nv))
+    throw std::invalid_argument("set_state: expected " + std::to_string(model_->nq) +
+                                " qpos and " + std::to_string(model_->nv) + " qvel values");
+  std::copy(qpos.begin(), qpos.end(), data_->qpos);
+  std::copy(qvel.begin(), qvel.end(), data_->qvel);
+  mj_forward(model_.get(), data_.get());
+}
+
+namespace {
+
+// The parts of mjData that the next step does not recompute: the state proper (qpos, qvel, act,
+// ctrl, time), the solver's warm start, and the body positions a task reads between steps
+// (Ant's torso x, as the last step left it). mj_step derives everything else from these.
+template <typename Visit>
+void visit_state(const mjModel* m, mjData* d, Visit visit) {
+  visit(d->qpos, m->nq);
+  visit(d->qvel, m->nv);
+  visit(d->act, m->na);
+  visit(d->ctrl, m->nu);
+  visit(d->qacc_warmstart, m->nv);
+  visit(d->xpos, 3 * m->nbody);
+  visit(&d->time, 1);
+}
+
+}  // namespace
+
+void MujocoTask::save_state(StateWriter& out) const {
+  visit_state(model_.get(), data_.get(), [&](const mjtNum* values, int n) {
+    out.put(n);
+    out.put_bytes(values, n * sizeof(mjtNum));
+  });
+  out.put(episode_step_);
+}
+
+void MujocoTask::load_state(StateReader& in) {
+  visit_state(model_.get(), data_.get(), [&](mjtNum* values, int n) {
+    if (in.get<int>() != n) in.fail("of another " + spec_.name + " model");
+    in.get_bytes(values, n * sizeof(mjtNum));
+  });
+  episode_step_ = in.get<int>();
+}
+
+const std::vector<double>& MujocoTask::observation() {
+  write_observation(result_.observation);
+  return result_.observation;
+}
+
+const StepResult& MujocoTask::step(const std::vector<double>& action) {
+  if (action.size() != spec_.action_size())
+    throw std::invalid_argument("action: " + spec_.name + " takes " +
+                                std::to_string(spec_.action_size()) + " values, got " +
+                                std::to_string(action.size()));
+  for (std::size_t i = 0; i < action.size(); ++i) {
+    if (!std::isfinite(action[i]))
+      throw std::invalid_argument("action[" + std::to_string(i) + "]: must be finite, got " +
+                                  std::to_string(action[i]));
+    ctrl_[i] = std::clamp(action[i], spec_.action_low[i], spec_.action_high[i]);
+  }
+
+  // MuJoCo answers a diverging simulation with a warning and, for a bad state, a reset of
+  // mjData that also clears the counters; so count this step's warnings from zero.
+  for (auto& warning : data_->warning) warning.number = 0;
+  const double x_before = forward_position();
+  std::copy(ctrl_.begin(), ctrl_.end(), data_->ctrl);
+  for (int k = 0; k < spec_.frame_skip; ++k) mj_step(model_.get(), data_.get());
+  ++episode_step_;
+
+  result_.unstable = warning_count() > 0 || !state_is_finite();
+  if (result_.unstable) {
+    // Keep the last finite observation and end the episode; nothing non-finite leaves here.
+    result_.reward = 0.0;
+    std::fill(result_.reward_terms.begin(), result_.reward_terms.end(), 0.0);
+    result_.terminated = true;
+  } else {
+    const double x_velocity = (forward_position() - x_before) / spec_.dt;
+    // Gymnasium v4 charges the control cost on the action as sent; only the physics sees it
+    // clamped to the control range.
+    score(x_velocity, action, result_);
+    result_.reward = 0.0;
+    for (double term : result_.reward_terms) result_.reward += term;
+    write_observation(result_.observation);
+  }
+  result_.truncated = episode_step_ >= spec_.max_episode_steps;
+  return result_;
+}
+
+bool MujocoTask::state_is_finite() const {
+  for (int i = 0; i < model_->nq; ++i)
+    if (!std::isfinite(data_->qpos[i])) return false;
+  for (int i = 0; i < model_->nv; ++i)
+    if (!std::isfinite(data_->qvel[i])) return false;
+  return true;
+}
+
+int MujocoTask::warning_count() const {
+  int count = 0;
+  for (int i = 0; i < mjNWARNING; ++i)
+    if (i != mjWARN_VGEOMFULL) count += data_->warning[i].number;  // visual-only warning
+  return count;
+}
+
+double MujocoTask::squared_norm(const std::vector<double>& action) {
+  double sum = 0.0;
+  for (double a : action) sum += a * a;
+  return sum;
+}
+
+void MujocoTask::add_uniform_noise(RandomStream& rng, double scale, int n, double* values) {
+  for (int i = 0; i < n; ++i) values[i] += rng.uniform(-scale, scale);
+}
+
+void MujocoTask::add_normal_noise(RandomStream& rng, double scale, int n, double* values) {
+  for (int i = 0; i < n; ++i) values[i] += scale * rng.normal();
+}
+
+}  // namespace core
+}  // namespace pomdp_rl

@@ -1,0 +1,33 @@
+#include "pomdp_rl/tasks/tasks.h"
+
+namespace pomdp_rl {
+namespace core {
+namespace {
+
+TaskDefinition walker2d_definition() {
+  TaskDefinition d;
+  d.name = "walker2d";
+  d.frame_skip = 4;
+  d.signature = {"walker2d", 9, 9, 6, std::vector<int>(9, mjJNT_HINGE),
+                 {"torso", "thigh", "leg", "foot", "thigh_left", "leg_left", "foot_left"}};
+  d.signature.joint_types[0] = d.signature.joint_types[1] = mjJNT_SLIDE;
+  d.reward_terms = {"forward", "healthy", "ctrl_cost"};
+  d.observed_qpos_from = 1;
+  d.velocity_clip = 10.0;
+  return d;
+}
+
+}  // namespace
+
+Walker2dTask::Walker2dTask(const std::string& model_path)
+    : PlanarWalkerTask(walker2d_definition(), model_path) {}
+
+// Healthy: height strictly inside (0.8, 2.0) and angle strictly inside (-1, 1).
+bool Walker2dTask::is_healthy() const {
+  const double z = data_->qpos[1];
+  const double angle = data_->qpos[2];
+  return z > 0.8 && z < 2.0 && angle > -1.0 && angle < 1.0;
+}
+
+}  // namespace core
+}  // namespace pomdp_rl
