@@ -27,7 +27,6 @@ find_package(Torch REQUIRED)
 add_message_files(FILES Observation.msg Action.msg EpisodeSummary.msg EvaluationSummary.msg)
 add_service_files(FILES Reset.srv Describe.srv)
 generate_messages(DEPENDENCIES std_msgs)
-generate_dynamic_reconfigure_options(cfg/Noise.cfg cfg/Probability.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -74,6 +73,7 @@ add_library(pomdp_rl_learning
   src/training/train_config.cpp
   src/training/trainer.cpp
   src/training/policy_export.cpp
+  src/training/describe.cpp
 )
 target_include_directories(pomdp_rl_learning PUBLIC include)
 target_link_libraries(pomdp_rl_learning PUBLIC pomdp_rl_core ${TORCH_LIBRARIES})
@@ -97,7 +97,7 @@ add_library(pomdp_rl_nodelets SHARED
 )
 target_include_directories(pomdp_rl_nodelets PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(pomdp_rl_nodelets PUBLIC pomdp_rl_learning ${catkin_LIBRARIES})
-add_dependencies(pomdp_rl_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+add_dependencies(pomdp_rl_nodelets ${PROJECT_NAME}_generate_messages_cpp)
 set_target_properties(pomdp_rl_nodelets PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib)
 
 foreach(node sim_node:pomdp_rl/Sim agent_node:pomdp_rl/Agent bag_logger:pomdp_rl/BagLogger policy_node:pomdp_rl/Policy

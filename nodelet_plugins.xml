@@ -8,23 +8,8 @@
   <class name="pomdp_rl/BagLogger" type="pomdp_rl::ros_graph::BagLoggerNodelet" base_class_type="nodelet::Nodelet">
     <description>Records the run's topics to a bag, losing nothing, and closes it cleanly.</description>
   </class>
-  <class name="pomdp_rl/PassThrough" type="pomdp_rl::ros_graph::PassThroughNodelet" base_class_type="nodelet::Nodelet">
-    <description>The fully observed variant: forwards observations unchanged.</description>
-  </class>
-  <class name="pomdp_rl/VelocityStrip" type="pomdp_rl::ros_graph::VelocityStripNodelet" base_class_type="nodelet::Nodelet">
-    <description>RV: keeps the non-velocity entries of the observation.</description>
-  </class>
-  <class name="pomdp_rl/Noise" type="pomdp_rl::ros_graph::NoiseNodelet" base_class_type="nodelet::Nodelet">
-    <description>RN(sigma): adds Gaussian noise to every entry; sigma reconfigurable at run time.</description>
-  </class>
-  <class name="pomdp_rl/Flicker" type="pomdp_rl::ros_graph::FlickerNodelet" base_class_type="nodelet::Nodelet">
-    <description>FLK(p): blanks the whole observation with probability p; p reconfigurable at run time.</description>
-  </class>
-  <class name="pomdp_rl/Dropout" type="pomdp_rl::ros_graph::DropoutNodelet" base_class_type="nodelet::Nodelet">
-    <description>RSM(p): zeroes each entry with probability p; p reconfigurable at run time.</description>
-  </class>
-  <class name="pomdp_rl/Delay" type="pomdp_rl::ros_graph::DelayNodelet" base_class_type="nodelet::Nodelet">
-    <description>DLY(k): delivers each observation k steps late.</description>
+  <class name="pomdp_rl/DegradationStage" type="pomdp_rl::ros_graph::DegradationNodelet" base_class_type="nodelet::Nodelet">
+    <description>One degradation stage of the registry (~stage: mdp or a registered stage; train --describe lists them); its run-time parameters take dynamic_reconfigure with the core's ranges.</description>
   </class>
   <class name="pomdp_rl/Ghost" type="pomdp_rl::ros_graph::GhostNodelet" base_class_type="nodelet::Nodelet">
     <description>The robot as the agent sees it: geom markers posed from the degraded observation's positions, translucent.</description>

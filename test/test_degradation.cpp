@@ -40,9 +40,12 @@ TEST(RemoveVelocity, KeepsExactlyThePaperIndices) {
       {"walker2d", range(0, 7)}, {"inverted_pendulum", range(0, 1)}};
   for (const auto& e : expected) {
     auto task = core::make_task({e.first, ""});
-    core::RemoveVelocity rv;
-    const auto out = rv.configure(task->spec().observation_layout);
-    EXPECT_EQ(rv.kept_indices(), e.second) << e.first;
+    auto rv = core::make_stage({"rv", {}});
+    const auto out = rv->configure(task->spec().observation_layout);
+    std::vector<double> indices, kept;
+    for (std::size_t i = 0; i < task->spec().observation_layout.size(); ++i) indices.push_back(i);
+    rv->apply(indices, kept);
+    EXPECT_EQ(kept, std::vector<double>(e.second.begin(), e.second.end())) << e.first;
     for (const auto& entry : out) EXPECT_EQ(entry.kind, core::EntryKind::kPosition) << e.first;
   }
 }
@@ -187,7 +190,7 @@ TEST(Parse, ShortSpecsWithDefaults) {
 }
 
 TEST(Parse, BadSpecsNameTheFieldAndTheAllowedValues) {
-  EXPECT_EQ(error_of("xyz"), "variant: unknown stage 'xyz' (allowed: mdp, dly, flk, rn, rsm, rv)");
+  EXPECT_EQ(error_of("xyz"), "variant: unknown stage 'xyz' (allowed: mdp, rv, flk, rn, rsm, dly, qnt, bias)");
   EXPECT_EQ(error_of("flk:q=0.1"), "variant: stage 'flk' has no parameter 'q' (allowed: p)");
   EXPECT_NE(error_of("flk:p=abc").find("flk:p must be a finite number"), std::string::npos);
   EXPECT_NE(error_of("flk:p").find("expected key=value"), std::string::npos);
@@ -206,8 +209,93 @@ TEST(Parse, BadSpecsNameTheFieldAndTheAllowedValues) {
   }
   EXPECT_THROW(core::DegradationChain(core::parse_variant("dly:k=-1"), layout_of(1)), std::invalid_argument);
   EXPECT_THROW(core::DegradationChain(core::parse_variant("dly:k=1.5"), layout_of(1)), std::invalid_argument);
-  core::Flicker flicker(0.2);
-  EXPECT_THROW(flicker.set_p(2.0), std::invalid_argument);
+  EXPECT_EQ(error_of("bias:tau=0.5"), "bias:tau must be >= 1, got 0.5");
+  EXPECT_THROW(core::make_stage({"dly", {}})->set_parameter("k", 2), std::logic_error);
+}
+
+TEST(Quantize, RoundsEachEntryToTheNearestMultipleOfStep) {
+  core::DegradationChain chain(core::parse_variant("qnt:step=0.25"), layout_of(5));
+  EXPECT_EQ(chain.apply({0.1, 0.13, -0.38, 1.0, 0.125}), (std::vector<double>{0.0, 0.25, -0.5, 1.0, 0.25}));
+  core::DegradationChain none(core::parse_variant("qnt:step=0"), layout_of(2));
+  EXPECT_EQ(none.apply({0.123456789, -7.5}), (std::vector<double>{0.123456789, -7.5}));
+  EXPECT_EQ(error_of("qnt:step=-0.1"), "qnt:step must be >= 0, got -0.1");
+  EXPECT_EQ(core::parse_variant("qnt")[0].params.at("step"), 0.01);
+}
+
+TEST(Bias, IsAnOrnsteinUhlenbeckOffsetWithStdSigmaAndCorrelationTimeTau) {
+  const double sigma = 0.2, tau = 20, a = std::exp(-1.0 / tau);
+  core::DegradationChain chain(core::parse_variant("bias:sigma=0.2,tau=20"), layout_of(2), 7);
+  const int episodes = 4000, length = 41;
+  double first = 0, last = 0, lag1 = 0, lag_tau = 0, cross = 0, mean = 0;
+  for (int e = 0; e < episodes; ++e) {
+    chain.begin_episode();
+    std::vector<double> b0, b1;
+    for (int t = 0; t < length; ++t) {
+      const auto& out = chain.apply({1.0, -2.0});
+      b0.push_back(out[0] - 1.0);
+      b1.push_back(out[1] + 2.0);
+    }
+    first += b0[0] * b0[0] / episodes;
+    last += b0[length - 1] * b0[length - 1] / episodes;
+    lag1 += b0[10] * b0[11] / episodes;
+    lag_tau += b0[10] * b0[30] / episodes;
+    cross += b0[10] * b1[10] / episodes;
+    mean += b1[length - 1] / episodes;
+  }
+  const double var = sigma * sigma, tolerance = 5 * var * std::sqrt(2.0 / episodes);
+  EXPECT_NEAR(first, var, tolerance);  // each episode starts from the stationary law
+  EXPECT_NEAR(last, var, tolerance);   // and stays in it
+  EXPECT_NEAR(lag1, a * var, tolerance);
+  EXPECT_NEAR(lag_tau, std::exp(-1.0) * var, tolerance);
+  EXPECT_NEAR(cross, 0.0, tolerance);  // one process per entry, independent
+  EXPECT_NEAR(mean, 0.0, 5 * sigma / std::sqrt(episodes));
+}
+
+// Every registered stage: its defaults build and round-trip through spec(), its ranges are
+// enforced at both ends, its run-time parameters change in place, and an episode interrupted by
+// a checkpoint goes on as it would have.
+TEST(Registry, EveryStageKeepsItsRangesSpecAndEpisodeState) {
+  const std::vector<double> in = {0.3, -1.2, 2.5, 0.0, 0.7};
+  for (const auto& type : core::stage_types()) {
+    SCOPED_TRACE(type.name);
+    const auto stage = core::make_stage({type.name, {}});
+    EXPECT_EQ(stage->name(), type.name);
+    const auto round_trip = core::parse_variant(stage->spec());
+    ASSERT_EQ(round_trip.size(), 1u);
+    EXPECT_EQ(core::make_stage(round_trip[0])->spec(), stage->spec());
+    for (const auto& p : type.parameters) {
+      SCOPED_TRACE(p.name);
+      const auto with = [&](double value) { return core::StageSpec{type.name, {{p.name, value}}}; };
+      EXPECT_NO_THROW(core::make_stage(with(p.min)));
+      EXPECT_THROW(core::make_stage(with(p.min - 0.5)), std::invalid_argument);
+      if (std::isfinite(p.max)) {
+        EXPECT_NO_THROW(core::make_stage(with(p.max)));
+        EXPECT_THROW(core::make_stage(with(p.max + 0.5)), std::invalid_argument);
+      }
+      EXPECT_THROW(core::make_stage(with(std::nan(""))), std::invalid_argument);
+      if (p.integer) {
+        EXPECT_THROW(core::make_stage(with(p.min + 0.5)), std::invalid_argument);
+      }
+      const double other = p.integer ? p.default_value + 1 : p.default_value * 0.5 + p.min * 0.5 + 0.01;
+      if (p.run_time) {
+        stage->set_parameter(p.name, other);
+        EXPECT_EQ(stage->parameters().at(p.name), other);
+        stage->set_parameter(p.name, p.default_value);
+      } else {
+        EXPECT_THROW(stage->set_parameter(p.name, other), std::logic_error);
+      }
+    }
+    core::DegradationChain original(core::parse_variant(type.name), layout_of(5), 11);
+    original.begin_episode();
+    for (int t = 0; t < 7; ++t) original.apply(in);
+    core::StateWriter writer;
+    original.stage(0).save_episode(writer);
+    core::DegradationChain resumed(core::parse_variant(type.name), layout_of(5), 0);
+    core::StateReader reader(writer.bytes(), "stage");
+    resumed.stage(0).load_episode(reader);
+    resumed.stage(0).random_stream().load_state(original.stage(0).random_stream().save_state());
+    for (int t = 0; t < 20; ++t) ASSERT_EQ(resumed.apply(in), original.apply(in)) << t;
+  }
 }
 
 TEST(Parse, YamlFilesWithAStringOrAListOfStages) {

@@ -29,7 +29,7 @@ TEST(RewardAccumulator, WindowIsClearedAtEveryEpisodeStart) {
   push_all(sum, {10, 10, 10});
   sum.begin_episode();
   EXPECT_EQ(sum.push(1.0), 1.0);  // nothing of the previous episode leaks in
-  core::RewardAccumulator avg(core::parse_reward_shaping("avg(5)"));
+  core::RewardAccumulator avg(core::parse_reward_shaping("avg:5"));
   avg.begin_episode();
   push_all(avg, {10, 10, 10});
   avg.begin_episode();
@@ -55,7 +55,7 @@ TEST(RewardAccumulator, LongEpisodesDoNotDrift) {
 }
 
 TEST(RewardShaping, BadTextNamesTheFieldAndTheAllowedValues) {
-  for (const char* bad : {"avg:0", "sum:-2", "sum:x", "max:5", "avg", "sum:3.5"}) {
+  for (const char* bad : {"avg:0", "sum:-2", "sum:x", "max:5", "avg", "sum:3.5", "avg(5)", "avg5", "sum:+3", "avg: 4"}) {
     try {
       core::parse_reward_shaping(bad);
       FAIL() << bad;
@@ -64,7 +64,7 @@ TEST(RewardShaping, BadTextNamesTheFieldAndTheAllowedValues) {
       EXPECT_NE(std::string(e.what()).find("allowed: original, avg:N, sum:N"), std::string::npos);
     }
   }
-  EXPECT_EQ(core::to_string(core::parse_reward_shaping("avg(5)")), "avg:5");
+  EXPECT_EQ(core::to_string(core::parse_reward_shaping("avg:5")), "avg:5");
 }
 
 }  // namespace

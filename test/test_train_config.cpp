@@ -41,7 +41,7 @@ TEST(TrainConfig, DefaultsAreThePapers) {
 }
 
 TEST(TrainConfig, BadInputNamesTheOption) {
-  EXPECT_EQ(error_of("{algo: ddpg}").rfind("algo: unknown algorithm 'ddpg' (allowed: ppo, ppo_nstep, td3", 0), 0u);
+  EXPECT_EQ(error_of("{algo: ddpg}").rfind("algo: unknown algorithm 'ddpg' (allowed: ppo, td3, sac, mtd3, msac, lstm_td3, ppo_nstep)", 0), 0u);
   EXPECT_EQ(error_of("{algo: mtd3, n: 0}"), "n: must be >= 1, got 0");
   EXPECT_EQ(error_of("{algo: ppo_nstep, n: -2}"), "n: must be >= 1, got -2");
   EXPECT_EQ(error_of("{algo: lstm_td3, history: 0}"), "history: must be >= 1, got 0");

@@ -23,15 +23,37 @@ expect_error() {  # expect_error PATTERN ARGS...: exit code 2 and a message matc
 }
 
 "$train" --help | grep -q -- "--resume" || fail "--help does not explain --resume"
-expect_error "algo: unknown algorithm 'ddpg'" --algo ddpg --out "$work/x"
+
+# --describe: JSON with the registries; every error below lists the registered names it gives.
+"$train" --describe > "$work/describe.json" || fail "--describe failed"
+registered() {  # registered KEY [FIRST]: the names of a registry, comma-separated, FIRST ahead
+  python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); print(", ".join(sys.argv[3:] + [e["name"] for e in d[sys.argv[2]]]))' \
+    "$work/describe.json" "$@"
+}
+tasks=$(registered tasks) && algorithms=$(registered algorithms) && stages=$(registered stages mdp) ||
+  fail "--describe is not JSON with tasks, algorithms and stages"
+python3 - "$work/describe.json" <<'PY' || fail "--describe lacks an option's type, algorithms or an algorithm's defaults"
+import json, sys
+d = json.load(open(sys.argv[1]))
+options = {o["name"]: o for o in d["options"]}
+for a in d["algorithms"]:
+    assert set(a["defaults"]) == set(a["options"]), a["name"]
+    for name in a["options"]:
+        assert a["name"] in options[name]["algorithms"], (a["name"], name)
+assert {o["type"] for o in d["options"]} <= {"string", "integer", "real", "boolean", "integer list"}
+assert d["algorithms"][[a["name"] for a in d["algorithms"]].index("mtd3")]["defaults"]["n"] == 5
+PY
+expect_error "--out: required" --task hopper
+expect_error "algo: unknown algorithm 'ddpg' \(allowed: $algorithms\)" --algo ddpg --out "$work/x"
+expect_error "variant: unknown stage 'xyz' \(allowed: $stages\)" --variant "rv+xyz" --out "$work/x"
+expect_error "reward: bad window in 'avg\(5\)'" --reward "avg(5)" --out "$work/x"
 expect_error "n: must be >= 1, got 0" --algo mtd3 --n 0 --out "$work/x"
 expect_error "history: must be >= 1" --algo lstm_td3 --set history=0 --out "$work/x"
 expect_error "act_noise: does not apply to algorithm 'sac'" --algo sac --set act_noise=0.1 --out "$work/x"
 expect_error "task: unknown task" --task humanoid --out "$work/x"
 expect_error "out: no run to resume" --out "$work/nothing" --resume
-expect_error "task: unknown task 'humanoid' \(allowed: ant, half_cheetah, hopper, walker2d, inverted_pendulum\)" \
-  --task humanoid --out "$work/x"
-expect_error "variant: 'rv\+' has an empty stage \(allowed: mdp, dly, flk, rn, rsm, rv" --variant "rv+" --out "$work/x"
+expect_error "task: unknown task 'humanoid' \(allowed: $tasks\)" --task humanoid --out "$work/x"
+expect_error "variant: 'rv\+' has an empty stage \(allowed: $stages, joined" --variant "rv+" --out "$work/x"
 expect_error "variant: 'rv\+\+rn' has an empty stage" --variant "rv++rn" --out "$work/x"
 expect_error "variant: empty \(allowed: mdp" --variant "" --out "$work/x"
 expect_error "variant: expected key=value after ':' in 'rn:'" --variant "rn:" --out "$work/x"
@@ -71,7 +93,7 @@ done
 expect_error "out: .* already holds a run" "${common[@]}" --out "$work/a"
 
 # A results folder's config.yaml reruns its run, for every algorithm: the same files again.
-for algo in ppo ppo_nstep td3 mtd3 sac msac lstm_td3; do
+for algo in ${algorithms//,/}; do
   case $algo in
     ppo*) extra=(--set steps_per_epoch=150) ;;
     *) extra=(--set start_steps=100 --set update_after=100) ;;

@@ -1,22 +1,30 @@
 #include "pomdp_rl/core/reward_accumulator.h"
 
+#include <cctype>
+
 #include <algorithm>
 #include <stdexcept>
 
 namespace pomdp_rl {
 namespace core {
 
+const std::vector<std::string>& reward_forms() {
+  static const std::vector<std::string> forms = {"original", "avg:N", "sum:N"};
+  return forms;
+}
+
 RewardShaping parse_reward_shaping(const std::string& text) {
-  const std::string allowed = " (allowed: original, avg:N, sum:N with N an integer >= 1)";
+  std::string allowed;
+  for (const auto& form : reward_forms()) allowed += (allowed.empty() ? " (allowed: " : ", ") + form;
+  allowed += " with N an integer >= 1)";
   if (text == "original") return {};
   RewardShaping shaping;
   const std::string kind = text.substr(0, 3);
   if (kind == "avg") shaping.mode = RewardMode::kAverage;
   else if (kind == "sum") shaping.mode = RewardMode::kSum;
   else throw std::invalid_argument("reward: unknown reward '" + text + "'" + allowed);
-  std::string digits = text.substr(std::min<std::size_t>(3, text.size()));
-  if (!digits.empty() && (digits.front() == ':' || digits.front() == '(')) digits.erase(0, 1);
-  if (!digits.empty() && digits.back() == ')') digits.pop_back();
+  // Exactly "avg:N" or "sum:N": one grammar, the one the docs and --describe give.
+  const std::string digits = text.size() > 4 && text[3] == ':' ? text.substr(4) : "";
   std::size_t used = 0;
   int n = 0;
   try {
@@ -24,7 +32,7 @@ RewardShaping parse_reward_shaping(const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != digits.size() || n < 1)
+  if (used == 0 || used != digits.size() || n < 1 || !std::isdigit(static_cast<unsigned char>(digits[0])))
     throw std::invalid_argument("reward: bad window in '" + text + "'" + allowed);
   shaping.n = n;
   return shaping;

@@ -10,36 +10,9 @@ namespace pomdp_rl {
 namespace core {
 namespace {
 
-std::string join_keys(const std::map<std::string, std::map<std::string, double>>& m) {
-  std::string text = "mdp";
-  for (const auto& entry : m) text += ", " + entry.first;
-  return text;
-}
-
-std::string join_keys(const std::map<std::string, double>& m) {
-  std::string text;
-  for (const auto& entry : m) text += (text.empty() ? "" : ", ") + entry.first;
-  return text.empty() ? "none" : text;
-}
-
 bool ends_with(const std::string& text, const std::string& suffix) {
   return text.size() >= suffix.size() &&
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-// Checks the stage name and parameter names, fills in the defaults.
-StageSpec complete(StageSpec spec) {
-  const auto& known = stage_parameters();
-  const auto found = known.find(spec.name);
-  if (found == known.end())
-    throw std::invalid_argument("variant: unknown stage '" + spec.name +
-                                "' (allowed: " + join_keys(known) + ")");
-  for (const auto& param : spec.params)
-    if (!found->second.count(param.first))
-      throw std::invalid_argument("variant: stage '" + spec.name + "' has no parameter '" +
-                                  param.first + "' (allowed: " + join_keys(found->second) + ")");
-  for (const auto& param : found->second) spec.params.emplace(param.first, param.second);
-  return spec;
 }
 
 double parse_number(const std::string& field, const std::string& text) {
@@ -70,12 +43,12 @@ std::vector<StageSpec> parse_spec_string(const std::string& spec) {
   std::vector<StageSpec> stages;
   if (spec == "mdp") return stages;
   if (spec.empty())
-    throw std::invalid_argument("variant: empty (allowed: " + join_keys(stage_parameters()) +
+    throw std::invalid_argument("variant: empty (allowed: " + allowed_stage_names() +
                                 ", stages joined by '+')");
   for (const std::string& part : split(spec, '+')) {
     if (part.empty())
       throw std::invalid_argument("variant: '" + spec + "' has an empty stage (allowed: " +
-                                  join_keys(stage_parameters()) + ", joined by '+')");
+                                  allowed_stage_names() + ", joined by '+')");
     StageSpec stage;
     const auto colon = part.find(':');
     stage.name = part.substr(0, colon);
@@ -91,23 +64,12 @@ std::vector<StageSpec> parse_spec_string(const std::string& spec) {
         stage.params[key] = parse_number(stage.name + ":" + key, param.substr(eq + 1));
       }
     }
-    stages.push_back(complete(stage));
+    stages.push_back(check_stage_spec(stage));
   }
   return stages;
 }
 
 }  // namespace
-
-const std::map<std::string, std::map<std::string, double>>& stage_parameters() {
-  static const std::map<std::string, std::map<std::string, double>> parameters = {
-      {"rv", {}},
-      {"flk", {{"p", 0.2}}},
-      {"rn", {{"sigma", 0.1}}},
-      {"rsm", {{"p", 0.1}}},
-      {"dly", {{"k", 1}}},
-  };
-  return parameters;
-}
 
 std::vector<StageSpec> parse_variant(const std::string& spec) {
   if (ends_with(spec, ".yaml") || ends_with(spec, ".yml")) {
@@ -143,25 +105,9 @@ std::vector<StageSpec> parse_variant_yaml(const YAML::Node& node) {
       if (key != "stage")
         stage.params[key] = parse_number(stage.name + ":" + key, kv.second.as<std::string>());
     }
-    stages.push_back(complete(stage));
+    stages.push_back(check_stage_spec(stage));
   }
   return stages;
-}
-
-std::unique_ptr<DegradationStage> make_stage(const StageSpec& given) {
-  const StageSpec spec = complete(given);
-  if (spec.name == "rv") return std::make_unique<RemoveVelocity>();
-  if (spec.name == "flk") return std::make_unique<Flicker>(spec.params.at("p"));
-  if (spec.name == "rn") return std::make_unique<GaussianNoise>(spec.params.at("sigma"));
-  if (spec.name == "rsm") return std::make_unique<SensorMissing>(spec.params.at("p"));
-  if (spec.name == "dly") {
-    const double k = spec.params.at("k");
-    if (k != std::floor(k))
-      throw std::invalid_argument("dly:k must be an integer >= 0, got " + std::to_string(k));
-    return std::make_unique<Delay>(static_cast<int>(k));
-  }
-  // A name in stage_parameters() with no constructor here: never built as another stage.
-  throw std::logic_error("variant: stage '" + spec.name + "' is registered but cannot be built");
 }
 
 DegradationChain::DegradationChain(const std::vector<StageSpec>& stages,

@@ -1,6 +1,8 @@
 #include "pomdp_rl/degradation/stages.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -8,10 +10,7 @@ namespace pomdp_rl {
 namespace core {
 namespace {
 
-void check_probability(const std::string& field, double p) {
-  if (!(p >= 0.0 && p <= 1.0))
-    throw std::invalid_argument(field + " must be in [0, 1], got " + std::to_string(p));
-}
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 std::string format_number(double value) {
   std::ostringstream out;
@@ -20,99 +19,251 @@ std::string format_number(double value) {
   return out.str();
 }
 
+// "in [0, 1]", ">= 0", "an integer >= 0"
+std::string range_text(const StageParameter& p) {
+  const std::string kind = p.integer ? "an integer " : "";
+  if (std::isinf(p.max)) return kind + ">= " + format_number(p.min);
+  return kind + "in [" + format_number(p.min) + ", " + format_number(p.max) + "]";
+}
+
+// RV: drops the velocity entries, keeps positions (and any "other" entries), in order.
+class RemoveVelocity : public DegradationStage {
+ public:
+  std::string name() const override { return "rv"; }
+  ObservationLayout configure(const ObservationLayout& input) override {
+    ObservationLayout output;
+    kept_.clear();
+    for (std::size_t i = 0; i < input.size(); ++i)
+      if (input[i].kind != EntryKind::kVelocity) {
+        kept_.push_back(static_cast<int>(i));
+        output.push_back(input[i]);
+      }
+    return output;
+  }
+  void apply(const std::vector<double>& in, std::vector<double>& out) override {
+    out.resize(kept_.size());
+    for (std::size_t i = 0; i < kept_.size(); ++i) out[i] = in[kept_[i]];
+  }
+
+ private:
+  std::vector<int> kept_;  // input indices that are not velocities
+};
+
+// A stage whose parameters are all real values kept by name (what most stages are).
+class ParameterizedStage : public DegradationStage {
+ public:
+  explicit ParameterizedStage(const StageSpec& spec) : name_(spec.name), values_(spec.params) {}
+  std::string name() const override { return name_; }
+  std::map<std::string, double> parameters() const override { return values_; }
+  void set_parameter(const std::string& name, double value) override {
+    for (const auto& p : stage_type(name_).parameters)
+      if (p.name == name && p.run_time) {
+        values_[name] = value;
+        changed();
+        return;
+      }
+    DegradationStage::set_parameter(name, value);
+  }
+
+ protected:
+  double value(const std::string& name) const { return values_.at(name); }
+  virtual void changed() {}  // after set_parameter
+
+ private:
+  std::string name_;
+  std::map<std::string, double> values_;
+};
+
+// FLK(p): with probability p the whole observation becomes zeros.
+class Flicker : public ParameterizedStage {
+ public:
+  using ParameterizedStage::ParameterizedStage;
+  void apply(const std::vector<double>& in, std::vector<double>& out) override {
+    out.resize(in.size());
+    if (rng_.bernoulli(value("p"))) std::fill(out.begin(), out.end(), 0.0);
+    else std::copy(in.begin(), in.end(), out.begin());
+  }
+};
+
+// RN(sigma): adds N(0, sigma^2) independently to every entry (sigma absolute).
+class GaussianNoise : public ParameterizedStage {
+ public:
+  using ParameterizedStage::ParameterizedStage;
+  void apply(const std::vector<double>& in, std::vector<double>& out) override {
+    const double sigma = value("sigma");
+    out.resize(in.size());
+    for (std::size_t i = 0; i < in.size(); ++i) out[i] = in[i] + sigma * rng_.normal();
+  }
+};
+
+// RSM(p): each entry independently becomes 0 with probability p.
+class SensorMissing : public ParameterizedStage {
+ public:
+  using ParameterizedStage::ParameterizedStage;
+  void apply(const std::vector<double>& in, std::vector<double>& out) override {
+    const double p = value("p");
+    out.resize(in.size());
+    for (std::size_t i = 0; i < in.size(); ++i) out[i] = rng_.bernoulli(p) ? 0.0 : in[i];
+  }
+};
+
+// DLY(k): the observation arrives k steps late. Until k observations of the episode have been
+// seen, the episode's first observation is repeated (the sensor has nothing newer yet).
+class Delay : public ParameterizedStage {
+ public:
+  explicit Delay(const StageSpec& spec)
+      : ParameterizedStage(spec), ring_(static_cast<std::size_t>(spec.params.at("k")) + 1) {}
+  void begin_episode() override { count_ = 0; }
+  // Output t is input max(t - k, 0). Slot (t + 1) % (k + 1) holds input t - k, or, while t < k,
+  // the episode's first input, written to every slot at t = 0.
+  void apply(const std::vector<double>& in, std::vector<double>& out) override {
+    const long slots = static_cast<long>(ring_.size());
+    if (count_ == 0)
+      for (auto& slot : ring_) slot = in;
+    else
+      ring_[count_ % slots] = in;
+    out = ring_[(count_ + 1) % slots];
+    ++count_;
+  }
+  void save_episode(StateWriter& out) const override {
+    out.put(count_);
+    out.put<std::uint64_t>(ring_.size());
+    for (const auto& entry : ring_) out.put_vector(entry);
+  }
+  void load_episode(StateReader& in) override {
+    count_ = in.get<long>();
+    ring_.resize(in.get<std::uint64_t>());
+    for (auto& entry : ring_) entry = in.get_vector<double>();
+  }
+
+ private:
+  std::vector<std::vector<double>> ring_;  // (k + 1) x obs_dim: input t is kept at t % (k + 1)
+  long count_ = 0;                         // inputs seen in this episode
+};
+
+// QNT(step): each entry is rounded to the nearest multiple of step, as an encoder or an ADC
+// reports it (halves away from zero); step 0 passes the value through. Draws nothing.
+class Quantize : public ParameterizedStage {
+ public:
+  using ParameterizedStage::ParameterizedStage;
+  void apply(const std::vector<double>& in, std::vector<double>& out) override {
+    const double step = value("step");
+    out.resize(in.size());
+    for (std::size_t i = 0; i < in.size(); ++i) out[i] = step > 0 ? step * std::round(in[i] / step) : in[i];
+  }
+};
+
+// BIAS(sigma, tau): adds to each entry an offset that drifts slowly, an Ornstein-Uhlenbeck
+// process per entry with stationary standard deviation sigma and correlation time tau steps,
+// sampled exactly: b' = a b + sigma sqrt(1 - a^2) N(0, 1), a = exp(-1 / tau). Each episode
+// starts from the stationary law, b ~ N(0, sigma^2), like a sensor calibrated anew each time.
+class Bias : public ParameterizedStage {
+ public:
+  using ParameterizedStage::ParameterizedStage;
+  void begin_episode() override { offset_.clear(); }
+  void apply(const std::vector<double>& in, std::vector<double>& out) override {
+    const double sigma = value("sigma");
+    if (offset_.size() != in.size()) {  // the episode's first observation
+      offset_.resize(in.size());
+      for (double& b : offset_) b = sigma * rng_.normal();
+    }
+    out.resize(in.size());
+    const double a = std::exp(-1.0 / value("tau"));
+    const double innovation = sigma * std::sqrt(1.0 - a * a);
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      out[i] = in[i] + offset_[i];
+      offset_[i] = a * offset_[i] + innovation * rng_.normal();
+    }
+  }
+  void save_episode(StateWriter& out) const override { out.put_vector(offset_); }
+  void load_episode(StateReader& in) override { offset_ = in.get_vector<double>(); }
+
+ private:
+  std::vector<double> offset_;  // the offsets of the next observation; empty before an episode's first
+};
+
+template <typename Stage>
+std::function<std::unique_ptr<DegradationStage>(const StageSpec&)> factory() {
+  return [](const StageSpec& spec) { return std::make_unique<Stage>(spec); };
+}
+
 }  // namespace
 
-ObservationLayout RemoveVelocity::configure(const ObservationLayout& input) {
-  ObservationLayout output;
-  kept_.clear();
-  for (std::size_t i = 0; i < input.size(); ++i)
-    if (input[i].kind != EntryKind::kVelocity) {
-      kept_.push_back(static_cast<int>(i));
-      output.push_back(input[i]);
+const std::vector<StageType>& stage_types() {
+  static const std::vector<StageType> registry = {
+      {"rv", "remove velocity: keep the non-velocity entries, selected by the layout's kinds", {},
+       [](const StageSpec&) { return std::make_unique<RemoveVelocity>(); }},
+      {"flk", "flicker: with probability p the whole vector becomes zeros",
+       {{"p", 0.2, 0.0, 1.0, false, true, "probability of blanking the whole observation"}}, factory<Flicker>()},
+      {"rn", "random noise: add N(0, sigma^2) to every entry",
+       {{"sigma", 0.1, 0.0, kInfinity, false, true, "standard deviation of the noise added to every entry"}},
+       factory<GaussianNoise>()},
+      {"rsm", "random sensor missing: each entry becomes 0 with probability p",
+       {{"p", 0.1, 0.0, 1.0, false, true, "probability of zeroing each entry"}}, factory<SensorMissing>()},
+      {"dly", "delay: the observation arrives k steps late (not in the paper)",
+       {{"k", 1, 0.0, kInfinity, true, false, "steps of delay"}}, factory<Delay>()},
+      {"qnt", "quantisation: each entry rounded to a multiple of step, as encoders report (not in the paper)",
+       {{"step", 0.01, 0.0, kInfinity, false, true, "quantum of every entry (0: none)"}}, factory<Quantize>()},
+      {"bias", "drifting bias: an Ornstein-Uhlenbeck offset per entry, std sigma, correlation time tau steps "
+               "(not in the paper)",
+       {{"sigma", 0.1, 0.0, kInfinity, false, true, "stationary standard deviation of each offset"},
+        {"tau", 100, 1.0, kInfinity, false, true, "correlation time of the offsets, in steps"}},
+       factory<Bias>()},
+  };
+  return registry;
+}
+
+std::string allowed_stage_names() {
+  std::string text = "mdp";
+  for (const auto& type : stage_types()) text += ", " + type.name;
+  return text;
+}
+
+const StageType& stage_type(const std::string& name) {
+  for (const auto& type : stage_types())
+    if (type.name == name) return type;
+  throw std::invalid_argument("variant: unknown stage '" + name + "' (allowed: " + allowed_stage_names() + ")");
+}
+
+StageSpec check_stage_spec(StageSpec spec) {
+  const StageType& type = stage_type(spec.name);
+  for (const auto& given : spec.params) {
+    const auto known = std::find_if(type.parameters.begin(), type.parameters.end(),
+                                    [&](const StageParameter& p) { return p.name == given.first; });
+    if (known == type.parameters.end()) {
+      std::string names;
+      for (const auto& p : type.parameters) names += (names.empty() ? "" : ", ") + p.name;
+      throw std::invalid_argument("variant: stage '" + spec.name + "' has no parameter '" + given.first +
+                                  "' (allowed: " + (names.empty() ? "none" : names) + ")");
     }
-  return output;
+  }
+  for (const auto& p : type.parameters) {
+    const double value = spec.params.emplace(p.name, p.default_value).first->second;
+    if (!std::isfinite(value) || value < p.min || value > p.max || (p.integer && value != std::floor(value)))
+      throw std::invalid_argument(spec.name + ":" + p.name + " must be " + range_text(p) + ", got " +
+                                  format_number(value));
+  }
+  return spec;
 }
 
-void RemoveVelocity::apply(const std::vector<double>& in, std::vector<double>& out) {
-  out.resize(kept_.size());
-  for (std::size_t i = 0; i < kept_.size(); ++i) out[i] = in[kept_[i]];
+std::unique_ptr<DegradationStage> make_stage(const StageSpec& given) {
+  const StageSpec spec = check_stage_spec(given);
+  return stage_type(spec.name).make(spec);
 }
 
-Flicker::Flicker(double p) : p_(p) { check_probability("flk:p", p); }
-
-std::string Flicker::spec() const { return "flk:p=" + format_number(p_); }
-
-void Flicker::set_p(double p) {
-  check_probability("flk:p", p);
-  p_ = p;
+std::string DegradationStage::spec() const {
+  const std::map<std::string, double> values = parameters();
+  std::string text = name();
+  char separator = ':';
+  for (const auto& p : stage_type(name()).parameters) {
+    text += separator + p.name + "=" + format_number(values.at(p.name));
+    separator = ',';
+  }
+  return text;
 }
 
-void Flicker::apply(const std::vector<double>& in, std::vector<double>& out) {
-  out.resize(in.size());
-  if (rng_.bernoulli(p_)) std::fill(out.begin(), out.end(), 0.0);
-  else std::copy(in.begin(), in.end(), out.begin());
-}
-
-GaussianNoise::GaussianNoise(double sigma) : sigma_(0.0) { set_sigma(sigma); }
-
-std::string GaussianNoise::spec() const { return "rn:sigma=" + format_number(sigma_); }
-
-void GaussianNoise::set_sigma(double sigma) {
-  if (!(sigma >= 0.0))
-    throw std::invalid_argument("rn:sigma must be >= 0, got " + std::to_string(sigma));
-  sigma_ = sigma;
-}
-
-void GaussianNoise::apply(const std::vector<double>& in, std::vector<double>& out) {
-  out.resize(in.size());
-  for (std::size_t i = 0; i < in.size(); ++i) out[i] = in[i] + sigma_ * rng_.normal();
-}
-
-SensorMissing::SensorMissing(double p) : p_(p) { check_probability("rsm:p", p); }
-
-std::string SensorMissing::spec() const { return "rsm:p=" + format_number(p_); }
-
-void SensorMissing::set_p(double p) {
-  check_probability("rsm:p", p);
-  p_ = p;
-}
-
-void SensorMissing::apply(const std::vector<double>& in, std::vector<double>& out) {
-  out.resize(in.size());
-  for (std::size_t i = 0; i < in.size(); ++i) out[i] = rng_.bernoulli(p_) ? 0.0 : in[i];
-}
-
-Delay::Delay(int k) : k_(k) {
-  if (k < 0) throw std::invalid_argument("dly:k must be an integer >= 0, got " + std::to_string(k));
-  ring_.resize(k + 1);
-}
-
-std::string Delay::spec() const { return "dly:k=" + std::to_string(k_); }
-
-void Delay::begin_episode() { count_ = 0; }
-
-void Delay::save_episode(StateWriter& out) const {
-  out.put(count_);
-  out.put<std::uint64_t>(ring_.size());
-  for (const auto& entry : ring_) out.put_vector(entry);
-}
-
-void Delay::load_episode(StateReader& in) {
-  count_ = in.get<long>();
-  ring_.resize(in.get<std::uint64_t>());
-  for (auto& entry : ring_) entry = in.get_vector<double>();
-}
-
-// Output t is input max(t - k, 0). Slot (t + 1) % (k + 1) holds input t - k, or, while t < k,
-// the episode's first input, written to every slot at t = 0.
-void Delay::apply(const std::vector<double>& in, std::vector<double>& out) {
-  const long slots = k_ + 1;
-  if (count_ == 0)
-    for (auto& slot : ring_) slot = in;
-  else
-    ring_[count_ % slots] = in;
-  out = ring_[(count_ + 1) % slots];
-  ++count_;
+void DegradationStage::set_parameter(const std::string& name, double) {
+  throw std::logic_error("stage '" + this->name() + "' has no run-time parameter '" + name + "'");
 }
 
 }  // namespace core

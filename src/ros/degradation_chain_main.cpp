@@ -1,6 +1,6 @@
 // degradation_chain: builds a variant's chain of degradation nodelets, in order, between
 // ~input_topic (sim/observation) and ~output_topic (agent/observation). The variant is the
-// core's spec ("rv+flk:p=0.2", see degradation_chain.h); each stage gets the run ~seed and its
+// core's spec ("rv+flk:p=0.2", see degradation/chain.h); each stage gets the run ~seed and its
 // index, so its random stream is the one the in-process chain uses. The fully observed variant
 // ("mdp") gets a pass-through. With ~message:=joint_states the stages act on
 // sensor_msgs/JointState (its ~arrays) instead of Observation.
@@ -28,15 +28,8 @@ namespace {
 
 using pomdp_rl::core::StageSpec;
 
-std::string nodelet_type(const std::string& stage) {
-  if (stage == "rv") return "pomdp_rl/VelocityStrip";
-  if (stage == "rn") return "pomdp_rl/Noise";
-  if (stage == "flk") return "pomdp_rl/Flicker";
-  if (stage == "rsm") return "pomdp_rl/Dropout";
-  if (stage == "dly") return "pomdp_rl/Delay";
-  if (stage.empty()) return "pomdp_rl/PassThrough";  // mdp
-  throw std::invalid_argument("variant: stage '" + stage + "' has no nodelet");
-}
+// Every stage runs in the one registry-driven nodelet; ~stage says which.
+const char* const kStageNodelet = "pomdp_rl/DegradationStage";
 
 volatile sig_atomic_t stop_signal = 0;
 void on_signal(int signal) { stop_signal = signal; }
@@ -65,9 +58,9 @@ int main(int argc, char** argv) {
                    "           [_manager:=pomdp_rl_manager | _manager:=\"\"] [_input_topic:=sim/observation]\n"
                    "           [_output_topic:=agent/observation] [_spin_us:=100]\n"
                    "           [_message:=observation | _message:=joint_states] [_arrays:=position,velocity,effort]\n"
-                   "Loads one degradation nodelet per stage of the variant, in order (stages: rv, flk[:p=],\n"
-                   "rn[:sigma=], rsm[:p=], dly[:k=]; mdp: a pass-through). An empty manager runs each stage\n"
-                   "as its own process. spin_us: microseconds each stage polls for its next message\n"
+                   "Loads one degradation nodelet (pomdp_rl/DegradationStage) per stage of the variant, in\n"
+                   "order (stages: " << pomdp_rl::core::allowed_stage_names() << "; mdp: a pass-through;\n"
+                   "their parameters: train --describe). An empty manager runs each stage as its own process. spin_us: microseconds each stage polls for its next message\n"
                    "before it sleeps (0: never polls). message:=joint_states: the stages act on\n"
                    "sensor_msgs/JointState, on the listed arrays.\n";
       return 0;
@@ -91,7 +84,6 @@ int main(int argc, char** argv) {
     stages = pomdp_rl::core::parse_variant(variant);
     for (const auto& stage : stages) {
       pomdp_rl::core::make_stage(stage);  // checks each value's range
-      nodelet_type(stage.name);
     }
     if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
     if (message != "observation" && message != "joint_states")
@@ -102,14 +94,14 @@ int main(int argc, char** argv) {
     ROS_ERROR("degradation_chain: %s", e.what());
     return pomdp_rl::ros_graph::kGraphBadInput;
   }
-  if (stages.empty()) stages.push_back(StageSpec{"", {}});  // mdp: pass the observation through
+  if (stages.empty()) stages.push_back(StageSpec{"mdp", {}});  // pass the observation through
 
   // Joint-state stages get a namespace of their own, so that both chains can run beside each other.
   const std::string group = message == "joint_states" ? "joint_state_degradation/" : "degradation/";
   std::vector<pid_t> children;
   for (std::size_t i = 0; i < stages.size(); ++i) {
     const StageSpec& stage = stages[i];
-    const std::string name = group + "stage_" + std::to_string(i) + (stage.name.empty() ? "" : "_" + stage.name);
+    const std::string name = group + "stage_" + std::to_string(i) + (stage.name == "mdp" ? "" : "_" + stage.name);
     const std::string node = nh.resolveName(name);
     ros::NodeHandle params(node);
     params.setParam("seed", seed);
@@ -119,11 +111,13 @@ int main(int argc, char** argv) {
     params.setParam("arrays", arrays);
     params.setParam("input_topic", i == 0 ? input : nh.resolveName(group + "stage_" + std::to_string(i - 1)));
     params.setParam("output_topic", i + 1 == stages.size() ? output : nh.resolveName(group + "stage_" + std::to_string(i)));
-    for (const auto& kv : stage.params) {
-      if (kv.first == "k") params.setParam(kv.first, static_cast<int>(kv.second));
-      else params.setParam(kv.first, kv.second);
-    }
-    const std::string type = nodelet_type(stage.name);
+    params.setParam("stage", stage.name);
+    if (stage.name != "mdp")
+      for (const auto& p : pomdp_rl::core::stage_type(stage.name).parameters) {
+        if (p.integer) params.setParam(p.name, static_cast<int>(stage.params.at(p.name)));
+        else params.setParam(p.name, stage.params.at(p.name));
+      }
+    const std::string type = kStageNodelet;
     if (manager.empty()) {
       const pid_t pid = spawn_bound_to_this_process(
           {"/usr/lib/nodelet/nodelet", "standalone", type, "__name:=" + node.substr(node.rfind('/') + 1),

@@ -1,14 +1,16 @@
-// The degradation nodelets: one per stage of the core's transforms (pomdp_rl/VelocityStrip,
-// Noise, Flicker, Dropout, Delay) and pomdp_rl/PassThrough for the fully observed variant. Each
-// transforms only the observation vector and its layout and passes every other field on.
+// pomdp_rl/DegradationStage: one stage of the core's registry (~stage: rv, flk, rn, ...; mdp for
+// the fully observed variant's pass-through). It transforms only the observation vector and its
+// layout and passes every other field on.
 //
 // Like the in-process chain, a stage keeps one instance per role ("train", "eval"), seeded from
 // the run seed with the stream name "<role>/degrade/<index>/<stage>", and begins an episode at
 // each step-0 observation; so the graph gives the in-process trainer's observations exactly.
 //
-// Parameters (private): seed, index (its place in the chain), input_topic, output_topic, and
-// the stage's own (sigma, p or k). Noise sigma and the probabilities can be changed at run time
-// with dynamic_reconfigure; a change applies from the next message on.
+// Parameters (private): stage, seed, index (its place in the chain), input_topic, output_topic,
+// and the stage's own, as the registry names them (sigma, p, k, ...). The parameters that the
+// registry marks run_time can be changed with dynamic_reconfigure; a change applies from the next
+// message on. The reconfigure server is the registry's: it offers those parameters with the
+// core's ranges, and a value the core refuses is refused, never clamped.
 //
 // With ~message:=joint_states the same stage runs on sensor_msgs/JointState instead (a robot's,
 // Gazebo's or the simulator's /joint_states): the core's JointStateStage maps the ~arrays
@@ -17,7 +19,8 @@
 // their order. There is one role, seeded "train/degrade/<index>/<stage>", whose episode begins at
 // the first message. A message whose arrays disagree with its names, or whose names or present
 // arrays differ from the first message's, is dropped with an error naming it.
-#include <dynamic_reconfigure/server.h>
+#include <dynamic_reconfigure/ConfigDescription.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
@@ -26,9 +29,11 @@
 #include <memory>
 #include <mutex>
 
-#include "pomdp_rl/NoiseConfig.h"
+#include <algorithm>
+#include <functional>
+#include <limits>
+
 #include "pomdp_rl/Observation.h"
-#include "pomdp_rl/ProbabilityConfig.h"
 #include "pomdp_rl/degradation/chain.h"
 #include "pomdp_rl/degradation/joint_states.h"
 #include "pomdp_rl/ros/graph_exit.h"
@@ -38,11 +43,102 @@
 
 namespace pomdp_rl {
 namespace ros_graph {
+namespace {
+
+// dynamic_reconfigure's protocol (the ~set_parameters service and the latched
+// ~parameter_descriptions and ~parameter_updates topics, which dynparam and rqt_reconfigure use)
+// for a stage's run-time parameters, described from the registry rather than from a .cfg file.
+class StageReconfigure {
+ public:
+  // Takes a parameter's name and a requested value; returns the value in force after it.
+  using Apply = std::function<double(const std::string&, double)>;
+
+  StageReconfigure(ros::NodeHandle& pnh, const core::StageType& type, const std::map<std::string, double>& values,
+                   Apply apply)
+      : pnh_(pnh), apply_(std::move(apply)) {
+    dynamic_reconfigure::Group group;
+    group.name = "Default";
+    group.id = group.parent = 0;
+    dynamic_reconfigure::ConfigDescription description;
+    for (const auto& p : type.parameters) {
+      if (!p.run_time) continue;
+      parameters_.push_back(p);
+      values_[p.name] = values.at(p.name);
+      dynamic_reconfigure::ParamDescription d;
+      d.name = p.name;
+      d.type = p.integer ? "int" : "double";
+      d.description = p.description;
+      group.parameters.push_back(d);
+      add(description.min, p, p.min);
+      add(description.max, p, p.max);
+      add(description.dflt, p, p.default_value);
+    }
+    if (parameters_.empty()) return;
+    description.groups.push_back(group);
+    description.dflt.groups.push_back(group_state());
+    descriptions_ = pnh_.advertise<dynamic_reconfigure::ConfigDescription>("parameter_descriptions", 1, true);
+    updates_ = pnh_.advertise<dynamic_reconfigure::Config>("parameter_updates", 1, true);
+    descriptions_.publish(description);
+    updates_.publish(config());
+    service_ = pnh_.advertiseService("set_parameters", &StageReconfigure::on_set, this);
+  }
+
+ private:
+  static void add(dynamic_reconfigure::Config& config, const core::StageParameter& p, double value) {
+    if (p.integer) {
+      dynamic_reconfigure::IntParameter i;
+      i.name = p.name;
+      const double bound = std::numeric_limits<int>::max();
+      i.value = static_cast<int>(std::max(-bound, std::min(bound, value)));  // an infinite end as INT_MAX
+      config.ints.push_back(i);
+    } else {
+      dynamic_reconfigure::DoubleParameter d;
+      d.name = p.name;
+      d.value = value;
+      config.doubles.push_back(d);
+    }
+  }
+  static dynamic_reconfigure::GroupState group_state() {
+    dynamic_reconfigure::GroupState state;
+    state.name = "Default";
+    state.state = true;
+    state.id = state.parent = 0;
+    return state;
+  }
+  dynamic_reconfigure::Config config() const {
+    dynamic_reconfigure::Config c;
+    for (const auto& p : parameters_) add(c, p, values_.at(p.name));
+    c.groups.push_back(group_state());
+    return c;
+  }
+  bool on_set(dynamic_reconfigure::Reconfigure::Request& request, dynamic_reconfigure::Reconfigure::Response& response) {
+    std::map<std::string, double> asked;
+    for (const auto& d : request.config.doubles) asked[d.name] = d.value;
+    for (const auto& i : request.config.ints) asked[i.name] = i.value;
+    for (const auto& p : parameters_) {
+      const auto found = asked.find(p.name);
+      if (found == asked.end() || found->second == values_[p.name]) continue;
+      values_[p.name] = apply_(p.name, found->second);
+      if (p.integer) pnh_.setParam(p.name, static_cast<int>(values_[p.name]));
+      else pnh_.setParam(p.name, values_[p.name]);
+    }
+    response.config = config();
+    updates_.publish(response.config);
+    return true;
+  }
+
+  ros::NodeHandle pnh_;
+  Apply apply_;
+  std::vector<core::StageParameter> parameters_;  // the run-time ones
+  std::map<std::string, double> values_;
+  ros::Publisher descriptions_, updates_;
+  ros::ServiceServer service_;
+};
+
+}  // namespace
 
 class DegradationNodelet : public nodelet::Nodelet {
  public:
-  // `stage` is the core's stage name ("rv", "rn", ...), empty for the pass-through.
-  explicit DegradationNodelet(const std::string& stage) : stage_name_(stage) {}
   ~DegradationNodelet() override { inbox_.stop(); }
 
  private:
@@ -50,6 +146,7 @@ class DegradationNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     int seed = 0, index = 0, spin_us = 0;
     std::string input, output;
+    pnh.param<std::string>("stage", stage_name_, "");
     pnh.param("seed", seed, 0);
     pnh.param("index", index, 0);
     pnh.param("spin_us", spin_us, kDefaultSpinMicroseconds);
@@ -66,15 +163,21 @@ class DegradationNodelet : public nodelet::Nodelet {
       if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
       if (index < 0) throw std::invalid_argument("index: " + std::to_string(index) + "; allowed: an integer >= 0");
       if (spin_us < 0) throw std::invalid_argument("spin_us: " + std::to_string(spin_us) + "; allowed: an integer >= 0");
-      if (!stage_name_.empty()) {
+      if (stage_name_.empty())
+        throw std::invalid_argument("stage: required (allowed: " + core::allowed_stage_names() + ")");
+      if (stage_name_ == "mdp") {
+        stage_name_.clear();  // the pass-through
+      } else {
         spec_.name = stage_name_;
-        for (const auto& parameter : core::stage_parameters().at(stage_name_)) {
-          double value = parameter.second;
-          pnh.param(parameter.first, value, value);
-          spec_.params[parameter.first] = value;
-          pnh.setParam(parameter.first, value);  // the reconfigure server starts from it, not its own default
+        const auto& types = core::stage_types();
+        if (std::none_of(types.begin(), types.end(), [&](const core::StageType& t) { return t.name == stage_name_; }))
+          throw std::invalid_argument("stage: unknown stage '" + stage_name_ + "' (allowed: " +
+                                      core::allowed_stage_names() + ")");
+        for (const auto& parameter : core::stage_type(stage_name_).parameters) {
+          double value = parameter.default_value;
+          if (pnh.getParam(parameter.name, value)) spec_.params[parameter.name] = value;
         }
-        core::make_stage(spec_);  // checks the values (p in [0, 1], sigma >= 0, ...), naming the field
+        spec_ = core::check_stage_spec(spec_);  // checks the values (p in [0, 1], sigma >= 0, ...), naming the field
       }
     } catch (const std::exception& e) {
       NODELET_ERROR("%s: %s", getName().c_str(), e.what());
@@ -104,12 +207,14 @@ class DegradationNodelet : public nodelet::Nodelet {
       output_pub_ = publisher;
       connect_timer_.stop();
     });
-    if (stage_name_ == "rn") {
-      noise_server_ = std::make_unique<dynamic_reconfigure::Server<NoiseConfig>>(reconfigure_mutex_, pnh);
-      noise_server_->setCallback([this](NoiseConfig& c, uint32_t) { c.sigma = set_parameter("sigma", c.sigma); });
-    } else if (stage_name_ == "flk" || stage_name_ == "rsm") {
-      probability_server_ = std::make_unique<dynamic_reconfigure::Server<ProbabilityConfig>>(reconfigure_mutex_, pnh);
-      probability_server_->setCallback([this](ProbabilityConfig& c, uint32_t) { c.p = set_parameter("p", c.p); });
+    if (!stage_name_.empty()) {
+      for (const auto& p : core::stage_type(stage_name_).parameters) {  // what runs, defaults included
+        if (p.integer) pnh.setParam(p.name, static_cast<int>(spec_.params.at(p.name)));
+        else pnh.setParam(p.name, spec_.params.at(p.name));
+      }
+      reconfigure_ = std::make_unique<StageReconfigure>(
+          pnh, core::stage_type(stage_name_), spec_.params,
+          [this](const std::string& name, double value) { return set_parameter(name, value); });
     }
     NODELET_INFO("%s: stage %d %s on %s, %s -> %s", getName().c_str(), index_,
                  stage_name_.empty() ? "pass-through" : core::make_stage(spec_)->spec().c_str(),
@@ -125,7 +230,7 @@ class DegradationNodelet : public nodelet::Nodelet {
     core::StageSpec candidate = spec_;
     candidate.params[name] = value;
     try {
-      core::make_stage(candidate);
+      candidate = core::check_stage_spec(candidate);
     } catch (const std::invalid_argument& e) {
       const double kept = spec_.params.at(name);
       NODELET_ERROR("%s: refused %s = %g (%s); it stays %g", getName().c_str(), name.c_str(), value, e.what(), kept);
@@ -136,11 +241,7 @@ class DegradationNodelet : public nodelet::Nodelet {
     for (auto& role : roles_)
       if (role.stage) stages.push_back(role.stage.get());
     if (joint_stage_) stages.push_back(&joint_stage_->stage());
-    for (core::DegradationStage* stage : stages) {
-      if (auto* noise = dynamic_cast<core::GaussianNoise*>(stage)) noise->set_sigma(value);
-      if (auto* flicker = dynamic_cast<core::Flicker*>(stage)) flicker->set_p(value);
-      if (auto* missing = dynamic_cast<core::SensorMissing*>(stage)) missing->set_p(value);
-    }
+    for (core::DegradationStage* stage : stages) stage->set_parameter(name, value);
     return value;
   }
 
@@ -253,9 +354,7 @@ class DegradationNodelet : public nodelet::Nodelet {
   int index_ = 0;
   Role roles_[2];  // [0] train, [1] eval
   std::mutex mutex_;
-  boost::recursive_mutex reconfigure_mutex_;
-  std::unique_ptr<dynamic_reconfigure::Server<NoiseConfig>> noise_server_;
-  std::unique_ptr<dynamic_reconfigure::Server<ProbabilityConfig>> probability_server_;
+  std::unique_ptr<StageReconfigure> reconfigure_;
   ros::Publisher output_pub_;
   ServedQueue inbox_;  // before the subscription on it, which must go first
   std::unique_ptr<SinglePublisher> input_publisher_;  // used by the inbox's thread only
@@ -263,37 +362,7 @@ class DegradationNodelet : public nodelet::Nodelet {
   ros::WallTimer connect_timer_;
 };
 
-class PassThroughNodelet : public DegradationNodelet {
- public:
-  PassThroughNodelet() : DegradationNodelet("") {}
-};
-class VelocityStripNodelet : public DegradationNodelet {
- public:
-  VelocityStripNodelet() : DegradationNodelet("rv") {}
-};
-class NoiseNodelet : public DegradationNodelet {
- public:
-  NoiseNodelet() : DegradationNodelet("rn") {}
-};
-class FlickerNodelet : public DegradationNodelet {
- public:
-  FlickerNodelet() : DegradationNodelet("flk") {}
-};
-class DropoutNodelet : public DegradationNodelet {
- public:
-  DropoutNodelet() : DegradationNodelet("rsm") {}
-};
-class DelayNodelet : public DegradationNodelet {
- public:
-  DelayNodelet() : DegradationNodelet("dly") {}
-};
-
 }  // namespace ros_graph
 }  // namespace pomdp_rl
 
-PLUGINLIB_EXPORT_CLASS(pomdp_rl::ros_graph::PassThroughNodelet, nodelet::Nodelet)
-PLUGINLIB_EXPORT_CLASS(pomdp_rl::ros_graph::VelocityStripNodelet, nodelet::Nodelet)
-PLUGINLIB_EXPORT_CLASS(pomdp_rl::ros_graph::NoiseNodelet, nodelet::Nodelet)
-PLUGINLIB_EXPORT_CLASS(pomdp_rl::ros_graph::FlickerNodelet, nodelet::Nodelet)
-PLUGINLIB_EXPORT_CLASS(pomdp_rl::ros_graph::DropoutNodelet, nodelet::Nodelet)
-PLUGINLIB_EXPORT_CLASS(pomdp_rl::ros_graph::DelayNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(pomdp_rl::ros_graph::DegradationNodelet, nodelet::Nodelet)

@@ -10,18 +10,40 @@ namespace pomdp_rl {
 namespace core {
 namespace {
 
-std::string allowed_names() {
-  std::string text;
-  for (const auto& name : task_names()) text += (text.empty() ? "" : ", ") + name;
-  return text;
+template <typename T>
+std::function<std::unique_ptr<MujocoTask>(const std::string&)> factory() {
+  return [](const std::string& model_path) { return std::make_unique<T>(model_path); };
 }
 
 }  // namespace
 
+const std::vector<TaskType>& task_types() {
+  static const std::vector<TaskType> registry = {
+      {"ant", "Ant-v4 without contact forces: a quadruped with a floating torso", factory<AntTask>()},
+      {"half_cheetah", "HalfCheetah-v4: a planar runner that never falls", factory<HalfCheetahTask>()},
+      {"hopper", "Hopper-v4: a planar one-legged hopper", factory<HopperTask>()},
+      {"walker2d", "Walker2d-v4: a planar biped", factory<Walker2dTask>()},
+      {"inverted_pendulum", "InvertedPendulum-v4: a cart-pole (a smoke task, not in the paper)",
+       factory<InvertedPendulumTask>()},
+  };
+  return registry;
+}
+
 const std::vector<std::string>& task_names() {
-  static const std::vector<std::string> names = {"ant", "half_cheetah", "hopper", "walker2d",
-                                                 "inverted_pendulum"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> list;
+    for (const auto& type : task_types()) list.push_back(type.name);
+    return list;
+  }();
   return names;
+}
+
+const TaskType& task_type(const std::string& name) {
+  for (const auto& type : task_types())
+    if (type.name == name) return type;
+  std::string allowed;
+  for (const auto& n : task_names()) allowed += (allowed.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("task: unknown task '" + name + "' (allowed: " + allowed + ")");
 }
 
 std::string default_model_path(const std::string& task_name) {
@@ -29,15 +51,8 @@ std::string default_model_path(const std::string& task_name) {
 }
 
 std::unique_ptr<MujocoTask> make_task(const TaskConfig& config) {
-  const std::string path =
-      config.model_path.empty() ? default_model_path(config.name) : config.model_path;
-  if (config.name == "ant") return std::make_unique<AntTask>(path);
-  if (config.name == "half_cheetah") return std::make_unique<HalfCheetahTask>(path);
-  if (config.name == "hopper") return std::make_unique<HopperTask>(path);
-  if (config.name == "walker2d") return std::make_unique<Walker2dTask>(path);
-  if (config.name == "inverted_pendulum") return std::make_unique<InvertedPendulumTask>(path);
-  throw std::invalid_argument("task: unknown task '" + config.name +
-                              "' (allowed: " + allowed_names() + ")");
+  const TaskType& type = task_type(config.name);
+  return type.make(config.model_path.empty() ? default_model_path(config.name) : config.model_path);
 }
 
 }  // namespace core

@@ -19,7 +19,7 @@ namespace core = pomdp_rl::core;
 int main(int argc, char** argv) {
   std::string folder, out;
   CLI::App app{"Writes the deterministic actor of a trained run's last checkpoint to a policy file for\n"
-               "deployment without libtorch (the Policy nodelet): td3, mtd3, sac, msac, ppo, ppo_nstep."};
+               "deployment without libtorch (the Policy nodelet): " + core::exportable_algorithms() + "."};
   app.add_option("folder", folder, "Results folder of a train run (config.yaml and checkpoint/)")->required();
   app.add_option("--out", out, "The policy file to write (default: FOLDER/policy.bin)");
   if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;

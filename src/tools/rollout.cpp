@@ -2,7 +2,7 @@
 // zero policy, and prints returns, lengths and steps per second.
 //
 //   rosrun pomdp_rl rollout --task hopper --variant rn --episodes 10 --seed 0
-//   rosrun pomdp_rl rollout --task hopper --variant all   # compare every paper variant
+//   rosrun pomdp_rl rollout --task hopper --variant all   # compare mdp and every stage at its defaults
 //
 // Exit codes: 0 success, 2 bad input (named in the message), 1 any other failure.
 #include <CLI/CLI.hpp>
@@ -18,6 +18,7 @@
 
 #include "command_line.h"
 #include "pomdp_rl/core/environment.h"
+#include "pomdp_rl/degradation/stages.h"
 
 namespace core = pomdp_rl::core;
 
@@ -139,7 +140,7 @@ int main(int argc, char** argv) {
   app.add_option("--variant", options.variant,
                  "Partial-observability variant: mdp, rv, flk[:p=0.2], rn[:sigma=0.1], "
                  "rsm[:p=0.1], dly[:k=1], stages joined by '+' (e.g. rv+flk:p=0.2), a YAML "
-                 "file, or 'all' to compare mdp, rv, flk, rn, rsm and dly side by side")
+                 "file, or 'all' to compare mdp and every registered stage side by side")
       ->capture_default_str();
   app.add_option("--episodes", options.episodes, "Number of episodes")
       ->check(pomdp_rl::tools::at_least(1))
@@ -174,7 +175,9 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(options.seed));
     std::printf("%-14s %7s %12s %14s %12s %10s %10s\n", "variant", "obs dim", "zeroed (%)",
                 "RMS vs truth", "mean return", "length", "steps/s");
-    for (const char* variant : {"mdp", "rv", "flk", "rn", "rsm", "dly"}) {
+    std::vector<std::string> variants = {"mdp"};
+    for (const auto& type : core::stage_types()) variants.push_back(type.name);
+    for (const std::string& variant : variants) {
       const Summary s = run(options, variant);
       std::printf("%-14s %7zu %12.2f %14.4f %12.3f %10.1f %10.0f\n", s.variant.c_str(),
                   s.observation_size, 100.0 * s.zero_fraction, s.rms_error, s.mean_return,

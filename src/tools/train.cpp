@@ -4,6 +4,7 @@
 //       --out runs/hopper_rn_mtd3_5_s0
 //   rosrun pomdp_rl train --config config/train/inverted_pendulum_td3.yaml --out runs/ip
 //   rosrun pomdp_rl train --out runs/hopper_rn_mtd3_5_s0 --resume   # after a kill
+//   rosrun pomdp_rl train --describe   # the tasks, stages, algorithms and options, as JSON
 //
 // SIGTERM, SIGUSR1 (what Slurm sends before a time limit or a preemption) and SIGINT stop the
 // run at the next step boundary with a checkpoint; --resume continues it exactly.
@@ -18,6 +19,9 @@
 #include <iostream>
 
 #include "command_line.h"
+#include "pomdp_rl/degradation/stages.h"
+#include "pomdp_rl/tasks/tasks.h"
+#include "pomdp_rl/training/describe.h"
 #include "pomdp_rl/training/train_config.h"
 #include "pomdp_rl/training/trainer.h"
 
@@ -30,6 +34,18 @@ volatile std::sig_atomic_t stop_requested = 0;
 
 void request_stop(int) { stop_requested = 1; }
 
+std::string join(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
+  return text;
+}
+
+std::vector<std::string> algorithm_names() {
+  std::vector<std::string> names;
+  for (const auto& type : core::algorithm_types()) names.push_back(type.name);
+  return names;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -38,7 +54,7 @@ int main(int argc, char** argv) {
   int n = 0;
   long steps = 0;
   std::uint64_t seed = 0;
-  bool resume = false, quiet = false;
+  bool resume = false, quiet = false, describe = false;
   long checkpoint_every = 0;
   CLI::App app{"Trains PPO, TD3, SAC, their multi-step forms or LSTM-TD3 on a task seen through a\n"
                "partial-observability variant, with the paper's protocol (defaults: "
@@ -46,14 +62,16 @@ int main(int argc, char** argv) {
                "SIGTERM, SIGUSR1 or SIGINT: checkpoint at the next step and exit 75 (--resume continues).\n"
                "Exit codes: 0 done, 2 bad input, 3 non-finite loss, 75 stopped by a signal, 1 other failure."};
   app.add_option("--config", config_file, "YAML file of options (option: value); flags below override it");
-  app.add_option("--out", out, "Results folder (required)")->required();
-  app.add_option("--task", task, "Task: ant, half_cheetah, hopper, walker2d, inverted_pendulum");
-  app.add_option("--variant", variant, "Partial-observability variant, e.g. mdp, rv, flk, rn, rsm, rv+flk:p=0.2");
-  app.add_option("--algo", algo, "Algorithm: ppo, ppo_nstep, td3, mtd3, sac, msac, lstm_td3");
+  app.add_option("--out", out, "Results folder (required, but with --describe)");
+  app.add_option("--task", task, "Task: " + join(core::task_names()));
+  app.add_option("--variant", variant,
+                 "Partial-observability variant: mdp, or stages joined by '+' (" + core::allowed_stage_names() +
+                     "), e.g. rv+flk:p=0.2");
+  app.add_option("--algo", algo, "Algorithm: " + join(algorithm_names()));
   app.add_option("--n", n, "n of the n-step targets (mtd3, msac default 5) or of PPO(R(n), R(n))");
   app.add_option("--steps", steps, "Environment steps of training")->check(pomdp_rl::tools::at_least(1));
   app.add_option("--seed", seed, "Run seed; every random stream derives from it")->check(pomdp_rl::tools::seed_value());
-  app.add_option("--reward", reward, "Learning reward: original, avg:N, sum:N");
+  app.add_option("--reward", reward, "Learning reward: " + join(core::reward_forms()));
   app.add_option("--set", sets, "Any other option as name=value, e.g. --set act_noise=0.01 (repeatable)");
   app.add_flag("--resume", resume, "Continue the run in --out from its last checkpoint");
   app.add_option("--checkpoint-every", checkpoint_every,
@@ -61,10 +79,21 @@ int main(int argc, char** argv) {
                  "results are the same, a kill recomputes more")
       ->check(pomdp_rl::tools::at_least(0));
   app.add_flag("--quiet", quiet, "No progress lines");
+  app.add_flag("--describe", describe,
+               "Print the registries (tasks, stages, algorithms) and every option with its type, the algorithms it "
+               "applies to and their defaults, as JSON, and exit");
   if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;
 
   core::configure_training_process();  // one thread per training process; run processes in parallel
   return pomdp_rl::tools::run_tool([&] {
+    if (describe) {
+      std::vector<std::string> flags;  // the options with a flag of their own; every other goes by --set
+      for (const auto& o : core::option_infos())
+        if (app.get_option_no_throw("--" + o.name)) flags.push_back(o.name);
+      core::write_description(std::cout, flags);
+      return 0;
+    }
+    if (out.empty()) throw std::invalid_argument("--out: required (the results folder)");
     YAML::Node settings(YAML::NodeType::Map);
     if (resume && config_file.empty() && std::filesystem::exists(out + "/config.yaml")) {
       settings = core::read_run_settings(out);

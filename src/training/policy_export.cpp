@@ -37,7 +37,19 @@ void add_mlp(PolicyFile& p, const torch::nn::Module& module, const std::string& 
     p.layers.push_back(linear_layer(module, prefix + "linear" + std::to_string(i), i + 1 < count ? hidden : last));
 }
 
+// The families whose deterministic actor is a plain network of the observation.
+bool exportable_family(const std::string& family) {
+  return family == "td3" || family == "sac" || family == "ppo" || family == "ppo_nstep";
+}
+
 }  // namespace
+
+std::string exportable_algorithms() {
+  std::string names;
+  for (const auto& type : algorithm_types())
+    if (exportable_family(type.family)) names += (names.empty() ? "" : ", ") + type.name;
+  return names;
+}
 
 PolicyFile export_policy(const std::string& run_folder) {
   const TrainConfig config = make_train_config(read_run_settings(run_folder));
@@ -59,27 +71,28 @@ PolicyFile export_policy(const std::string& run_folder) {
   p.action_high = shape.action_high;
   // The checkpoint's modules are loaded into networks built as the agents build them, so a
   // checkpoint of other sizes fails by name in load_module.
-  if (config.algo == "td3" || config.algo == "mtd3") {
+  const std::string& family = algorithm_type(config.algo).family;
+  if (!exportable_family(family)) {
+    throw std::invalid_argument(run_folder + ": algorithm " + config.algo +
+                                " cannot be exported (its actor reads the episode's history); allowed: " +
+                                exportable_algorithms());
+  } else if (family == "td3") {
     MlpActor actor(shape.obs_dim, shape.act_dim, config.td3.loop.hidden, scale);
     load_module(actor, checkpoint + "/actor.pt");
     add_mlp(p, actor, "actor.net.", config.td3.loop.hidden.size() + 1, LayerActivation::kRelu, LayerActivation::kNone);
     p.output = PolicyOutput::kTanh;
-  } else if (config.algo == "sac" || config.algo == "msac") {
+  } else if (family == "sac") {
     SquashedGaussianActor actor(shape.obs_dim, shape.act_dim, config.sac.loop.hidden, scale);
     load_module(*actor, checkpoint + "/actor.pt");
     // The trunk's layers all end in ReLU (its last one too); the mean head is linear.
     add_mlp(p, *actor, "trunk.", config.sac.loop.hidden.size(), LayerActivation::kRelu, LayerActivation::kRelu);
     p.layers.push_back(linear_layer(*actor, "mean", LayerActivation::kNone));
     p.output = PolicyOutput::kTanh;
-  } else if (config.algo == "ppo" || config.algo == "ppo_nstep") {
+  } else if (family == "ppo" || family == "ppo_nstep") {
     Mlp mean(shape.obs_dim, config.ppo.hidden, shape.act_dim, Activation::kTanh);
     load_module(*mean, checkpoint + "/pi_mean.pt");
     add_mlp(p, *mean, "", config.ppo.hidden.size() + 1, LayerActivation::kTanh, LayerActivation::kNone);
     p.output = config.ppo.pi_output == "tanh" ? PolicyOutput::kTanh : PolicyOutput::kLinear;
-  } else {
-    throw std::invalid_argument(run_folder + ": algorithm " + config.algo +
-                                " cannot be exported (its actor reads the episode's history); allowed: td3, mtd3, "
-                                "sac, msac, ppo, ppo_nstep");
   }
   return p;
 }

@@ -17,19 +17,28 @@ namespace pomdp_rl {
 namespace core {
 namespace {
 
-const std::set<std::string> kAll = {"ppo", "ppo_nstep", "td3", "mtd3", "sac", "msac", "lstm_td3"};
-const std::set<std::string> kOffPolicy = {"td3", "mtd3", "sac", "msac", "lstm_td3"};
-const std::set<std::string> kTd3 = {"td3", "mtd3", "lstm_td3"};
-const std::set<std::string> kSac = {"sac", "msac"};
-const std::set<std::string> kPpo = {"ppo", "ppo_nstep"};
+OffPolicyConfig* td3_loop(TrainConfig& c) { return &c.td3.loop; }
+OffPolicyConfig* sac_loop(TrainConfig& c) { return &c.sac.loop; }
 
-// The off-policy loop settings of the config's algorithm.
-OffPolicyConfig& loop_of(TrainConfig& c) { return kSac.count(c.algo) ? c.sac.loop : c.td3.loop; }
-const OffPolicyConfig& loop_of(const TrainConfig& c) { return kSac.count(c.algo) ? c.sac.loop : c.td3.loop; }
+// The off-policy loop settings of the config's algorithm (an option of the "off_policy" group
+// applies only to algorithms that have one).
+OffPolicyConfig& loop_of(TrainConfig& c) {
+  const auto loop = algorithm_type(c.algo).loop;
+  if (!loop) throw std::logic_error("algo: '" + c.algo + "' has no off-policy loop");
+  return *loop(c);
+}
+const OffPolicyConfig& loop_of(const TrainConfig& c) { return loop_of(const_cast<TrainConfig&>(c)); }
+
+bool in_group(const std::string& algo, const std::string& group) {
+  const auto& groups = algorithm_type(algo).option_groups;
+  return std::find(groups.begin(), groups.end(), group) != groups.end();
+}
 
 struct Option {
   std::string name;
-  std::set<std::string> algos;
+  std::string group;  // it applies to the algorithms with this option group
+  std::string type;
+  std::string description;
   std::function<void(TrainConfig&, const YAML::Node&)> set;
   std::function<YAML::Node(const TrainConfig&)> get;
 };
@@ -43,66 +52,87 @@ T as(const YAML::Node& node, const std::string& name) {
   }
 }
 
+template <typename T>
+std::string type_name() {
+  if constexpr (std::is_same_v<T, std::string>) return "string";
+  else if constexpr (std::is_same_v<T, bool>) return "boolean";
+  else if constexpr (std::is_integral_v<T>) return "integer";
+  else if constexpr (std::is_floating_point_v<T>) return "real";
+  else return "integer list";
+}
+
 // An option stored in one field; `field` maps the config to it.
 template <typename T>
-Option option(const std::string& name, std::set<std::string> algos, std::function<T&(TrainConfig&)> field) {
-  return {name, std::move(algos),
+Option option(const std::string& name, const std::string& group, const std::string& description,
+              std::function<T&(TrainConfig&)> field) {
+  return {name, group, type_name<T>(), description,
           [=](TrainConfig& c, const YAML::Node& n) { field(c) = as<T>(n, name); },
           [=](const TrainConfig& c) { return YAML::Node(field(const_cast<TrainConfig&>(c))); }};
 }
 
+#define FIELD(type, expression) [](TrainConfig & c) -> type& { return expression; }
+
+// Every option, in config.yaml's order. Groups: run (every algorithm), off_policy, mlp (the
+// off-policy networks' hidden layers), td3, lstm, sac, ppo, gae, nstep_returns.
 const std::vector<Option>& options() {
   static const std::vector<Option> table = {
-      option<std::string>("task", kAll, [](TrainConfig& c) -> std::string& { return c.task; }),
-      option<std::string>("model_path", kAll, [](TrainConfig& c) -> std::string& { return c.model_path; }),
-      option<std::string>("variant", kAll, [](TrainConfig& c) -> std::string& { return c.variant; }),
-      option<std::string>("reward", kAll, [](TrainConfig& c) -> std::string& { return c.reward; }),
-      option<std::string>("algo", kAll, [](TrainConfig& c) -> std::string& { return c.algo; }),
-      option<std::uint64_t>("seed", kAll, [](TrainConfig& c) -> std::uint64_t& { return c.seed; }),
-      option<long>("steps", kAll, [](TrainConfig& c) -> long& { return c.steps; }),
-      option<long>("eval_every", kAll, [](TrainConfig& c) -> long& { return c.eval_every; }),
-      option<int>("eval_episodes", kAll, [](TrainConfig& c) -> int& { return c.eval_episodes; }),
-      // the off-policy loop
-      option<long>("start_steps", kOffPolicy, [](TrainConfig& c) -> long& { return loop_of(c).start_steps; }),
-      option<long>("update_after", kOffPolicy, [](TrainConfig& c) -> long& { return loop_of(c).update_after; }),
-      option<int>("update_every", kOffPolicy, [](TrainConfig& c) -> int& { return loop_of(c).update_every; }),
-      option<int>("batch_size", kOffPolicy, [](TrainConfig& c) -> int& { return loop_of(c).batch_size; }),
-      option<std::size_t>("replay_size", kOffPolicy, [](TrainConfig& c) -> std::size_t& { return loop_of(c).replay_size; }),
-      option<double>("gamma", kOffPolicy, [](TrainConfig& c) -> double& { return loop_of(c).gamma; }),
-      option<double>("polyak", kOffPolicy, [](TrainConfig& c) -> double& { return loop_of(c).polyak; }),
-      option<int>("n", kOffPolicy, [](TrainConfig& c) -> int& { return loop_of(c).n; }),
-      option<std::vector<int>>("hidden", {"td3", "mtd3", "sac", "msac"},
-                               [](TrainConfig& c) -> std::vector<int>& { return loop_of(c).hidden; }),
-      // TD3 and LSTM-TD3
-      option<double>("pi_lr", kTd3, [](TrainConfig& c) -> double& { return c.td3.pi_lr; }),
-      option<double>("q_lr", kTd3, [](TrainConfig& c) -> double& { return c.td3.q_lr; }),
-      option<double>("act_noise", kTd3, [](TrainConfig& c) -> double& { return c.td3.act_noise; }),
-      option<double>("target_noise", kTd3, [](TrainConfig& c) -> double& { return c.td3.target_noise; }),
-      option<double>("noise_clip", kTd3, [](TrainConfig& c) -> double& { return c.td3.noise_clip; }),
-      option<int>("policy_delay", kTd3, [](TrainConfig& c) -> int& { return c.td3.policy_delay; }),
-      option<int>("history", {"lstm_td3"}, [](TrainConfig& c) -> int& { return c.td3.history; }),
-      option<int>("width", {"lstm_td3"}, [](TrainConfig& c) -> int& { return c.td3.width; }),
-      // SAC
-      option<double>("lr", kSac, [](TrainConfig& c) -> double& { return c.sac.lr; }),
-      option<double>("alpha", kSac, [](TrainConfig& c) -> double& { return c.sac.alpha; }),
-      option<bool>("automatic_alpha", kSac, [](TrainConfig& c) -> bool& { return c.sac.automatic_alpha; }),
-      // PPO
-      option<int>("steps_per_epoch", kPpo, [](TrainConfig& c) -> int& { return c.ppo.steps_per_epoch; }),
-      option<int>("pi_iters", kPpo, [](TrainConfig& c) -> int& { return c.ppo.pi_iters; }),
-      option<int>("vf_iters", kPpo, [](TrainConfig& c) -> int& { return c.ppo.vf_iters; }),
-      option<double>("target_kl", kPpo, [](TrainConfig& c) -> double& { return c.ppo.target_kl; }),
-      option<double>("pi_lr", kPpo, [](TrainConfig& c) -> double& { return c.ppo.pi_lr; }),
-      option<double>("vf_lr", kPpo, [](TrainConfig& c) -> double& { return c.ppo.vf_lr; }),
-      option<double>("clip", kPpo, [](TrainConfig& c) -> double& { return c.ppo.clip; }),
-      option<double>("gamma", kPpo, [](TrainConfig& c) -> double& { return c.ppo.gamma; }),
-      option<double>("lam", {"ppo"}, [](TrainConfig& c) -> double& { return c.ppo.lam; }),
-      option<double>("log_std_init", kPpo, [](TrainConfig& c) -> double& { return c.ppo.log_std_init; }),
-      option<std::vector<int>>("hidden", kPpo, [](TrainConfig& c) -> std::vector<int>& { return c.ppo.hidden; }),
-      option<int>("n", {"ppo_nstep"}, [](TrainConfig& c) -> int& { return c.ppo.n; }),
-      option<std::string>("pi_output", kPpo, [](TrainConfig& c) -> std::string& { return c.ppo.pi_output; }),
+      option<std::string>("task", "run", "the task (see tasks)", FIELD(std::string, c.task)),
+      option<std::string>("model_path", "run", "an MJCF file of the same robot; empty: the package's model",
+                          FIELD(std::string, c.model_path)),
+      option<std::string>("variant", "run", "the partial-observability variant: mdp or stages joined by '+' (see stages)",
+                          FIELD(std::string, c.variant)),
+      option<std::string>("reward", "run", "the learning reward (see reward_forms); evaluation uses the original",
+                          FIELD(std::string, c.reward)),
+      option<std::string>("algo", "run", "the algorithm (see algorithms)", FIELD(std::string, c.algo)),
+      option<std::uint64_t>("seed", "run", "the run seed; every random stream derives from it", FIELD(std::uint64_t, c.seed)),
+      option<long>("steps", "run", "environment steps of training", FIELD(long, c.steps)),
+      option<long>("eval_every", "run", "evaluate (and checkpoint) every this many steps", FIELD(long, c.eval_every)),
+      option<int>("eval_episodes", "run", "deterministic episodes per evaluation", FIELD(int, c.eval_episodes)),
+      option<long>("start_steps", "off_policy", "uniformly random actions for the first this many steps",
+                   FIELD(long, loop_of(c).start_steps)),
+      option<long>("update_after", "off_policy", "no updates before this many steps", FIELD(long, loop_of(c).update_after)),
+      option<int>("update_every", "off_policy", "every this many steps, as many gradient steps",
+                  FIELD(int, loop_of(c).update_every)),
+      option<int>("batch_size", "off_policy", "transitions per gradient step", FIELD(int, loop_of(c).batch_size)),
+      option<std::size_t>("replay_size", "off_policy", "transitions the replay holds", FIELD(std::size_t, loop_of(c).replay_size)),
+      option<double>("gamma", "off_policy", "discount", FIELD(double, loop_of(c).gamma)),
+      option<double>("polyak", "off_policy", "target <- polyak target + (1 - polyak) online", FIELD(double, loop_of(c).polyak)),
+      option<int>("n", "off_policy", "steps of the n-step target (MTD3(n), MSAC(n) when > 1)", FIELD(int, loop_of(c).n)),
+      option<std::vector<int>>("hidden", "mlp", "hidden layer sizes of the actor and critics",
+                               FIELD(std::vector<int>, loop_of(c).hidden)),
+      option<double>("pi_lr", "td3", "actor learning rate", FIELD(double, c.td3.pi_lr)),
+      option<double>("q_lr", "td3", "critic learning rate", FIELD(double, c.td3.q_lr)),
+      option<double>("act_noise", "td3", "std of the exploration noise on actions", FIELD(double, c.td3.act_noise)),
+      option<double>("target_noise", "td3", "std of the target policy smoothing noise", FIELD(double, c.td3.target_noise)),
+      option<double>("noise_clip", "td3", "bound of the target policy smoothing noise", FIELD(double, c.td3.noise_clip)),
+      option<int>("policy_delay", "td3", "critic updates per actor update", FIELD(int, c.td3.policy_delay)),
+      option<int>("history", "lstm", "previous (observation, action) pairs the networks read", FIELD(int, c.td3.history)),
+      option<int>("width", "lstm", "units of every layer of the memory, current and combined branches",
+                  FIELD(int, c.td3.width)),
+      option<double>("lr", "sac", "learning rate of the actor and critics", FIELD(double, c.sac.lr)),
+      option<double>("alpha", "sac", "entropy coefficient (its start with automatic_alpha)", FIELD(double, c.sac.alpha)),
+      option<bool>("automatic_alpha", "sac", "tune alpha towards entropy -act_dim", FIELD(bool, c.sac.automatic_alpha)),
+      option<int>("steps_per_epoch", "ppo", "environment steps per policy update", FIELD(int, c.ppo.steps_per_epoch)),
+      option<int>("pi_iters", "ppo", "policy gradient steps per epoch (stopped early at 1.5 target_kl)",
+                  FIELD(int, c.ppo.pi_iters)),
+      option<int>("vf_iters", "ppo", "value gradient steps per epoch", FIELD(int, c.ppo.vf_iters)),
+      option<double>("target_kl", "ppo", "KL divergence that stops the policy iterations at 1.5 x", FIELD(double, c.ppo.target_kl)),
+      option<double>("pi_lr", "ppo", "policy learning rate", FIELD(double, c.ppo.pi_lr)),
+      option<double>("vf_lr", "ppo", "value learning rate", FIELD(double, c.ppo.vf_lr)),
+      option<double>("clip", "ppo", "clip ratio epsilon", FIELD(double, c.ppo.clip)),
+      option<double>("gamma", "ppo", "discount", FIELD(double, c.ppo.gamma)),
+      option<double>("lam", "gae", "lambda of GAE(lambda)", FIELD(double, c.ppo.lam)),
+      option<double>("log_std_init", "ppo", "initial log std of the Gaussian policy", FIELD(double, c.ppo.log_std_init)),
+      option<std::vector<int>>("hidden", "ppo", "hidden layer sizes of the policy and value networks",
+                               FIELD(std::vector<int>, c.ppo.hidden)),
+      option<int>("n", "nstep_returns", "steps of the n-step return that replaces the lambda-return", FIELD(int, c.ppo.n)),
+      option<std::string>("pi_output", "ppo", "the policy mean: tanh (squashed, the authors') or linear",
+                          FIELD(std::string, c.ppo.pi_output)),
   };
   return table;
 }
+
+#undef FIELD
 
 std::string join(const std::vector<std::string>& names) {
   std::string text;
@@ -110,17 +140,67 @@ std::string join(const std::vector<std::string>& names) {
   return text;
 }
 
+std::unique_ptr<Agent> make_td3(const TrainConfig& c, const AgentShape& shape) {
+  return std::make_unique<Td3>(shape, c.td3, c.seed);
+}
+std::unique_ptr<Agent> make_sac(const TrainConfig& c, const AgentShape& shape) {
+  return std::make_unique<Sac>(shape, c.sac, c.seed);
+}
+std::unique_ptr<Agent> make_ppo(const TrainConfig& c, const AgentShape& shape) {
+  return std::make_unique<Ppo>(shape, c.ppo, c.seed);
+}
+void no_preset(TrainConfig&) {}
+
 }  // namespace
 
-const std::vector<std::string>& algorithm_names() {
-  static const std::vector<std::string> names = {"ppo", "ppo_nstep", "td3", "mtd3", "sac", "msac", "lstm_td3"};
-  return names;
+const std::vector<AlgorithmType>& algorithm_types() {
+  static const std::vector<AlgorithmType> registry = {
+      {"ppo", "ppo", "PPO-clip with GAE(lambda)", "PPO", "", {"run", "ppo", "gae"}, no_preset, nullptr, make_ppo},
+      {"td3", "td3", "TD3; n > 1 gives MTD3(n)", "TD3", "MTD3({n})", {"run", "off_policy", "mlp", "td3"}, no_preset,
+       td3_loop, make_td3},
+      {"sac", "sac", "SAC, fixed alpha (automatic_alpha tunes it); n > 1 gives MSAC(n)", "SAC", "MSAC({n})",
+       {"run", "off_policy", "mlp", "sac"}, no_preset, sac_loop, make_sac},
+      {"mtd3", "td3", "MTD3(n): TD3 with the paper's n-step target, n = 5", "TD3", "MTD3({n})",
+       {"run", "off_policy", "mlp", "td3"}, [](TrainConfig& c) { c.td3.loop.n = 5; }, td3_loop, make_td3},
+      {"msac", "sac", "MSAC(n): SAC with the n-step target, n = 5", "SAC", "MSAC({n})",
+       {"run", "off_policy", "mlp", "sac"}, [](TrainConfig& c) { c.sac.loop.n = 5; }, sac_loop, make_sac},
+      {"lstm_td3", "lstm_td3", "LSTM-TD3: TD3 whose networks read the history previous (observation, action) pairs",
+       "LSTM-TD3({history})", "", {"run", "off_policy", "td3", "lstm"}, [](TrainConfig& c) { c.td3.history = 5; },
+       td3_loop,
+       [](const TrainConfig& c, const AgentShape& shape) -> std::unique_ptr<Agent> {
+         return std::make_unique<Td3>(shape, c.td3, c.seed, lstm_td3_networks(shape, c.td3.width));
+       }},
+      {"ppo_nstep", "ppo_nstep", "PPO(R(n), R(n)): the n-step return replaces the lambda-return and the value target",
+       "PPO(R({n}),R({n}))", "", {"run", "ppo", "nstep_returns"},
+       [](TrainConfig& c) { c.ppo.returns = PpoReturns::kNStep; }, nullptr, make_ppo},
+  };
+  return registry;
+}
+
+const AlgorithmType& algorithm_type(const std::string& name) {
+  std::vector<std::string> names;
+  for (const auto& type : algorithm_types()) {
+    if (type.name == name) return type;
+    names.push_back(type.name);
+  }
+  throw std::invalid_argument("algo: unknown algorithm '" + name + "' (allowed: " + join(names) + ")");
+}
+
+std::vector<OptionInfo> option_infos() {
+  std::vector<OptionInfo> infos;
+  for (const auto& o : options()) {
+    auto known = std::find_if(infos.begin(), infos.end(), [&](const OptionInfo& i) { return i.name == o.name; });
+    if (known == infos.end()) known = infos.insert(infos.end(), {o.name, o.type, o.description, {}});
+    for (const auto& type : algorithm_types())
+      if (in_group(type.name, o.group)) known->algorithms.push_back(type.name);
+  }
+  return infos;
 }
 
 std::vector<std::string> option_names(const std::string& algo) {
   std::vector<std::string> names;
   for (const auto& o : options())
-    if (o.algos.count(algo)) names.push_back(o.name);
+    if (in_group(algo, o.group)) names.push_back(o.name);
   return names;
 }
 
@@ -129,13 +209,8 @@ TrainConfig make_train_config(const YAML::Node& settings) {
     throw std::invalid_argument("config: expected a map of option: value");
   TrainConfig config;
   if (settings["algo"]) config.algo = as<std::string>(settings["algo"], "algo");
-  if (!kAll.count(config.algo))
-    throw std::invalid_argument("algo: unknown algorithm '" + config.algo + "' (allowed: " + join(algorithm_names()) + ")");
-  // The multi-step forms default to the paper's n = 5; LSTM-TD3 reads 5 previous steps.
-  if (config.algo == "mtd3") config.td3.loop.n = 5;
-  if (config.algo == "msac") config.sac.loop.n = 5;
-  if (config.algo == "lstm_td3") config.td3.history = 5;
-  if (config.algo == "ppo_nstep") config.ppo.returns = PpoReturns::kNStep;
+  const AlgorithmType& algorithm = algorithm_type(config.algo);  // names the allowed ones
+  algorithm.preset(config);
 
   for (const auto& kv : settings) {
     const std::string name = kv.first.as<std::string>();
@@ -143,7 +218,7 @@ TrainConfig make_train_config(const YAML::Node& settings) {
     for (const auto& o : options()) {
       if (o.name != name) continue;
       known = true;
-      if (!o.algos.count(config.algo)) continue;
+      if (!in_group(config.algo, o.group)) continue;
       o.set(config, kv.second);
       applied = true;
     }
@@ -153,8 +228,7 @@ TrainConfig make_train_config(const YAML::Node& settings) {
                                   join(option_names(config.algo)) + ")");
   }
 
-  if (std::find(task_names().begin(), task_names().end(), config.task) == task_names().end())
-    throw std::invalid_argument("task: unknown task '" + config.task + "' (allowed: " + join(task_names()) + ")");
+  task_type(config.task);  // names the allowed ones
   const auto positive = [](const std::string& name, double value) {
     if (!(value > 0)) throw std::invalid_argument(name + ": must be > 0, got " + YAML::Dump(YAML::Node(value)));
   };
@@ -164,32 +238,31 @@ TrainConfig make_train_config(const YAML::Node& settings) {
     for (int units : hidden)
       if (units < 1) throw std::invalid_argument("hidden: every layer needs at least 1 unit, got [" + sizes + "]");
   };
-  if (kTd3.count(config.algo)) {
+  const auto group = [&](const std::string& name) { return in_group(config.algo, name); };
+  if (group("td3")) {
     positive("pi_lr", config.td3.pi_lr);
     positive("q_lr", config.td3.q_lr);
-    layers(config.td3.loop.hidden);
-  } else if (kSac.count(config.algo)) {
-    positive("lr", config.sac.lr);
-    layers(config.sac.loop.hidden);
-  } else {
+  }
+  if (group("sac")) positive("lr", config.sac.lr);
+  if (group("mlp")) layers(loop_of(config).hidden);
+  if (group("ppo")) {
     positive("pi_lr", config.ppo.pi_lr);
     positive("vf_lr", config.ppo.vf_lr);
     layers(config.ppo.hidden);
     if (config.ppo.pi_output != "tanh" && config.ppo.pi_output != "linear")
       throw std::invalid_argument("pi_output: unknown output '" + config.ppo.pi_output + "' (allowed: tanh, linear)");
   }
-  if (kOffPolicy.count(config.algo) && loop_of(config).replay_size < 1)
-    throw std::invalid_argument("replay_size: must be >= 1");
+  if (group("off_policy") && loop_of(config).replay_size < 1) throw std::invalid_argument("replay_size: must be >= 1");
   if (config.steps < 1) throw std::invalid_argument("steps: must be >= 1");
   if (config.eval_every < 1) throw std::invalid_argument("eval_every: must be >= 1");
   if (config.eval_episodes < 1) throw std::invalid_argument("eval_episodes: must be >= 1");
-  if (kOffPolicy.count(config.algo) && loop_of(config).n < 1)
+  if (group("off_policy") && loop_of(config).n < 1)
     throw std::invalid_argument("n: must be >= 1, got " + std::to_string(loop_of(config).n));
-  if (config.algo == "ppo_nstep" && config.ppo.n < 1)
+  if (group("nstep_returns") && config.ppo.n < 1)
     throw std::invalid_argument("n: must be >= 1, got " + std::to_string(config.ppo.n));
-  if (config.algo == "lstm_td3" && config.td3.history < 1)
+  if (group("lstm") && config.td3.history < 1)
     throw std::invalid_argument("history: must be >= 1, got " + std::to_string(config.td3.history));
-  if (config.algo == "lstm_td3" && config.td3.width < 1)
+  if (group("lstm") && config.td3.width < 1)
     throw std::invalid_argument("width: must be >= 1, got " + std::to_string(config.td3.width));
   for (const auto& stage : parse_variant(config.variant)) make_stage(stage);  // names "variant"
   parse_reward_shaping(config.reward);  // throws naming "reward"
@@ -199,7 +272,7 @@ TrainConfig make_train_config(const YAML::Node& settings) {
 YAML::Node to_yaml(const TrainConfig& config) {
   YAML::Node node(YAML::NodeType::Map);
   for (const auto& o : options())
-    if (o.algos.count(config.algo)) node[o.name] = o.get(config);
+    if (in_group(config.algo, o.group)) node[o.name] = o.get(config);
   return node;
 }
 
@@ -207,7 +280,7 @@ namespace {
 
 // Refuses a replay this machine cannot hold, before allocating it.
 void check_replay_fits(const TrainConfig& config, const AgentShape& shape) {
-  if (!kOffPolicy.count(config.algo)) return;
+  if (!algorithm_type(config.algo).loop) return;
   const double bytes_per_transition = 4.0 * (2 * shape.obs_dim + shape.act_dim + 1) + 2 + 8;
   const double needed = bytes_per_transition * static_cast<double>(loop_of(config).replay_size);
   const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
@@ -223,11 +296,7 @@ void check_replay_fits(const TrainConfig& config, const AgentShape& shape) {
 
 std::unique_ptr<Agent> make_agent(const TrainConfig& config, const AgentShape& shape) {
   check_replay_fits(config, shape);
-  if (config.algo == "ppo" || config.algo == "ppo_nstep") return std::make_unique<Ppo>(shape, config.ppo, config.seed);
-  if (config.algo == "sac" || config.algo == "msac") return std::make_unique<Sac>(shape, config.sac, config.seed);
-  if (config.algo == "lstm_td3")
-    return std::make_unique<Td3>(shape, config.td3, config.seed, lstm_td3_networks(shape, config.td3.width));
-  return std::make_unique<Td3>(shape, config.td3, config.seed);
+  return algorithm_type(config.algo).make(config, shape);
 }
 
 }  // namespace core

@@ -20,8 +20,9 @@ struct RewardShaping {
   int n = 1;  // window length, >= 1
 };
 
-// Parses "original", "avg:N" or "sum:N" (also "avg(N)", "sum(N)"); throws std::invalid_argument
-// naming the field "reward".
+// The forms a reward is written in: "original", "avg:N", "sum:N" (N an integer >= 1).
+const std::vector<std::string>& reward_forms();
+// Parses one of reward_forms(); throws std::invalid_argument naming the field "reward".
 RewardShaping parse_reward_shaping(const std::string& text);
 std::string to_string(const RewardShaping& shaping);
 

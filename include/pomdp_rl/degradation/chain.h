@@ -1,12 +1,8 @@
 // A chain of degradation stages built from a short spec or YAML, seeded from the run seed.
 //
-// Spec grammar: "mdp" (no stage) or stages joined by '+', each "name[:key=value[,key=value]]":
-//   rv                 remove velocity
-//   flk[:p=0.2]        flicker
-//   rn[:sigma=0.1]     Gaussian noise
-//   rsm[:p=0.1]        random sensor missing
-//   dly[:k=1]          delay by k steps
-// e.g. "rv", "rn:sigma=0.1", "rv+flk:p=0.2". A spec ending in .yaml/.yml names a file holding
+// Spec grammar: "mdp" (no stage) or stages joined by '+', each "name[:key=value[,key=value]]"
+// with a name and parameters of the registry (stages.h), e.g. "rv", "rn:sigma=0.1",
+// "rv+flk:p=0.2", "bias:sigma=0.05,tau=200". A spec ending in .yaml/.yml names a file holding
 // either such a string under `variant:` or a list of stages: `stages: [{stage: rn, sigma: 0.05}]`.
 #pragma once
 
@@ -24,20 +20,11 @@ class Node;
 namespace pomdp_rl {
 namespace core {
 
-struct StageSpec {
-  std::string name;                       // "rv", "flk", ...
-  std::map<std::string, double> params;   // e.g. {"p": 0.2}
-};
-
-// The stage names and, for each, its parameters with their defaults.
-const std::map<std::string, std::map<std::string, double>>& stage_parameters();
-
 // Parses a spec string (or a YAML file, see above); throws std::invalid_argument naming
 // the field "variant" and the allowed values.
 std::vector<StageSpec> parse_variant(const std::string& spec);
 // Parses a YAML node: a spec string, or a list of {stage: name, key: value...} maps.
 std::vector<StageSpec> parse_variant_yaml(const YAML::Node& node);
-std::unique_ptr<DegradationStage> make_stage(const StageSpec& spec);
 
 class DegradationChain {
  public:

@@ -1,10 +1,18 @@
-// Partial-observability transforms ("degradation stages"): the paper's variants (remove
-// velocity, flicker, Gaussian noise, random sensor missing) and a delay. Each stage sees only
-// the observation vector and its layout, owns its random stream, and is applied to every
-// observation of an episode, the reset observation included.
+// Partial-observability transforms ("degradation stages") and their registry, the one place where
+// stage names, parameters, ranges and defaults live. The paper's stages (remove velocity,
+// flicker, Gaussian noise, random sensor missing) and three sensor faults it lacks (delay,
+// quantisation, a drifting bias). Each stage sees only the observation vector and its layout,
+// owns its random stream, and is applied to every observation of an episode, the reset
+// observation included.
+//
+// A new stage is a class and a row of the registry, both in stages.cpp; the parser, the chain,
+// the nodelets and their dynamic_reconfigure, the train tool's --describe and the Python tools
+// take it from there.
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,10 +28,12 @@ class DegradationStage {
  public:
   virtual ~DegradationStage() = default;
 
-  // Short name: "rv", "flk", "rn", "rsm", "dly".
+  // The registry's name: "rv", "flk", "rn", "rsm", "dly", "qnt", "bias".
   virtual std::string name() const = 0;
+  // Its parameters' current values, by name (the registry's).
+  virtual std::map<std::string, double> parameters() const { return {}; }
   // The canonical spec text, e.g. "flk:p=0.2"; parsing it gives the same stage.
-  virtual std::string spec() const = 0;
+  std::string spec() const;
   // Called once, before any apply(), with the input layout; returns the output layout.
   virtual ObservationLayout configure(const ObservationLayout& input) { return input; }
   // Reseeds the stage's own random stream.
@@ -34,6 +44,9 @@ class DegradationStage {
   virtual void begin_episode() {}
   // Transforms one observation; `out` is resized by the stage.
   virtual void apply(const std::vector<double>& in, std::vector<double>& out) = 0;
+  // Changes a parameter that the registry marks run_time, from the next apply() on. The value
+  // must have passed check_stage_spec; a parameter that is not run_time throws std::logic_error.
+  virtual void set_parameter(const std::string& name, double value);
   // What the stage holds of the episode in progress, beyond its random stream (which its owner
   // saves): a checkpoint taken mid-episode resumes with it.
   virtual void save_episode(StateWriter&) const {}
@@ -43,79 +56,43 @@ class DegradationStage {
   RandomStream rng_;
 };
 
-// RV: drops the velocity entries, keeps positions (and any "other" entries), in order.
-class RemoveVelocity : public DegradationStage {
- public:
-  std::string name() const override { return "rv"; }
-  std::string spec() const override { return "rv"; }
-  ObservationLayout configure(const ObservationLayout& input) override;
-  void apply(const std::vector<double>& in, std::vector<double>& out) override;
-  const std::vector<int>& kept_indices() const { return kept_; }
-
- private:
-  std::vector<int> kept_;  // input indices that are not velocities
+// One parameter of a stage: its values are [min, max] (either end may be infinite), integers
+// only where `integer`.
+struct StageParameter {
+  std::string name;
+  double default_value = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+  bool integer = false;
+  bool run_time = false;  // may change while the stage runs (the nodelets' dynamic_reconfigure)
+  std::string description;
 };
 
-// FLK(p): with probability p the whole observation becomes zeros.
-class Flicker : public DegradationStage {
- public:
-  explicit Flicker(double p);  // p in [0, 1]
-  std::string name() const override { return "flk"; }
-  std::string spec() const override;
-  void apply(const std::vector<double>& in, std::vector<double>& out) override;
-  double p() const { return p_; }
-  void set_p(double p);
-
- private:
-  double p_;
+struct StageSpec {
+  std::string name;                      // a registered stage name
+  std::map<std::string, double> params;  // e.g. {"p": 0.2}
 };
 
-// RN(sigma): adds N(0, sigma^2) independently to every entry (sigma absolute, >= 0).
-class GaussianNoise : public DegradationStage {
- public:
-  explicit GaussianNoise(double sigma);
-  std::string name() const override { return "rn"; }
-  std::string spec() const override;
-  void apply(const std::vector<double>& in, std::vector<double>& out) override;
-  double sigma() const { return sigma_; }
-  void set_sigma(double sigma);
-
- private:
-  double sigma_;
+struct StageType {
+  std::string name;         // the spec name, the paper's short form where it has one
+  std::string description;  // one line, for --describe and the docs
+  std::vector<StageParameter> parameters;
+  // Builds the stage from a spec that check_stage_spec has completed.
+  std::function<std::unique_ptr<DegradationStage>(const StageSpec&)> make;
 };
 
-// RSM(p): each entry independently becomes 0 with probability p.
-class SensorMissing : public DegradationStage {
- public:
-  explicit SensorMissing(double p);  // p in [0, 1]
-  std::string name() const override { return "rsm"; }
-  std::string spec() const override;
-  void apply(const std::vector<double>& in, std::vector<double>& out) override;
-  double p() const { return p_; }
-  void set_p(double p);
-
- private:
-  double p_;
-};
-
-// DLY(k): the observation arrives k steps late. Until k observations of the episode have been
-// seen, the episode's first observation is repeated (the sensor has nothing newer yet).
-class Delay : public DegradationStage {
- public:
-  explicit Delay(int k);  // k >= 0
-  std::string name() const override { return "dly"; }
-  std::string spec() const override;
-  void begin_episode() override;
-  void apply(const std::vector<double>& in, std::vector<double>& out) override;
-  void save_episode(StateWriter& out) const override;
-  void load_episode(StateReader& in) override;
-  int k() const { return k_; }
-
- private:
-  int k_;
-  std::vector<std::vector<double>> ring_;  // (k + 1) x obs_dim: input t is kept at t % (k + 1)
-  long count_ = 0;                         // inputs seen in this episode
-};
+// Every stage, in the order of the docs and --describe.
+const std::vector<StageType>& stage_types();
+// The registered stage; an unknown name throws std::invalid_argument naming the field "variant"
+// and listing "mdp" and every registered name.
+const StageType& stage_type(const std::string& name);
+// "mdp, rv, flk, ...": what a variant's stage may be called.
+std::string allowed_stage_names();
+// The spec with its name checked, its parameters checked against their ranges (throws
+// std::invalid_argument naming "stage:parameter" and the range) and the missing ones defaulted.
+StageSpec check_stage_spec(StageSpec spec);
+// check_stage_spec, then the registry's factory.
+std::unique_ptr<DegradationStage> make_stage(const StageSpec& spec);
 
 }  // namespace core
 }  // namespace pomdp_rl

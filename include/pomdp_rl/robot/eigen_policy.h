@@ -5,7 +5,7 @@
 // weights as raw bytes:
 //   pomdp_rl_policy 1
 //   task hopper                      the task it was trained on
-//   algorithm mtd3                   the run's algo (td3, mtd3, sac, msac, ppo, ppo_nstep)
+//   algorithm mtd3                   the run's algo (one export_policy takes)
 //   variant rn:sigma=0.1             the run's variant (what the observations went through)
 //   observation 11                   then 11 lines "<entry name> <position|velocity|other>"
 //   action 3

@@ -1,7 +1,8 @@
-// The five MuJoCo tasks with exactly the Gymnasium v4 semantics (see docs/tasks.md), and the
-// factory that builds one by name.
+// The five MuJoCo tasks with exactly the Gymnasium v4 semantics (see docs/tasks.md), and their
+// registry, the one place where task names live.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,7 +17,18 @@ struct TaskConfig {
   std::string model_path;  // an MJCF file of the same robot; empty: the package's model
 };
 
-// "ant", "half_cheetah", "hopper", "walker2d", "inverted_pendulum".
+struct TaskType {
+  std::string name;
+  std::string description;  // one line, for --describe
+  std::function<std::unique_ptr<MujocoTask>(const std::string& model_path)> make;
+};
+
+// Every task, in the paper's order, then the smoke task.
+const std::vector<TaskType>& task_types();
+// The registered task; an unknown name throws std::invalid_argument naming the field "task"
+// and listing every registered name.
+const TaskType& task_type(const std::string& name);
+// The registry's names, in its order.
 const std::vector<std::string>& task_names();
 
 // The package's own MJCF file for a task name.

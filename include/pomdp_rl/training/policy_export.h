@@ -17,6 +17,8 @@ namespace core {
 // Throws std::invalid_argument naming the folder and what is wrong (no run, no checkpoint, an
 // algorithm whose actor is not an MLP: lstm_td3 reads histories).
 PolicyFile export_policy(const std::string& run_folder);
+// The algorithms export_policy takes, e.g. "ppo, td3, ...".
+std::string exportable_algorithms();
 
 }  // namespace core
 }  // namespace pomdp_rl

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,9 +19,6 @@
 
 namespace pomdp_rl {
 namespace core {
-
-// "ppo", "ppo_nstep" (PPO(R(n), R(n))), "td3", "mtd3" (n = 5), "sac", "msac" (n = 5), "lstm_td3".
-const std::vector<std::string>& algorithm_names();
 
 struct TrainConfig {
   std::string task = "hopper";
@@ -36,6 +34,38 @@ struct TrainConfig {
   SacConfig sac;                    // sac, msac
   PpoConfig ppo;                    // ppo, ppo_nstep
 };
+
+// An algorithm of the registry, the one place where algorithm names, their presets and the
+// options that apply to them live. A new algorithm is a row of algorithm_types() in
+// train_config.cpp (and the option groups it takes).
+struct AlgorithmType {
+  std::string name;         // the algo option's value
+  std::string family;       // algorithms of one family are one implementation with other presets
+  std::string description;  // one line, for --describe and the docs
+  // The report's column: {option} stands for the run's value of the option; multi_step_label,
+  // where there is one, labels the runs with n > 1.
+  std::string label, multi_step_label;
+  std::vector<std::string> option_groups;    // the options that apply: those of these groups
+  std::function<void(TrainConfig&)> preset;  // defaults that differ from the family's (mtd3: n = 5)
+  // The off-policy loop's settings in a config; null for an on-policy algorithm.
+  OffPolicyConfig* (*loop)(TrainConfig&) = nullptr;
+  std::function<std::unique_ptr<Agent>(const TrainConfig&, const AgentShape&)> make;
+};
+
+// Every algorithm, in the paper's column order, then the studies'.
+const std::vector<AlgorithmType>& algorithm_types();
+// The registered algorithm; an unknown name throws std::invalid_argument naming the field
+// "algo" and listing every registered name.
+const AlgorithmType& algorithm_type(const std::string& name);
+
+// An option of the train tool, as --describe gives it.
+struct OptionInfo {
+  std::string name;
+  std::string type;         // string, integer, real, boolean, integer list
+  std::string description;
+  std::vector<std::string> algorithms;  // those it applies to
+};
+std::vector<OptionInfo> option_infos();
 
 // Builds a config from settings (a YAML map of option: value). Unknown options, options that
 // do not apply to the algorithm and bad values throw std::invalid_argument naming the option.
