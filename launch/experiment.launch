@@ -4,9 +4,9 @@
      The run ends the graph when it completes; results (config.yaml, progress.csv, episodes.csv,
      checkpoint/) and the bag (run.bag) are in `out`. -->
 <launch>
-  <arg name="task" default="hopper" doc="ant, half_cheetah, hopper, walker2d, inverted_pendulum"/>
-  <arg name="variant" default="mdp" doc="degradation spec, e.g. rv, flk:p=0.2, rn:sigma=0.1, rsm:p=0.1, rv+dly:k=2"/>
-  <arg name="algo" default="td3" doc="ppo, ppo_nstep, td3, mtd3, sac, msac, lstm_td3"/>
+  <arg name="task" default="hopper" doc="a registered task (rosrun pomdp_rl train --describe lists them)"/>
+  <arg name="variant" default="mdp" doc="degradation spec: mdp, or registered stages joined by +, e.g. rv+flk:p=0.2 (train --describe lists the stages)"/>
+  <arg name="algo" default="td3" doc="a registered algorithm (rosrun pomdp_rl train --describe lists them)"/>
   <arg name="n" default="" doc="multi-step n (empty: the algorithm's default)"/>
   <arg name="steps" default="300000"/>
   <arg name="seed" default="0"/>

@@ -12,7 +12,7 @@ import re
 import subprocess
 
 from .errors import BadInput
-from .train_tool import find_tool
+from .registry import find_tool
 
 EPISODES = 20
 POLICIES = ("random", "zero")

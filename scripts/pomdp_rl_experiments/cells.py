@@ -13,20 +13,14 @@ from functools import cached_property
 from pathlib import Path
 
 from .errors import BadInput
+from .paper_table import paper_order
+from .registry import registry
 from .results import (DONE, find_run_folders, max_average_return, max_training_window_return, read_config,
                       read_evaluations, run_state)
 
-# The exploration settings of the paper's table (and the train tool's defaults); other values
-# are the exploration study's and get their own cells.
-EXPLORATION_DEFAULTS = {"act_noise": ("σ", 0.1), "alpha": ("α", 0.2), "clip": ("ε", 0.2)}
-
-# The algorithms that are one implementation with a parameter: MTD3(n) is TD3 with n > 1.
-FAMILY = {"td3": "td3", "mtd3": "td3", "sac": "sac", "msac": "sac", "lstm_td3": "lstm_td3",
-          "ppo": "ppo", "ppo_nstep": "ppo_nstep"}
-
-VARIANT_ORDER = ["MDP", "P-FLK", "P-RN", "P-RSM", "P-RV"]  # the paper's row order
-TASK_ORDER = ["ant", "half_cheetah", "hopper", "walker2d", "inverted_pendulum"]
-LABEL_ORDER = ["PPO", "TD3", "SAC", "MTD3(5)", "MSAC(5)", "LSTM-TD3(5)"]  # the paper's columns
+# The exploration options of the exploration study, with the symbol a cell's label gives them; a
+# run at its algorithm's default (the paper's table) gets no symbol, other values get cells of their own.
+EXPLORATION_SYMBOLS = {"act_noise": "σ", "alpha": "α", "clip": "ε"}
 
 # How a PPO run is scored: "eval", the maximum average return of its deterministic evaluations
 # (the paper's stated protocol, for every algorithm), or "train", the authors' code's figure: the
@@ -51,8 +45,10 @@ class RunResult:
     def max_return(self):
         """The run's figure: the maximum average evaluation return, or for a PPO run under the
         "train" statistic, the maximum mean training return of its epochs."""
-        if self.ppo_statistic == "train" and str(self.config.get("algo", "")).startswith("ppo"):
-            return max_training_window_return(self.folder, int(self.config.get("steps_per_epoch", 4000)))
+        algo = self.config.get("algo")
+        if self.ppo_statistic == "train" and registry().is_epoch_based(algo):
+            epoch = self.config.get("steps_per_epoch", registry().defaults(algo)["steps_per_epoch"])
+            return max_training_window_return(self.folder, int(epoch))
         return max_average_return(self)
 
 
@@ -80,26 +76,14 @@ class Cell:
 
 
 def algorithm_label(config):
-    algo = config.get("algo")
-    n = config.get("n", 1)
-    if FAMILY.get(algo) == "td3":
-        return "TD3" if n == 1 else f"MTD3({n})"
-    if FAMILY.get(algo) == "sac":
-        label = "SAC" if n == 1 else f"MSAC({n})"
-        return label + (" auto-α" if config.get("automatic_alpha") else "")
-    if algo == "lstm_td3":
-        return f"LSTM-TD3({config.get('history')})"
-    if algo == "ppo_nstep":
-        return f"PPO(R({n}),R({n}))"
-    if algo == "ppo":
-        return "PPO"
-    return str(algo)
+    """The registry's label of the run's algorithm: TD3, MTD3(5), SAC auto-α, LSTM-TD3(5), ..."""
+    return registry().label(config)
 
 
 def variant_label(variant):
     """mdp -> MDP, rn -> P-RN, rv+flk:p=0.5 -> P-RV+FLK:P=0.5 (the paper's P- for POMDP)."""
     variant = str(variant)
-    if variant == "mdp":
+    if variant == registry().fully_observed:
         return "MDP"
     if variant.endswith((".yaml", ".yml")):
         return "P-" + Path(variant).stem
@@ -115,12 +99,13 @@ def cell_key(config):
         kind, n = reward.split(":")
         label += f"+{kind}({n})"
         main = False
-    for option, (symbol, default) in EXPLORATION_DEFAULTS.items():
-        value = config.get(option)
-        if value is not None and not math.isclose(value, default):
+    defaults = registry().defaults(config["algo"]) if registry().algorithm(config.get("algo")) else {}
+    for option, symbol in EXPLORATION_SYMBOLS.items():
+        value, default = config.get(option), defaults.get(option)
+        if value is not None and default is not None and not math.isclose(value, default):
             label += f" {symbol}={value:g}"
             main = False
-    return config.get("task"), variant_label(config.get("variant", "mdp")), label, algorithm, main
+    return config.get("task"), variant_label(config.get("variant", registry().fully_observed)), label, algorithm, main
 
 
 def read_results(root, exclude=()):
@@ -167,22 +152,27 @@ def _check_same_setting(cell, first, other):
 
 def _setting(config):
     setting = {k: v for k, v in config.items() if k != "seed"}
-    setting["algo"] = FAMILY.get(setting.get("algo"), setting.get("algo"))
+    setting["algo"] = registry().family(setting.get("algo"))
     return setting
 
 
 def task_rank(task):
-    return (TASK_ORDER.index(task), "") if task in TASK_ORDER else (len(TASK_ORDER), str(task))
+    tasks = registry().tasks  # the paper's order
+    return (tasks.index(task), "") if task in tasks else (len(tasks), str(task))
 
 
 def variant_rank(variant):
-    return (VARIANT_ORDER.index(variant), "") if variant in VARIANT_ORDER else (len(VARIANT_ORDER), variant)
+    versions = paper_order()[0]  # the paper's rows first
+    return (versions.index(variant), "") if variant in versions else (len(versions), variant)
 
 
 def label_rank(label):
-    if label in LABEL_ORDER:
-        return (LABEL_ORDER.index(label), "")
-    return (len(LABEL_ORDER), label)
+    columns = paper_order()[1]  # the paper's columns first
+    return (columns.index(label), "") if label in columns else (len(columns), label)
+
+
+def is_paper_column(label):
+    return label in paper_order()[1]
 
 
 def is_pomdp(variant):

@@ -22,7 +22,7 @@ from .results import DONE, max_average_return, read_evaluations, run_state
 from .stats import student_t_test
 from .sweep import run_experiment
 from .train_options import check_option
-from .train_tool import algorithm_defaults, find_train
+from .registry import find_train, registry, use
 
 DESCRIPTION = """\
 Stage 1 trains PPO, TD3 and SAC on the task and variant (through the sweep machinery: finished
@@ -33,7 +33,8 @@ n recovers the most; --recommend-only writes the Stage 2 experiment file and its
 of running it. Writes stage1.yaml, stage2.yaml and diagnosis.md to --out.
 """
 
-STAGE1 = ("ppo", "td3", "sac")
+# The paper's algorithms of each stage, by their labels; the registry names their algorithms.
+STAGE1 = ("PPO", "TD3", "SAC")  # Stage 2: the multi-step forms of the last two
 OWN_OPTIONS = ("task", "variant", "algo", "n", "steps", "seed")
 
 
@@ -41,7 +42,7 @@ def parse_arguments(argv):
     parser = argparse.ArgumentParser(prog="diagnose", description=DESCRIPTION,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--task", required=True, help="task, e.g. hopper")
-    parser.add_argument("--variant", default="mdp", help="partial-observability variant, e.g. rn (default mdp)")
+    parser.add_argument("--variant", help="partial-observability variant, e.g. rn (default: the fully observed one, mdp)")
     parser.add_argument("--steps", type=int, required=True, help="environment steps of every run")
     parser.add_argument("--seeds", type=int, default=3, help="seeds per algorithm, 0..N-1 (default 3, at least 2)")
     parser.add_argument("--out", required=True, help="results folder of the diagnostic's runs")
@@ -70,15 +71,20 @@ def diagnose(args):
     for n in args.n:
         if n < 2:
             raise BadInput(f"n: Stage 2 sizes must be >= 2 (n = 1 is TD3 and SAC), got {n}")
+    train = find_train(args.train)
+    use(train)
+    args.variant = args.variant or registry().fully_observed
     for name, value in (("task", args.task), ("variant", args.variant), ("steps", args.steps)):
         message = check_option(name, value)
         if message:
             raise BadInput(f"{name}: {message}")
-    train = find_train(args.train)
     out = Path(args.out)
-    stage2_algos = [("mtd3", n) for n in args.n] + [("msac", n) for n in args.n]
+    known = registry()
+    ppo, td3, sac = (known.algorithm_labelled(label) for label in STAGE1)
+    stage1_algos = (ppo, td3, sac)
+    stage2_algos = [(known.multi_step_form(vanilla), n) for vanilla in (td3, sac) for n in args.n]
     sets = _parse_sets(args.set)
-    defaults = algorithm_defaults(train, list(STAGE1) + ["mtd3", "msac"])
+    defaults = {algo: known.defaults(algo) for algo in stage1_algos + tuple(a for a, _ in stage2_algos)}
     for name in sets:
         if name in OWN_OPTIONS:
             raise BadInput(f"set: {name} is the diagnostic's own (allowed: the other train options)")
@@ -98,7 +104,7 @@ def diagnose(args):
                          "algo": algos},
                 "seeds": list(range(args.seeds))}
 
-    stage1_data = experiment_data([bundle(a) for a in STAGE1], "Stage 1 (detection)")
+    stage1_data = experiment_data([bundle(a) for a in stage1_algos], "Stage 1 (detection)")
     stage2_data = experiment_data([bundle(a, n) for a, n in stage2_algos], "Stage 2 (multi-step integration)")
     out.mkdir(parents=True, exist_ok=True)
     for file_name, data in (("stage1.yaml", stage1_data), ("stage2.yaml", stage2_data)):
@@ -112,7 +118,7 @@ def diagnose(args):
     if code != 0:
         return code
     returns = _returns(stage1, out)
-    inversion, stage1_text = detection(returns["ppo"], returns["td3"], returns["sac"])
+    inversion, stage1_text = detection(returns["PPO"], returns["TD3"], returns["SAC"])
     lines = [f"# Diagnosis of {args.task} ({args.variant})", "",
              f"Budget: {args.steps} steps per run, seeds 0..{args.seeds - 1}; runs in {out}.", "",
              "## Stage 1: detection", ""] + stage1_text + [""]
@@ -170,47 +176,39 @@ def detection(ppo, td3, sac):
 
 
 def integration(stage1, stage2):
-    """Lines of the Stage 2 table and the n that recovers the most."""
-    ppo_mean = _mean(stage1["ppo"])
+    """Lines of the Stage 2 table and the n that recovers the most. stage1 and stage2 map labels
+    (PPO, TD3, MTD3(3), ...) to the returns of their seeds."""
+    ppo_mean = _mean(stage1["PPO"])
     lines = ["| algorithm | max. average return, mean ± sd | against its vanilla (t-test) | gap to PPO closed |",
              "|---|---|---|---|"]
     best = {}
-    for name, values in stage2.items():
-        family = "td3" if name.startswith("mtd3") else "sac"
-        vanilla = stage1[family]
-        n = int(name.split("_")[1])
-        label = f"{'MTD3' if family == 'td3' else 'MSAC'}({n})"
+    for label, values in stage2.items():
+        multi, n = re.fullmatch(r"(.+)\((\d+)\)", label).groups()
+        vanilla_label = next(v for v in STAGE1[1:] if multi.endswith(v))  # MTD3 -> TD3
+        vanilla = stage1[vanilla_label]
         gap = ppo_mean - _mean(vanilla)
         closed = f"{100.0 * (_mean(values) - _mean(vanilla)) / gap:.0f}%" if gap > 0 else "n/a (PPO not ahead)"
         lines.append(f"| {label} | {_mean_sd(values)} | {student_t_test(vanilla, values).text()} | {closed} |")
-        if family not in best or _mean(values) > best[family][1]:
-            best[family] = (label, _mean(values), n)
+        if multi not in best or _mean(values) > best[multi][1]:
+            best[multi] = (label, _mean(values), int(n))
     lines.append("")
     overall = max(best.values(), key=lambda b: b[1])
     lines.append(f"Recovers the most: {overall[0]} ({overall[1]:.1f} against PPO's {ppo_mean:.1f}). "
-                 + "; ".join(f"best n for {'MTD3' if f == 'td3' else 'MSAC'}: {best[f][2]}"
-                             for f in ("td3", "sac") if f in best)
-                 + ".")
-    reached = [f"{_label(name)}" for name, values in stage2.items() if _mean(values) >= ppo_mean]
+                 + "; ".join(f"best n for {multi}: {b[2]}" for multi, b in best.items()) + ".")
+    reached = [label for label, values in stage2.items() if _mean(values) >= ppo_mean]
     lines.append(f"Reaching PPO: {', '.join(reached)}." if reached else "None of them reaches PPO at this budget.")
     return lines
 
 
 def _returns(experiment, out):
-    """{algo or algo_n: [max. average return of each seed]} of an experiment's finished runs."""
+    """{algorithm label: [max. average return of each seed]} of an experiment's finished runs."""
     returns = {}
     for run in experiment.runs:
         folder = out / run.name
         if run_state(folder) != DONE:
             raise RuntimeError(f"run {run.name} did not finish; see {folder / 'train.log'}")
-        key = run.options["algo"] + (f"_{run.options['n']}" if "n" in run.options else "")
-        returns.setdefault(key, []).append(max_average_return(read_evaluations(folder)))
+        returns.setdefault(registry().label(run.options), []).append(max_average_return(read_evaluations(folder)))
     return returns
-
-
-def _label(name):
-    algo, n = name.split("_")
-    return f"{'MTD3' if algo == 'mtd3' else 'MSAC'}({n})"
 
 
 def _parse_sets(items):

@@ -2,14 +2,13 @@
 2.5M steps, 3 seeds), and the proportions and verdicts it reports in its other tables."""
 
 import csv
+from functools import lru_cache
 from pathlib import Path
 
 from .errors import BadInput
+from .registry import registry
 
 PAPER_TABLE = Path(__file__).resolve().parents[2] / "data" / "paper_table3_max_avg_return.csv"
-
-TASK_TITLES = {"ant": "Ant", "half_cheetah": "HalfCheetah", "hopper": "Hopper", "walker2d": "Walker2d",
-               "inverted_pendulum": "InvertedPendulum"}
 
 # Its table "Proportion of POMDPs that n > 1 outperforms n = 1" (16 POMDPs); n = 5 of MSAC there
 # is 16/16, while its Table of returns gives 15/16 (Hopper P-RV): the report quotes both.
@@ -38,7 +37,7 @@ VERDICTS = {"H1": True, "H2(1)": True, "H2(2)": False, "H3": False, "H4(1)": Fal
 
 def load_paper_table(path=PAPER_TABLE):
     """{(task, version, algorithm label): return}, e.g. ("hopper", "P-RN", "MTD3(5)") -> 1579.21."""
-    by_title = {title: task for task, title in TASK_TITLES.items()}
+    by_title = {registry().task_title(task): task for task in registry().tasks}
     table = {}
     try:
         with open(path, newline="") as f:
@@ -50,3 +49,14 @@ def load_paper_table(path=PAPER_TABLE):
     except (OSError, KeyError, ValueError) as e:
         raise BadInput(f"{path}: cannot read the paper's table ({e})")
     return table
+
+
+@lru_cache(maxsize=None)
+def paper_order(path=PAPER_TABLE):
+    """(versions, columns) of the paper's table, in its order: MDP, P-FLK, ...; PPO, TD3, ..."""
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.reader(f))
+    except OSError as e:
+        raise BadInput(f"{path}: cannot read the paper's table ({e})")
+    return list(dict.fromkeys(row[1] for row in rows[1:])), rows[0][2:]

@@ -12,8 +12,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.ndimage import gaussian_filter1d  # noqa: E402
 
-from .cells import FAMILY, LABEL_ORDER, is_pomdp, label_rank  # noqa: E402
-from .paper_table import TASK_TITLES  # noqa: E402
+from .cells import is_paper_column, is_pomdp, label_rank  # noqa: E402
+from .registry import registry  # noqa: E402
 from .return_table import original_of  # noqa: E402
 from .stats import mean_ci95, stars, student_t_test  # noqa: E402
 
@@ -60,18 +60,18 @@ def learning_curves(cells, folder, sigma):
         here = [c for c in cells if c.task == task and c.variant == variant]
         name = f"{task}_{_file_part(variant)}"
         groups = {name: [c for c in here if c.main]}
-        for family in dict.fromkeys(_family(c) for c in here if not c.main or c.label not in LABEL_ORDER):
+        for family in dict.fromkeys(_family(c) for c in here if not c.main or not is_paper_column(c.label)):
             groups[f"{name}_{family}"] = [c for c in here if _family(c) == family]
         for file_name, group in groups.items():
             if len(group) >= (1 if file_name == name else 2):
                 path = folder / f"{file_name}.png"
-                _plot_curves(group, path, f"{TASK_TITLES.get(task, task)} {variant}", sigma)
+                _plot_curves(group, path, f"{registry().task_title(task)} {variant}", sigma)
                 written.append(path)
     return written
 
 
 def _family(cell):
-    return FAMILY.get(cell.runs[0].config.get("algo"), "other")
+    return registry().family(cell.runs[0].config.get("algo"))
 
 
 def _plot_curves(cells, path, title, sigma):

@@ -13,6 +13,7 @@ from .errors import BAD_INPUT_EXIT_CODE, BadInput
 from .hypotheses import summaries, verdicts
 from .paper_table import PAPER_TABLE, load_paper_table
 from .return_table import build_table, latex, markdown
+from .registry import find_train, use
 
 DESCRIPTION = """\
 Reads every run folder under RESULTS (a config.yaml; runs without COMPLETE are listed and left
@@ -43,6 +44,8 @@ def parse_arguments(argv):
                              "or train (the authors' code: mean training return per 4000-step epoch)")
     parser.add_argument("--rollout", help="the rollout tool, for the random policy's returns "
                                           "(default: <package>/devel/lib/pomdp_rl/rollout)")
+    parser.add_argument("--train", help="the train tool whose registries name the tasks and algorithms "
+                                        "(default: <package>/devel/lib/pomdp_rl/train)")
     parser.add_argument("--paper-table", default=str(PAPER_TABLE),
                         help="the paper's table of returns (default: data/paper_table3_max_avg_return.csv)")
     return parser.parse_args(argv)
@@ -51,6 +54,7 @@ def parse_arguments(argv):
 def main(argv=None):
     args = parse_arguments(sys.argv[1:] if argv is None else argv)
     try:
+        use(find_train(args.train))
         return write_report(Path(args.results), Path(args.out) if args.out else Path(args.results) / "report",
                             args.sigma, args.paper_table, args.ppo_statistic, args.rollout)
     except BadInput as e:

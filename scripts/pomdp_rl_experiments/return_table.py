@@ -14,7 +14,7 @@ on the POMDP than on the MDP; a t-test with p < 0.05 is bold (green in LaTeX).
 from dataclasses import dataclass
 
 from .cells import is_pomdp, label_rank
-from .paper_table import TASK_TITLES
+from .registry import registry
 from .stats import student_t_test
 
 TEST_ROWS = ("PPO vs", "Orig vs", "MDP vs")
@@ -98,7 +98,7 @@ def markdown(columns, blocks):
     last_task = None
     for task, variant, entries in blocks:
         for i, (name, row) in enumerate(entries.items()):
-            task_text = TASK_TITLES.get(task, task) if task != last_task and i == 0 else ""
+            task_text = registry().task_title(task) if task != last_task and i == 0 else ""
             texts = [f"**{e.text}**" if (e.best or e.significant) else e.text for e in row]
             lines.append(f"| {task_text} | {variant if i == 0 else ''} | {name} | " + " | ".join(texts) + " |")
         last_task = task
@@ -119,7 +119,7 @@ def latex(columns, blocks, caption):
     last_task = None
     for task, variant, entries in blocks:
         for i, (name, row) in enumerate(entries.items()):
-            task_text = TASK_TITLES.get(task, task) if task != last_task and i == 0 else ""
+            task_text = registry().task_title(task) if task != last_task and i == 0 else ""
             texts = []
             for e in row:
                 text = escape(e.text)

@@ -10,8 +10,8 @@ from .errors import BadInput, exit_code_of
 from .experiment import load_experiment
 from .local_executor import Job
 from .results import DONE, NEW, PARTIAL, lock_holder, read_config, run_state
-from .train_tool import (algorithm_defaults, check_options, config_differences, expected_config,
-                         find_train, train_command)
+from .registry import find_train, use
+from .train_tool import check_options, config_differences, expected_config, train_command
 
 DESCRIPTION = """\
 Expands an experiment file (config/experiments/, schema in docs/experiments.md) into runs of the
@@ -64,8 +64,9 @@ def main(argv=None):
 def sweep(args):
     if args.executor == "slurm" and not args.dry_run:
         slurm_executor.check_slurm()
-    experiment = load_experiment(args.experiment)
     train = find_train(args.train)
+    use(train)  # the experiment's names are checked against this tool's registries
+    experiment = load_experiment(args.experiment)
     out = Path(args.out) if args.out else Path("runs") / experiment.name
     return run_experiment(experiment, out, train, jobs=args.jobs, executor=args.executor, dry_run=args.dry_run,
                           wait=args.wait, sbatch_args=args.sbatch_arg, status_every=args.status_every)
@@ -125,11 +126,10 @@ def check_existing_folders(runs, states, out, train):
     existing = [run for run in runs if states[run.name] != NEW]
     if not existing:
         return
-    defaults = algorithm_defaults(train, [run.options["algo"] for run in existing])
     problems = []
     for run in existing:
         found = read_config(out / run.name)
-        for option, have, want in config_differences(expected_config(run, defaults), found):
+        for option, have, want in config_differences(expected_config(run), found):
             problems.append(f"{out / run.name / 'config.yaml'}: {option}: the folder's run has "
                             f"{_shown(have)}, the experiment gives {_shown(want)}")
             break  # the first difference names the mismatch; the rest follow from it

@@ -1,24 +1,18 @@
-"""The train tool's options as an experiment file writes them: the names it accepts, checked early
-so that a typo in an experiment file is reported with its place in the file, and the command line
-that passes a run's options to the tool.
+"""The train tool's options as an experiment file writes them: the names it registers (train
+--describe), checked early so that a typo in an experiment file is reported with its place in the
+file, and the command line that passes a run's options to the tool.
 
 The train tool itself stays the authority: before anything runs, the sweep also lets it check
-every run's options (train_tool.check_options), which catches what these lists do not know
+every run's options (train_tool.check_options), which catches what these checks leave to it
 (an option that does not apply to an algorithm, a value out of range).
 """
 
 import re
 
-TASKS = ("ant", "half_cheetah", "hopper", "walker2d", "inverted_pendulum")
-ALGORITHMS = ("ppo", "ppo_nstep", "td3", "mtd3", "sac", "msac", "lstm_td3")
-VARIANT_STAGES = ("mdp", "rv", "flk", "rn", "rsm", "dly")
-REWARD_FORMS = "original, avg:N, sum:N"
+from .registry import registry
 
 # The options every run must state: what it trains, and its budget (the report quotes it).
 REQUIRED = ("task", "algo", "steps")
-
-# Options with a flag of their own on the train command line; every other one goes by --set.
-FLAGS = ("task", "variant", "algo", "reward", "n", "steps", "seed")
 
 
 def check_option(name, value):
@@ -27,14 +21,16 @@ def check_option(name, value):
         return "expected a value, got a mapping"
     if isinstance(value, list) and any(isinstance(v, (dict, list)) for v in value):
         return "expected a value or a flat list"
-    if name == "task" and value not in TASKS:
-        return f"unknown task '{value}' (allowed: {', '.join(TASKS)})"
-    if name == "algo" and value not in ALGORITHMS:
-        return f"unknown algorithm '{value}' (allowed: {', '.join(ALGORITHMS)})"
+    known = registry()
+    if name == "task" and value not in known.tasks:
+        return f"unknown task '{value}' (allowed: {', '.join(known.tasks)})"
+    if name == "algo" and value not in known.algorithms:
+        return f"unknown algorithm '{value}' (allowed: {', '.join(known.algorithms)})"
     if name == "variant":
         return _check_variant(value)
-    if name == "reward" and not re.fullmatch(r"original|(avg|sum):[1-9][0-9]*", str(value)):
-        return f"unknown reward '{value}' (allowed: {REWARD_FORMS})"
+    if name == "reward" and not any(re.fullmatch(re.escape(form).replace("N", "[1-9][0-9]*"), str(value))
+                                    for form in known.reward_forms):
+        return f"unknown reward '{value}' (allowed: {', '.join(known.reward_forms)})"
     if name in ("steps", "n", "history") and not _is_int(value, minimum=1):
         return f"must be an integer >= 1, got {value!r}"
     if name == "seed" and not _is_int(value, minimum=0):
@@ -47,10 +43,14 @@ def _check_variant(value):
         return f"expected a variant spec such as rn or rv+flk:p=0.2, got {value!r}"
     if value.endswith((".yaml", ".yml")):
         return None  # a variant file: the train tool reads and checks it
+    known = registry()
+    if value == known.fully_observed:
+        return None
+    allowed = [known.fully_observed] + known.stages
     for stage in value.split("+"):
         name = stage.split(":", 1)[0]
-        if name not in VARIANT_STAGES:
-            return f"unknown variant stage '{name}' in '{value}' (allowed: {', '.join(VARIANT_STAGES)})"
+        if name not in known.stages:
+            return f"unknown variant stage '{name}' in '{value}' (allowed: {', '.join(allowed)})"
     return None
 
 
@@ -71,11 +71,12 @@ def yaml_text(value):
 
 def train_arguments(options):
     """The train command-line arguments for a run's options (without --out)."""
+    flags = registry().flags
     arguments = []
-    for name in FLAGS:
+    for name in flags:
         if name in options:
             arguments += [f"--{name}", yaml_text(options[name])]
     for name, value in options.items():
-        if name not in FLAGS:
+        if name not in flags:
             arguments += ["--set", f"{name}={yaml_text(value)}"]
     return arguments

@@ -1,41 +1,19 @@
-"""The train tool seen from Python: where it is, the command of a run, and two questions asked
-of the tool itself before anything runs:
+"""The train tool seen from Python: the command of a run, and two questions asked of the tool
+itself before anything runs:
 
 - does it accept a run's options? (check_options)
-- which config.yaml would a run write? (algorithm_defaults and expected_config; compared with the
-  run folders that exist)
+- which config.yaml would a run write? (expected_config, from the defaults of train --describe;
+  compared with the run folders that exist)
 """
 
-import os
 import subprocess
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-import yaml
-
-from .errors import BAD_INPUT_EXIT_CODE, BadInput
+from .errors import BAD_INPUT_EXIT_CODE
+from .registry import find_tool, find_train, registry  # noqa: F401 (find_tool, find_train: where tools are)
 from .train_options import train_arguments
-
-PACKAGE_ROOT = Path(__file__).resolve().parents[2]
-
-# The options that a defaults run of an algorithm gives values of its own (see algorithm_defaults).
-_DEFAULTS_RUN_OPTIONS = {"task": "inverted_pendulum", "steps": 1}
-
-
-def find_tool(name, path=None):
-    """A tool of the package: --NAME PATH, else the one built into the package's devel space."""
-    tool = Path(path) if path else PACKAGE_ROOT / "devel" / "lib" / "pomdp_rl" / name
-    if not (tool.is_file() and os.access(tool, os.X_OK)):
-        how = "" if path else f" (build it with scripts/build, or name it with --{name} PATH)"
-        raise BadInput(f"{name}: no {name} tool at {tool}{how}")
-    return str(tool.resolve())
-
-
-def find_train(path=None):
-    """The train tool: --train PATH, else the one built into the package's devel space."""
-    return find_tool("train", path)
-
 
 def train_command(train, run, run_folder, resume):
     """The command that trains a run into its folder, or continues it there."""
@@ -77,38 +55,10 @@ def check_options(train, runs, jobs=1, progress=None):
     return refused
 
 
-_defaults_cache = {}  # (train tool, algo) -> its defaults, for this process
-
-
-def algorithm_defaults(train, algorithms, jobs=2):
-    """{algo: the config.yaml a run of it writes with no options but its algo}.
-
-    Each comes from a one-step run on the smoke task in a scratch folder (about a second). The
-    task and steps it was given are left out: a run's own values replace them.
-    """
-    missing = sorted({a for a in algorithms if (train, a) not in _defaults_cache})
-    with tempfile.TemporaryDirectory(prefix="pomdp_rl_defaults_") as scratch:
-        def run(algo):
-            out = Path(scratch) / algo
-            command = [train, "--algo", algo, "--task", _DEFAULTS_RUN_OPTIONS["task"],
-                       "--steps", str(_DEFAULTS_RUN_OPTIONS["steps"]), "--quiet", "--out", str(out)]
-            result = subprocess.run(command, capture_output=True, text=True)
-            if result.returncode != 0:
-                raise BadInput(f"algo: the train tool cannot run {algo}: {result.stderr.strip()}")
-            config = yaml.safe_load((out / "config.yaml").read_text())
-            for option in _DEFAULTS_RUN_OPTIONS:
-                config.pop(option)
-            return config
-
-        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-            for algo, config in zip(missing, pool.map(run, missing)):
-                _defaults_cache[(train, algo)] = config
-    return {a: _defaults_cache[(train, a)] for a in set(algorithms)}
-
-
-def expected_config(run, defaults):
-    """The config.yaml that the train tool writes for the run (defaults from algorithm_defaults)."""
-    return dict(defaults[run.options["algo"]], **run.options)
+def expected_config(run):
+    """The config.yaml that the train tool writes for the run: its algorithm's defaults and its options."""
+    known = registry()
+    return dict(known.defaults(run.options["algo"]), format_version=known.results_format_version, **run.options)
 
 
 def config_differences(expected, found):

@@ -19,11 +19,11 @@ std::function<std::unique_ptr<MujocoTask>(const std::string&)> factory() {
 
 const std::vector<TaskType>& task_types() {
   static const std::vector<TaskType> registry = {
-      {"ant", "Ant-v4 without contact forces: a quadruped with a floating torso", factory<AntTask>()},
-      {"half_cheetah", "HalfCheetah-v4: a planar runner that never falls", factory<HalfCheetahTask>()},
-      {"hopper", "Hopper-v4: a planar one-legged hopper", factory<HopperTask>()},
-      {"walker2d", "Walker2d-v4: a planar biped", factory<Walker2dTask>()},
-      {"inverted_pendulum", "InvertedPendulum-v4: a cart-pole (a smoke task, not in the paper)",
+      {"ant", "Ant", "Ant-v4 without contact forces: a quadruped with a floating torso", factory<AntTask>()},
+      {"half_cheetah", "HalfCheetah", "HalfCheetah-v4: a planar runner that never falls", factory<HalfCheetahTask>()},
+      {"hopper", "Hopper", "Hopper-v4: a planar one-legged hopper", factory<HopperTask>()},
+      {"walker2d", "Walker2d", "Walker2d-v4: a planar biped", factory<Walker2dTask>()},
+      {"inverted_pendulum", "InvertedPendulum", "InvertedPendulum-v4: a cart-pole (a smoke task, not in the paper)",
        factory<InvertedPendulumTask>()},
   };
   return registry;

@@ -11,6 +11,7 @@
 #include "pomdp_rl/degradation/stages.h"
 #include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/train_config.h"
+#include "pomdp_rl/training/trainer.h"
 
 namespace pomdp_rl {
 namespace core {
@@ -79,6 +80,7 @@ std::string task_json(const TaskType& type) {
   const TaskSpec& spec = task->spec();
   return object({
       {"name", quote(type.name)},
+      {"title", quote(type.title)},
       {"description", quote(type.description)},
       {"model", quote(default_model_path(type.name))},
       {"observation", array(spec.observation_layout,
@@ -133,6 +135,7 @@ std::string algorithm_json(const AlgorithmType& type, const std::vector<OptionIn
 void write_description(std::ostream& out, const std::vector<std::string>& flags) {
   const std::vector<OptionInfo> options = option_infos();
   out << "{\n  " << quote("format_version") << ": 1,\n";
+  out << "  " << quote("results_format_version") << ": " << Trainer::kFormatVersion << ",\n";
   out << "  " << quote("tasks") << ": " << array(task_types(), task_json) << ",\n";
   out << "  " << quote("fully_observed_variant") << ": " << quote("mdp") << ",\n";
   out << "  " << quote("stages") << ": " << array(stage_types(), stage_json) << ",\n";

@@ -11,6 +11,7 @@ import yaml
 REPO = Path(__file__).resolve().parents[2]
 SCRIPTS = REPO / "scripts"
 sys.path.insert(0, str(SCRIPTS))
+from pomdp_rl_experiments import registry  # noqa: E402
 
 # The train tool: ctest passes --train $<TARGET_FILE:train>; run by hand, the devel space's.
 TRAIN = str(REPO / "devel" / "lib" / "pomdp_rl" / "train")
@@ -26,6 +27,7 @@ def main():
         del argv[i:i + 2]
     if not os.access(TRAIN, os.X_OK):
         sys.exit(f"no train tool at {TRAIN}; pass --train PATH")
+    registry.use(TRAIN)
     unittest.main(argv=argv, verbosity=2)
 
 

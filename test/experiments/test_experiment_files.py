@@ -6,6 +6,7 @@ import unittest
 from pathlib import Path
 
 import common
+from pomdp_rl_experiments import registry
 from pomdp_rl_experiments.errors import BadInput
 from pomdp_rl_experiments.experiment import Run, experiment_from_data, load_experiment
 from pomdp_rl_experiments.train_tool import check_options
@@ -142,13 +143,15 @@ class MalformedFiles(unittest.TestCase):
     def test_unknown_names(self):
         data = self.good()
         data["axes"]["algo"].append({"name": "ddpg", "set": {"algo": "ddpg"}})
-        self.refused(data, "x.yaml: axes.algo[2].set.algo: unknown algorithm 'ddpg' (allowed: ppo, ppo_nstep")
+        known = registry.registry()
+        self.refused(data, f"x.yaml: axes.algo[2].set.algo: unknown algorithm 'ddpg' (allowed: {', '.join(known.algorithms)})")
         data = self.good()
         data["base"]["task"] = "humanoid"
-        self.refused(data, "base.task: unknown task 'humanoid' (allowed: ant, half_cheetah")
+        self.refused(data, f"base.task: unknown task 'humanoid' (allowed: {', '.join(known.tasks)})")
         data = self.good()
         data["axes"]["variant"] = ["rn", "rv+blur:p=0.1"]
-        self.refused(data, "axes.variant[1]: unknown variant stage 'blur' in 'rv+blur:p=0.1'")
+        self.refused(data, "axes.variant[1]: unknown variant stage 'blur' in 'rv+blur:p=0.1' "
+                           f"(allowed: mdp, {', '.join(known.stages)})")
         data = self.good()
         data["base"]["reward"] = "mean:5"
         self.refused(data, "base.reward: unknown reward 'mean:5' (allowed: original, avg:N, sum:N)")

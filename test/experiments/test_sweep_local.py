@@ -13,6 +13,7 @@ import unittest
 from pathlib import Path
 
 import common
+from pomdp_rl_experiments import registry
 
 RUNS = ["inverted_pendulum_mdp_td3_s0", "inverted_pendulum_mdp_ppo_s0"]
 
@@ -60,7 +61,7 @@ class SweepRunsAndSkips(unittest.TestCase):
             self.assertIn(f"done   {name}\n", listing.stdout)
         fresh = common.tool("sweep", self.experiment, "--out", self.work / "elsewhere", "--dry-run")
         self.assertIn(f"new    {RUNS[0]}: {common.TRAIN} --task inverted_pendulum --variant mdp --algo td3 "
-                      f"--steps 2000 --seed 0 --set eval_every=1000 --set start_steps=500 --out "
+                      f"--seed 0 --steps 2000 --set eval_every=1000 --set start_steps=500 --out "
                       f"{self.work / 'elsewhere' / RUNS[0]}\n", fresh.stdout)
         self.assertFalse((self.work / "elsewhere").exists())
 
@@ -163,12 +164,14 @@ class SweepRefusesBadInput(unittest.TestCase):
     def test_unknown_algorithm_task_and_variant(self):
         data = common.tiny_experiment()
         data["axes"]["algo"].append({"name": "ddpg", "set": {"algo": "ddpg"}})
-        self.refused(data, "axes.algo[2].set.algo: unknown algorithm 'ddpg' (allowed: ppo, ppo_nstep, td3")
+        known = registry.registry()  # the names come from the train tool's --describe, listed in full
+        self.refused(data, f"axes.algo[2].set.algo: unknown algorithm 'ddpg' (allowed: {', '.join(known.algorithms)})")
         data = common.tiny_experiment()
         data["axes"]["task"] = ["inverted_pendulum", "humanoid"]
-        self.refused(data, "axes.task[1]: unknown task 'humanoid' (allowed: ant, half_cheetah, hopper")
+        self.refused(data, f"axes.task[1]: unknown task 'humanoid' (allowed: {', '.join(known.tasks)})")
         data = common.tiny_experiment(variants=("mdp", "rv+fog"))
-        self.refused(data, "axes.variant[1]: unknown variant stage 'fog' in 'rv+fog' (allowed: mdp, rv, flk")
+        self.refused(data, "axes.variant[1]: unknown variant stage 'fog' in 'rv+fog' "
+                           f"(allowed: mdp, {', '.join(known.stages)})")
 
     def test_options_the_train_tool_refuses(self):
         data = common.tiny_experiment(algos=("sac",))

@@ -19,6 +19,7 @@ struct TaskConfig {
 
 struct TaskType {
   std::string name;
+  std::string title;        // its name in the paper's tables: Ant, HalfCheetah, ...
   std::string description;  // one line, for --describe
   std::function<std::unique_ptr<MujocoTask>(const std::string& model_path)> make;
 };

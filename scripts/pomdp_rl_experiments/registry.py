@@ -1,0 +1,138 @@
+"""What the train tool knows, read from `train --describe`: the registries of tasks, degradation
+stages and algorithms, every option with its type and the algorithms it applies to, each
+algorithm's defaults and labels, and the reward forms. The Python tools keep no copy of their own;
+a tool that takes --train names the tool to ask (use), the others ask the package's own.
+"""
+
+import json
+import os
+import subprocess
+from functools import lru_cache
+from pathlib import Path
+
+from .errors import BadInput
+
+PACKAGE_ROOT = Path(__file__).resolve().parents[2]
+
+_train_path = None  # set by use(); None: the package's train tool
+
+
+def find_tool(name, path=None):
+    """A tool of the package: --NAME PATH, else the one built into the package's devel space."""
+    tool = Path(path) if path else PACKAGE_ROOT / "devel" / "lib" / "pomdp_rl" / name
+    if not (tool.is_file() and os.access(tool, os.X_OK)):
+        how = "" if path else f" (build it with scripts/build, or name it with --{name} PATH)"
+        raise BadInput(f"{name}: no {name} tool at {tool}{how}")
+    return str(tool.resolve())
+
+
+def find_train(path=None):
+    """The train tool: --train PATH, else the one built into the package's devel space."""
+    return find_tool("train", path)
+
+
+def use(train):
+    """Makes `train` (a path, or None for the package's) the tool whose registries are read."""
+    global _train_path
+    _train_path = train
+
+
+def registry():
+    """The Registry of the tool chosen with use()."""
+    return _describe(find_train(_train_path))
+
+
+@lru_cache(maxsize=None)
+def _describe(train):
+    result = subprocess.run([train, "--describe"], capture_output=True, text=True)
+    if result.returncode != 0:
+        raise BadInput(f"train: {train} --describe failed (exit {result.returncode}): {result.stderr.strip()}")
+    return Registry(json.loads(result.stdout))
+
+
+class Registry:
+    def __init__(self, data):
+        self.data = data
+        self._algorithms = {a["name"]: a for a in data["algorithms"]}
+        self._stages = {s["name"]: s for s in data["stages"]}
+        self._tasks = {t["name"]: t for t in data["tasks"]}
+
+    @property
+    def tasks(self):
+        return list(self._tasks)
+
+    @property
+    def algorithms(self):
+        return list(self._algorithms)
+
+    @property
+    def stages(self):
+        return list(self._stages)
+
+    @property
+    def fully_observed(self):
+        return self.data["fully_observed_variant"]
+
+    @property
+    def reward_forms(self):
+        """original, avg:N, sum:N: N an integer >= 1."""
+        return self.data["reward_forms"]
+
+    @property
+    def flags(self):
+        """The options with a flag of their own on the train command line."""
+        return [o["name"] for o in self.data["options"] if o["flag"]]
+
+    @property
+    def results_format_version(self):
+        """The format_version of the config.yaml this tool writes."""
+        return self.data["results_format_version"]
+
+    def task_title(self, task):
+        """The task's name in the paper's tables (Ant, HalfCheetah, ...)."""
+        return self._tasks[task]["title"] if task in self._tasks else str(task)
+
+    def algorithm(self, algo):
+        return self._algorithms.get(algo)
+
+    def family(self, algo):
+        """Algorithms of one family are one implementation with other presets (mtd3 is td3, n = 5)."""
+        return self._algorithms[algo]["family"] if algo in self._algorithms else algo
+
+    def defaults(self, algo):
+        """The config.yaml a run of `algo` writes with no other option."""
+        return dict(self._algorithms[algo]["defaults"])
+
+    def label(self, config):
+        """The report's label of a run's algorithm: TD3, MTD3(5), LSTM-TD3(5), PPO(R(1),R(1)), ..."""
+        algorithm = self._algorithms.get(config.get("algo"))
+        if algorithm is None:
+            return str(config.get("algo"))
+        values = dict(algorithm["defaults"], **config)
+        form = algorithm["label"]
+        if algorithm["multi_step_label"] and values.get("n", 1) > 1:
+            form = algorithm["multi_step_label"]
+        label = form.format(**values)
+        return label + (" auto-α" if values.get("automatic_alpha") else "")
+
+    def label_order(self):
+        """The algorithms' labels at their defaults, in the registry's order (the paper's columns first)."""
+        return list(dict.fromkeys(self.label({"algo": a}) for a in self._algorithms))
+
+    def algorithm_labelled(self, label):
+        """The algorithm whose label at its defaults is `label` (TD3 -> td3, MTD3(5) -> mtd3)."""
+        for algo in self._algorithms:
+            if self.label({"algo": algo}) == label:
+                return algo
+        raise BadInput(f"algo: no registered algorithm is labelled {label} at its defaults")
+
+    def multi_step_form(self, algo):
+        """The algorithm of algo's family whose default is a multi-step target (td3 -> mtd3)."""
+        for name, a in self._algorithms.items():
+            if a["family"] == self.family(algo) and a["defaults"].get("n", 1) > 1:
+                return name
+        raise BadInput(f"algo: {algo} has no multi-step form")
+
+    def is_epoch_based(self, algo):
+        """An on-policy algorithm that trains on epochs of steps_per_epoch steps (PPO and its forms)."""
+        return "steps_per_epoch" in self._algorithms.get(algo, {}).get("options", [])
