@@ -186,7 +186,7 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
   # the ROS graph on a real roscore (rostest)
   find_package(rostest REQUIRED)
-  foreach(name nodelets sim graph joint_states joint_state_adapter policy ghost)
+  foreach(name nodelets stages sim graph joint_states joint_state_adapter policy ghost)
     add_rostest(test/ros/${name}.test DEPENDENCIES pomdp_rl_nodelets manager sim_node agent_node degradation_chain train
                 policy_node joint_state_adapter ghost_node export_tool play)
   endforeach()

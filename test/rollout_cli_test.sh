@@ -44,6 +44,8 @@ expect 0 "rn:sigma=0.1: return .* steps/s" --task hopper --variant rn --episodes
 expect 0 "episode   1  length" --task inverted_pendulum --episodes 2 --policy zero
 expect 0 "^dly:k=1 +11 " --task hopper --variant all --episodes 2
 expect 0 "rv\+flk:p=0.2: return" --task hopper --episodes 2 --variant "$(dirname "$0")/../config/variants/rv_flicker.yaml"
+expect 0 "qnt:step=0.01\+bias:sigma=0.05,tau=200: return" --task hopper --episodes 2 \
+  --variant "$(dirname "$0")/../config/variants/encoder_faults.yaml"
 
 # The same seed gives the same returns; another seed other returns.
 a=$("$rollout" --task walker2d --variant rsm --episodes 3 --seed 4 | grep -o 'return [-0-9.]* +- [0-9.]*')

@@ -32,7 +32,7 @@ class ExperimentFiles(unittest.TestCase):
         files = sorted(p.name for p in EXPERIMENTS.glob("*.yaml"))
         self.assertEqual(files, sorted(["paper.yaml", "reduced.yaml", "multistep.yaml", "accumulated_reward.yaml",
                                         "ppo_nstep.yaml", "exploration_td3.yaml", "exploration_sac.yaml",
-                                        "exploration_ppo.yaml", "smoke.yaml", "matrix.yaml"]))
+                                        "exploration_ppo.yaml", "smoke.yaml", "matrix.yaml", "sensor_faults.yaml"]))
 
     def test_paper_design(self):
         runs = load_experiment(EXPERIMENTS / "paper.yaml").runs
@@ -100,6 +100,15 @@ class ExperimentFiles(unittest.TestCase):
     def test_smoke(self):
         self.assertEqual(names("smoke.yaml"),
                          product(["inverted_pendulum"], ["mdp", "rn"], ["ppo", "td3"], ["s0", "s1"]))
+
+
+    def test_sensor_faults(self):
+        runs = load_experiment(EXPERIMENTS / "sensor_faults.yaml").runs
+        self.assertEqual([r.name for r in runs], product(["hopper", "walker2d"], ["mdp", "qnt", "bias", "qnt_bias"],
+                                                         ["ppo", "td3", "mtd3_5"], ["s0", "s1", "s2"]))
+        # Its variants are stages with parameters: the train tool checks them as written.
+        variants = {r.options["variant"]: r for r in runs if r.options["task"] == "hopper"}
+        self.assertEqual(check_options(common.TRAIN, list(variants.values())), {})
 
 
 class TrainToolAcceptsEveryFile(unittest.TestCase):
