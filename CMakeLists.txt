@@ -64,6 +64,7 @@ add_library(pomdp_rl_learning
   src/learning/flat_adam.cpp
   src/learning/lstm_sequence.cpp
   src/learning/replay_buffer.cpp
+  src/learning/named_state.cpp
   src/agents/agent.cpp
   src/agents/off_policy_agent.cpp
   src/agents/td3.cpp

@@ -12,6 +12,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "pomdp_rl/learning/flat_adam.h"
+#include "pomdp_rl/learning/named_state.h"
 #include "pomdp_rl/training/trainer.h"
 
 namespace core = pomdp_rl::core;
@@ -148,3 +150,38 @@ INSTANTIATE_TEST_SUITE_P(Agents, ExactResume, ::testing::ValuesIn(cases()),
                          [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
 
 }  // namespace
+
+// Checkpoint pieces are read by name: a file of the positional format is refused, naming the
+// file and the piece it lacks; a piece written by name reads back exactly.
+TEST(NamedCheckpointPieces, ReadBackByNameAndRefuseThePositionalFormat) {
+  const std::string dir = ::testing::TempDir() + "named_pieces";
+  std::filesystem::create_directories(dir);
+  torch::Tensor w = torch::arange(6, torch::kFloat32).reshape({2, 3}).requires_grad_();
+  core::FlatAdam adam({w}, 1e-3);
+  w.mutable_grad().fill_(1.0);  // the gradient lives in the optimiser's flat buffer: written in place
+  adam.step();
+  adam.save(dir + "/adam.pt");
+  // A copy loaded from the file takes the same next step as the original.
+  torch::Tensor v = w.detach().clone().requires_grad_();
+  core::FlatAdam again({v}, 1e-3);
+  again.load(dir + "/adam.pt");
+  for (auto* p : {&w, &v}) p->mutable_grad().fill_(-0.5);
+  const torch::Tensor before = w.detach().clone();
+  adam.step();
+  again.step();
+  EXPECT_FALSE(torch::equal(w, before));
+  EXPECT_TRUE(torch::equal(w, v));
+  core::FlatAdam fresh({before.clone().requires_grad_()}, 1e-3);  // no state: another step
+  EXPECT_THROW(fresh.load(dir + "/nonexistent.pt"), std::invalid_argument);
+  torch::save(std::vector<torch::Tensor>{torch::zeros({6}), torch::zeros({6}), torch::tensor({1L})}, dir + "/old.pt");
+  try {
+    again.load(dir + "/old.pt");
+    FAIL() << "a positional optimiser state was read";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "checkpoint: " + dir + "/old.pt has no 'exp_avg' (a checkpoint of another format)");
+  }
+  core::save_named_values({{"explore_stream", "1 2 3"}, {"gradient_steps", "7"}}, dir + "/state.yaml");
+  EXPECT_EQ(core::load_named_values(dir + "/state.yaml", {"gradient_steps"}).at("gradient_steps"), "7");
+  std::ofstream(dir + "/old.txt") << "1 2 3\n4 5 6\n7\n";
+  EXPECT_THROW(core::load_named_values(dir + "/old.txt", {"explore_stream"}), std::invalid_argument);
+}

@@ -164,18 +164,22 @@ for sig in USR1 TERM; do
   same_as_uninterrupted "$work/signalled_$sig" "SIG$sig"
 done
 
-# A checkpoint written before the update passes were written out (results format 2, stopped by
-# SIGUSR1 at step 550) loads and runs on. TD3's passes are autograd's, bit for bit, so its run
-# ends with the very files its uninterrupted run wrote then; SAC's derived backward rounds
-# differently, so its run only has to complete.
+# A checkpoint of an older format (checkpoint format 2, its state stored by position; written
+# before the update passes were written out and stopped by SIGUSR1 at step 550) is refused by
+# name, and the folder is left as it was. Its run's config still reruns: TD3's passes are
+# autograd's, bit for bit, so the rerun writes the very files the old build's uninterrupted run wrote.
 for algo in td3 sac; do
   cp -r "$data/format2_checkpoint/$algo" "$work/format2_$algo"
-  "$train" --out "$work/format2_$algo" --resume --quiet || fail "$algo: a format 2 checkpoint did not resume"
-  [ -f "$work/format2_$algo/COMPLETE" ] || fail "$algo: the run resumed from a format 2 checkpoint is not COMPLETE"
+  expect_error "checkpoint: .* has checkpoint format 2 \(its state stored by position\), this build reads format 3" \
+    --out "$work/format2_$algo" --resume
+  diff -r --exclude=.lock "$data/format2_checkpoint/$algo" "$work/format2_$algo" > /dev/null ||
+    fail "$algo: a refused checkpoint's folder was changed"
 done
+"$train" --config "$data/format2_checkpoint/td3/config.yaml" --out "$work/format2_td3_rerun" --quiet ||
+  fail "td3: the format 2 run's config.yaml did not rerun"
 for f in progress.csv episodes.csv; do
-  cmp -s <(strip_wall "$data/format2_checkpoint/td3_uninterrupted_$f") <(strip_wall "$work/format2_td3/$f") ||
-    fail "td3: the run resumed from a format 2 checkpoint wrote another $f than its uninterrupted run"
+  cmp -s <(strip_wall "$data/format2_checkpoint/td3_uninterrupted_$f") <(strip_wall "$work/format2_td3_rerun/$f") ||
+    fail "td3: the rerun of the format 2 run wrote another $f than the old build's uninterrupted run"
 done
 
 echo "$failures failure(s)"

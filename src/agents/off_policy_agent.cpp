@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pomdp_rl/learning/named_state.h"
+
 namespace pomdp_rl {
 namespace core {
 
@@ -51,9 +53,10 @@ void OffPolicyAgent::save(const std::string& directory, const std::string& previ
   for (const auto& [name, optimizer] : checkpointed_optimizers()) optimizer->save(directory + "/" + name + ".pt");
   save_extra(directory);
   replay_.save(directory, previous);
-  save_text(explore_stream_.save_state() + "\n" + replay_stream_.save_state() + "\n" +
-                std::to_string(gradient_steps_) + "\n",
-            directory + "/agent_state.txt");
+  save_named_values({{"explore_stream", explore_stream_.save_state()},
+                     {"replay_stream", replay_stream_.save_state()},
+                     {"gradient_steps", std::to_string(gradient_steps_)}},
+                    directory + "/agent_state.yaml");
   save_generator(update_noise_, directory + "/update_noise.pt");
 }
 
@@ -66,14 +69,10 @@ void OffPolicyAgent::load(const std::string& directory) {
   }
   load_extra(directory);
   replay_.load(directory);
-  std::istringstream state(load_text(directory + "/agent_state.txt"));
-  std::string explore, replay, steps;
-  std::getline(state, explore);
-  std::getline(state, replay);
-  std::getline(state, steps);
-  explore_stream_.load_state(explore);
-  replay_stream_.load_state(replay);
-  gradient_steps_ = std::stol(steps);
+  auto state = load_named_values(directory + "/agent_state.yaml", {"explore_stream", "replay_stream", "gradient_steps"});
+  explore_stream_.load_state(state["explore_stream"]);
+  replay_stream_.load_state(state["replay_stream"]);
+  gradient_steps_ = std::stol(state["gradient_steps"]);
   load_generator(update_noise_, directory + "/update_noise.pt");
 }
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pomdp_rl/learning/named_state.h"
+
 namespace pomdp_rl {
 namespace core {
 
@@ -174,13 +176,13 @@ void Ppo::save(const std::string& d, const std::string& /*previous: PPO's epoch 
   std::vector<float> obs = observation_, act = action_, next = next_observation_;
   std::vector<double> flags;
   for (long t = 0; t < T; ++t) flags.push_back(terminated_[t] + 2.0 * path_end_[t]);
-  torch::save(std::vector<torch::Tensor>{torch::from_blob(obs.data(), {T, shape_.obs_dim}).clone(),
-                                         torch::from_blob(act.data(), {T, shape_.act_dim}).clone(),
-                                         torch::from_blob(next.data(), {T, shape_.obs_dim}).clone(),
-                                         torch::tensor(reward_.empty() ? std::vector<double>{} : reward_, torch::kFloat64),
-                                         torch::tensor(flags, torch::kFloat64)},
-              d + "/epoch.pt");
-  save_text(explore_stream_.save_state(), d + "/agent_state.txt");
+  save_named_tensors({{"observations", torch::from_blob(obs.data(), {T, shape_.obs_dim}).clone()},
+                      {"actions", torch::from_blob(act.data(), {T, shape_.act_dim}).clone()},
+                      {"next_observations", torch::from_blob(next.data(), {T, shape_.obs_dim}).clone()},
+                      {"rewards", torch::tensor(reward_.empty() ? std::vector<double>{} : reward_, torch::kFloat64)},
+                      {"flags", torch::tensor(flags, torch::kFloat64)}},  // terminated + 2 path end
+                     d + "/epoch.pt");
+  save_named_values({{"explore_stream", explore_stream_.save_state()}}, d + "/agent_state.yaml");
 }
 
 void Ppo::load(const std::string& d) {
@@ -194,16 +196,15 @@ void Ppo::load(const std::string& d) {
   load_module(*value_, d + "/value.pt");
   load_optimizer(*pi_optimizer_, d + "/pi_optimizer.pt");
   load_optimizer(*vf_optimizer_, d + "/vf_optimizer.pt");
-  std::vector<torch::Tensor> epoch;
-  torch::load(epoch, d + "/epoch.pt");
+  NamedTensors epoch(d + "/epoch.pt");
   const auto as_floats = [](const torch::Tensor& t) {
     const torch::Tensor c = t.contiguous();
     return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
   };
-  observation_ = as_floats(epoch[0]);
-  action_ = as_floats(epoch[1]);
-  next_observation_ = as_floats(epoch[2]);
-  const torch::Tensor r = epoch[3].contiguous(), f = epoch[4].contiguous();
+  observation_ = as_floats(epoch.get("observations"));
+  action_ = as_floats(epoch.get("actions"));
+  next_observation_ = as_floats(epoch.get("next_observations"));
+  const torch::Tensor r = epoch.get("rewards").contiguous(), f = epoch.get("flags").contiguous();
   reward_.assign(r.data_ptr<double>(), r.data_ptr<double>() + r.numel());
   terminated_.clear();
   path_end_.clear();
@@ -212,7 +213,7 @@ void Ppo::load(const std::string& d) {
     terminated_.push_back(flag & 1);
     path_end_.push_back(flag & 2);
   }
-  explore_stream_.load_state(load_text(d + "/agent_state.txt"));
+  explore_stream_.load_state(load_named_values(d + "/agent_state.yaml", {"explore_stream"})["explore_stream"]);
 }
 
 }  // namespace core

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pomdp_rl/learning/named_state.h"
+
 namespace pomdp_rl {
 namespace core {
 
@@ -57,18 +59,19 @@ void FlatAdam::step() {
 }
 
 void FlatAdam::save(const std::string& path) const {
-  torch::save(std::vector<torch::Tensor>{exp_avg_, exp_avg_sq_, torch::tensor({step_}, torch::kInt64)}, path);
+  save_named_tensors({{"exp_avg", exp_avg_}, {"exp_avg_sq", exp_avg_sq_}, {"step", torch::tensor({step_}, torch::kInt64)}},
+                     path);
 }
 
 void FlatAdam::load(const std::string& path) {
-  std::vector<torch::Tensor> state;
-  torch::load(state, path);
-  if (state.size() != 3 || state[0].numel() != exp_avg_.numel())
+  NamedTensors state(path);
+  const torch::Tensor exp_avg = state.get("exp_avg"), exp_avg_sq = state.get("exp_avg_sq");
+  if (exp_avg.numel() != exp_avg_.numel() || exp_avg_sq.numel() != exp_avg_sq_.numel())
     throw std::invalid_argument("checkpoint: optimiser state " + path + " belongs to other networks");
   torch::NoGradGuard no_grad;
-  exp_avg_.copy_(state[0]);
-  exp_avg_sq_.copy_(state[1]);
-  step_ = state[2].item<long>();
+  exp_avg_.copy_(exp_avg);
+  exp_avg_sq_.copy_(exp_avg_sq);
+  step_ = state.get("step").item<long>();
 }
 
 }  // namespace core

@@ -345,6 +345,7 @@ void Trainer::write_checkpoint() {
   agent_->save(next, last_checkpoint_);
   YAML::Node state;
   state["format_version"] = kFormatVersion;
+  state["checkpoint_version"] = kCheckpointVersion;
   state["step"] = step_;
   state["episodes"] = episodes_;
   state["train_return_sum"] = train_return_sum_;
@@ -387,6 +388,12 @@ void Trainer::resume_from_checkpoint() {
   if (state["format_version"].as<int>() != kFormatVersion)
     throw std::invalid_argument("checkpoint: format version " + state["format_version"].as<std::string>() +
                                 ", this build reads " + std::to_string(kFormatVersion));
+  const int checkpoint_version = state["checkpoint_version"] ? state["checkpoint_version"].as<int>() : 2;
+  if (checkpoint_version != kCheckpointVersion)
+    throw std::invalid_argument("checkpoint: " + dir + " has checkpoint format " + std::to_string(checkpoint_version) +
+                                (checkpoint_version < kCheckpointVersion ? " (its state stored by position)" : "") +
+                                ", this build reads format " + std::to_string(kCheckpointVersion) +
+                                " (stored by name); resume it with the build that wrote it, or start it again");
   agent_->load(dir);
   step_ = state["step"].as<long>();
   episodes_ = state["episodes"].as<long>();

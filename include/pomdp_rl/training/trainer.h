@@ -133,6 +133,10 @@ class Trainer {
   // 2: the control cost on the action as sent, PPO's pi_output, checkpoints of the episode in
   // progress (exact resume).
   static constexpr int kFormatVersion = 2;
+  // The checkpoint's own format, in its trainer_state.yaml. 3: every piece stored by name
+  // (the optimisers' state, PPO's epoch in progress, the agents' random streams and counters);
+  // a checkpoint of an older format is refused, naming both formats.
+  static constexpr int kCheckpointVersion = 3;
 
  private:
   EvaluationResult evaluate();
