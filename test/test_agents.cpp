@@ -142,7 +142,7 @@ class WrittenOutPasses : public ::testing::TestWithParam<torch::Dtype> {
 
 TEST_P(WrittenOutPasses, OfTheCriticEqualAutograd) {
   torch::manual_seed(1);
-  core::QCritic critic(obs, act, hidden);
+  auto critic = std::make_shared<core::MlpCritic>(obs, act, hidden);
   critic->to(GetParam());
   const torch::Tensor o = randn({B, obs}), a = randn({B, act}), weights = randn({B});
   const torch::Tensor leaf = a.clone().requires_grad_(true);
@@ -161,9 +161,9 @@ TEST_P(WrittenOutPasses, OfTheCriticEqualAutograd) {
   for (const auto& p : critic->parameters()) EXPECT_FALSE(p.grad().defined());
 }
 
-TEST_P(WrittenOutPasses, OfTheDeterministicActorEqualAutograd) {
+TEST_P(WrittenOutPasses, OfTheMlpActorEqualAutograd) {
   torch::manual_seed(2);
-  core::DeterministicActor actor(obs, act, hidden, scale);
+  auto actor = std::make_shared<core::MlpActor>(obs, act, hidden, scale);
   actor->to(GetParam());
   const torch::Tensor o = randn({B, obs}), weights = randn({B, act});
   const torch::Tensor action = actor->forward(o);

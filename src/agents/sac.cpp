@@ -14,10 +14,10 @@ Sac::Sac(const AgentShape& shape, const SacConfig& config, std::uint64_t seed)
   seed_network_init(seed);
   const auto& h = config.loop.hidden;
   actor_ = SquashedGaussianActor(shape.obs_dim, shape.act_dim, h, scale_);
-  q1_ = QCritic(shape.obs_dim, shape.act_dim, h);
-  q2_ = QCritic(shape.obs_dim, shape.act_dim, h);
-  q1_target_ = QCritic(shape.obs_dim, shape.act_dim, h);
-  q2_target_ = QCritic(shape.obs_dim, shape.act_dim, h);
+  q1_ = std::make_shared<MlpCritic>(shape.obs_dim, shape.act_dim, h);
+  q2_ = std::make_shared<MlpCritic>(shape.obs_dim, shape.act_dim, h);
+  q1_target_ = std::make_shared<MlpCritic>(shape.obs_dim, shape.act_dim, h);
+  q2_target_ = std::make_shared<MlpCritic>(shape.obs_dim, shape.act_dim, h);
   copy_parameters(*q1_target_, *q1_);
   copy_parameters(*q2_target_, *q2_);
   pi_optimizer_ = std::make_unique<FlatAdam>(actor_->parameters(), config.lr);
@@ -102,8 +102,8 @@ Metrics Sac::update() {
 }
 
 std::vector<std::pair<std::string, torch::nn::Module*>> Sac::checkpointed_networks() const {
-  return {{"actor", actor_.ptr().get()}, {"q1", q1_.ptr().get()}, {"q2", q2_.ptr().get()},
-          {"q1_target", q1_target_.ptr().get()}, {"q2_target", q2_target_.ptr().get()}};
+  return {{"actor", actor_.ptr().get()}, {"q1", q1_.get()}, {"q2", q2_.get()},
+          {"q1_target", q1_target_.get()}, {"q2_target", q2_target_.get()}};
 }
 
 std::vector<std::pair<std::string, FlatAdam*>> Sac::checkpointed_optimizers() const {

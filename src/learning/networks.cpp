@@ -101,15 +101,14 @@ ActionScale::ActionScale(const std::vector<double>& low, const std::vector<doubl
   half_range = torch::tensor(h);
 }
 
-DeterministicActorImpl::DeterministicActorImpl(int obs_dim, int act_dim, const std::vector<int>& hidden,
-                                               ActionScale scale)
+MlpActor::MlpActor(int obs_dim, int act_dim, const std::vector<int>& hidden, ActionScale scale)
     : net_(register_module("net", Mlp(obs_dim, hidden, act_dim, Activation::kRelu))), scale_(scale) {}
 
-torch::Tensor DeterministicActorImpl::forward(torch::Tensor obs) {
+torch::Tensor MlpActor::forward(const torch::Tensor& obs) {
   return scale_.to_bounds(torch::tanh(net_->forward(obs)));
 }
 
-const torch::Tensor& DeterministicActorImpl::forward_pass(const torch::Tensor& obs) {
+const torch::Tensor& MlpActor::forward_pass(const torch::Tensor& obs) {
   torch::NoGradGuard no_grad;
   const torch::Tensor& pre = net_->forward_pass(obs);
   at::tanh_out(sized(unit_, pre.size(0), pre.size(1), pre), pre);
@@ -117,7 +116,7 @@ const torch::Tensor& DeterministicActorImpl::forward_pass(const torch::Tensor& o
   return action_.add_(scale_.center);
 }
 
-void DeterministicActorImpl::backward_pass(const torch::Tensor& grad_action) {
+void MlpActor::backward_pass(const torch::Tensor& grad_action) {
   torch::NoGradGuard no_grad;
   torch::Tensor& grad = sized(grad_unit_, grad_action.size(0), grad_action.size(1), grad_action);
   at::mul_out(grad, grad_action, scale_.half_range);
@@ -125,16 +124,16 @@ void DeterministicActorImpl::backward_pass(const torch::Tensor& grad_action) {
   net_->backward_pass(grad, /*weight_gradients=*/true, /*input_gradient=*/false);
 }
 
-QCriticImpl::QCriticImpl(int obs_dim, int act_dim, const std::vector<int>& hidden)
+MlpCritic::MlpCritic(int obs_dim, int act_dim, const std::vector<int>& hidden)
     : net_(register_module("net", Mlp(obs_dim + act_dim, hidden, 1, Activation::kRelu))),
       obs_dim_(obs_dim),
       act_dim_(act_dim) {}
 
-torch::Tensor QCriticImpl::forward(torch::Tensor obs, torch::Tensor act) {
+torch::Tensor MlpCritic::forward(const torch::Tensor& obs, const torch::Tensor& act) {
   return net_->forward(torch::cat({obs, act}, -1)).squeeze(-1);
 }
 
-torch::Tensor QCriticImpl::forward_pass(const torch::Tensor& obs, const torch::Tensor& act) {
+torch::Tensor MlpCritic::forward_pass(const torch::Tensor& obs, const torch::Tensor& act) {
   torch::NoGradGuard no_grad;
   torch::Tensor& input = sized(input_, obs.size(0), obs_dim_ + act_dim_, obs);
   input.narrow(1, 0, obs_dim_).copy_(obs);
@@ -142,7 +141,7 @@ torch::Tensor QCriticImpl::forward_pass(const torch::Tensor& obs, const torch::T
   return net_->forward_pass(input).squeeze(-1);
 }
 
-torch::Tensor QCriticImpl::backward_pass(const torch::Tensor& grad_q, bool weight_gradients, bool action_gradient) {
+torch::Tensor MlpCritic::backward_pass(const torch::Tensor& grad_q, bool weight_gradients, bool action_gradient) {
   const torch::Tensor grad_input = net_->backward_pass(grad_q.unsqueeze(-1), weight_gradients, action_gradient);
   return action_gradient ? grad_input.narrow(1, obs_dim_, act_dim_) : torch::Tensor();
 }

@@ -79,7 +79,7 @@ PolicyFile export_policy(const std::string& run_folder) {
   } else if (family == "td3") {
     MlpActor actor(shape.obs_dim, shape.act_dim, config.td3.loop.hidden, scale);
     load_module(actor, checkpoint + "/actor.pt");
-    add_mlp(p, actor, "actor.net.", config.td3.loop.hidden.size() + 1, LayerActivation::kRelu, LayerActivation::kNone);
+    add_mlp(p, actor, "net.", config.td3.loop.hidden.size() + 1, LayerActivation::kRelu, LayerActivation::kNone);
     p.output = PolicyOutput::kTanh;
   } else if (family == "sac") {
     SquashedGaussianActor actor(shape.obs_dim, shape.act_dim, config.sac.loop.hidden, scale);

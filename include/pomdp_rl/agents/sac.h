@@ -40,7 +40,7 @@ class Sac : public OffPolicyAgent {
 
   SacConfig config_;
   SquashedGaussianActor actor_{nullptr};
-  QCritic q1_{nullptr}, q2_{nullptr}, q1_target_{nullptr}, q2_target_{nullptr};
+  std::shared_ptr<MlpCritic> q1_, q2_, q1_target_, q2_target_;
   torch::Tensor log_alpha_;  // (1)
   std::unique_ptr<FlatAdam> pi_optimizer_, q_optimizer_;
   torch::Tensor critic_target_values_;  // the target critics' parameters, gathered

@@ -52,40 +52,6 @@ struct ActionScale {
   torch::Tensor to_bounds(const torch::Tensor& unit) const { return center + half_range * unit; }
 };
 
-// TD3's actor: mu(o) = scale(tanh(MLP(o))).
-class DeterministicActorImpl : public torch::nn::Module {
- public:
-  DeterministicActorImpl(int obs_dim, int act_dim, const std::vector<int>& hidden, ActionScale scale);
-  torch::Tensor forward(torch::Tensor obs);  // (B x obs_dim) -> (B x act_dim), within bounds
-
-  const torch::Tensor& forward_pass(const torch::Tensor& obs);  // a buffer, as Mlp's
-  void backward_pass(const torch::Tensor& grad_action);         // writes the weights' gradients
-
- private:
-  Mlp net_{nullptr};
-  ActionScale scale_;
-  torch::Tensor unit_, action_, grad_unit_;  // (B x act_dim): tanh output, action, dL/d(unit)
-};
-TORCH_MODULE(DeterministicActor);
-
-// Q(o, a): an MLP on the concatenation.
-class QCriticImpl : public torch::nn::Module {
- public:
-  QCriticImpl(int obs_dim, int act_dim, const std::vector<int>& hidden);
-  torch::Tensor forward(torch::Tensor obs, torch::Tensor act);  // -> (B)
-
-  torch::Tensor forward_pass(const torch::Tensor& obs, const torch::Tensor& act);  // -> (B)
-  // Given dL/dQ (B): the weights' gradients when `weight_gradients`, dL/d(act) returned
-  // (B x act_dim) when `action_gradient`.
-  torch::Tensor backward_pass(const torch::Tensor& grad_q, bool weight_gradients, bool action_gradient);
-
- private:
-  Mlp net_{nullptr};
-  int obs_dim_, act_dim_;
-  torch::Tensor input_;  // (B x (obs_dim + act_dim)) the concatenation
-};
-TORCH_MODULE(QCritic);
-
 // SAC's actor: u ~ N(mean(o), std(o)), a = scale(tanh(u)), log_std clamped to [-20, 2].
 struct SquashedSample {
   torch::Tensor action;    // (B x act_dim) within bounds
@@ -139,34 +105,42 @@ class CriticNetwork : public torch::nn::Module {
   torch::Tensor action_, output_;  // the autograd graph of the last forward_pass, from its action
 };
 
-// The MLP versions, which ignore histories.
+// TD3's actor, an MLP of the observation that ignores histories: mu(o) = scale(tanh(MLP(o))).
 class MlpActor : public ActorNetwork {
  public:
-  MlpActor(int obs_dim, int act_dim, const std::vector<int>& hidden, ActionScale scale)
-      : actor_(register_module("actor", DeterministicActor(obs_dim, act_dim, hidden, scale))) {}
-  torch::Tensor forward(const PolicyInput& input) override { return actor_->forward(input.observation); }
-  torch::Tensor forward_pass(const PolicyInput& input) override { return actor_->forward_pass(input.observation); }
-  void backward_pass(const torch::Tensor& grad_action) override { actor_->backward_pass(grad_action); }
+  MlpActor(int obs_dim, int act_dim, const std::vector<int>& hidden, ActionScale scale);
+  torch::Tensor forward(const torch::Tensor& obs);  // (B x obs_dim) -> (B x act_dim), within bounds
+  torch::Tensor forward(const PolicyInput& input) override { return forward(input.observation); }
+  const torch::Tensor& forward_pass(const torch::Tensor& obs);  // a buffer, as Mlp's
+  torch::Tensor forward_pass(const PolicyInput& input) override { return forward_pass(input.observation); }
+  void backward_pass(const torch::Tensor& grad_action) override;  // writes the weights' gradients
 
  private:
-  DeterministicActor actor_;
+  Mlp net_{nullptr};
+  ActionScale scale_;
+  torch::Tensor unit_, action_, grad_unit_;  // (B x act_dim): tanh output, action, dL/d(unit)
 };
+
+// Q(o, a) of TD3 and SAC: an MLP on the concatenation, ignoring histories.
 class MlpCritic : public CriticNetwork {
  public:
-  MlpCritic(int obs_dim, int act_dim, const std::vector<int>& hidden)
-      : critic_(register_module("critic", QCritic(obs_dim, act_dim, hidden))) {}
+  MlpCritic(int obs_dim, int act_dim, const std::vector<int>& hidden);
+  torch::Tensor forward(const torch::Tensor& obs, const torch::Tensor& act);  // -> (B)
   torch::Tensor forward(const PolicyInput& input, const torch::Tensor& action) override {
-    return critic_->forward(input.observation, action);
+    return forward(input.observation, action);
   }
+  torch::Tensor forward_pass(const torch::Tensor& obs, const torch::Tensor& act);  // -> (B)
   torch::Tensor forward_pass(const PolicyInput& input, const torch::Tensor& action) override {
-    return critic_->forward_pass(input.observation, action);
+    return forward_pass(input.observation, action);
   }
-  torch::Tensor backward_pass(const torch::Tensor& grad_q, bool weight_gradients, bool action_gradient) override {
-    return critic_->backward_pass(grad_q, weight_gradients, action_gradient);
-  }
+  // Given dL/dQ (B): the weights' gradients when `weight_gradients`, dL/d(act) returned
+  // (B x act_dim) when `action_gradient`.
+  torch::Tensor backward_pass(const torch::Tensor& grad_q, bool weight_gradients, bool action_gradient) override;
 
  private:
-  QCritic critic_;
+  Mlp net_{nullptr};
+  int obs_dim_, act_dim_;
+  torch::Tensor input_;  // (B x (obs_dim + act_dim)) the concatenation
 };
 
 // log N(u; mean, std) - sum log(1 - tanh(u)^2), in a numerically stable form. (B x d) -> (B)
