@@ -70,7 +70,6 @@ class GhostNodelet : public nodelet::Nodelet {
       std::string model_path;
       pnh.param<std::string>("model_path", model_path, "");
       ghost_ = std::make_unique<core::ObservationGhost>(core::TaskConfig{task, model_path});
-      markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>(markers_topic, 100);
       input_ = std::make_unique<JointStateInput>(
           nh, pnh, task, [this](const Observation::Ptr& truth) { on_truth(truth); },
           [this](const std::string& error) {
@@ -83,6 +82,16 @@ class GhostNodelet : public nodelet::Nodelet {
     }
     observation_sub_ = nh.subscribe(observation_topic, 1000, &GhostNodelet::on_observation, this,
                                     ros::TransportHints().tcpNoDelay());
+    // The markers are offered only once both inputs are connected: a logger that waits for its
+    // topics' publishers (ghost:=true) then knows the ghost sees the run from its first step, and
+    // draws on the simulator's marker stamps from the first one on.
+    connect_timer_ = nh.createWallTimer(ros::WallDuration(0.01), [this, markers_topic](const ros::WallTimerEvent&) {
+      if (observation_sub_.getNumPublishers() == 0 || !input_->connected()) return;
+      ros::Publisher publisher = getNodeHandle().advertise<visualization_msgs::MarkerArray>(markers_topic, 100);
+      std::lock_guard<std::mutex> lock(mutex_);
+      markers_pub_ = publisher;
+      connect_timer_.stop();
+    });
     NODELET_INFO("%s: %s posed from %s (the root from %s) -> %s", getName().c_str(), ghost_->spec().name.c_str(),
                  nh.resolveName(observation_topic).c_str(), input_->topics().c_str(),
                  nh.resolveName(markers_topic).c_str());
@@ -128,7 +137,7 @@ class GhostNodelet : public nodelet::Nodelet {
         layout_kinds_ = observation.entry_kinds;
       }
       const mjData& d = ghost_->pose(layout_, observation.observation, true_qpos.data());
-      markers_pub_.publish(geom_markers(ghost_->model(), &d, observation.header.stamp, style_));
+      if (markers_pub_) markers_pub_.publish(geom_markers(ghost_->model(), &d, observation.header.stamp, style_));
     } catch (const std::exception& e) {
       layout_names_.clear();
       NODELET_ERROR_THROTTLE(1.0, "%s: observation of stamp %.6f not drawn: %s", getName().c_str(),
@@ -146,7 +155,8 @@ class GhostNodelet : public nodelet::Nodelet {
   core::ObservationLayout layout_;
   std::vector<std::string> layout_names_;
   std::vector<std::uint8_t> layout_kinds_;
-  ros::Publisher markers_pub_;
+  ros::Publisher markers_pub_;  // advertised once the inputs are connected
+  ros::WallTimer connect_timer_;
   std::unique_ptr<JointStateInput> input_;
   ros::Subscriber observation_sub_;
 };

@@ -29,6 +29,10 @@ JointStateInput::JointStateInput(ros::NodeHandle& nh, ros::NodeHandle& pnh, cons
     odometry_sub_ = nh.subscribe(odometry_topic_, 100, &JointStateInput::on_odometry, this, ros::TransportHints().tcpNoDelay());
 }
 
+bool JointStateInput::connected() const {
+  return joint_sub_.getNumPublishers() > 0 && (!odometry_sub_ || odometry_sub_.getNumPublishers() > 0);
+}
+
 std::string JointStateInput::topics() const {
   return joint_topic_ + (observer_->needs_root() ? " + " + odometry_topic_ + " (root " + observer_->root_joint() + ")" : "");
 }

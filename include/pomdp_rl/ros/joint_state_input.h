@@ -36,6 +36,8 @@ class JointStateInput {
 
   const core::JointStateObserver& observer() const { return *observer_; }
   std::string topics() const;  // for the start-up log line
+  // Every topic it reads has a publisher connected.
+  bool connected() const;
 
  private:
   void on_joint_state(const sensor_msgs::JointState::ConstPtr& message);
