@@ -146,15 +146,23 @@ def write_cells_csv(cells, paper, path, random):
 
 def robustness_ratios(cells):
     """{(task, label): {POMDP row: (R_MDP - R_POMDP) / R_MDP}} of the table's cells; 0 means as good
-    as on the MDP, 1 nothing left of it, below 0 better than on the MDP."""
+    as on the MDP, 1 nothing left of it, below 0 better than on the MDP. None where R_MDP is not
+    positive: a share of a return that is zero or a loss means nothing (-130 on the MDP and 1150
+    on a POMDP would read as 9.9, "lost almost ten times its return")."""
     main = [c for c in cells if c.main]
     mdp = {(c.task, c.label): c.mean for c in main if not is_pomdp(c.variant)}
     ratios = {}
     for c in main:
         base = mdp.get((c.task, c.label))
-        if is_pomdp(c.variant) and base:
-            ratios.setdefault((c.task, c.label), {})[c.variant] = (base - c.mean) / base
+        if is_pomdp(c.variant) and base is not None:
+            ratios.setdefault((c.task, c.label), {})[c.variant] = (base - c.mean) / base if base > 0 else None
     return ratios
+
+
+def _ratio_text(row, variant):
+    if variant not in row:
+        return "–"
+    return "n/a" if row[variant] is None else f"{row[variant]:.2f}"
 
 
 def claims_by_task(cells, other_cells, paper, statistic, other_statistic):
@@ -218,10 +226,11 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
         pomdps = sorted({v for r in ratios.values() for v in r})
         lines += ["## Robustness ratio", "",
                   "(R_MDP - R_POMDP) / R_MDP of each algorithm on each task, with the figures of the main table: "
-                  "0 keeps all of the MDP's return, 1 loses it all, below 0 does better than on the MDP.", "",
+                  "0 keeps all of the MDP's return, 1 loses it all, below 0 does better than on the MDP; n/a where "
+                  "R_MDP is not positive, since the ratio is then no share of anything.", "",
                   "| task | algorithm | " + " | ".join(pomdps) + " |", "|---|---|" + "---:|" * len(pomdps)]
         for (task, label), row in ratios.items():
-            lines.append(f"| {task} | {label} | " + " | ".join(f"{row[v]:.2f}" if v in row else "–" for v in pomdps)
+            lines.append(f"| {task} | {label} | " + " | ".join(_ratio_text(row, v) for v in pomdps)
                          + " |")
         lines.append("")
 

@@ -33,19 +33,22 @@ class TTest:
 def student_t_test(a, b):
     """Two-sided two-sample t-test with pooled variance (Student's), the paper's test: its df is
     n_a + n_b - 2 (t(4) for 3 against 3 seeds, t(30) for 16 against 16 tasks). The sign of t is
-    that of mean(a) - mean(b)."""
+    that of mean(a) - mean(b). t comes from the pooled variance itself rather than from
+    scipy.stats.ttest_ind, which warns when one side has a single value (its own variance divides
+    by n - 1 = 0) even though the pooled variance is defined."""
     a, b = [float(x) for x in a], [float(x) for x in b]
     df = len(a) + len(b) - 2
     if len(a) < 1 or len(b) < 1 or df < 1:
         return TTest(math.nan, max(df, 0), math.nan)
-    if _pooled_variance(a, b) == 0.0:
+    difference = sum(a) / len(a) - sum(b) / len(b)
+    pooled = _pooled_variance(a, b)
+    if pooled == 0.0:
         # Every value of each side equal: no spread to test against.
-        difference = sum(a) / len(a) - sum(b) / len(b)
         if difference == 0.0:
             return TTest(math.nan, df, math.nan)
         return TTest(math.copysign(math.inf, difference), df, 0.0)
-    result = stats.ttest_ind(a, b, equal_var=True)
-    return TTest(float(result.statistic), df, float(result.pvalue))
+    t = difference / math.sqrt(pooled * (1.0 / len(a) + 1.0 / len(b)))
+    return TTest(t, df, float(2.0 * stats.t.sf(abs(t), df)))
 
 
 def _pooled_variance(a, b):

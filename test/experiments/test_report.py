@@ -11,6 +11,7 @@ import shutil
 import subprocess
 import tempfile
 import unittest
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +22,8 @@ from pomdp_rl_experiments.cells import Cell, RunResult
 from pomdp_rl_experiments.hypotheses import compare, summaries, verdicts
 from pomdp_rl_experiments.paper_table import load_paper_table
 from pomdp_rl_experiments.plots import cell_curve
+from pomdp_rl_experiments.report import robustness_ratios
+from pomdp_rl_experiments.stats import student_t_test
 
 # The maximum average return of each seed (0, 1, 2) of each cell.
 BEST = {
@@ -336,6 +339,36 @@ class CountsOnThePapersTable(unittest.TestCase):
         self.assertEqual(found["H2(1)"].text, "supported")
         self.assertEqual(found["H1"].paper, "supported")
         self.assertEqual(found["H2(2)"].text, "not tested")
+
+
+class OneSeedCells(unittest.TestCase):
+    """What a one-seed matrix asks of the statistics: tests with a single value on one side, and a
+    robustness ratio whose MDP run lost money."""
+
+    def test_t_test_with_one_value_on_a_side_is_the_formulas_and_silent(self):
+        for a, b in (([400.0], [100.0, 130.0, 160.0]), ([1.0, 3.0], [2.0]), ([1e6 + 1, 1e6 + 2], [1e6 + 1.5])):
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")  # scipy's own t-test warns here; ours must not
+                test = student_t_test(a, b)
+            t, df = student(a, b)
+            self.assertEqual(test.df, df)
+            self.assertAlmostEqual(test.t, t, places=9)
+            if df == 2:
+                self.assertAlmostEqual(test.p, two_sided_p(t, df), places=12)
+        self.assertEqual(student_t_test([5.0], [5.0]).df, 0)
+        self.assertFalse(student_t_test([5.0], [5.0]).defined)
+
+    def test_robustness_ratio_only_of_a_positive_mdp_return(self):
+        def cell(variant, label, value):
+            return Cell("half_cheetah", variant, label, label, True,
+                        [RunResult(Path(), f"{variant}_{label}", {"seed": 0}, [4000], [value])])
+        ratios = robustness_ratios([cell("MDP", "TD3", 400.0), cell("P-RV", "TD3", 100.0),
+                                    cell("MDP", "LSTM-TD3(5)", -130.0), cell("P-RV", "LSTM-TD3(5)", 1150.0),
+                                    cell("MDP", "SAC", 0.0), cell("P-RV", "SAC", 8.0), cell("P-RV", "PPO", 5.0)])
+        self.assertEqual(ratios[("half_cheetah", "TD3")], {"P-RV": 0.75})
+        self.assertEqual(ratios[("half_cheetah", "LSTM-TD3(5)")], {"P-RV": None})
+        self.assertEqual(ratios[("half_cheetah", "SAC")], {"P-RV": None})
+        self.assertNotIn(("half_cheetah", "PPO"), ratios)  # no MDP run to compare with
 
 
 class Smoothing(unittest.TestCase):
