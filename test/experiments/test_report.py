@@ -343,7 +343,7 @@ class CountsOnThePapersTable(unittest.TestCase):
 
 class OneSeedCells(unittest.TestCase):
     """What a one-seed matrix asks of the statistics: tests with a single value on one side, and a
-    robustness ratio whose MDP run lost money."""
+    robustness ratio whose MDP return is not positive."""
 
     def test_t_test_with_one_value_on_a_side_is_the_formulas_and_silent(self):
         for a, b in (([400.0], [100.0, 130.0, 160.0]), ([1.0, 3.0], [2.0]), ([1e6 + 1, 1e6 + 2], [1e6 + 1.5])):
