@@ -15,8 +15,8 @@ from pathlib import Path
 from .errors import BadInput
 from .paper_table import paper_order
 from .registry import registry
-from .results import (DONE, find_run_folders, max_average_return, max_training_window_return, read_config,
-                      read_evaluations, run_state)
+from .results import (DONE, final_average_return, find_run_folders, finite_mean, max_average_return,
+                      max_training_window_return, read_config, read_evaluations, run_state)
 
 # The exploration options of the exploration study, with the symbol a cell's label gives them; a
 # run at its algorithm's default (the paper's table) gets no symbol, other values get cells of their own.
@@ -51,6 +51,11 @@ class RunResult:
             return max_training_window_return(self.folder, int(epoch))
         return max_average_return(self)
 
+    @cached_property
+    def final_return(self):
+        """The mean of the run's last evaluations (results.FINAL_EVALUATIONS), for every algorithm."""
+        return final_average_return(self)
+
 
 @dataclass
 class Cell:
@@ -67,8 +72,12 @@ class Cell:
 
     @property
     def mean(self):
-        finite = [v for v in self.values if math.isfinite(v)]
-        return sum(finite) / len(finite) if finite else math.nan
+        return finite_mean(self.values)
+
+    @property
+    def final_mean(self):
+        """The mean over seeds of each run's final average return."""
+        return finite_mean(r.final_return for r in self.runs)
 
     @property
     def seeds(self):

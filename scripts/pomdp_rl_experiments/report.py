@@ -8,11 +8,12 @@ import sys
 from pathlib import Path
 
 from . import baselines, plots
-from .cells import PPO_STATISTICS, build_cells, is_pomdp, read_results
+from .cells import PPO_STATISTICS, build_cells, is_pomdp, label_rank, read_results
 from .errors import BAD_INPUT_EXIT_CODE, BadInput
 from .hypotheses import summaries, verdicts
 from .paper_table import PAPER_TABLE, load_paper_table
-from .return_table import build_table, latex, markdown
+from .results import FINAL_EVALUATIONS
+from .return_table import Entry, build_table, latex, markdown
 from .registry import find_train, use
 
 DESCRIPTION = """\
@@ -28,6 +29,8 @@ algorithm; or train, the authors' code's figure, the mean return of its stochast
 episodes in each 4000-step epoch. The table of the other statistic and the claims under both are
 written too. Each cell gets the return of a random policy on its task (the rollout tool), whether
 it learned, and each POMDP the robustness ratio (R_MDP - R_POMDP) / R_MDP of each algorithm.
+Beside the maximum, each cell's final figure (the mean of each run's last 5 evaluations) has a
+table of its own, which one lucky early evaluation cannot lift.
 """
 
 
@@ -132,7 +135,7 @@ def write_cells_csv(cells, paper, path, random):
     with open(path, "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(["task", "variant", "label", "seeds", "mean", "std", "values", "paper", "steps", "runs",
-                         "random", "zero_action", "learned"])
+                         "random", "zero_action", "learned", "final", "learned_final"])
         for c in cells:
             values = c.values
             std = statistics.stdev(values) if len(values) > 1 else math.nan
@@ -141,7 +144,31 @@ def write_cells_csv(cells, paper, path, random):
                              paper.get((c.task, c.variant, c.label), ""),
                              c.runs[0].config.get("steps"), " ".join(r.name for r in c.runs),
                              f"{random[c.task]['random']:.3f}", f"{random[c.task]['zero']:.3f}",
-                             "yes" if baselines.learned(c.mean, random[c.task]) else "no"])
+                             "yes" if baselines.learned(c.mean, random[c.task]) else "no", f"{c.final_mean:.3f}",
+                             "yes" if baselines.learned(c.final_mean, random[c.task]) else "no"])
+
+
+def final_return_section(main, random):
+    """The table of final average returns, and the cells that learned by their maximum only."""
+    columns = sorted({c.label for c in main}, key=label_rank)
+    index = {(c.task, c.variant, c.label): c for c in main}
+    blocks = []
+    for task, variant in dict.fromkeys((c.task, c.variant) for c in main):
+        row = [index.get((task, variant, label)) for label in columns]
+        best = max(c.final_mean for c in row if c is not None)
+        blocks.append((task, variant, {"Final": [Entry("–") if c is None else
+                                                 Entry(f"{c.final_mean:.1f}", best=c.final_mean == best)
+                                                 for c in row]}))
+    flattered = [f"{c.task} {c.variant} {c.label} ({c.mean:.1f}, final {c.final_mean:.1f})" for c in main
+                 if baselines.learned(c.mean, random[c.task]) and not baselines.learned(c.final_mean, random[c.task])]
+    return ["## Final average return", "",
+            f"Each cell: the mean over seeds of the mean of the run's last {FINAL_EVALUATIONS} evaluations (every "
+            "algorithm, PPO included, by its deterministic evaluations; cells.csv, final). The maximum of the "
+            "main table is the paper's statistic, but a single evaluation can make it, such as one early policy "
+            "that stood still for a whole episode; this figure is where the run ended. Bold: the row's best.", "",
+            markdown(columns, blocks),
+            f"Learned by the maximum but not by the final figure ({len(flattered)}): {', '.join(flattered) or '–'}.",
+            ""]
 
 
 def robustness_ratios(cells):
@@ -220,6 +247,7 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
                      f"{baselines.learned_threshold(random[task]):.1f} | {len(here) - len(failed)}/{len(here)} | "
                      f"{', '.join(failed) or '–'} |")
     lines.append("")
+    lines += final_return_section(main, random)
 
     ratios = robustness_ratios(cells)
     if ratios:

@@ -77,6 +77,23 @@ def max_average_return(evaluations):
     return max(finite)
 
 
+# The report's second figure of a run: the mean of its last evaluations (the last 20000 steps at one
+# every 4000), which one lucky early evaluation cannot lift the way it lifts the maximum.
+FINAL_EVALUATIONS = 5
+
+
+def final_average_return(evaluations, last=FINAL_EVALUATIONS):
+    """The mean of the mean evaluation returns of the run's last `last` evaluations (fewer when the
+    run has fewer), non-finite ones left out."""
+    return finite_mean(evaluations.returns[-last:])
+
+
+def finite_mean(values):
+    """The mean of the finite values, NaN when there is none."""
+    finite = [v for v in values if math.isfinite(v)]
+    return sum(finite) / len(finite) if finite else math.nan
+
+
 def max_training_window_return(folder, window):
     """The authors' PPO statistic: the maximum over window-step spans of training (PPO's epochs)
     of the mean return of the training episodes that ended in the span (episodes.csv). An episode

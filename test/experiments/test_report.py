@@ -371,6 +371,37 @@ class OneSeedCells(unittest.TestCase):
         self.assertNotIn(("half_cheetah", "PPO"), ratios)  # no MDP run to compare with
 
 
+class FinalAverageReturn(unittest.TestCase):
+    """Each cell's final figure, the mean of its runs' last 5 evaluations, and the cells that learned
+    by the maximum only."""
+
+    def test_final_figure_and_the_cells_it_unmasks(self):
+        with tempfile.TemporaryDirectory(prefix="report_final_") as work:
+            runs = Path(work) / "runs"
+            # TD3: one early evaluation far above the rest, then five at about 200, below Hopper's rule
+            # (about 307); PPO: three evaluations, all of them averaged.
+            make_run(runs, "hopper_mdp_td3_s0", config("hopper", "mdp", "td3", 0),
+                     [50, 900, 200, 200, 200, 200, 250])
+            make_run(runs, "hopper_mdp_ppo_s0", config("hopper", "mdp", "ppo", 0), [100, 500, 520])
+            result = common.tool("report", runs, "--out", Path(work) / "report")
+            self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+            with open(Path(work) / "report" / "cells.csv") as f:
+                cells = {r["label"]: r for r in csv.DictReader(f)}
+            threshold = max(trivial_return("hopper", "random"), trivial_return("hopper", "zero"))
+            threshold += max(abs(threshold), 100)
+            self.assertLess(210, threshold)  # the rule the figures below are chosen against
+            self.assertGreater(373, threshold)
+            self.assertEqual(float(cells["TD3"]["mean"]), 900.0)
+            self.assertAlmostEqual(float(cells["TD3"]["final"]), (4 * 200 + 250) / 5, places=3)
+            self.assertEqual((cells["TD3"]["learned"], cells["TD3"]["learned_final"]), ("yes", "no"))
+            self.assertAlmostEqual(float(cells["PPO"]["final"]), (100 + 500 + 520) / 3, places=3)
+            self.assertEqual((cells["PPO"]["learned"], cells["PPO"]["learned_final"]), ("yes", "yes"))
+            report = (Path(work) / "report" / "report.md").read_text()
+            self.assertIn("| Hopper | MDP | Final | **373.3** | 210.0 |", report)
+            self.assertIn("Learned by the maximum but not by the final figure (1): hopper MDP TD3 (900.0, final "
+                          "210.0).", report)
+
+
 class Smoothing(unittest.TestCase):
     def test_gaussian_of_sigma_20_with_edge_padding(self):
         rng = np.random.default_rng(0)
