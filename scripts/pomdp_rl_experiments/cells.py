@@ -31,6 +31,12 @@ PPO_STATISTICS = {
              "episodes in each 4000-step epoch",
 }
 
+# Which figure of a run a cell averages: "max", the maximum of the paper's table (PPO by its
+# statistic above), or "final", the mean of the run's last evaluations (results.FINAL_EVALUATIONS),
+# every algorithm by its deterministic evaluations: where the run ended, which one lucky early
+# evaluation cannot lift.
+FIGURES = ("max", "final")
+
 
 @dataclass
 class RunResult:
@@ -40,21 +46,20 @@ class RunResult:
     steps: list  # evaluation steps
     returns: list  # eval_return_mean of each evaluation
     ppo_statistic: str = "eval"  # see PPO_STATISTICS
+    figure: str = "max"  # see FIGURES
 
     @cached_property
-    def max_return(self):
+    def value(self):
         """The run's figure: the maximum average evaluation return, or for a PPO run under the
-        "train" statistic, the maximum mean training return of its epochs."""
+        "train" statistic, the maximum mean training return of its epochs; or under the "final"
+        figure the mean of its last evaluations."""
+        if self.figure == "final":
+            return final_average_return(self)
         algo = self.config.get("algo")
         if self.ppo_statistic == "train" and registry().is_epoch_based(algo):
             epoch = self.config.get("steps_per_epoch", registry().defaults(algo)["steps_per_epoch"])
             return max_training_window_return(self.folder, int(epoch))
         return max_average_return(self)
-
-    @cached_property
-    def final_return(self):
-        """The mean of the run's last evaluations (results.FINAL_EVALUATIONS), for every algorithm."""
-        return final_average_return(self)
 
 
 @dataclass
@@ -68,16 +73,11 @@ class Cell:
 
     @property
     def values(self):
-        return [r.max_return for r in self.runs]
+        return [r.value for r in self.runs]
 
     @property
     def mean(self):
         return finite_mean(self.values)
-
-    @property
-    def final_mean(self):
-        """The mean over seeds of each run's final average return."""
-        return finite_mean(r.final_return for r in self.runs)
 
     @property
     def seeds(self):
@@ -130,14 +130,16 @@ def read_results(root, exclude=()):
     return complete, incomplete
 
 
-def build_cells(runs, ppo_statistic="eval"):
-    """Groups runs into cells, scoring PPO runs by ppo_statistic (see PPO_STATISTICS); refuses seeds
-    of one cell that differ in another option."""
+def build_cells(runs, ppo_statistic="eval", figure="max"):
+    """Groups runs into cells, scoring each run by figure (see FIGURES) and PPO runs' maximum by
+    ppo_statistic (see PPO_STATISTICS); refuses seeds of one cell that differ in another option."""
     if ppo_statistic not in PPO_STATISTICS:
         raise BadInput(f"ppo-statistic: unknown statistic {ppo_statistic!r} (allowed: {', '.join(PPO_STATISTICS)})")
+    if figure not in FIGURES:
+        raise ValueError(f"figure: {figure!r} is none of {FIGURES}")
     cells = {}
     for run in runs:
-        run = replace(run, ppo_statistic=ppo_statistic)
+        run = replace(run, ppo_statistic=ppo_statistic, figure=figure)
         task, variant, label, algorithm, main = cell_key(run.config)
         cell = cells.setdefault((task, variant, label), Cell(task, variant, label, algorithm, main))
         for other in cell.runs:

@@ -29,8 +29,8 @@ algorithm; or train, the authors' code's figure, the mean return of its stochast
 episodes in each 4000-step epoch. The table of the other statistic and the claims under both are
 written too. Each cell gets the return of a random policy on its task (the rollout tool), whether
 it learned, and each POMDP the robustness ratio (R_MDP - R_POMDP) / R_MDP of each algorithm.
-Beside the maximum, each cell's final figure (the mean of each run's last 5 evaluations) has a
-table of its own, which one lucky early evaluation cannot lift.
+Beside the maximum, each cell's final figure (the mean of each run's last 5 evaluations), which
+one lucky early evaluation cannot lift, has a table of its own and its own claims.
 """
 
 
@@ -83,6 +83,7 @@ def write_report(results, out, sigma, paper_table_path, ppo_statistic="eval", ro
         other_problem = None
     except BadInput as e:
         other_cells, other_problem = None, str(e)
+    final_cells = build_cells(runs, ppo_statistic, figure="final")
     random = baselines.trivial_returns({c.task for c in cells}, baselines.find_rollout(rollout))
     paper = load_paper_table(paper_table_path)
     out.mkdir(parents=True, exist_ok=True)
@@ -98,11 +99,12 @@ def write_report(results, out, sigma, paper_table_path, ppo_statistic="eval", ro
     if other_cells is not None:
         other_md = markdown(*build_table(other_cells, paper))
         (out / f"table_max_avg_return_ppo_{other_statistic}.md").write_text(other_md)
-    write_cells_csv(cells, paper, out / "cells.csv", random)
+    final = {(c.task, c.variant, c.label): c for c in final_cells}
+    write_cells_csv(cells, paper, out / "cells.csv", random, final)
 
     sections = summaries(cells, paper)
     verdict_list = verdicts(sections)
-    claims = claims_by_task(cells, other_cells, paper, ppo_statistic, other_statistic)
+    claims = claims_by_task([(ppo_statistic, cells), (other_statistic, other_cells), ("final", final_cells)], paper)
     figures = {"bars": [], "curves": plots.learning_curves(cells, out / "curves", sigma)}
     (out / "bars").mkdir(exist_ok=True)
     for path in (plots.average_return_bars(cells, out / "bars" / "average_return_over_tasks.png"),
@@ -111,7 +113,8 @@ def write_report(results, out, sigma, paper_table_path, ppo_statistic="eval", ro
             figures["bars"].append(path)
 
     text = report_text(results, out, cells, incomplete, table_md, sections, verdict_list, figures, sigma,
-                       ppo_statistic, (other_statistic, other_md, other_problem, other_cells, paper), random, claims)
+                       ppo_statistic, (other_statistic, other_md, other_problem, other_cells, paper), random, claims,
+                       final_cells)
     (out / "report.md").write_text(text)
     print(f"report: wrote {out / 'report.md'}, {len(figures['curves'])} learning curves, "
           f"{len(figures['bars'])} bar charts", flush=True)
@@ -131,36 +134,40 @@ def budget(cells):
             f"evaluation every {values('eval_every')} steps over {values('eval_episodes')} episodes")
 
 
-def write_cells_csv(cells, paper, path, random):
+def write_cells_csv(cells, paper, path, random, final):
+    """cells.csv; final: the cells under the final figure, by (task, variant, label)."""
     with open(path, "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(["task", "variant", "label", "seeds", "mean", "std", "values", "paper", "steps", "runs",
                          "random", "zero_action", "learned", "final", "learned_final"])
         for c in cells:
-            values = c.values
+            values, final_mean = c.values, final[(c.task, c.variant, c.label)].mean
             std = statistics.stdev(values) if len(values) > 1 else math.nan
             writer.writerow([c.task, c.variant, c.label, " ".join(map(str, c.seeds)), f"{c.mean:.3f}",
                              f"{std:.3f}", " ".join(f"{v:.3f}" for v in values),
                              paper.get((c.task, c.variant, c.label), ""),
                              c.runs[0].config.get("steps"), " ".join(r.name for r in c.runs),
                              f"{random[c.task]['random']:.3f}", f"{random[c.task]['zero']:.3f}",
-                             "yes" if baselines.learned(c.mean, random[c.task]) else "no", f"{c.final_mean:.3f}",
-                             "yes" if baselines.learned(c.final_mean, random[c.task]) else "no"])
+                             "yes" if baselines.learned(c.mean, random[c.task]) else "no", f"{final_mean:.3f}",
+                             "yes" if baselines.learned(final_mean, random[c.task]) else "no"])
 
 
-def final_return_section(main, random):
+def final_return_section(main, final_cells, random):
     """The table of final average returns, and the cells that learned by their maximum only."""
-    columns = sorted({c.label for c in main}, key=label_rank)
-    index = {(c.task, c.variant, c.label): c for c in main}
+    final = [c for c in final_cells if c.main]
+    columns = sorted({c.label for c in final}, key=label_rank)
+    index = {(c.task, c.variant, c.label): c for c in final}
     blocks = []
-    for task, variant in dict.fromkeys((c.task, c.variant) for c in main):
+    for task, variant in dict.fromkeys((c.task, c.variant) for c in final):
         row = [index.get((task, variant, label)) for label in columns]
-        best = max(c.final_mean for c in row if c is not None)
-        blocks.append((task, variant, {"Final": [Entry("–") if c is None else
-                                                 Entry(f"{c.final_mean:.1f}", best=c.final_mean == best)
+        best = max(c.mean for c in row if c is not None)
+        blocks.append((task, variant, {"Final": [Entry("–") if c is None else Entry(f"{c.mean:.1f}", best=c.mean == best)
                                                  for c in row]}))
-    flattered = [f"{c.task} {c.variant} {c.label} ({c.mean:.1f}, final {c.final_mean:.1f})" for c in main
-                 if baselines.learned(c.mean, random[c.task]) and not baselines.learned(c.final_mean, random[c.task])]
+    flattered = []
+    for c in main:
+        end = index[(c.task, c.variant, c.label)].mean
+        if baselines.learned(c.mean, random[c.task]) and not baselines.learned(end, random[c.task]):
+            flattered.append(f"{c.task} {c.variant} {c.label} ({c.mean:.1f}, final {end:.1f})")
     return ["## Final average return", "",
             f"Each cell: the mean over seeds of the mean of the run's last {FINAL_EVALUATIONS} evaluations (every "
             "algorithm, PPO included, by its deterministic evaluations; cells.csv, final). The maximum of the "
@@ -192,11 +199,13 @@ def _ratio_text(row, variant):
     return "n/a" if row[variant] is None else f"{row[variant]:.2f}"
 
 
-def claims_by_task(cells, other_cells, paper, statistic, other_statistic):
-    """[(task, statistic, [Verdict of H1, H2(1)])], per task and per PPO statistic."""
+def claims_by_task(scorings, paper):
+    """[(task, scoring, [Verdict of H1, H2(1)])] per task and per scoring of the cells: scorings
+    is [(name, cells)], the maximum under each PPO statistic and the final figure; cells None
+    where a scoring is not available."""
     claims = []
-    for task in dict.fromkeys(c.task for c in cells):
-        for name, group in ((statistic, cells), (other_statistic, other_cells)):
+    for task in dict.fromkeys(c.task for c in scorings[0][1]):
+        for name, group in scorings:
             if group is None:
                 continue
             here = [c for c in group if c.task == task]
@@ -205,7 +214,7 @@ def claims_by_task(cells, other_cells, paper, statistic, other_statistic):
 
 
 def report_text(results, out, cells, incomplete, table_md, sections, verdict_list, figures, sigma,
-                ppo_statistic, other, random, claims):
+                ppo_statistic, other, random, claims, final_cells):
     other_statistic, other_md, other_problem, other_cells, paper = other
     lines = [f"# Results of {results}", "",
              f"Budget: {budget(cells)}; {sum(len(c.runs) for c in cells)} complete runs in {len(cells)} cells. "
@@ -247,7 +256,7 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
                      f"{baselines.learned_threshold(random[task]):.1f} | {len(here) - len(failed)}/{len(here)} | "
                      f"{', '.join(failed) or '–'} |")
     lines.append("")
-    lines += final_return_section(main, random)
+    lines += final_return_section(main, final_cells, random)
 
     ratios = robustness_ratios(cells)
     if ratios:
@@ -264,9 +273,11 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
 
     if claims:
         lines += ["## The paper's claims per task, at this budget", "",
-                  "H1 and H2(1) with the rules of the Hypotheses section, on one task's cells at a time, under each "
-                  "PPO statistic (H2(1) does not involve PPO, so it reads the same under both).", "",
-                  "| task | PPO statistic | H1 (inversion) | H2(1) (multi-step gain) | evidence |", "|---|---|---|---|---|"]
+                  "H1 and H2(1) with the rules of the Hypotheses section, on one task's cells at a time: by the "
+                  "maximum of the main table under each PPO statistic (eval, train; H2(1) does not involve PPO, so "
+                  "it reads the same under both), and by the final figure (final: the mean of each run's last "
+                  f"{FINAL_EVALUATIONS} evaluations, every algorithm by its evaluations).", "",
+                  "| task | figure | H1 (inversion) | H2(1) (multi-step gain) | evidence |", "|---|---|---|---|---|"]
         for task, statistic, found in claims:
             by = {v.hypothesis: v for v in found}
             lines.append(f"| {task} | {statistic} | {by['H1'].text} | {by['H2(1)'].text} | "
@@ -290,6 +301,10 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
     if other_cells is not None:
         h1 = next(v for v in verdicts(summaries(other_cells, paper)) if v.hypothesis == "H1")
         lines += ["", f"With {PPO_STATISTICS[other_statistic]}: H1 {h1.text} ({h1.evidence})."]
+    by_final = {v.hypothesis: v for v in verdicts(summaries(final_cells, paper))}
+    lines += ["", f"By the final figure (the mean of each run's last {FINAL_EVALUATIONS} evaluations): "
+              f"H1 {by_final['H1'].text} ({by_final['H1'].evidence}); H2(1) {by_final['H2(1)'].text} "
+              f"({by_final['H2(1)'].evidence})."]
     lines += ["", "Rules: docs/experiments.md (Report).", ""]
 
     lines += ["## Average return", ""]

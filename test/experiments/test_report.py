@@ -281,6 +281,9 @@ class ReportOnBothPpoStatistics(unittest.TestCase):
         self.assertIn("### The same table with PPO scored as the authors' code logs it", report)
         self.assertIn("| hopper | eval | supported |", report)  # TD3 400 > PPO 300 on the MDP, 100 < 280 under RN
         self.assertIn("| hopper | train | rejected |", report)  # PPO's 500 beats TD3's 400 on the MDP too
+        # Final figures, the mean of all four evaluations of series(): TD3 310 > PPO 232.5 on the MDP,
+        # 77.5 < 217 under RN.
+        self.assertIn("| hopper | final | supported |", report)
         tex = (self.work / "train" / "table_max_avg_return.tex").read_text()
         self.assertIn("PPO scored as the authors", tex)
 
