@@ -23,6 +23,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Torch REQUIRED)
+find_package(ZLIB REQUIRED)  # the training record (record.f32.gz)
 
 add_message_files(FILES Observation.msg Action.msg EpisodeSummary.msg EvaluationSummary.msg)
 add_service_files(FILES Reset.srv Describe.srv)
@@ -73,11 +74,12 @@ add_library(pomdp_rl_learning
   src/agents/lstm_td3.cpp
   src/training/train_config.cpp
   src/training/trainer.cpp
+  src/training/training_record.cpp
   src/training/policy_export.cpp
   src/training/describe.cpp
 )
 target_include_directories(pomdp_rl_learning PUBLIC include)
-target_link_libraries(pomdp_rl_learning PUBLIC pomdp_rl_core ${TORCH_LIBRARIES})
+target_link_libraries(pomdp_rl_learning PUBLIC pomdp_rl_core ${TORCH_LIBRARIES} ZLIB::ZLIB)
 
 # ---- the ROS graph: thin adapters around the core, as nodelets (and one process each) ----
 add_library(pomdp_rl_nodelets SHARED
@@ -174,7 +176,8 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${name} PRIVATE
       POMDP_RL_TEST_DATA="${POMDP_RL_TEST_DATA}" POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
   endforeach()
-  foreach(name test_replay test_agents test_train_config test_resume test_learning test_eigen_policy)
+  foreach(name test_replay test_agents test_train_config test_resume test_learning test_eigen_policy
+               test_training_record)
     catkin_add_gtest(${name} test/${name}.cpp)
     target_link_libraries(${name} pomdp_rl_learning gtest_main)
   endforeach()

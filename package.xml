@@ -18,6 +18,7 @@
   <build_depend>libcli11-dev</build_depend>
   <build_depend>libeigen3-dev</build_depend>
   <depend>libtorch-dev</depend>
+  <depend>zlib</depend>
   <exec_depend>libmujoco-dev</exec_depend>
   <exec_depend>yaml-cpp</exec_depend>
 

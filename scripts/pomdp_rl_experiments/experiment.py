@@ -11,6 +11,9 @@
         - td3
         - {name: mtd3_5, set: {algo: mtd3, n: 5}}   # a named bundle of options
     seeds: [0, 1]
+    where:                      # optional: more options for the runs that match by name parts
+      - match: {variant: rn, algo: [td3, mtd3_5]}
+        set: {record_every: 10}
 
 A run's name joins the names of its axis values in axis order, then s<seed>:
 hopper_rn_mtd3_5_s0 above has no task part because task is not an axis. A plain value names
@@ -29,7 +32,7 @@ import yaml
 from .errors import BadInput
 from .train_options import REQUIRED, check_option
 
-TOP_LEVEL_KEYS = ("description", "base", "axes", "seeds")
+TOP_LEVEL_KEYS = ("description", "base", "axes", "seeds", "where")
 NAME_PART = re.compile(r"[A-Za-z0-9.\-]+(_[A-Za-z0-9.\-]+)*")
 
 
@@ -97,6 +100,8 @@ def experiment_from_data(data, source, name):
     if len(set(seeds)) != len(seeds):
         fail("seeds", f"a seed is listed twice in {seeds}")
 
+    refinements = _refinements(data.get("where"), axes, axis_values, fail)
+
     runs, names = [], {}
     for combination in itertools.product(*axis_values):
         options, set_by = dict(base), {}
@@ -105,6 +110,12 @@ def experiment_from_data(data, source, name):
                 if option in set_by and options[option] != value:
                     fail(field, f"sets {option}, which {set_by[option]} sets too")
                 options[option], set_by[option] = value, field
+        for field, match, overrides in refinements:
+            if all(part in match.get(axis, {part}) for axis, (_f, part, _o) in zip(axes, combination)):
+                for option, value in overrides.items():
+                    if option in set_by and options[option] != value:
+                        fail(field, f"sets {option}, which {set_by[option]} sets too")
+                    options[option], set_by[option] = value, field
         parts = [part for _field, part, _ in combination if part]
         for option in REQUIRED:
             if option not in options:
@@ -122,6 +133,36 @@ def experiment_from_data(data, source, name):
 
     description = data.get("description") or ""
     return Experiment(name=name, source=source, description=str(description).strip(), runs=tuple(runs))
+
+
+def _refinements(where, axes, axis_values, fail):
+    """[(field, {axis: set of name parts}, options)] of the where list: options for the runs whose
+    axis values have those names (an axis left out matches every value)."""
+    if where is None:
+        return []
+    if not isinstance(where, list):
+        fail("where", "expected a list of {match: {axis: name or [names]}, set: {option: value}}")
+    out = []
+    for i, item in enumerate(where):
+        field = f"where[{i}]"
+        if not isinstance(item, dict) or set(item) != {"match", "set"} or not isinstance(item["match"], dict) \
+                or not isinstance(item["set"], dict):
+            fail(field, "expected {match: {axis: name or [names]}, set: {option: value}}")
+        match = {}
+        for axis, names in item["match"].items():
+            if axis not in axes:
+                fail(f"{field}.match.{axis}", f"not an axis (axes: {', '.join(map(str, axes))})")
+            known = [part for _f, part, _o in axis_values[list(axes).index(axis)]]
+            names = names if isinstance(names, list) else [names]
+            for name in names:
+                if str(name) not in known:
+                    fail(f"{field}.match.{axis}", f"no value named '{name}' (allowed: {', '.join(known)})")
+            match[axis] = {str(name) for name in names}
+        if "seed" in item["set"]:
+            fail(f"{field}.set", "sets seed; list the seeds under seeds instead")
+        _check_options(item["set"], f"{field}.set", fail)
+        out.append((field, match, item["set"]))
+    return out
 
 
 def _axis_values(axis, values, fail):

@@ -88,6 +88,9 @@ const std::vector<Option>& options() {
       option<long>("steps", "run", "environment steps of training", FIELD(long, c.steps)),
       option<long>("eval_every", "run", "evaluate (and checkpoint) every this many steps", FIELD(long, c.eval_every)),
       option<int>("eval_episodes", "run", "deterministic episodes per evaluation", FIELD(int, c.eval_episodes)),
+      option<long>("record_every", "run",
+                   "keep a thinned record of training (record.f32.gz): every this many steps; 0: none",
+                   FIELD(long, c.record_every)),
       option<long>("start_steps", "off_policy", "uniformly random actions for the first this many steps",
                    FIELD(long, loop_of(c).start_steps)),
       option<long>("update_after", "off_policy", "no updates before this many steps", FIELD(long, loop_of(c).update_after)),
@@ -256,6 +259,8 @@ TrainConfig make_train_config(const YAML::Node& settings) {
   if (config.steps < 1) throw std::invalid_argument("steps: must be >= 1");
   if (config.eval_every < 1) throw std::invalid_argument("eval_every: must be >= 1");
   if (config.eval_episodes < 1) throw std::invalid_argument("eval_episodes: must be >= 1");
+  if (config.record_every < 0)
+    throw std::invalid_argument("record_every: must be >= 0 (0: no record), got " + std::to_string(config.record_every));
   if (group("off_policy") && loop_of(config).n < 1)
     throw std::invalid_argument("n: must be >= 1, got " + std::to_string(loop_of(config).n));
   if (group("nstep_returns") && config.ppo.n < 1)

@@ -59,6 +59,45 @@ void truncate_csv(const std::string& path, long step) {
   save_text(kept, path);
 }
 
+// The evaluations in a progress.csv (step, mean, std and mean length of each row).
+std::vector<EvaluationResult> read_evaluations(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<EvaluationResult> evaluations;
+  std::string line;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string field[4];
+    for (auto& f : field) std::getline(fields, f, ',');
+    EvaluationResult r;
+    r.step = std::stol(field[0]);
+    r.return_mean = std::stod(field[1]);
+    r.return_std = std::stod(field[2]);
+    r.length_mean = std::stod(field[3]);
+    evaluations.push_back(r);
+  }
+  return evaluations;
+}
+
+// Refuses a record that would not fit on the disk of `out` (its nearest existing folder), before
+// anything is written.
+void check_record_fits(const TrainConfig& config, const std::string& out, std::size_t columns) {
+  if (config.record_every == 0) return;
+  const std::uint64_t needed = TrainingRecord::raw_bytes(config.steps, config.record_every, columns);
+  fs::path where = fs::absolute(out);
+  while (!fs::exists(where) && where.has_parent_path() && where != where.parent_path()) where = where.parent_path();
+  std::error_code error;
+  const fs::space_info space = fs::space(where, error);
+  if (!error && needed > space.available) {
+    char text[320];
+    std::snprintf(text, sizeof(text),
+                  "record_every: a record of every %ld steps of %ld needs up to %.1f MB, more than the %.1f MB free "
+                  "on %s; record less often or free space",
+                  config.record_every, config.steps, needed / 1e6, space.available / 1e6, where.c_str());
+    throw std::invalid_argument(text);
+  }
+}
+
 std::string format_duration(double seconds) {
   const long s = static_cast<long>(seconds);
   char text[32];
@@ -117,6 +156,13 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume,
     throw std::invalid_argument("out: " + out + " is a file, not a results folder");
   const std::string config_path = out + "/config.yaml";
   const std::string wanted = YAML::Dump(config_file_node(config));
+  const std::vector<std::string> record_columns =
+      TrainingRecord::columns(env_->task_spec(), env_->observation_layout());
+  if (!resume) check_record_fits(config, out, record_columns.size());
+  const auto open_record = [&] {
+    if (config.record_every > 0)
+      record_ = std::make_unique<TrainingRecord>(out, config.record_every, record_columns);
+  };
   if (resume) {
     if (!fs::exists(config_path)) throw std::invalid_argument("out: no run to resume in " + out);
     lock_ = std::make_unique<FolderLock>(out);
@@ -130,6 +176,7 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume,
                                     ", this config " + YAML::Dump(kv.second) +
                                     " (a checkpoint resumes only its own config and version)");
     }
+    open_record();
     resume_from_checkpoint();
     progress_csv_.open(out + "/progress.csv", std::ios::app);
     episodes_csv_.open(out + "/episodes.csv", std::ios::app);
@@ -145,6 +192,7 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume,
     lock_ = std::make_unique<FolderLock>(out);
     holds_a_run();  // a run that started here while this one was being set up
     save_text(wanted, config_path);
+    open_record();
     progress_csv_.open(out + "/progress.csv", std::ios::trunc);
     progress_csv_ << "step,eval_return_mean,eval_return_std,eval_length_mean,train_return_mean,train_episodes";
     for (const auto& name : agent_->metric_names()) progress_csv_ << "," << name;
@@ -183,7 +231,12 @@ void Trainer::run(std::ostream* progress, const std::function<bool(const Evaluat
       for (double a : action)
         if (!std::isfinite(a)) throw TrainingFault("non-finite action at step " + std::to_string(step_));
     }
+    // The record holds the true observation the action was chosen on: copy it before the step.
+    const bool recorded = record_ && record_->due(step_);
+    std::vector<double> true_observation;
+    if (recorded) true_observation = env_->last().true_observation;
     const Transition& t = env_->step(action);
+    if (recorded) record_->add(step_, t.step - 1, true_observation, observation_, action, t.original_reward);
     Experience e{observation_, action, t.reward, t.observation, t.terminated, t.truncated};
     agent_->observe(e);
     history_.push(observation_, action);
@@ -352,6 +405,7 @@ void Trainer::write_checkpoint() {
   state["train_episodes"] = train_episodes_;
   state["wall_time_s"] = wall_time();
   state["random_actions"] = random_action_stream_.save_state();
+  if (record_) state["record_bytes"] = record_->flush();  // the rows up to this step, before the checkpoint
   save_text(env_->save_state(), next + "/train_env.state");
   save_text(eval_env_->save_state(), next + "/eval_env.state");
   save_text(episode_state(), next + "/episode.state");
@@ -377,6 +431,7 @@ void Trainer::resume_from_checkpoint() {
     dir = out_ + "/checkpoint.old";  // killed between the two renames
   if (!fs::exists(dir + "/trainer_state.yaml")) {
     // Killed before the first evaluation: nothing to keep but the config; start over.
+    if (record_) record_->resume(0);
     truncate_csv(out_ + "/progress.csv", 0);
     truncate_csv(out_ + "/episodes.csv", 0);
     start_episode();
@@ -408,8 +463,14 @@ void Trainer::resume_from_checkpoint() {
   env_->load_state(load_text(dir + "/train_env.state"));
   eval_env_->load_state(load_text(dir + "/eval_env.state"));
   load_episode_state(load_text(dir + "/episode.state"), dir + "/episode.state");
+  if (record_) {
+    if (!state["record_bytes"])
+      throw std::invalid_argument("record_every: " + dir + " has no record size (written without a record)");
+    record_->resume(state["record_bytes"].as<std::uint64_t>());
+  }
   truncate_csv(out_ + "/progress.csv", step_);
   truncate_csv(out_ + "/episodes.csv", step_);
+  evaluations_ = read_evaluations(out_ + "/progress.csv");
   fs::remove(out_ + "/COMPLETE");
 }
 

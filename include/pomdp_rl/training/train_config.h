@@ -30,6 +30,7 @@ struct TrainConfig {
   long steps = 300000;              // environment steps of training
   long eval_every = 4000;           // evaluate (and checkpoint) every eval_every steps
   int eval_episodes = 5;            // deterministic episodes per evaluation, original reward
+  long record_every = 0;            // keep every this many training steps in record.f32.gz; 0: none
   Td3Config td3;                    // td3, mtd3, lstm_td3
   SacConfig sac;                    // sac, msac
   PpoConfig ppo;                    // ppo, ppo_nstep

@@ -18,6 +18,7 @@
 
 #include "pomdp_rl/core/environment.h"
 #include "pomdp_rl/training/train_config.h"
+#include "pomdp_rl/training/training_record.h"
 
 namespace pomdp_rl {
 namespace core {
@@ -119,6 +120,8 @@ class Trainer {
   void set_checkpoint_every(long steps);
   bool preempted() const { return preempted_; }
 
+  // Every evaluation of the run, those before a resume included (read back from progress.csv,
+  // without the per-episode returns).
   const std::vector<EvaluationResult>& evaluations() const { return evaluations_; }
   // What this process's checkpoints cost: how many, the bytes they wrote (files linked from the
   // previous checkpoint not counted) and the seconds spent writing them.
@@ -161,6 +164,7 @@ class Trainer {
   std::unique_ptr<Agent> agent_;
   RandomStream random_action_stream_;
   EpisodeHistory history_;
+  std::unique_ptr<TrainingRecord> record_;  // null when config.record_every is 0
   std::vector<double> observation_;
   std::ofstream progress_csv_, episodes_csv_;
   std::vector<EvaluationResult> evaluations_;

@@ -1,0 +1,26 @@
+# The paper's headline cells at a fifth of its budget with its three seeds: Hopper and Walker2d,
+# fully observed and under random noise (P-RN, sigma 0.1), PPO against TD3 and SAC, and the
+# multi-step forms MTD3(5) and MSAC(5): 2 tasks x 2 variants x 5 algorithms x 3 seeds = 60 runs of
+# 500k steps (2.5M in the paper), every other setting the authors' default. About 20 core-hours
+# on this machine. The Walker2d P-RN TD3 and MTD3(5) runs, which the paper's coverage figures
+# (Figs. 7-8) are made from, keep a record of every 10th training step (record.f32.gz); they
+# come first in the file's order, so a sweep trains them first.
+#   rosrun pomdp_rl sweep config/experiments/headline.yaml --out results/headline --jobs 2
+description: >
+  PPO, TD3, SAC, MTD3(5) and MSAC(5) on Hopper and Walker2d, MDP and random noise (sigma 0.1);
+  500k steps, seeds 0, 1 and 2; the Walker2d P-RN TD3 and MTD3(5) runs record every 10th step.
+base:
+  steps: 500000
+axes:
+  task: [walker2d, hopper]
+  variant: [rn, mdp]
+  algo:
+    - td3
+    - {name: mtd3_5, set: {algo: mtd3, n: 5}}
+    - ppo
+    - sac
+    - {name: msac_5, set: {algo: msac, n: 5}}
+seeds: [0, 1, 2]
+where:
+  - match: {task: walker2d, variant: rn, algo: [td3, mtd3_5]}
+    set: {record_every: 10}
