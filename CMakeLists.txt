@@ -31,66 +31,63 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pomdp_rl_core pomdp_rl_learning pomdp_rl_nodelets
+  LIBRARIES pomdp_rl_base pomdp_rl_tasks pomdp_rl_degradation pomdp_rl_environment pomdp_rl_robot
+            pomdp_rl_learning pomdp_rl_agents pomdp_rl_training pomdp_rl_nodelets pomdp_rl_agent_nodelet
   CATKIN_DEPENDS message_runtime std_msgs
 )
 
-# ---- ROS-free core (no libtorch): the top-level pieces, the tasks, the degradation stages and the
-# robot side (the deployable policy, the ghost) ----
-add_library(pomdp_rl_core
-  src/core/random.cpp
-  src/core/environment.cpp
-  src/core/reward_accumulator.cpp
-  src/tasks/mujoco_task.cpp
-  src/tasks/ant_task.cpp
-  src/tasks/half_cheetah_task.cpp
-  src/tasks/hopper_task.cpp
-  src/tasks/walker2d_task.cpp
-  src/tasks/inverted_pendulum_task.cpp
-  src/tasks/tasks.cpp
-  src/degradation/stages.cpp
-  src/degradation/chain.cpp
-  src/degradation/joint_states.cpp
-  src/robot/eigen_policy.cpp
-  src/robot/ghost.cpp
-)
-target_include_directories(pomdp_rl_core PUBLIC include)
-target_compile_definitions(pomdp_rl_core PRIVATE POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
-target_link_libraries(pomdp_rl_core PUBLIC mujoco::mujoco yaml-cpp Eigen3::Eigen)
-set_target_properties(pomdp_rl_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# ---- the layers, one library each, bottom first; a layer links only the layers below it, so an
+# include that runs upward does not build (test/check_layers.py checks every include too) ----
+function(pomdp_rl_layer name)
+  cmake_parse_arguments(LAYER "" "" "SOURCES;LINKS" ${ARGN})
+  add_library(pomdp_rl_${name} ${LAYER_SOURCES})
+  target_include_directories(pomdp_rl_${name} PUBLIC include)
+  target_link_libraries(pomdp_rl_${name} PUBLIC ${LAYER_LINKS})
+  set_target_properties(pomdp_rl_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
 
-# ---- ROS-free learning (libtorch): networks and their optimiser, replay, the agents, training ----
-add_library(pomdp_rl_learning
-  src/learning/networks.cpp
-  src/learning/flat_adam.cpp
-  src/learning/lstm_sequence.cpp
-  src/learning/replay_buffer.cpp
-  src/learning/named_state.cpp
-  src/agents/agent.cpp
-  src/agents/off_policy_agent.cpp
-  src/agents/td3.cpp
-  src/agents/sac.cpp
-  src/agents/ppo.cpp
-  src/agents/lstm_td3.cpp
-  src/training/train_config.cpp
-  src/training/trainer.cpp
-  src/training/training_record.cpp
-  src/training/policy_export.cpp
-  src/training/describe.cpp
-)
-target_include_directories(pomdp_rl_learning PUBLIC include)
-target_link_libraries(pomdp_rl_learning PUBLIC pomdp_rl_core ${TORCH_LIBRARIES} ZLIB::ZLIB)
+# torch-free: what a robot computer runs
+pomdp_rl_layer(base SOURCES src/base/random.cpp src/base/state_io.cpp src/base/observation_layout.cpp)
+pomdp_rl_layer(tasks
+  SOURCES src/tasks/mujoco_task.cpp src/tasks/ant_task.cpp src/tasks/half_cheetah_task.cpp src/tasks/hopper_task.cpp
+          src/tasks/walker2d_task.cpp src/tasks/inverted_pendulum_task.cpp src/tasks/tasks.cpp
+  LINKS pomdp_rl_base mujoco::mujoco)
+target_compile_definitions(pomdp_rl_tasks PRIVATE POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+pomdp_rl_layer(degradation
+  SOURCES src/degradation/stages.cpp src/degradation/chain.cpp src/degradation/joint_states.cpp
+  LINKS pomdp_rl_base yaml-cpp)
+pomdp_rl_layer(environment
+  SOURCES src/environment/environment.cpp src/environment/reward_accumulator.cpp
+  LINKS pomdp_rl_tasks pomdp_rl_degradation)
+pomdp_rl_layer(robot
+  SOURCES src/robot/eigen_policy.cpp src/robot/ghost.cpp src/robot/joint_state_observer.cpp
+  LINKS pomdp_rl_environment Eigen3::Eigen)
+# libtorch: learning
+pomdp_rl_layer(learning
+  SOURCES src/learning/networks.cpp src/learning/flat_adam.cpp src/learning/lstm_sequence.cpp
+          src/learning/replay_buffer.cpp src/learning/named_state.cpp src/learning/policy_input.cpp
+          src/learning/parameters.cpp
+  LINKS pomdp_rl_base ${TORCH_LIBRARIES} yaml-cpp)
+pomdp_rl_layer(agents
+  SOURCES src/agents/agent.cpp src/agents/off_policy_agent.cpp src/agents/td3.cpp src/agents/sac.cpp src/agents/ppo.cpp
+          src/agents/lstm_td3.cpp
+  LINKS pomdp_rl_learning)
+pomdp_rl_layer(training
+  SOURCES src/training/train_config.cpp src/training/trainer.cpp src/training/training_record.cpp
+          src/training/run_folder.cpp src/training/policy_export.cpp src/training/describe.cpp
+          src/training/process.cpp
+  LINKS pomdp_rl_agents pomdp_rl_robot ZLIB::ZLIB)
 
-# ---- the ROS graph: thin adapters around the core, as nodelets (and one process each) ----
+# ---- the ROS graph: thin adapters around the layers, as nodelets (and one process each). The
+# robot side (simulator, stages, logger, JointState adapter, policy, ghost) does not link
+# libtorch; only the agent nodelet does ----
 add_library(pomdp_rl_nodelets SHARED
   src/ros/messages.cpp
   src/ros/graph_exit.cpp
   src/ros/served_queue.cpp
   src/ros/single_publisher.cpp
-  src/ros/ros_environment.cpp
   src/ros/sim_nodelet.cpp
   src/ros/degradation_nodelet.cpp
-  src/ros/agent_nodelet.cpp
   src/ros/bag_logger_nodelet.cpp
   src/ros/joint_state_input.cpp
   src/ros/joint_state_adapter_nodelet.cpp
@@ -99,9 +96,11 @@ add_library(pomdp_rl_nodelets SHARED
   src/ros/ghost_nodelet.cpp
 )
 target_include_directories(pomdp_rl_nodelets PUBLIC include ${catkin_INCLUDE_DIRS})
-target_link_libraries(pomdp_rl_nodelets PUBLIC pomdp_rl_learning ${catkin_LIBRARIES})
+target_link_libraries(pomdp_rl_nodelets PUBLIC pomdp_rl_robot ${catkin_LIBRARIES})
 add_dependencies(pomdp_rl_nodelets ${PROJECT_NAME}_generate_messages_cpp)
-set_target_properties(pomdp_rl_nodelets PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib)
+add_library(pomdp_rl_agent_nodelet SHARED src/ros/agent_nodelet.cpp src/ros/ros_environment.cpp)
+target_link_libraries(pomdp_rl_agent_nodelet PUBLIC pomdp_rl_nodelets pomdp_rl_training)
+set_target_properties(pomdp_rl_nodelets pomdp_rl_agent_nodelet PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib)
 
 foreach(node sim_node:pomdp_rl/Sim agent_node:pomdp_rl/Agent bag_logger:pomdp_rl/BagLogger policy_node:pomdp_rl/Policy
              joint_state_adapter:pomdp_rl/JointStateAdapter
@@ -124,38 +123,39 @@ set_target_properties(${POMDP_RL_ROS_EXECUTABLES} PROPERTIES
 
 # ---- command-line tools (rosrun pomdp_rl <tool>) ----
 add_executable(rollout src/tools/rollout.cpp)
-target_link_libraries(rollout pomdp_rl_core CLI11::CLI11)
+target_link_libraries(rollout pomdp_rl_environment CLI11::CLI11)
 set_target_properties(rollout PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 add_executable(play src/tools/play.cpp)
-target_link_libraries(play pomdp_rl_learning CLI11::CLI11)
+target_link_libraries(play pomdp_rl_training CLI11::CLI11)
 set_target_properties(play PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 # `export` is a CMake command: the target has another name, the program this one.
 add_executable(export_tool src/tools/export.cpp)
-target_link_libraries(export_tool pomdp_rl_learning CLI11::CLI11)
+target_link_libraries(export_tool pomdp_rl_training CLI11::CLI11)
 set_target_properties(export_tool PROPERTIES OUTPUT_NAME export RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 add_executable(train src/tools/train.cpp)
-target_link_libraries(train pomdp_rl_learning CLI11::CLI11)
+target_link_libraries(train pomdp_rl_training CLI11::CLI11)
 set_target_properties(train PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- benchmarks ----
 add_executable(bench_task_step bench/task_step.cpp)
-target_link_libraries(bench_task_step pomdp_rl_core CLI11::CLI11)
+target_link_libraries(bench_task_step pomdp_rl_environment CLI11::CLI11)
 set_target_properties(bench_task_step PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 add_executable(bench_update_speed bench/update_speed.cpp)
-target_link_libraries(bench_update_speed pomdp_rl_learning CLI11::CLI11)
+target_link_libraries(bench_update_speed pomdp_rl_training CLI11::CLI11)
 target_compile_definitions(bench_update_speed PRIVATE POMDP_RL_BENCH_DIR="${PROJECT_SOURCE_DIR}/bench")
 set_target_properties(bench_update_speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 add_executable(bench_policy bench/policy.cpp)
-target_link_libraries(bench_policy pomdp_rl_core CLI11::CLI11)
+target_link_libraries(bench_policy pomdp_rl_robot CLI11::CLI11)
 set_target_properties(bench_policy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 add_executable(bench_checkpoint bench/checkpoint.cpp)
-target_link_libraries(bench_checkpoint pomdp_rl_learning CLI11::CLI11)
+target_link_libraries(bench_checkpoint pomdp_rl_training CLI11::CLI11)
 set_target_properties(bench_checkpoint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS pomdp_rl_core pomdp_rl_learning pomdp_rl_nodelets rollout play train export_tool bench_task_step
+install(TARGETS pomdp_rl_base pomdp_rl_tasks pomdp_rl_degradation pomdp_rl_environment pomdp_rl_robot
+  pomdp_rl_learning pomdp_rl_agents pomdp_rl_training pomdp_rl_nodelets pomdp_rl_agent_nodelet rollout play train export_tool bench_task_step
   bench_update_speed bench_checkpoint bench_policy
   ${POMDP_RL_ROS_EXECUTABLES}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -172,14 +172,14 @@ if(CATKIN_ENABLE_TESTING)
   foreach(name test_models test_tasks test_degradation test_reward_accumulator test_environment test_joint_states
                test_ghost)
     catkin_add_gtest(${name} test/${name}.cpp)
-    target_link_libraries(${name} pomdp_rl_core gtest_main)
+    target_link_libraries(${name} pomdp_rl_robot gtest_main)
     target_compile_definitions(${name} PRIVATE
       POMDP_RL_TEST_DATA="${POMDP_RL_TEST_DATA}" POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
   endforeach()
   foreach(name test_replay test_agents test_train_config test_resume test_learning test_eigen_policy
                test_training_record)
     catkin_add_gtest(${name} test/${name}.cpp)
-    target_link_libraries(${name} pomdp_rl_learning gtest_main)
+    target_link_libraries(${name} pomdp_rl_training gtest_main)
   endforeach()
   # the paper-width LSTM-TD3 learning case, minutes long: `scripts/test -L long` (the test command skips it)
   add_test(NAME test_learning_long COMMAND test_learning --gtest_filter=Long*)
@@ -188,10 +188,13 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${PROJECT_SOURCE_DIR}/test/train_cli_test.sh $<TARGET_FILE:train> ${POMDP_RL_TEST_DATA})
   add_test(NAME test_rollout_cli
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
+  # every include against the layer order, and the check's own proof that it can fail
+  add_test(NAME test_layers COMMAND python3 ${PROJECT_SOURCE_DIR}/test/check_layers.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME test_layers_self_test COMMAND python3 ${PROJECT_SOURCE_DIR}/test/check_layers.py --self-test)
   # the ROS graph on a real roscore (rostest)
   find_package(rostest REQUIRED)
   foreach(name nodelets stages sim graph joint_states joint_state_adapter policy ghost)
-    add_rostest(test/ros/${name}.test DEPENDENCIES pomdp_rl_nodelets manager sim_node agent_node degradation_chain train
+    add_rostest(test/ros/${name}.test DEPENDENCIES pomdp_rl_nodelets pomdp_rl_agent_nodelet manager sim_node agent_node degradation_chain train
                 policy_node joint_state_adapter ghost_node export_tool play)
   endforeach()
   # sweeps, reports and the diagnostic (Python)

@@ -17,10 +17,11 @@
 #include <filesystem>
 #include <string>
 
-#include "pomdp_rl/core/random.h"
+#include "pomdp_rl/base/random.h"
 #include "pomdp_rl/learning/replay_buffer.h"
 #include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/trainer.h"
+#include "pomdp_rl/training/process.h"
 #include "timing.h"
 
 namespace core = pomdp_rl::core;

@@ -13,7 +13,7 @@
 
 #include "timing.h"
 #include "pomdp_rl/robot/eigen_policy.h"
-#include "pomdp_rl/degradation/joint_states.h"
+#include "pomdp_rl/robot/joint_state_observer.h"
 #include "pomdp_rl/tasks/tasks.h"
 
 namespace core = pomdp_rl::core;

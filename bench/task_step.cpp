@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "timing.h"
-#include "pomdp_rl/core/environment.h"
+#include "pomdp_rl/environment/environment.h"
 
 namespace core = pomdp_rl::core;
 

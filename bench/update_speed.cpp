@@ -13,6 +13,7 @@
 
 #include "timing.h"
 #include "pomdp_rl/training/train_config.h"
+#include "pomdp_rl/training/process.h"
 
 namespace core = pomdp_rl::core;
 

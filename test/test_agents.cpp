@@ -378,8 +378,14 @@ TEST_P(CheckpointRoundTrip, ResumesToTheSameNextActionsAndUpdates) {
   EXPECT_EQ(next_actions(*original, 3), next_actions(*restored, 3));
 }
 
-INSTANTIATE_TEST_SUITE_P(Agents, CheckpointRoundTrip,
-                         ::testing::Values("td3", "mtd3", "sac", "msac", "ppo", "ppo_nstep", "lstm_td3"));
+// Every algorithm of the registry.
+std::vector<std::string> every_algorithm() {
+  std::vector<std::string> names;
+  for (const auto& type : core::algorithm_types()) names.push_back(type.name);
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Agents, CheckpointRoundTrip, ::testing::ValuesIn(every_algorithm()));
 
 }  // namespace
 
@@ -411,6 +417,7 @@ TEST(Sac, AutomaticAlphaMovesTowardsTheTargetEntropyAndIsCheckpointed) {
 }  // namespace
 
 #include "pomdp_rl/learning/flat_adam.h"
+#include "pomdp_rl/learning/parameters.h"
 
 namespace {
 

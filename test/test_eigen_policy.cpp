@@ -14,6 +14,7 @@
 #include "pomdp_rl/robot/eigen_policy.h"
 #include "pomdp_rl/training/policy_export.h"
 #include "pomdp_rl/training/trainer.h"
+#include "pomdp_rl/training/process.h"
 #include "error_of.h"
 
 namespace core = pomdp_rl::core;

@@ -1,7 +1,11 @@
 // The environment: a task through its degradation chain and reward shaping, as an agent sees it.
 #include <gtest/gtest.h>
 
-#include "pomdp_rl/core/environment.h"
+#include <fstream>
+#include <regex>
+#include <set>
+
+#include "pomdp_rl/environment/environment.h"
 
 namespace core = pomdp_rl::core;
 
@@ -72,3 +76,22 @@ TEST(Environment, BadConfigurationFailsBeforeAnythingRuns) {
 }
 
 }  // namespace
+
+// The stream names docs/training.md lists are the ones the code makes.
+TEST(StreamNames, TheDocsListEveryStreamTheCodeNames) {
+  std::ifstream in(std::string(POMDP_RL_TEST_DATA) + "/../../docs/training.md");
+  ASSERT_TRUE(in) << "docs/training.md";
+  std::string line, section;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("## ", 0) == 0) inside = line == "## Seeds";
+    else if (inside && line.rfind("- `", 0) == 0) section += line + "\n";
+  }
+  std::set<std::string> documented;
+  const std::regex item("- `([^`]+)`");
+  for (std::sregex_iterator m(section.begin(), section.end(), item), end; m != end; ++m)
+    documented.insert((*m)[1]);
+  const std::vector<std::string> names = pomdp_rl::core::stream_names();
+  EXPECT_EQ(documented, std::set<std::string>(names.begin(), names.end()));
+  EXPECT_EQ(pomdp_rl::core::degradation_stream("eval", 2, "rn"), "eval/degrade/2/rn");
+}

@@ -9,6 +9,7 @@
 
 #include "pomdp_rl/degradation/chain.h"
 #include "pomdp_rl/degradation/joint_states.h"
+#include "pomdp_rl/robot/joint_state_observer.h"
 #include "pomdp_rl/tasks/tasks.h"
 #include "error_of.h"
 

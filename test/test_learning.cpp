@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "pomdp_rl/training/trainer.h"
+#include "pomdp_rl/training/process.h"
 
 namespace core = pomdp_rl::core;
 

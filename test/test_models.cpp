@@ -74,7 +74,9 @@ TEST_P(ModelReference, OpenLoopRolloutMatches) {
   for (int i = 0; i < m->nv; ++i) EXPECT_NEAR(task->data()->qvel[i], qvel[i], tolerance) << "qvel[" << i << "]";
 }
 
-INSTANTIATE_TEST_SUITE_P(AllReferenceEntries, ModelReference, ::testing::Range(0, 10),
+// Every entry of the reference file, however many it has.
+INSTANTIATE_TEST_SUITE_P(AllReferenceEntries, ModelReference,
+                         ::testing::Range(0, static_cast<int>(reference()["tasks"].size())),
                          [](const ::testing::TestParamInfo<int>& info) {
                            const YAML::Node e = reference()["tasks"][info.param];
                            return e["task"].as<std::string>() + "_" +
@@ -85,7 +87,7 @@ TEST(ModelReferenceFile, CoversEveryTask) {
   std::set<std::string> covered;
   for (const auto& e : reference()["tasks"]) covered.insert(e["task"].as<std::string>());
   for (const auto& name : core::task_names()) EXPECT_TRUE(covered.count(name)) << name;
-  EXPECT_EQ(reference()["tasks"].size(), 10u);
+  EXPECT_EQ(covered.size(), core::task_names().size());  // and no entry of an unregistered task
 }
 
 std::string write_temp(const std::string& text, const std::string& name) {

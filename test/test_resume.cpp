@@ -15,6 +15,7 @@
 #include "pomdp_rl/learning/flat_adam.h"
 #include "pomdp_rl/learning/named_state.h"
 #include "pomdp_rl/training/trainer.h"
+#include "pomdp_rl/training/process.h"
 
 namespace core = pomdp_rl::core;
 namespace fs = std::filesystem;
@@ -63,13 +64,18 @@ class KillingEnvironment : public core::EnvironmentInterface {
 
 core::TrainConfig config_of(const std::string& algo) {
   // Hopper under noise and a delay, learning from an accumulated reward: every kind of state an
-  // episode carries (contacts and warm start, a stage's buffer, the reward window).
+  // episode carries (contacts and warm start, a stage's buffer, the reward window). Small
+  // networks and short loops, by the options that apply to the algorithm.
+  const std::vector<std::string> options = core::option_names(algo);
+  const auto applies = [&](const std::string& name) {
+    return std::find(options.begin(), options.end(), name) != options.end();
+  };
   std::string yaml = "{task: hopper, variant: rn+dly:k=2, reward: avg:3, algo: " + algo +
                      ", steps: 1500, eval_every: 500, eval_episodes: 3";
-  if (algo == "ppo") yaml += ", steps_per_epoch: 300, hidden: [16, 16]";
-  else yaml += ", start_steps: 200, update_after: 200, update_every: 50, batch_size: 16";
-  if (algo == "lstm_td3") yaml += ", width: 8";
-  else if (algo != "ppo") yaml += ", hidden: [16, 16]";
+  if (applies("steps_per_epoch")) yaml += ", steps_per_epoch: 300";
+  if (applies("start_steps")) yaml += ", start_steps: 200, update_after: 200, update_every: 50, batch_size: 16";
+  if (applies("width")) yaml += ", width: 8";
+  if (applies("hidden")) yaml += ", hidden: [16, 16]";
   return core::make_train_config(YAML::Load(yaml + "}"));
 }
 
@@ -136,9 +142,20 @@ TEST_P(ExactResume, WritesTheUninterruptedRunsFiles) {
   fs::remove_all(root);
 }
 
+// One algorithm of each family of the registry (the others are the same code with other presets).
+std::vector<std::string> one_per_family() {
+  std::vector<std::string> algos, families;
+  for (const auto& type : core::algorithm_types())
+    if (std::find(families.begin(), families.end(), type.family) == families.end()) {
+      families.push_back(type.family);
+      algos.push_back(type.name);
+    }
+  return algos;
+}
+
 std::vector<Case> cases() {
   std::vector<Case> all;
-  for (const std::string algo : {"td3", "sac", "ppo", "lstm_td3"})
+  for (const std::string& algo : one_per_family())
     for (const auto& [point, name] : {std::pair{KillPoint::kMidEpisode, "mid_episode"},
                                       std::pair{KillPoint::kMidEvaluation, "mid_evaluation"},
                                       std::pair{KillPoint::kMidCheckpoint, "mid_checkpoint"}})

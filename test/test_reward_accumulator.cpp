@@ -1,7 +1,7 @@
 // Accumulated reward r_avg(n), r_sum(n): values fixed by the definition, cleared at each episode.
 #include <gtest/gtest.h>
 
-#include "pomdp_rl/core/reward_accumulator.h"
+#include "pomdp_rl/environment/reward_accumulator.h"
 
 namespace core = pomdp_rl::core;
 

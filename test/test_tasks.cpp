@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numeric>
 
@@ -211,6 +212,8 @@ TEST_P(EveryTask, RejectsWrongLengthAndNonFiniteActionsWithoutStepping) {
 }
 
 TEST_P(EveryTask, DivergingSimulationEndsTheEpisodeWithAFlagAndFiniteObservation) {
+  std::filesystem::remove("MUJOCO_LOG.TXT");
+  ::testing::internal::CaptureStderr();
   auto task = core::make_task({GetParam(), ""});
   core::RandomStream rng(5);
   const std::vector<double> before = task->reset(rng);
@@ -228,6 +231,10 @@ TEST_P(EveryTask, DivergingSimulationEndsTheEpisodeWithAFlagAndFiniteObservation
   }
   task->reset(rng);
   EXPECT_FALSE(task->step(action).unstable);
+  // MuJoCo's warnings go to stderr (the run's log), not to a file in the working directory.
+  const std::string warnings = ::testing::internal::GetCapturedStderr();
+  EXPECT_FALSE(std::filesystem::exists("MUJOCO_LOG.TXT"));
+  if (!warnings.empty()) EXPECT_NE(warnings.find("MuJoCo warning: "), std::string::npos) << warnings;
 }
 
 INSTANTIATE_TEST_SUITE_P(Tasks, EveryTask, ::testing::ValuesIn(core::task_names()));

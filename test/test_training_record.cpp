@@ -15,8 +15,9 @@
 #include <map>
 #include <sstream>
 
-#include "pomdp_rl/agents/agent.h"
+#include "pomdp_rl/base/state_io.h"
 #include "pomdp_rl/training/trainer.h"
+#include "pomdp_rl/training/process.h"
 
 namespace core = pomdp_rl::core;
 namespace fs = std::filesystem;

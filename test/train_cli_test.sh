@@ -44,6 +44,13 @@ assert {o["type"] for o in d["options"]} <= {"string", "integer", "real", "boole
 assert d["algorithms"][[a["name"] for a in d["algorithms"]].index("mtd3")]["defaults"]["n"] == 5
 PY
 expect_error "--out: required" --task hopper
+# --check: the options checked as a run would check them; nothing written, exit 0 or 2.
+(cd "$work" && "$train" --task walker2d --variant rn --algo mtd3 --set record_every=10 --check >/dev/null) ||
+  fail "--check refused good options"
+[ -z "$(ls -A "$work" | grep -v describe.json)" ] || fail "--check wrote into the working directory: $(ls "$work")"
+expect_error "act_noise: does not apply to algorithm 'ppo'" --algo ppo --set act_noise=0.1 --check
+expect_error "record_every: must be >= 0" --set record_every=-1 --check
+expect_error "variant: unknown stage 'xyz'" --variant "rv+xyz" --check
 expect_error "algo: unknown algorithm 'ddpg' \(allowed: $algorithms\)" --algo ddpg --out "$work/x"
 expect_error "variant: unknown stage 'xyz' \(allowed: $stages\)" --variant "rv+xyz" --out "$work/x"
 expect_error "reward: bad window in 'avg\(5\)'" --reward "avg(5)" --out "$work/x"

@@ -7,30 +7,40 @@
 #include <stdexcept>
 
 #include "pomdp_rl/learning/named_state.h"
+#include "pomdp_rl/learning/parameters.h"
 
 namespace pomdp_rl {
 namespace core {
 
-void seed_network_init(std::uint64_t seed) {
-  torch::manual_seed(derive_seed(seed, "train/network_init"));
+void OffPolicyConfig::validate() const {
+  require_at_least("n", n, 1);
+  require_at_least("batch_size", batch_size, 1);
+  require_at_least("update_every", update_every, 1);
+  require_at_least("start_steps", start_steps, 0);
+  require_at_least("update_after", update_after, 0);
+  require_at_least("replay_size", static_cast<long>(replay_size), 1);
+  require_unit_interval("gamma", gamma);
+  require_unit_interval("polyak", polyak);
+  require_layers(hidden);
 }
+
+namespace {
+
+const OffPolicyConfig& validated(const OffPolicyConfig& loop) {
+  loop.validate();  // before the replay is allocated
+  return loop;
+}
+
+}  // namespace
 
 OffPolicyAgent::OffPolicyAgent(const AgentShape& shape, const OffPolicyConfig& loop, std::uint64_t seed)
     : shape_(shape),
-      loop_(loop),
+      loop_(validated(loop)),
       scale_(shape.action_low, shape.action_high),
       replay_(loop.replay_size, shape.obs_dim, shape.act_dim),
-      explore_stream_(RandomStream::derived(seed, "train/explore")),
-      replay_stream_(RandomStream::derived(seed, "train/replay")),
-      update_noise_(at::detail::createCPUGenerator(derive_seed(seed, "train/update_noise"))) {
-  if (loop.n < 1) throw std::invalid_argument("n: must be >= 1, got " + std::to_string(loop.n));
-  if (loop.batch_size < 1) throw std::invalid_argument("batch_size: must be >= 1");
-  if (loop.update_every < 1) throw std::invalid_argument("update_every: must be >= 1");
-  if (loop.start_steps < 0 || loop.update_after < 0)
-    throw std::invalid_argument("start_steps, update_after: must be >= 0");
-  if (!(loop.gamma >= 0 && loop.gamma <= 1)) throw std::invalid_argument("gamma: must be in [0, 1]");
-  if (!(loop.polyak >= 0 && loop.polyak <= 1)) throw std::invalid_argument("polyak: must be in [0, 1]");
-  if (loop.hidden.empty()) throw std::invalid_argument("hidden: needs at least one layer");
+      explore_stream_(RandomStream::derived(seed, kExploreStream)),
+      replay_stream_(RandomStream::derived(seed, kReplayStream)),
+      update_noise_(at::detail::createCPUGenerator(derive_seed(seed, kUpdateNoiseStream))) {
   std::vector<float> low(shape.action_low.begin(), shape.action_low.end());
   std::vector<float> high(shape.action_high.begin(), shape.action_high.end());
   low_ = torch::tensor(low);

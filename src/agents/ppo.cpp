@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "pomdp_rl/learning/named_state.h"
+#include "pomdp_rl/learning/parameters.h"
 
 namespace pomdp_rl {
 namespace core {
@@ -47,17 +48,24 @@ Advantages n_step_advantages(const AdvantageInputs& in, double gamma, int n) {
   return out;
 }
 
+void PpoConfig::validate() const {
+  require_at_least("steps_per_epoch", steps_per_epoch, 1);
+  require_at_least("pi_iters", pi_iters, 1);
+  require_at_least("vf_iters", vf_iters, 1);
+  require_positive("pi_lr", pi_lr);
+  require_positive("vf_lr", vf_lr);
+  require_positive("clip", clip);
+  require_unit_interval("lam", lam);
+  require_unit_interval("gamma", gamma);
+  require_at_least("n", n, 1);
+  require_layers(hidden);
+  if (pi_output != "tanh" && pi_output != "linear")
+    throw std::invalid_argument("pi_output: unknown output '" + pi_output + "' (allowed: tanh, linear)");
+}
+
 Ppo::Ppo(const AgentShape& shape, const PpoConfig& config, std::uint64_t seed)
-    : shape_(shape), config_(config), explore_stream_(RandomStream::derived(seed, "train/explore")) {
-  if (config.steps_per_epoch < 1) throw std::invalid_argument("steps_per_epoch: must be >= 1");
-  if (config.pi_iters < 1 || config.vf_iters < 1) throw std::invalid_argument("pi_iters, vf_iters: must be >= 1");
-  if (!(config.clip > 0)) throw std::invalid_argument("clip: must be > 0");
-  if (!(config.lam >= 0 && config.lam <= 1)) throw std::invalid_argument("lam: must be in [0, 1]");
-  if (!(config.gamma >= 0 && config.gamma <= 1)) throw std::invalid_argument("gamma: must be in [0, 1]");
-  if (config.n < 1) throw std::invalid_argument("n: must be >= 1, got " + std::to_string(config.n));
-  if (config.hidden.empty()) throw std::invalid_argument("hidden: needs at least one layer");
-  if (config.pi_output != "tanh" && config.pi_output != "linear")
-    throw std::invalid_argument("pi_output: unknown output '" + config.pi_output + "' (allowed: tanh, linear)");
+    : shape_(shape), config_(config), explore_stream_(RandomStream::derived(seed, kExploreStream)) {
+  config.validate();
   tanh_mean_ = config.pi_output == "tanh";
   scale_ = ActionScale(shape.action_low, shape.action_high);
   seed_network_init(seed);

@@ -1,4 +1,5 @@
 #include "pomdp_rl/agents/sac.h"
+#include "pomdp_rl/learning/parameters.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -6,11 +7,17 @@
 namespace pomdp_rl {
 namespace core {
 
+void SacConfig::validate() const {
+  loop.validate();
+  require_positive("lr", lr);
+  if (!(alpha >= 0)) throw std::invalid_argument("alpha: must be >= 0");
+  if (automatic_alpha && !(alpha > 0))
+    throw std::invalid_argument("alpha: the initial alpha of automatic_alpha must be > 0");
+}
+
 Sac::Sac(const AgentShape& shape, const SacConfig& config, std::uint64_t seed)
     : OffPolicyAgent(shape, config.loop, seed), config_(config) {
-  if (!(config.alpha >= 0)) throw std::invalid_argument("alpha: must be >= 0");
-  if (config.automatic_alpha && !(config.alpha > 0))
-    throw std::invalid_argument("alpha: the initial alpha of automatic_alpha must be > 0");
+  config.validate();
   seed_network_init(seed);
   const auto& h = config.loop.hidden;
   actor_ = SquashedGaussianActor(shape.obs_dim, shape.act_dim, h, scale_);

@@ -1,4 +1,5 @@
 #include "pomdp_rl/agents/td3.h"
+#include "pomdp_rl/learning/parameters.h"
 
 #include <stdexcept>
 
@@ -25,15 +26,24 @@ Td3Networks mlp_td3_networks(const AgentShape& shape, const Td3Config& config) {
           [=] { return std::make_shared<MlpCritic>(shape.obs_dim, shape.act_dim, hidden); }};
 }
 
+void Td3Config::validate() const {
+  loop.validate();
+  require_positive("pi_lr", pi_lr);
+  require_positive("q_lr", q_lr);
+  require_at_least("policy_delay", policy_delay, 1);
+  for (const auto& [field, value] : {std::pair{"act_noise", act_noise}, std::pair{"target_noise", target_noise},
+                                     std::pair{"noise_clip", noise_clip}})
+    if (!(value >= 0)) throw std::invalid_argument(std::string(field) + ": must be >= 0");
+  require_at_least("history", history, 0);
+  require_at_least("width", width, 1);
+}
+
 Td3::Td3(const AgentShape& shape, const Td3Config& config, std::uint64_t seed)
     : Td3(shape, config, seed, mlp_td3_networks(shape, config)) {}
 
 Td3::Td3(const AgentShape& shape, const Td3Config& config, std::uint64_t seed, const Td3Networks& networks)
     : OffPolicyAgent(shape, config.loop, seed), config_(config) {
-  if (config.policy_delay < 1) throw std::invalid_argument("policy_delay: must be >= 1");
-  if (config.act_noise < 0 || config.target_noise < 0 || config.noise_clip < 0)
-    throw std::invalid_argument("act_noise, target_noise, noise_clip: must be >= 0");
-  if (config.history < 0) throw std::invalid_argument("history: must be >= 0");
+  config.validate();
   seed_network_init(seed);
   actor_ = networks.make_actor();
   q1_ = networks.make_critic();

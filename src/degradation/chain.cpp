@@ -124,8 +124,7 @@ DegradationChain::DegradationChain(const std::vector<StageSpec>& stages,
 
 void DegradationChain::seed(std::uint64_t run_seed, const std::string& role) {
   for (std::size_t i = 0; i < stages_.size(); ++i)
-    stages_[i]->seed(derive_seed(
-        run_seed, role + "/degrade/" + std::to_string(i) + "/" + stages_[i]->name()));
+    stages_[i]->seed(derive_seed(run_seed, degradation_stream(role, i, stages_[i]->name())));
 }
 
 void DegradationChain::begin_episode() {

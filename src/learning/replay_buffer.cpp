@@ -6,8 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "pomdp_rl/agents/agent.h"
-#include "pomdp_rl/core/state_io.h"
+#include "pomdp_rl/base/state_io.h"
 
 namespace pomdp_rl {
 namespace core {

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "pomdp_rl/core/random.h"
+#include "pomdp_rl/base/random.h"
 
 namespace pomdp_rl {
 namespace core {

@@ -32,6 +32,7 @@
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/ros_environment.h"
 #include "pomdp_rl/ros/served_queue.h"
+#include "pomdp_rl/training/process.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -254,7 +255,7 @@ class AgentNodelet : public nodelet::Nodelet {
   }
 
   void random(RosEnvironment env) {
-    core::RandomStream stream = core::RandomStream::derived(config_.seed, "train/random_actions");
+    core::RandomStream stream = core::RandomStream::derived(config_.seed, core::kRandomActionsStream);
     const core::TaskSpec& spec = env.task_spec();
     std::vector<double> action(spec.action_size());
     const auto start = std::chrono::steady_clock::now();

@@ -16,8 +16,8 @@
 // Gazebo's or the simulator's /joint_states): the core's JointStateStage maps the ~arrays
 // (position, velocity, effort: the present ones of those listed) to the entries every stage
 // knows, by kind, runs the stage and maps its output back, keeping the header, the names and
-// their order. There is one role, seeded "train/degrade/<index>/<stage>", whose episode begins at
-// the first message. A message whose arrays disagree with its names, or whose names or present
+// their order. There is one role, seeded core::degradation_stream("train", index, stage), whose
+// episode begins at the first message. A message whose arrays disagree with its names, or whose names or present
 // arrays differ from the first message's, is dropped with an error naming it.
 #include <dynamic_reconfigure/ConfigDescription.h>
 #include <dynamic_reconfigure/Reconfigure.h>
@@ -260,7 +260,7 @@ class DegradationNodelet : public nodelet::Nodelet {
     }
     if (!joint_stage_) {
       std::unique_ptr<core::DegradationStage> stage = core::make_stage(spec_);
-      stage->seed(core::derive_seed(seed_, role_of(false) + "/degrade/" + std::to_string(index_) + "/" + stage->name()));
+      stage->seed(core::derive_seed(seed_, core::degradation_stream(role_of(false), index_, stage->name())));
       joint_stage_ = std::make_unique<core::JointStateStage>(std::move(stage), joint_arrays_);
     }
     joint_in_.name = in->name;
@@ -303,8 +303,8 @@ class DegradationNodelet : public nodelet::Nodelet {
         role.stage = core::make_stage(spec_);
         role.input_layout = layout_of(in->entry_names, in->entry_kinds);
         role.output_layout = role.stage->configure(role.input_layout);
-        role.stage->seed(core::derive_seed(seed_, role_of(in->evaluation) + "/degrade/" + std::to_string(index_) +
-                                                      "/" + role.stage->name()));
+        role.stage->seed(core::derive_seed(seed_, core::degradation_stream(role_of(in->evaluation), index_,
+                                                                           role.stage->name())));
         Observation layout;
         set_layout(role.output_layout, layout);
         role.output_names = layout.entry_names;

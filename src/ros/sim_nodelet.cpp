@@ -33,7 +33,7 @@
 #include "pomdp_rl/Describe.h"
 #include "pomdp_rl/Observation.h"
 #include "pomdp_rl/Reset.h"
-#include "pomdp_rl/core/environment.h"
+#include "pomdp_rl/environment/environment.h"
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/markers.h"
 #include "pomdp_rl/ros/messages.h"

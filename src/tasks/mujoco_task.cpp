@@ -1,7 +1,10 @@
 #include "pomdp_rl/tasks/mujoco_task.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -76,25 +79,24 @@ void check_signature(const mjModel* m, const RobotSignature& sig, const std::str
 
 }  // namespace
 
-std::string to_string(EntryKind kind) {
-  switch (kind) {
-    case EntryKind::kPosition: return "position";
-    case EntryKind::kVelocity: return "velocity";
-    default: return "other";
-  }
+namespace {
+
+// MuJoCo's default warning handler appends to MUJOCO_LOG.TXT in the working directory. A run's
+// warnings belong in its log: they go to stderr, the first few of a process (a diverging
+// simulation warns at every step; the task counts them itself, as an unstable step).
+void warn_on_stderr(const char* message) {
+  constexpr int kShown = 20;
+  static std::atomic<int> warnings{0};
+  const int n = ++warnings;
+  if (n <= kShown) std::fprintf(stderr, "MuJoCo warning: %s\n", message);
+  if (n == kShown) std::fprintf(stderr, "MuJoCo warning: further warnings of this process are not shown\n");
 }
 
-std::string layout_mismatch(const ObservationLayout& expected, const ObservationLayout& got) {
-  if (expected.size() != got.size())
-    return std::to_string(got.size()) + " entries where " + std::to_string(expected.size()) + " were expected";
-  for (std::size_t i = 0; i < expected.size(); ++i)
-    if (expected[i].name != got[i].name || expected[i].kind != got[i].kind)
-      return "entry " + std::to_string(i) + " is " + got[i].name + " (" + to_string(got[i].kind) + ") where " +
-             expected[i].name + " (" + to_string(expected[i].kind) + ") was expected";
-  return "";
-}
+}  // namespace
 
 ModelPtr load_model(const std::string& path, const std::string& field) {
+  static std::once_flag handler_installed;
+  std::call_once(handler_installed, [] { mju_user_warning = warn_on_stderr; });
   char error[1024] = "";
   ModelPtr model(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
   if (!model)

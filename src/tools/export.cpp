@@ -13,6 +13,7 @@
 #include "command_line.h"
 #include "pomdp_rl/agents/agent.h"
 #include "pomdp_rl/training/policy_export.h"
+#include "pomdp_rl/training/process.h"
 
 namespace core = pomdp_rl::core;
 

@@ -16,6 +16,7 @@
 #include "command_line.h"
 #include "pomdp_rl/agents/agent.h"
 #include "pomdp_rl/training/trainer.h"
+#include "pomdp_rl/training/process.h"
 
 namespace core = pomdp_rl::core;
 

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "command_line.h"
-#include "pomdp_rl/core/environment.h"
+#include "pomdp_rl/environment/environment.h"
 #include "pomdp_rl/degradation/stages.h"
 
 namespace core = pomdp_rl::core;
@@ -64,7 +64,7 @@ Summary run(const Options& options, const std::string& variant) {
   core::Environment env(config);
   const core::TaskSpec& spec = env.task_spec();
   const std::vector<int> matches = match_entries(env.observation_layout(), spec.observation_layout);
-  core::RandomStream policy_stream = core::RandomStream::derived(options.seed, "train/policy");
+  core::RandomStream policy_stream = core::RandomStream::derived(options.seed, core::rollout_policy_stream("train"));
   std::vector<double> action(spec.action_size(), 0.0);
 
   Summary summary;

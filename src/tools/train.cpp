@@ -5,6 +5,7 @@
 //   rosrun pomdp_rl train --config config/train/inverted_pendulum_td3.yaml --out runs/ip
 //   rosrun pomdp_rl train --out runs/hopper_rn_mtd3_5_s0 --resume   # after a kill
 //   rosrun pomdp_rl train --describe   # the tasks, stages, algorithms and options, as JSON
+//   rosrun pomdp_rl train --task hopper --set act_noise=2 --check   # options checked, nothing run
 //
 // SIGTERM, SIGUSR1 (what Slurm sends before a time limit or a preemption) and SIGINT stop the
 // run at the next step boundary with a checkpoint; --resume continues it exactly.
@@ -24,6 +25,7 @@
 #include "pomdp_rl/training/describe.h"
 #include "pomdp_rl/training/train_config.h"
 #include "pomdp_rl/training/trainer.h"
+#include "pomdp_rl/training/process.h"
 
 namespace core = pomdp_rl::core;
 
@@ -54,7 +56,7 @@ int main(int argc, char** argv) {
   int n = 0;
   long steps = 0;
   std::uint64_t seed = 0;
-  bool resume = false, quiet = false, describe = false;
+  bool resume = false, quiet = false, describe = false, check = false;
   long checkpoint_every = 0;
   CLI::App app{"Trains PPO, TD3, SAC, their multi-step forms or LSTM-TD3 on a task seen through a\n"
                "partial-observability variant, with the paper's protocol (defaults: "
@@ -79,6 +81,9 @@ int main(int argc, char** argv) {
                  "results are the same, a kill recomputes more")
       ->check(pomdp_rl::tools::at_least(0));
   app.add_flag("--quiet", quiet, "No progress lines");
+  app.add_flag("--check", check,
+               "Check the options (build the run's config, task, variant and agent), write nothing, and exit 0, "
+               "or 2 naming the bad field");
   app.add_flag("--describe", describe,
                "Print the registries (tasks, stages, algorithms) and every option with its type, the algorithms it "
                "applies to and their defaults, as JSON, and exit");
@@ -93,7 +98,7 @@ int main(int argc, char** argv) {
       core::write_description(std::cout, flags);
       return 0;
     }
-    if (out.empty()) throw std::invalid_argument("--out: required (the results folder)");
+    if (out.empty() && !check) throw std::invalid_argument("--out: required (the results folder)");
     YAML::Node settings(YAML::NodeType::Map);
     if (resume && config_file.empty() && std::filesystem::exists(out + "/config.yaml")) {
       settings = core::read_run_settings(out);
@@ -114,6 +119,12 @@ int main(int argc, char** argv) {
       settings[s.substr(0, eq)] = YAML::Load(s.substr(eq + 1));
     }
     const core::TrainConfig config = core::make_train_config(settings);
+    if (check) {  // what a run builds before it writes anything: the task, the variant's chain, the agent
+      const auto env = core::make_in_process_environment(config, "train");
+      core::make_agent(config, core::agent_shape(*env));
+      std::cout << "options ok: " << config.algo << " on " << config.task << " (" << config.variant << ")" << std::endl;
+      return 0;
+    }
     core::Trainer trainer(config, out, resume);
     trainer.set_checkpoint_every(checkpoint_every);
     for (int signal : {SIGTERM, SIGUSR1, SIGINT}) std::signal(signal, request_stop);

@@ -7,7 +7,7 @@
 #include <functional>
 #include <sstream>
 
-#include "pomdp_rl/core/reward_accumulator.h"
+#include "pomdp_rl/environment/reward_accumulator.h"
 #include "pomdp_rl/degradation/stages.h"
 #include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/train_config.h"

@@ -5,6 +5,7 @@
 
 #include "pomdp_rl/learning/networks.h"
 #include "pomdp_rl/training/trainer.h"
+#include "pomdp_rl/learning/parameters.h"
 
 namespace pomdp_rl {
 namespace core {

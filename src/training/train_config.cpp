@@ -10,7 +10,7 @@
 
 #include "pomdp_rl/agents/lstm_td3.h"
 #include "pomdp_rl/degradation/chain.h"
-#include "pomdp_rl/core/reward_accumulator.h"
+#include "pomdp_rl/environment/reward_accumulator.h"
 #include "pomdp_rl/tasks/tasks.h"
 
 namespace pomdp_rl {
@@ -232,43 +232,19 @@ TrainConfig make_train_config(const YAML::Node& settings) {
   }
 
   task_type(config.task);  // names the allowed ones
-  const auto positive = [](const std::string& name, double value) {
-    if (!(value > 0)) throw std::invalid_argument(name + ": must be > 0, got " + YAML::Dump(YAML::Node(value)));
-  };
-  const auto layers = [](const std::vector<int>& hidden) {
-    std::string sizes;
-    for (int units : hidden) sizes += (sizes.empty() ? "" : ", ") + std::to_string(units);
-    for (int units : hidden)
-      if (units < 1) throw std::invalid_argument("hidden: every layer needs at least 1 unit, got [" + sizes + "]");
-  };
   const auto group = [&](const std::string& name) { return in_group(config.algo, name); };
-  if (group("td3")) {
-    positive("pi_lr", config.td3.pi_lr);
-    positive("q_lr", config.td3.q_lr);
-  }
-  if (group("sac")) positive("lr", config.sac.lr);
-  if (group("mlp")) layers(loop_of(config).hidden);
-  if (group("ppo")) {
-    positive("pi_lr", config.ppo.pi_lr);
-    positive("vf_lr", config.ppo.vf_lr);
-    layers(config.ppo.hidden);
-    if (config.ppo.pi_output != "tanh" && config.ppo.pi_output != "linear")
-      throw std::invalid_argument("pi_output: unknown output '" + config.ppo.pi_output + "' (allowed: tanh, linear)");
-  }
-  if (group("off_policy") && loop_of(config).replay_size < 1) throw std::invalid_argument("replay_size: must be >= 1");
   if (config.steps < 1) throw std::invalid_argument("steps: must be >= 1");
   if (config.eval_every < 1) throw std::invalid_argument("eval_every: must be >= 1");
   if (config.eval_episodes < 1) throw std::invalid_argument("eval_episodes: must be >= 1");
   if (config.record_every < 0)
     throw std::invalid_argument("record_every: must be >= 0 (0: no record), got " + std::to_string(config.record_every));
-  if (group("off_policy") && loop_of(config).n < 1)
-    throw std::invalid_argument("n: must be >= 1, got " + std::to_string(loop_of(config).n));
-  if (group("nstep_returns") && config.ppo.n < 1)
-    throw std::invalid_argument("n: must be >= 1, got " + std::to_string(config.ppo.n));
+  // The algorithm's own config, checked by the same function its agent calls.
+  if (group("td3")) config.td3.validate();
+  if (group("sac")) config.sac.validate();
+  if (group("ppo")) config.ppo.validate();
+  // LSTM-TD3 is TD3 with a history: its history must be at least one pair.
   if (group("lstm") && config.td3.history < 1)
     throw std::invalid_argument("history: must be >= 1, got " + std::to_string(config.td3.history));
-  if (group("lstm") && config.td3.width < 1)
-    throw std::invalid_argument("width: must be >= 1, got " + std::to_string(config.td3.width));
   for (const auto& stage : parse_variant(config.variant)) make_stage(stage);  // names "variant"
   parse_reward_shaping(config.reward);  // throws naming "reward"
   return config;

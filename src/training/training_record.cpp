@@ -9,7 +9,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "pomdp_rl/agents/agent.h"
+#include "pomdp_rl/base/state_io.h"
 
 namespace pomdp_rl {
 namespace core {

@@ -1,15 +1,13 @@
-// The Agent interface that the trainer (in-process) and the ROS agent node drive, and what the
-// agents share: the inputs of a policy with memory, checkpoint helpers.
+// The Agent interface that the trainer (in-process) and the ROS agent node drive, and the shape
+// an agent is built for.
 #pragma once
 
-#include <torch/torch.h>
-
-#include <deque>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "pomdp_rl/learning/policy_input.h"
 #include "pomdp_rl/learning/replay_buffer.h"
 
 namespace pomdp_rl {
@@ -17,27 +15,11 @@ namespace core {
 
 using Metrics = std::map<std::string, double>;
 
-// The (observation, action) pairs of the ongoing episode, the newest last, at most `length`.
-class EpisodeHistory {
- public:
-  explicit EpisodeHistory(int length = 0) : length_(length) {}
-  void clear() { pairs_.clear(); }
-  void push(const std::vector<double>& observation, const std::vector<double>& action);
-  int length() const { return length_; }
-  const std::deque<std::pair<std::vector<double>, std::vector<double>>>& pairs() const { return pairs_; }
-
- private:
-  int length_;
-  std::deque<std::pair<std::vector<double>, std::vector<double>>> pairs_;
-};
-
-// What a policy or critic conditions on: the observation and, for agents with memory, the
-// preceding (observation, action) pairs of its episode, oldest first, zero-padded at the end.
-struct PolicyInput {
-  torch::Tensor observation;          // (B x obs_dim)
-  torch::Tensor history_observation;  // (B x H x obs_dim), undefined without memory
-  torch::Tensor history_action;       // (B x H x act_dim)
-  torch::Tensor history_length;       // (B) int64
+// The observation and action sizes and bounds an agent is built for.
+struct AgentShape {
+  int obs_dim = 0;
+  int act_dim = 0;
+  std::vector<double> action_low, action_high;  // (act_dim)
 };
 
 class Agent {
@@ -68,45 +50,12 @@ class Agent {
   virtual void load(const std::string& directory) = 0;
 };
 
-// Prepares this process to run one training: one thread for torch and OpenBLAS (parallel runs
-// are separate processes; a thread pool slows small updates down), and a malloc that keeps the
-// tensors' buffers instead of returning them to the kernel after every update (each fresh
-// mmap costs page faults and zeroing).
-void configure_training_process();
-
-// Builds the PolicyInput of one observation (and its history, when `history_length` > 0).
-PolicyInput single_input(const std::vector<double>& observation, const EpisodeHistory& history,
-                         int obs_dim, int act_dim);
-
-// target <- polyak * target + (1 - polyak) * source, over parameters gathered into flat buffers
-// of the same order (gather_into, FlatAdam::values): two passes instead of two per tensor.
-void polyak_update(torch::Tensor& target, const torch::Tensor& source, double polyak);
-// The parameters of a, then those of b (twin critics, optimised and averaged together).
-std::vector<torch::Tensor> joined_parameters(const torch::nn::Module& a, const torch::nn::Module& b);
-// target <- source, parameter by parameter.
-void copy_parameters(torch::nn::Module& target, const torch::nn::Module& source);
-
-// Checkpoint pieces.
-void save_module(const torch::nn::Module& module, const std::string& path);
-// Loads the saved values into the module's own parameter and buffer tensors (by name, sizes
-// checked), so that views of them (flat buffers of optimisers and targets) stay valid.
-void load_module(torch::nn::Module& module, const std::string& path);
-template <typename Optimizer>
-void save_optimizer(const Optimizer& optimizer, const std::string& path) {
-  torch::serialize::OutputArchive archive;
-  optimizer.save(archive);
-  archive.save_to(path);
-}
-template <typename Optimizer>
-void load_optimizer(Optimizer& optimizer, const std::string& path) {
-  torch::serialize::InputArchive archive;
-  archive.load_from(path);
-  optimizer.load(archive);
-}
-void save_text(const std::string& text, const std::string& path);
-std::string load_text(const std::string& path);
-void save_generator(const at::Generator& generator, const std::string& path);
-void load_generator(at::Generator& generator, const std::string& path);
+// Checks of config fields, for the configs' validate(): each throws std::invalid_argument
+// naming the field and the value it got.
+void require_positive(const std::string& field, double value);            // > 0
+void require_at_least(const std::string& field, long value, long least);  // >= least
+void require_unit_interval(const std::string& field, double value);       // in [0, 1]
+void require_layers(const std::vector<int>& hidden);                      // at least one, each >= 1 unit
 
 }  // namespace core
 }  // namespace pomdp_rl

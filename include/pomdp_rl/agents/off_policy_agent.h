@@ -23,13 +23,8 @@ struct OffPolicyConfig {
   int n = 1;                       // n-step targets: MTD3(n) / MSAC(n) when n > 1
   double polyak = 0.995;           // target <- polyak * target + (1 - polyak) * online
   std::vector<int> hidden = {256, 256};
-};
-
-// The observation and action sizes and bounds an agent is built for.
-struct AgentShape {
-  int obs_dim = 0;
-  int act_dim = 0;
-  std::vector<double> action_low, action_high;  // (act_dim)
+  // Throws std::invalid_argument naming the first bad field (the parser and the agents alike).
+  void validate() const;
 };
 
 class OffPolicyAgent : public Agent {
@@ -70,9 +65,6 @@ class OffPolicyAgent : public Agent {
   at::Generator update_noise_;     // noise inside updates (target smoothing, SAC samples)
   long gradient_steps_ = 0;
 };
-
-// Seeds torch's global generator, which initialises network weights, from the run seed.
-void seed_network_init(std::uint64_t seed);
 
 }  // namespace core
 }  // namespace pomdp_rl

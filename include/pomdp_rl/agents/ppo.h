@@ -13,7 +13,6 @@
 
 #include "pomdp_rl/agents/agent.h"
 #include "pomdp_rl/learning/networks.h"
-#include "pomdp_rl/agents/off_policy_agent.h"
 
 namespace pomdp_rl {
 namespace core {
@@ -35,6 +34,8 @@ struct PpoConfig {
   PpoReturns returns = PpoReturns::kGae;
   int n = 5;                   // the n of R(n), with PpoReturns::kNStep
   std::string pi_output = "tanh";  // the policy mean's output: "tanh" (into the bounds) or "linear"
+  // Throws std::invalid_argument naming the first bad field (the parser and the agent alike).
+  void validate() const;
 };
 
 // The advantages and value targets of one epoch (exposed for tests). Inputs per step t (T):

@@ -17,6 +17,8 @@ struct SacConfig {
   double lr = 1e-3;             // actor, critics (and alpha when automatic)
   double alpha = 0.2;           // entropy coefficient (the initial one when automatic)
   bool automatic_alpha = false; // tune alpha towards the target entropy -act_dim
+  // Throws std::invalid_argument naming the first bad field (the parser and the agent alike).
+  void validate() const;
 };
 
 class Sac : public OffPolicyAgent {

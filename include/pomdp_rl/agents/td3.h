@@ -22,6 +22,8 @@ struct Td3Config {
   int policy_delay = 2;       // actor and targets updated every policy_delay critic updates
   int history = 0;            // H previous (observation, action) pairs the networks read (LSTM-TD3)
   int width = 128;            // LSTM-TD3: the width of every layer (the paper's 128)
+  // Throws std::invalid_argument naming the first bad field (the parser and the agent alike).
+  void validate() const;
 };
 
 // Builds the actor and critic networks (called for the online and the target copies).

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "pomdp_rl/core/random.h"
-#include "pomdp_rl/core/state_io.h"
-#include "pomdp_rl/tasks/task.h"
+#include "pomdp_rl/base/random.h"
+#include "pomdp_rl/base/state_io.h"
+#include "pomdp_rl/base/observation_layout.h"
 
 namespace pomdp_rl {
 namespace core {

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "pomdp_rl/agents/agent.h"
+#include "pomdp_rl/learning/policy_input.h"
 
 namespace pomdp_rl {
 namespace core {

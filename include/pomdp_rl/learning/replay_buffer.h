@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "pomdp_rl/core/random.h"
+#include "pomdp_rl/base/random.h"
 
 namespace pomdp_rl {
 namespace core {

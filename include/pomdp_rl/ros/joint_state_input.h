@@ -19,7 +19,7 @@
 #include <string>
 
 #include "pomdp_rl/Observation.h"
-#include "pomdp_rl/degradation/joint_states.h"
+#include "pomdp_rl/robot/joint_state_observer.h"
 
 namespace pomdp_rl {
 namespace ros_graph {

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "pomdp_rl/Observation.h"
-#include "pomdp_rl/core/environment.h"
+#include "pomdp_rl/environment/environment.h"
 #include "pomdp_rl/ros/single_publisher.h"
 
 namespace pomdp_rl {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "pomdp_rl/core/state_io.h"
+#include "pomdp_rl/base/state_io.h"
 #include "pomdp_rl/tasks/task.h"
 
 namespace pomdp_rl {

@@ -10,33 +10,17 @@
 
 #include <chrono>
 #include <csignal>
-#include <fstream>
 #include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
-#include "pomdp_rl/core/environment.h"
+#include "pomdp_rl/environment/environment.h"
 #include "pomdp_rl/training/train_config.h"
-#include "pomdp_rl/training/training_record.h"
+#include "pomdp_rl/training/run_folder.h"
 
 namespace pomdp_rl {
 namespace core {
-
-// An exclusive lock on a results folder (flock on its .lock file, which holds the writer's PID),
-// held while a run writes there: a second writer is refused, naming the holder. The kernel
-// releases it when the process ends, however it ends.
-class FolderLock {
- public:
-  // Throws std::invalid_argument naming "out" and the holder's PID when another process holds it.
-  explicit FolderLock(const std::string& folder);
-  ~FolderLock();
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
 
 // A non-finite loss or action: training stops; the last checkpoint predates the fault.
 class TrainingFault : public std::runtime_error {
@@ -140,8 +124,23 @@ class Trainer {
   // (the optimisers' state, PPO's epoch in progress, the agents' random streams and counters);
   // a checkpoint of an older format is refused, naming both formats.
   static constexpr int kCheckpointVersion = 3;
+  // The checkpoint's file written last (its presence marks the checkpoint complete).
+  static constexpr const char* kStateFile = "trainer_state.yaml";
 
  private:
+  // Where a progress line was last printed, and the rate's start.
+  struct ProgressLine {
+    std::chrono::steady_clock::time_point start, last_print;
+    long start_step = 0;
+  };
+  // One environment step: the action (random for the first steps), the record, the replay, the
+  // episode's end.
+  void train_step();
+  // One update of the agent; a non-finite metric is a fault.
+  void update();
+  // An evaluation: its row of progress.csv, a checkpoint when due, the listener.
+  const EvaluationResult& evaluate_and_log();
+  void print_progress(std::ostream& out, ProgressLine& line) const;
   EvaluationResult evaluate();
   void write_checkpoint();
   void resume_from_checkpoint();
@@ -153,8 +152,7 @@ class Trainer {
   double wall_time() const;  // seconds of training, resumed runs included
 
   TrainConfig config_;
-  std::string out_;
-  std::unique_ptr<FolderLock> lock_;
+  std::unique_ptr<RunFolder> folder_;  // the only writer of the results folder
   std::string last_checkpoint_;  // the folder of the checkpoint written or loaded last ("" before any)
   long checkpointed_step_ = -1;  // the step of that checkpoint
   long checkpoint_every_ = 0;
@@ -164,9 +162,7 @@ class Trainer {
   std::unique_ptr<Agent> agent_;
   RandomStream random_action_stream_;
   EpisodeHistory history_;
-  std::unique_ptr<TrainingRecord> record_;  // null when config.record_every is 0
   std::vector<double> observation_;
-  std::ofstream progress_csv_, episodes_csv_;
   std::vector<EvaluationResult> evaluations_;
   Metrics last_metrics_;
   const volatile std::sig_atomic_t* stop_flag_ = nullptr;

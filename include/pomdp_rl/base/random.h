@@ -3,8 +3,8 @@
 //
 //   stream seed = splitmix64(run_seed XOR fnv1a64(stream_name))
 //
-// Stream names in use: "<role>/task/reset" and "<role>/degrade/<index>/<stage>" where <role> is
-// "train" or "eval" (the evaluation task instance), and "<role>/policy" for rollout policies.
+// Stream names are made by the functions at the end of this file alone (stream_names() lists
+// them, and docs/training.md's list is tested against it).
 // The distributions are written out here (not std::*_distribution) so that a seed gives the
 // same numbers with any standard library.
 #pragma once
@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace pomdp_rl {
 namespace core {
@@ -43,6 +44,22 @@ class RandomStream {
   double spare_normal_ = 0.0;  // the polar method yields normals in pairs
   bool has_spare_normal_ = false;
 };
+
+// The names of a run's streams. <role> is "train", or "eval" for the evaluation task instance.
+// The in-process chain and the ROS stage nodelets name their stages' streams with the same
+// function: that is what makes the graph give the in-process run's episodes bit for bit.
+std::string task_reset_stream(const std::string& role);  // "<role>/task/reset"
+std::string degradation_stream(const std::string& role, std::size_t index,
+                               const std::string& stage);  // "<role>/degrade/<index>/<stage>"
+std::string rollout_policy_stream(const std::string& role);  // "<role>/policy": the rollout tool's policies
+// The learner's streams, all of role "train".
+constexpr const char* kRandomActionsStream = "train/random_actions";  // the first start_steps actions
+constexpr const char* kExploreStream = "train/explore";               // exploration noise, PPO's samples
+constexpr const char* kReplayStream = "train/replay";                 // minibatch sampling
+constexpr const char* kUpdateNoiseStream = "train/update_noise";      // target smoothing, SAC's samples
+constexpr const char* kNetworkInitStream = "train/network_init";      // torch's generator before networks
+// Every stream name, with <role>, <index> and <stage> for the parts that vary.
+std::vector<std::string> stream_names();
 
 }  // namespace core
 }  // namespace pomdp_rl

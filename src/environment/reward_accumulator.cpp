@@ -1,4 +1,4 @@
-#include "pomdp_rl/core/reward_accumulator.h"
+#include "pomdp_rl/environment/reward_accumulator.h"
 
 #include <cctype>
 

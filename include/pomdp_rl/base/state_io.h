@@ -84,5 +84,10 @@ class StateReader {
   std::size_t offset_ = 0;
 };
 
+// A whole text file, written (replacing it) or read. save_text throws std::runtime_error naming
+// the file when it cannot write it; load_text std::invalid_argument naming "checkpoint".
+void save_text(const std::string& text, const std::string& path);
+std::string load_text(const std::string& path);
+
 }  // namespace core
 }  // namespace pomdp_rl

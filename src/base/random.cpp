@@ -1,4 +1,4 @@
-#include "pomdp_rl/core/random.h"
+#include "pomdp_rl/base/random.h"
 
 #include <cmath>
 #include <sstream>
@@ -76,6 +76,21 @@ void RandomStream::load_state(const std::string& state) {
   in >> engine_ >> has_spare_normal_ >> spare;
   if (!in) throw std::invalid_argument("random stream state: malformed text");
   spare_normal_ = std::strtod(spare.c_str(), nullptr);
+}
+
+std::string task_reset_stream(const std::string& role) { return role + "/task/reset"; }
+
+std::string degradation_stream(const std::string& role, std::size_t index, const std::string& stage) {
+  return role + "/degrade/" + std::to_string(index) + "/" + stage;
+}
+
+std::string rollout_policy_stream(const std::string& role) { return role + "/policy"; }
+
+std::vector<std::string> stream_names() {
+  std::string stage = degradation_stream("<role>", 0, "<stage>");
+  stage.replace(stage.find("/0/") + 1, 1, "<index>");
+  return {task_reset_stream("<role>"), stage, rollout_policy_stream("<role>"), kRandomActionsStream,
+          kExploreStream, kReplayStream, kUpdateNoiseStream, kNetworkInitStream};
 }
 
 }  // namespace core

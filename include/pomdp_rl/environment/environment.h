@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "pomdp_rl/degradation/chain.h"
-#include "pomdp_rl/core/reward_accumulator.h"
+#include "pomdp_rl/environment/reward_accumulator.h"
 #include "pomdp_rl/tasks/tasks.h"
 
 namespace pomdp_rl {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "pomdp_rl/core/state_io.h"
+#include "pomdp_rl/base/state_io.h"
 
 namespace pomdp_rl {
 namespace core {

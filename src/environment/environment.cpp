@@ -1,4 +1,4 @@
-#include "pomdp_rl/core/environment.h"
+#include "pomdp_rl/environment/environment.h"
 
 #include <sstream>
 #include <stdexcept>
@@ -11,7 +11,7 @@ Environment::Environment(const EnvironmentConfig& config)
       chain_(parse_variant(config.variant), task_->spec().observation_layout, config.seed,
              config.role),
       accumulator_(parse_reward_shaping(config.reward)),
-      reset_stream_(RandomStream::derived(config.seed, config.role + "/task/reset")) {}
+      reset_stream_(RandomStream::derived(config.seed, task_reset_stream(config.role))) {}
 
 const std::vector<double>& Environment::reset() {
   const std::vector<double>& first = task_->reset(reset_stream_);

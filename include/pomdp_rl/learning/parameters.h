@@ -1,0 +1,47 @@
+// The parameters of torch modules: averaged and copied between networks, and saved and loaded
+// as checkpoint pieces (with optimisers and generators).
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pomdp_rl {
+namespace core {
+
+// target <- polyak * target + (1 - polyak) * source, over parameters gathered into flat buffers
+// of the same order (gather_into, FlatAdam::values): two passes instead of two per tensor.
+void polyak_update(torch::Tensor& target, const torch::Tensor& source, double polyak);
+// The parameters of a, then those of b (twin critics, optimised and averaged together).
+std::vector<torch::Tensor> joined_parameters(const torch::nn::Module& a, const torch::nn::Module& b);
+// target <- source, parameter by parameter.
+void copy_parameters(torch::nn::Module& target, const torch::nn::Module& source);
+
+// Checkpoint pieces.
+void save_module(const torch::nn::Module& module, const std::string& path);
+// Loads the saved values into the module's own parameter and buffer tensors (by name, sizes
+// checked), so that views of them (flat buffers of optimisers and targets) stay valid.
+void load_module(torch::nn::Module& module, const std::string& path);
+template <typename Optimizer>
+void save_optimizer(const Optimizer& optimizer, const std::string& path) {
+  torch::serialize::OutputArchive archive;
+  optimizer.save(archive);
+  archive.save_to(path);
+}
+template <typename Optimizer>
+void load_optimizer(Optimizer& optimizer, const std::string& path) {
+  torch::serialize::InputArchive archive;
+  archive.load_from(path);
+  optimizer.load(archive);
+}
+void save_generator(const at::Generator& generator, const std::string& path);
+void load_generator(at::Generator& generator, const std::string& path);
+
+// Seeds torch's global generator, which initialises network weights, from the run seed (its
+// stream kNetworkInitStream).
+void seed_network_init(std::uint64_t seed);
+
+}  // namespace core
+}  // namespace pomdp_rl
