@@ -148,21 +148,45 @@ def build_cells(runs, ppo_statistic="eval", figure="max"):
     return sorted(cells.values(), key=lambda c: (task_rank(c.task), variant_rank(c.variant), label_rank(c.label)))
 
 
+# Options that say what a run keeps, not how it learns: the seeds of a cell may differ in them.
+OUTPUT_OPTIONS = ("record_every",)
+
+
+@dataclass(frozen=True)
+class NamedConfig:
+    name: str
+    config: dict
+
+
+def check_cell_settings(named_configs):
+    """Refuses runs of one cell (the same task, variant and label) whose settings differ (another
+    budget, say) or that repeat a seed, naming the runs and the option: the check of build_cells,
+    for runs not trained yet. named_configs: [(run name, config)]."""
+    cells = {}
+    for name, config in named_configs:
+        task, variant, label, algorithm, main = cell_key(config)
+        cell = cells.setdefault((task, variant, label), Cell(task, variant, label, algorithm, main))
+        run = NamedConfig(name, config)
+        for other in cell.runs:
+            _check_same_setting(cell, other, run)
+        cell.runs.append(run)
+
+
 def _check_same_setting(cell, first, other):
     where = f"{cell.task} {cell.variant} {cell.label}"
-    if first.config.get("seed") == other.config.get("seed"):
-        raise BadInput(f"runs {first.name} and {other.name} are both {where} with seed "
-                       f"{first.config.get('seed')}: one run twice, or two runs mislabelled")
     a, b = _setting(first.config), _setting(other.config)
     for option in list(a) + [k for k in b if k not in a]:
         if a.get(option) != b.get(option):
             raise BadInput(f"runs {first.name} and {other.name} are both {where} but differ in {option} "
                            f"({a.get(option, 'no value')!r} and {b.get(option, 'no value')!r}); the seeds "
                            "of a cell must share every other option")
+    if first.config.get("seed") == other.config.get("seed"):
+        raise BadInput(f"runs {first.name} and {other.name} are both {where} with seed "
+                       f"{first.config.get('seed')}: one run twice, or two runs mislabelled")
 
 
 def _setting(config):
-    setting = {k: v for k, v in config.items() if k != "seed"}
+    setting = {k: v for k, v in config.items() if k != "seed" and k not in OUTPUT_OPTIONS}
     setting["algo"] = registry().family(setting.get("algo"))
     return setting
 

@@ -1,5 +1,5 @@
-"""The report's figures: learning curves smoothed as in the paper (a 1-D Gaussian, sigma 20 of
-its 625 evaluations, scaled to the run) and bar charts of the average return over tasks with 95% confidence intervals and
+"""The report's figures: learning curves, each evaluation a point under a line smoothed as in the
+paper (a 1-D Gaussian, sigma 20 of its 625 evaluations, as a width in steps) and bar charts of the average return over tasks with 95% confidence intervals and
 t-test brackets."""
 
 import math
@@ -19,42 +19,47 @@ from .stats import mean_ci95, stars, student_t_test  # noqa: E402
 
 
 # The paper smooths its curves of 625 evaluations (2.5M steps, one every 4000) with sigma 20
-# evaluations. By default a run's curve is smoothed at the same share of its length, so that a
-# short run's curve is not flattened into a line.
+# evaluations: 3.2% of its budget. The report smooths every curve of one figure by the same width
+# in steps, by default that share of the longest budget among the report's runs (16,000 steps at
+# 500k, 3,200 at 100k), so that algorithms evaluated as often are smoothed alike and a short run's
+# curve is not flattened into a line.
 PAPER_SIGMA, PAPER_EVALUATIONS = 20.0, 625
 
 
-def scaled_sigma(evaluations):
-    """The paper's smoothing at the scale of a run of `evaluations` evaluations."""
-    return PAPER_SIGMA * evaluations / PAPER_EVALUATIONS
+def default_smoothing(cells):
+    """The paper's smoothing width, in steps, at the scale of the longest run of `cells`."""
+    longest = max(max(r.steps) for c in cells for r in c.runs if r.steps)
+    return PAPER_SIGMA / PAPER_EVALUATIONS * longest
 
 
-def sigma_text(sigma, short=False):
-    if sigma is None:
-        share = f"{100 * PAPER_SIGMA / PAPER_EVALUATIONS:g}% of the evaluations"
-        return share if short else f"{share} (the paper's {PAPER_SIGMA:g} of {PAPER_EVALUATIONS})"
-    return f"{sigma:g} evaluations"
+def smoothing_text(sigma_steps):
+    return f"{sigma_steps:,.0f} steps"
 
 
-def cell_curve(cell, sigma=None):
+def cell_curve(cell, sigma_steps=None):
     """(steps, smoothed mean, smoothed std) over the cell's seeds, on the steps all seeds have;
-    sigma in evaluations, None for the paper's share of the run (scaled_sigma)."""
+    sigma_steps: the Gaussian's width in environment steps (None: default_smoothing of the cell),
+    0 for none. Edges are padded with the end values."""
     common = sorted(set.intersection(*(set(r.steps) for r in cell.runs)))
     table = np.array([[dict(zip(r.steps, r.returns))[s] for s in common] for r in cell.runs])
     mean, std = table.mean(axis=0), table.std(axis=0)
-    if sigma is None:
-        sigma = scaled_sigma(len(common))
-    if sigma > 0 and len(common) > 1:
+    if sigma_steps is None:
+        sigma_steps = default_smoothing([cell])
+    if sigma_steps > 0 and len(common) > 1:
+        sigma = sigma_steps / float(np.median(np.diff(common)))  # in evaluations
         mean = gaussian_filter1d(mean, sigma, mode="nearest")
         std = gaussian_filter1d(std, sigma, mode="nearest")
     return np.array(common), mean, std
 
 
-def learning_curves(cells, folder, sigma):
+def learning_curves(cells, folder, sigma_steps=None):
     """One figure per task and variant with the table's algorithms, and one per algorithm family
     that has studied settings beside the paper's columns (other n, accumulated reward,
-    exploration); returns the files written."""
+    exploration); every curve smoothed by sigma_steps (None: default_smoothing of all the cells);
+    returns the files written."""
     folder.mkdir(parents=True, exist_ok=True)
+    if sigma_steps is None:
+        sigma_steps = default_smoothing(cells)
     written = []
     for task, variant in dict.fromkeys((c.task, c.variant) for c in cells):
         here = [c for c in cells if c.task == task and c.variant == variant]
@@ -65,7 +70,7 @@ def learning_curves(cells, folder, sigma):
         for file_name, group in groups.items():
             if len(group) >= (1 if file_name == name else 2):
                 path = folder / f"{file_name}.png"
-                _plot_curves(group, path, f"{registry().task_title(task)} {variant}", sigma)
+                _plot_curves(group, path, f"{registry().task_title(task)} {variant}", sigma_steps)
                 written.append(path)
     return written
 
@@ -74,13 +79,21 @@ def _family(cell):
     return registry().family(cell.runs[0].config.get("algo"))
 
 
-def _plot_curves(cells, path, title, sigma):
+def _plot_curves(cells, path, title, sigma_steps):
+    """Each run's evaluations as points (a maximum stays visible), the seeds' mean smoothed as a
+    line, and ±½ std as a band where the cell has more than one seed."""
     fig, ax = plt.subplots(figsize=(6.4, 4.0))
     for cell in sorted(cells, key=lambda c: label_rank(c.label)):
-        steps, mean, std = cell_curve(cell, sigma)
-        line, = ax.plot(steps, mean, label=f"{cell.label} ({len(cell.runs)} seeds)")
-        ax.fill_between(steps, mean - std / 2, mean + std / 2, color=line.get_color(), alpha=0.2)
-    ax.set_title(f"{title}: mean over seeds, ±½ std, smoothing σ = {sigma_text(sigma, short=True)}")
+        steps, mean, std = cell_curve(cell, sigma_steps)
+        seeds = len(cell.runs)
+        line, = ax.plot(steps, mean, label=f"{cell.label} ({seeds} seed{'s' if seeds > 1 else ''})")
+        for run in cell.runs:
+            ax.scatter(run.steps, run.returns, s=10, color=line.get_color(), alpha=0.6, linewidths=0)
+        if seeds > 1:
+            ax.fill_between(steps, mean - std / 2, mean + std / 2, color=line.get_color(), alpha=0.2)
+    band = ", ±½ std" if any(len(c.runs) > 1 for c in cells) else ""
+    ax.set_title(f"{title}: evaluations (points), mean over seeds smoothed by σ = {smoothing_text(sigma_steps)}"
+                 f"{band}")
     ax.title.set_fontsize(9)
     ax.set_xlabel("environment steps")
     ax.set_ylabel("average evaluation return")

@@ -8,12 +8,13 @@ import sys
 from pathlib import Path
 
 from . import baselines, plots
-from .cells import PPO_STATISTICS, build_cells, is_pomdp, label_rank, read_results
+from .cells import PPO_STATISTICS, build_cells, is_pomdp, read_results
 from .errors import BAD_INPUT_EXIT_CODE, BadInput
+from .cell_claims import cell_claims, claims_table
 from .hypotheses import summaries, verdicts
 from .paper_table import PAPER_TABLE, load_paper_table
 from .results import FINAL_EVALUATIONS
-from .return_table import Entry, build_table, latex, markdown
+from .return_table import build_table, latex, markdown
 from .registry import find_train, use
 
 DESCRIPTION = """\
@@ -39,9 +40,10 @@ def parse_arguments(argv):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("results", help="results tree (e.g. runs/paper), searched for run folders")
     parser.add_argument("--out", help="report folder (default: RESULTS/report)")
-    parser.add_argument("--sigma", type=float,
-                        help="Gaussian smoothing of the learning curves, in evaluations (default: the paper's 20 "
-                             "of 625 evaluations scaled to each run's length)")
+    parser.add_argument("--smoothing", type=float, metavar="STEPS",
+                        help="width (sigma) of the learning curves' Gaussian smoothing in environment steps, the "
+                             "same for every algorithm; 0: none (default: the paper's 20 of 625 evaluations, 3.2%% "
+                             "of the longest run)")
     parser.add_argument("--ppo-statistic", choices=sorted(PPO_STATISTICS), default="eval",
                         help="how PPO runs are scored in the main table: eval (default, the paper's protocol) "
                              "or train (the authors' code: mean training return per 4000-step epoch)")
@@ -59,7 +61,7 @@ def main(argv=None):
     try:
         use(find_train(args.train))
         return write_report(Path(args.results), Path(args.out) if args.out else Path(args.results) / "report",
-                            args.sigma, args.paper_table, args.ppo_statistic, args.rollout)
+                            args.smoothing, args.paper_table, args.ppo_statistic, args.rollout)
     except BadInput as e:
         print(f"error: {e}", file=sys.stderr)
         return BAD_INPUT_EXIT_CODE
@@ -104,7 +106,12 @@ def write_report(results, out, sigma, paper_table_path, ppo_statistic="eval", ro
 
     sections = summaries(cells, paper)
     verdict_list = verdicts(sections)
-    claims = claims_by_task([(ppo_statistic, cells), (other_statistic, other_cells), ("final", final_cells)], paper)
+    scorings = [(ppo_statistic, cells), (other_statistic, other_cells), ("final", final_cells)]
+    claims = claims_by_task(scorings, paper)
+    pairs = [(name, cell_claims(group, paper)) for name, group in scorings if group is not None]
+    write_claims_csv(pairs, out / "claims.csv")
+    if sigma is None:
+        sigma = plots.default_smoothing(cells)
     figures = {"bars": [], "curves": plots.learning_curves(cells, out / "curves", sigma)}
     (out / "bars").mkdir(exist_ok=True)
     for path in (plots.average_return_bars(cells, out / "bars" / "average_return_over_tasks.png"),
@@ -114,7 +121,7 @@ def write_report(results, out, sigma, paper_table_path, ppo_statistic="eval", ro
 
     text = report_text(results, out, cells, incomplete, table_md, sections, verdict_list, figures, sigma,
                        ppo_statistic, (other_statistic, other_md, other_problem, other_cells, paper), random, claims,
-                       final_cells)
+                       final_cells, pairs)
     (out / "report.md").write_text(text)
     print(f"report: wrote {out / 'report.md'}, {len(figures['curves'])} learning curves, "
           f"{len(figures['bars'])} bar charts", flush=True)
@@ -155,14 +162,7 @@ def write_cells_csv(cells, paper, path, random, final):
 def final_return_section(main, final_cells, random):
     """The table of final average returns, and the cells that learned by their maximum only."""
     final = [c for c in final_cells if c.main]
-    columns = sorted({c.label for c in final}, key=label_rank)
     index = {(c.task, c.variant, c.label): c for c in final}
-    blocks = []
-    for task, variant in dict.fromkeys((c.task, c.variant) for c in final):
-        row = [index.get((task, variant, label)) for label in columns]
-        best = max(c.mean for c in row if c is not None)
-        blocks.append((task, variant, {"Final": [Entry("–") if c is None else Entry(f"{c.mean:.1f}", best=c.mean == best)
-                                                 for c in row]}))
     flattered = []
     for c in main:
         end = index[(c.task, c.variant, c.label)].mean
@@ -172,8 +172,10 @@ def final_return_section(main, final_cells, random):
             f"Each cell: the mean over seeds of the mean of the run's last {FINAL_EVALUATIONS} evaluations (every "
             "algorithm, PPO included, by its deterministic evaluations; cells.csv, final). The maximum of the "
             "main table is the paper's statistic, but a single evaluation can make it, such as one early policy "
-            "that stood still for a whole episode; this figure is where the run ended. Bold: the row's best.", "",
-            markdown(columns, blocks),
+            "that stood still for a whole episode; this figure is where the run ended. The t-test rows as in "
+            "the main table, on these figures; no paper figure, since the paper gives only its maximum. Bold: the "
+            "row's best, or a test with p < 0.05.", "",
+            markdown(*build_table(final, {}, value_row="Final")),
             f"Learned by the maximum but not by the final figure ({len(flattered)}): {', '.join(flattered) or '–'}.",
             ""]
 
@@ -213,8 +215,23 @@ def claims_by_task(scorings, paper):
     return claims
 
 
+def write_claims_csv(pairs, path):
+    """claims.csv: every claim between two cells under every figure, with its test."""
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["figure", "task", "kind", "claim", "better_mean", "worse_mean", "t", "df", "p", "verdict",
+                         "paper_better", "paper_worse"])
+        for figure, claims in pairs:
+            for c in claims:
+                test = c.test
+                writer.writerow([figure, c.task, c.kind, c.claim, f"{c.better.mean:.3f}", f"{c.worse.mean:.3f}",
+                                 f"{test.t:.4f}", test.df, f"{test.p:.4g}", c.verdict,
+                                 "" if c.paper_better is None else c.paper_better,
+                                 "" if c.paper_worse is None else c.paper_worse])
+
+
 def report_text(results, out, cells, incomplete, table_md, sections, verdict_list, figures, sigma,
-                ppo_statistic, other, random, claims, final_cells):
+                ppo_statistic, other, random, claims, final_cells, pairs):
     other_statistic, other_md, other_problem, other_cells, paper = other
     lines = [f"# Results of {results}", "",
              f"Budget: {budget(cells)}; {sum(len(c.runs) for c in cells)} complete runs in {len(cells)} cells. "
@@ -240,6 +257,18 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
     else:
         lines += [f"Not available for these runs: {other_problem}", ""]
 
+    if any(found for _, found in pairs):
+        lines += ["## The paper's claims, cell against cell", "",
+                  "Each claim between two cells of a task, tested between their seeds (two-sided Student t-test, "
+                  "df = n1 + n2 - 2: the paper's t(4) for 3 seeds against 3). Supported: the claimed order with "
+                  "p < 0.05; not significant: the claimed order with p >= 0.05; reversed: the other cell ahead; "
+                  "(no test): one seed a side, the order only. "
+                  "Paper: its two figures (2.5M steps) and whether they are in the claimed order. Every row is in "
+                  "claims.csv too.", ""]
+        for name, found in pairs:
+            title = (f"the final figure (the mean of each run's last {FINAL_EVALUATIONS} evaluations)"
+                     if name == "final" else f"the maximum, {PPO_STATISTICS[name]}")
+            lines += [f"### By {title}", "", claims_table(found)]
     lines += ["## Trivial policies and learning", "",
               "Random: the mean return of 20 episodes of a uniformly random policy on the task; zero: of the zero "
               "action (do nothing); rollout tool, seed 0. Neither looks at what it observes, so each is the task's "
@@ -313,8 +342,10 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
     lines += ["Error bars: 95% confidence intervals over the tasks (or POMDPs); brackets: two-sided Student "
               "t-tests, ns p > 0.05, * p <= 0.05, ** <= 0.01, *** <= 0.001, **** <= 0.0001.", ""]
     lines += ["## Learning curves", "",
-              "Mean over seeds of the average evaluation return, smoothed by a 1-D Gaussian of sigma "
-              f"{plots.sigma_text(sigma)}; the band is ±½ standard deviation.", ""]
+              "Points: each run's evaluations (the average evaluation return). Line: their mean over seeds, "
+              f"smoothed by a 1-D Gaussian of sigma {plots.smoothing_text(sigma)} for every algorithm (the paper's "
+              "20 of 625 evaluations is 3.2% of its budget); band: ±½ standard deviation over seeds, where a "
+              "cell has more than one.", ""]
     for path in figures["curves"]:
         lines += [f"![{path.stem}]({path.relative_to(out)})", ""]
     return "\n".join(lines)

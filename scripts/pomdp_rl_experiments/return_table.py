@@ -39,8 +39,9 @@ def original_of(label):
     return None
 
 
-def build_table(cells, paper):
-    """(columns, blocks): blocks are (task, variant, {row name: [Entry per column]})."""
+def build_table(cells, paper, value_row="Return"):
+    """(columns, blocks): blocks are (task, variant, {row name: [Entry per column]}); value_row
+    names the row of the cells' figures (Return, or Final for the final figure)."""
     main = [c for c in cells if c.main]
     columns = sorted({c.label for c in main}, key=label_rank)
     index = {(c.task, c.variant, c.label): c for c in main}
@@ -50,10 +51,10 @@ def build_table(cells, paper):
         ppo, mdp_row = row.get("PPO"), {label: index.get((task, "MDP", label)) for label in columns}
         present = [c for c in row.values() if c is not None]
         best = max(c.mean for c in present)
-        entries = {name: [] for name in ("Return",) + TEST_ROWS}
+        entries = {name: [] for name in (value_row,) + TEST_ROWS}
         for label in columns:
             cell = row[label]
-            entries["Return"].append(_return_entry(cell, ppo, mdp_row[label], best, paper, task, variant,
+            entries[value_row].append(_return_entry(cell, ppo, mdp_row[label], best, paper, task, variant,
                                                    row.get(original_of(label))))
             entries["PPO vs"].append(_test_entry(ppo, cell) if label != "PPO" else Entry("–"))
             original = row.get(original_of(label)) if original_of(label) else None

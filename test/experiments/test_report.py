@@ -16,12 +16,14 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+from scipy.ndimage import gaussian_filter1d
 
 import common
+from pomdp_rl_experiments.cell_claims import cell_claims
 from pomdp_rl_experiments.cells import Cell, RunResult
 from pomdp_rl_experiments.hypotheses import compare, summaries, verdicts
 from pomdp_rl_experiments.paper_table import load_paper_table
-from pomdp_rl_experiments.plots import cell_curve
+from pomdp_rl_experiments.plots import cell_curve, default_smoothing
 from pomdp_rl_experiments.report import robustness_ratios
 from pomdp_rl_experiments.stats import student_t_test
 
@@ -400,9 +402,41 @@ class FinalAverageReturn(unittest.TestCase):
             self.assertAlmostEqual(float(cells["PPO"]["final"]), (100 + 500 + 520) / 3, places=3)
             self.assertEqual((cells["PPO"]["learned"], cells["PPO"]["learned_final"]), ("yes", "yes"))
             report = (Path(work) / "report" / "report.md").read_text()
-            self.assertIn("| Hopper | MDP | Final | **373.3** | 210.0 |", report)
+            self.assertIn("| Hopper | MDP | Final | **373.3** | ✗210.0 |", report)
             self.assertIn("Learned by the maximum but not by the final figure (1): hopper MDP TD3 (900.0, final "
                           "210.0).", report)
+
+
+class CellAgainstCell(unittest.TestCase):
+    """The paper's claims between two cells, each with its t(4) test between seeds."""
+
+    def cell(self, variant, label, values):
+        runs = [RunResult(Path(), f"{variant}_{label}_s{i}", {"seed": i}, [1], [v]) for i, v in enumerate(values)]
+        return Cell("hopper", variant, label, label, True, runs)
+
+    def test_each_claim_with_its_test_and_verdict(self):
+        cells = [self.cell("MDP", "PPO", [1, 2, 3]), self.cell("MDP", "TD3", [4, 5, 6]),
+                 self.cell("P-RN", "PPO", [10, 11, 12]), self.cell("P-RN", "TD3", [1, 2, 3]),
+                 self.cell("P-RN", "MTD3(5)", [2, 3, 4])]
+        paper = {("hopper", "P-RN", "PPO"): 2000.0, ("hopper", "P-RN", "TD3"): 900.0}
+        claims = {c.claim: c for c in cell_claims(cells, paper)}
+        self.assertEqual(set(claims), {"TD3 > PPO on MDP", "PPO > TD3 on P-RN", "MTD3(5) > TD3 on P-RN",
+                                       "PPO: MDP > P-RN", "TD3: MDP > P-RN"})
+        # TD3 [4, 5, 6] against PPO [1, 2, 3]: a difference of 3, pooled variance 1, t = 3 / sqrt(2/3).
+        order = claims["TD3 > PPO on MDP"]
+        self.assertEqual(order.test.df, 4)
+        self.assertAlmostEqual(order.test.t, 3 / math.sqrt(2 / 3), places=12)
+        self.assertAlmostEqual(order.test.p, 0.021312, places=5)
+        self.assertEqual(order.verdict, "supported")
+        inversion = claims["PPO > TD3 on P-RN"]
+        self.assertEqual(inversion.verdict, "supported")
+        self.assertEqual(inversion.paper_text, "2000.0 vs 900.0 (yes)")
+        gain = claims["MTD3(5) > TD3 on P-RN"]
+        self.assertAlmostEqual(gain.test.t, 1 / math.sqrt(2 / 3), places=12)
+        self.assertEqual(gain.verdict, "not significant")
+        self.assertEqual(claims["PPO: MDP > P-RN"].verdict, "reversed (p < 0.05)")
+        self.assertNotIn("MTD3(5): MDP > P-RN", claims)  # no MDP cell of MTD3(5)
+        self.assertNotIn("PPO > SAC on P-RN", claims)  # no SAC cell
 
 
 class Smoothing(unittest.TestCase):
@@ -410,7 +444,7 @@ class Smoothing(unittest.TestCase):
         rng = np.random.default_rng(0)
         returns = [list(rng.normal(size=120) * 10 + np.arange(120)) for _ in range(3)]
         runs = [RunResult(Path(), f"s{i}", {"seed": i}, list(range(1, 121)), r) for i, r in enumerate(returns)]
-        steps, smoothed, _ = cell_curve(Cell("t", "MDP", "TD3", "TD3", True, runs), sigma=20)
+        steps, smoothed, _ = cell_curve(Cell("t", "MDP", "TD3", "TD3", True, runs), sigma_steps=20)
         raw = np.mean(returns, axis=0)
         radius = int(4 * 20 + 0.5)
         weights = np.exp(-0.5 * (np.arange(-radius, radius + 1) / 20.0) ** 2)
@@ -419,7 +453,7 @@ class Smoothing(unittest.TestCase):
         by_hand = [float(np.dot(weights, padded[i:i + 2 * radius + 1])) for i in range(len(raw))]
         self.assertEqual(list(steps), list(range(1, 121)))
         np.testing.assert_allclose(smoothed, by_hand, rtol=1e-10)
-        _, unsmoothed, _ = cell_curve(Cell("t", "MDP", "TD3", "TD3", True, runs), sigma=0)
+        _, unsmoothed, _ = cell_curve(Cell("t", "MDP", "TD3", "TD3", True, runs), sigma_steps=0)
         np.testing.assert_allclose(unsmoothed, raw)
 
     def test_by_default_the_papers_smoothing_at_the_runs_scale(self):
@@ -427,7 +461,20 @@ class Smoothing(unittest.TestCase):
         rng = np.random.default_rng(1)
         runs = [RunResult(Path(), "s0", {"seed": 0}, list(range(1, 121)), list(rng.normal(size=120)))]
         cell = Cell("t", "MDP", "TD3", "TD3", True, runs)
-        np.testing.assert_allclose(cell_curve(cell)[1], cell_curve(cell, sigma=20 * 120 / 625)[1], rtol=1e-12)
+        np.testing.assert_allclose(cell_curve(cell)[1], cell_curve(cell, sigma_steps=20 * 120 / 625)[1], rtol=1e-12)
+
+    def test_the_width_is_in_steps_the_same_for_every_cell(self):
+        # Evaluations every 4000 steps: a width of 16000 steps is 4 evaluations, whatever the run's length.
+        rng = np.random.default_rng(2)
+        short = Cell("t", "MDP", "A", "A", True, [RunResult(Path(), "a", {"seed": 0}, [4000 * (i + 1) for i in range(25)],
+                                                            list(rng.normal(size=25)))])
+        long = Cell("t", "MDP", "B", "B", True, [RunResult(Path(), "b", {"seed": 0}, [4000 * (i + 1) for i in range(125)],
+                                                           list(rng.normal(size=125)))])
+        self.assertAlmostEqual(default_smoothing([short, long]), 20 / 625 * 500000)
+        for cell in (short, long):
+            raw = np.array(cell.runs[0].returns)
+            np.testing.assert_allclose(cell_curve(cell, sigma_steps=16000)[1],
+                                       gaussian_filter1d(raw, 4.0, mode="nearest"), rtol=1e-12)
 
 
 if __name__ == "__main__":
