@@ -9,6 +9,7 @@ from . import local_executor, slurm_executor
 from .errors import BadInput, exit_code_of
 from .experiment import load_experiment
 from .local_executor import Job
+from .cells import check_cell_settings
 from .results import DONE, NEW, PARTIAL, lock_holder, read_config, run_state
 from .registry import find_train, use
 from .train_tool import check_options, config_differences, expected_config, train_command
@@ -78,6 +79,10 @@ def run_experiment(experiment, out, train, jobs=None, executor="local", dry_run=
     unfinished ones; returns the exit code. Raises BadInput before anything runs."""
     runs = experiment.runs
     states = {run.name: run_state(out / run.name) for run in runs}
+    try:
+        check_cell_settings([(run.name, expected_config(run)) for run in runs])
+    except BadInput as e:
+        raise BadInput(f"{experiment.source}: the seeds of a cell must share every other setting: {e}")
 
     check_existing_folders(runs, states, out, train)
     to_check = [run for run in runs if states[run.name] == NEW]
@@ -130,6 +135,12 @@ def check_existing_folders(runs, states, out, train):
     for run in existing:
         found = read_config(out / run.name)
         for option, have, want in config_differences(expected_config(run), found):
+            if option == "format_version":
+                problems.append(f"{out / run.name / 'config.yaml'}: format_version: the folder's run was written "
+                                f"in results format {_shown(have)}, the train tool {train} writes format "
+                                f"{_shown(want)}; resume it with the build that wrote it (--train), or start it "
+                                "in another --out")
+                break
             problems.append(f"{out / run.name / 'config.yaml'}: {option}: the folder's run has "
                             f"{_shown(have)}, the experiment gives {_shown(want)}")
             break  # the first difference names the mismatch; the rest follow from it

@@ -7,9 +7,7 @@ itself before anything runs:
 """
 
 import subprocess
-import tempfile
 from concurrent.futures import ThreadPoolExecutor
-from pathlib import Path
 
 from .errors import BAD_INPUT_EXIT_CODE
 from .registry import find_tool, find_train, registry  # noqa: F401 (find_tool, find_train: where tools are)
@@ -21,37 +19,33 @@ def train_command(train, run, run_folder, resume):
 
 
 def check_options(train, runs, jobs=1, progress=None):
-    """Lets the train tool check each run's options without training anything.
-
-    Asked to resume from an empty folder, the tool first builds the run's config, task and
-    agent, which checks every option, and only then finds no run to resume. So "no run to
-    resume" means the options are good; any other exit-2 message is the tool's verdict on them.
-    The seed never makes options bad, so runs that differ only by seed are checked once.
-    Returns {run name: message} for the runs whose options the tool refuses.
+    """Lets the train tool check each run's options without training anything (train --check:
+    it builds the run's config, task, variant and agent, writes nothing, and exits 0 or 2 with a
+    message naming the field). The seed never makes options bad, so runs that differ only by
+    seed are checked once. Returns {run name: message} for the runs whose options it refuses.
     """
     distinct = {}
     for run in runs:
         distinct.setdefault(repr(sorted(run.options_without_seed().items())), []).append(run)
     groups = list(distinct.values())
     refused = {}
-    with tempfile.TemporaryDirectory(prefix="pomdp_rl_check_") as scratch:
-        def check(i):
-            probe = Path(scratch) / f"probe_{i}"
-            result = subprocess.run(train_command(train, groups[i][0], probe, resume=True),
-                                    capture_output=True, text=True)
-            message = (result.stderr.strip() or result.stdout.strip()).removeprefix("error: ")
-            if result.returncode != BAD_INPUT_EXIT_CODE:
-                raise RuntimeError(f"the train tool {train} failed (exit {result.returncode}) while "
-                                   f"checking options: {message}")
-            return None if message.startswith("out: no run to resume") else message
 
-        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-            for i, message in enumerate(pool.map(check, range(len(groups)))):
-                if progress and (i + 1) % 20 == 0:
-                    progress(f"  checked {i + 1}/{len(groups)}")
-                if message:
-                    for run in groups[i]:
-                        refused[run.name] = message
+    def check(i):
+        command = [train] + train_arguments(groups[i][0].options) + ["--check"]
+        result = subprocess.run(command, capture_output=True, text=True)
+        message = (result.stderr.strip() or result.stdout.strip()).removeprefix("error: ")
+        if result.returncode not in (0, BAD_INPUT_EXIT_CODE):
+            raise RuntimeError(f"the train tool {train} failed (exit {result.returncode}) while "
+                               f"checking options: {message}")
+        return message if result.returncode == BAD_INPUT_EXIT_CODE else None
+
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        for i, message in enumerate(pool.map(check, range(len(groups)))):
+            if progress and (i + 1) % 20 == 0:
+                progress(f"  checked {i + 1}/{len(groups)}")
+            if message:
+                for run in groups[i]:
+                    refused[run.name] = message
     return refused
 
 
@@ -62,10 +56,15 @@ def expected_config(run):
 
 
 def config_differences(expected, found):
-    """[(option, found value, expected value)] where a run folder's config.yaml differs."""
+    """[(option, found value, expected value)] where a run folder's config.yaml differs. An
+    option the folder lacks that the run has at its default passes, as the train tool's resume
+    lets it: the folder was written before the option existed, and ran as its default runs."""
+    defaults = registry().defaults(expected["algo"]) if registry().algorithm(expected.get("algo")) else {}
     differences = []
     for option in list(expected) + [k for k in found if k not in expected]:
         want, have = expected.get(option), found.get(option)
+        if option not in found and option in defaults and _same_value(want, defaults[option]):
+            continue
         if not _same_value(want, have):
             differences.append((option, have, want))
     return differences

@@ -32,7 +32,8 @@ class ExperimentFiles(unittest.TestCase):
         files = sorted(p.name for p in EXPERIMENTS.glob("*.yaml"))
         self.assertEqual(files, sorted(["paper.yaml", "reduced.yaml", "multistep.yaml", "accumulated_reward.yaml",
                                         "ppo_nstep.yaml", "exploration_td3.yaml", "exploration_sac.yaml",
-                                        "exploration_ppo.yaml", "smoke.yaml", "matrix.yaml", "sensor_faults.yaml"]))
+                                        "exploration_ppo.yaml", "smoke.yaml", "matrix.yaml", "sensor_faults.yaml",
+                                        "headline.yaml"]))
 
     def test_paper_design(self):
         runs = load_experiment(EXPERIMENTS / "paper.yaml").runs
@@ -55,6 +56,21 @@ class ExperimentFiles(unittest.TestCase):
                  if r.name.endswith("_s0")}
         for run in runs:  # the paper's cells, but for the budget
             expected = dict(paper[run.name.removesuffix("_s0")], steps=50000 if "lstm" in run.name else 100000)
+            self.assertEqual(run.options, expected, run.name)
+
+    def test_headline_study(self):
+        runs = load_experiment(EXPERIMENTS / "headline.yaml").runs
+        algos = ["td3", "mtd3_5", "ppo", "sac", "msac_5"]
+        self.assertEqual([r.name for r in runs], product(["walker2d", "hopper"], ["rn", "mdp"], algos, ["s0", "s1", "s2"]))
+        paper = {r.name: r.options for r in load_experiment(EXPERIMENTS / "paper.yaml").runs}
+        recorded = [r.name for r in runs if "record_every" in r.options]
+        # Recorded: the runs of the paper's coverage figures, first in the file's order.
+        self.assertEqual(recorded, [r.name for r in runs[:6]])
+        self.assertEqual(recorded, product(["walker2d_rn"], ["td3", "mtd3_5"], ["s0", "s1", "s2"]))
+        for run in runs:  # the paper's runs, but for the budget and the record
+            expected = dict(paper[run.name], steps=500000)
+            if run.name in recorded:
+                expected["record_every"] = 10
             self.assertEqual(run.options, expected, run.name)
 
     def test_reduced_design(self):
@@ -171,7 +187,7 @@ class MalformedFiles(unittest.TestCase):
         self.refused(data, "seeds: required")
         data = self.good()
         data["seed"] = [0]
-        self.refused(data, "seed: unknown key (allowed: description, base, axes, seeds)")
+        self.refused(data, "seed: unknown key (allowed: description, base, axes, seeds, where)")
         data = self.good()
         data["base"].pop("steps")
         self.refused(data, "no steps for the runs ppo")
@@ -191,6 +207,21 @@ class MalformedFiles(unittest.TestCase):
         data = self.good()
         data["base"]["n"] = 0
         self.refused(data, "base.n: must be an integer >= 1, got 0")
+
+    def test_where_adds_options_to_the_runs_it_matches(self):
+        data = dict(self.good(), axes={"variant": ["mdp", "rn"], "algo": ["ppo", "td3"]},
+                    where=[{"match": {"variant": "rn", "algo": ["td3"]}, "set": {"record_every": 10}}])
+        runs = {r.name: r.options for r in experiment_from_data(data, source="x.yaml", name="x").runs}
+        self.assertEqual(sorted(name for name, options in runs.items() if "record_every" in options),
+                         ["rn_td3_s0", "rn_td3_s1"])
+        for broken, fragment in (
+                ({"match": {"task": "hopper"}, "set": {"record_every": 10}}, "where[0].match.task: not an axis"),
+                ({"match": {"algo": "sac"}, "set": {"record_every": 10}},
+                 "where[0].match.algo: no value named 'sac' (allowed: ppo, td3)"),
+                ({"match": {"algo": "td3"}, "set": {"seed": 1}}, "where[0].set: sets seed"),
+                ({"match": {"algo": "td3"}, "set": {"algo": "sac"}}, "where[0]: sets algo, which axes.algo[1] sets too"),
+                ({"match": {"algo": "td3"}}, "where[0]: expected {match:")):
+            self.refused(dict(data, where=[broken]), fragment)
 
     def test_not_yaml(self):
         with tempfile.TemporaryDirectory() as folder:

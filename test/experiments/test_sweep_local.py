@@ -77,6 +77,33 @@ class SweepRunsAndSkips(unittest.TestCase):
         self.assertNotIn(RUNS[1], result.stderr)  # its config matches
         self.assertEqual((self.out / RUNS[0] / "progress.csv").stat().st_mtime_ns, before)
 
+    def test_a_folder_of_another_results_format_is_named_as_such(self):
+        copy = self.work / "old_format"
+        shutil.copytree(self.out, copy)
+        config = copy / RUNS[1] / "config.yaml"
+        config.write_text(config.read_text().replace(f"format_version: {registry.registry().results_format_version}",
+                                                     "format_version: 1"))
+        (copy / RUNS[1] / "COMPLETE").unlink()  # a run to resume
+        before = (copy / RUNS[1] / "progress.csv").stat().st_mtime_ns
+        result = common.tool("sweep", self.experiment, "--out", copy)
+        self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+        self.assertIn(f"{copy / RUNS[1] / 'config.yaml'}: format_version: the folder's run was written in results "
+                      f"format 1, the train tool {common.TRAIN} writes format "
+                      f"{registry.registry().results_format_version}; resume it with the build that wrote it",
+                      result.stderr)
+        self.assertEqual((copy / RUNS[1] / "progress.csv").stat().st_mtime_ns, before)  # nothing resumed
+
+    def test_a_cell_of_two_budgets_is_refused_before_anything_runs(self):
+        mixed = common.tiny_experiment()
+        mixed["axes"]["algo"] = [{"name": "td3", "set": {"algo": "td3", "start_steps": 500}},
+                                 {"name": "td3_long", "set": {"algo": "td3", "start_steps": 500, "steps": 3000}}]
+        experiment = common.write_experiment(self.work / "mixed.yaml", mixed)
+        result = common.tool("sweep", experiment, "--out", self.work / "mixed_runs")
+        self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+        self.assertIn("the seeds of a cell must share every other setting", result.stderr)
+        self.assertIn("differ in steps (2000 and 3000)", result.stderr)
+        self.assertFalse((self.work / "mixed_runs").exists())
+
 
 class SweepResumes(unittest.TestCase):
     def test_an_interrupted_sweep_resumes_its_run(self):
