@@ -100,6 +100,7 @@ target_link_libraries(pomdp_rl_nodelets PUBLIC pomdp_rl_robot ${catkin_LIBRARIES
 add_dependencies(pomdp_rl_nodelets ${PROJECT_NAME}_generate_messages_cpp)
 add_library(pomdp_rl_agent_nodelet SHARED src/ros/agent_nodelet.cpp src/ros/ros_environment.cpp)
 target_link_libraries(pomdp_rl_agent_nodelet PUBLIC pomdp_rl_nodelets pomdp_rl_training)
+add_dependencies(pomdp_rl_agent_nodelet ${PROJECT_NAME}_generate_messages_cpp)
 set_target_properties(pomdp_rl_nodelets pomdp_rl_agent_nodelet PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib)
 
 foreach(node sim_node:pomdp_rl/Sim agent_node:pomdp_rl/Agent bag_logger:pomdp_rl/BagLogger policy_node:pomdp_rl/Policy
