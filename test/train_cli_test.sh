@@ -51,6 +51,11 @@ expect_error "--out: required" --task hopper
 expect_error "act_noise: does not apply to algorithm 'ppo'" --algo ppo --set act_noise=0.1 --check
 expect_error "record_every: must be >= 0" --set record_every=-1 --check
 expect_error "variant: unknown stage 'xyz'" --variant "rv+xyz" --check
+expect_error "pi_lr: must be finite, got .inf" --set pi_lr=.inf --check
+# A bad --checkpoint-every is refused before the results folder is written.
+expect_error "checkpoint-every: must be 0 \(every evaluation\) or a multiple of eval_every \(4000\), got 3" \
+  --checkpoint-every 3 --out "$work/checkpoint_every"
+[ ! -e "$work/checkpoint_every" ] || fail "--checkpoint-every 3 left $work/checkpoint_every behind"
 expect_error "algo: unknown algorithm 'ddpg' \(allowed: $algorithms\)" --algo ddpg --out "$work/x"
 expect_error "variant: unknown stage 'xyz' \(allowed: $stages\)" --variant "rv+xyz" --out "$work/x"
 expect_error "reward: bad window in 'avg\(5\)'" --reward "avg(5)" --out "$work/x"

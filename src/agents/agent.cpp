@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace pomdp_rl {
@@ -14,6 +15,7 @@ std::string shown(double value) { return YAML::Dump(YAML::Node(value)); }  // .n
 
 void require_positive(const std::string& field, double value) {
   if (!(value > 0)) throw std::invalid_argument(field + ": must be > 0, got " + shown(value));
+  if (!std::isfinite(value)) throw std::invalid_argument(field + ": must be finite, got " + shown(value));
 }
 
 void require_at_least(const std::string& field, long value, long least) {

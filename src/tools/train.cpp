@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
       settings[s.substr(0, eq)] = YAML::Load(s.substr(eq + 1));
     }
     const core::TrainConfig config = core::make_train_config(settings);
+    core::check_checkpoint_every(checkpoint_every, config);
     if (check) {  // what a run builds before it writes anything: the task, the variant's chain, the agent
       const auto env = core::make_in_process_environment(config, "train");
       core::make_agent(config, core::agent_shape(*env));

@@ -298,10 +298,14 @@ EvaluationResult Trainer::evaluate() {
   return r;
 }
 
-void Trainer::set_checkpoint_every(long steps) {
-  if (steps < 0 || (steps > 0 && steps % config_.eval_every != 0))
+void check_checkpoint_every(long steps, const TrainConfig& config) {
+  if (steps < 0 || (steps > 0 && steps % config.eval_every != 0))
     throw std::invalid_argument("checkpoint-every: must be 0 (every evaluation) or a multiple of eval_every (" +
-                                std::to_string(config_.eval_every) + "), got " + std::to_string(steps));
+                                std::to_string(config.eval_every) + "), got " + std::to_string(steps));
+}
+
+void Trainer::set_checkpoint_every(long steps) {
+  check_checkpoint_every(steps, config_);
   checkpoint_every_ = steps;
 }
 

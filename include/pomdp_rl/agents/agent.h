@@ -52,7 +52,7 @@ class Agent {
 
 // Checks of config fields, for the configs' validate(): each throws std::invalid_argument
 // naming the field and the value it got.
-void require_positive(const std::string& field, double value);            // > 0
+void require_positive(const std::string& field, double value);            // finite and > 0
 void require_at_least(const std::string& field, long value, long least);  // >= least
 void require_unit_interval(const std::string& field, double value);       // in [0, 1]
 void require_layers(const std::vector<int>& hidden);                      // at least one, each >= 1 unit

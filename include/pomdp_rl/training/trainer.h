@@ -78,6 +78,11 @@ struct TrainerListener {
   std::function<void(const EvaluationResult&, const Metrics&)> on_evaluation;
 };
 
+// Throws std::invalid_argument naming "checkpoint-every" unless `steps` is 0 or a multiple of
+// config.eval_every (what Trainer::set_checkpoint_every takes), so a tool can refuse it before
+// a results folder is written.
+void check_checkpoint_every(long steps, const TrainConfig& config);
+
 class Trainer {
  public:
   // Creates `out` (it must not hold a run yet) or, with resume, continues the run there from
