@@ -14,7 +14,13 @@ std::atomic<int> exit_code{kGraphOk};
 
 void exit_graph(int code) {
   int expected = kGraphOk;
-  if (code != kGraphOk) exit_code.compare_exchange_strong(expected, code);
+  if (code != kGraphOk && exit_code.compare_exchange_strong(expected, code)) {
+    // Said at once: the shutdown asked for here can make another node of the graph die first
+    // (a nodelet's loader, when its manager goes), and roslaunch then stops this process before
+    // its exit code is reported.
+    std::fprintf(stderr, "%s%d\n", kGraphExitLine, code);
+    std::fflush(stderr);
+  }
   ros::requestShutdown();
 }
 

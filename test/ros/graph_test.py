@@ -9,6 +9,8 @@ starts from its own parameters only (none left by an earlier launch on the same 
 second publisher on a lockstep topic stops the run naming it, and a stage process of a killed
 degradation_chain dies with it."""
 import csv
+import importlib.machinery
+import importlib.util
 import math
 import os
 import re
@@ -150,6 +152,15 @@ class GraphTest(unittest.TestCase):
         self.assertAlmostEqual(sd, 0.1, delta=0.002)  # rn: sigma = 0.1
 
 
+def experiment_script():
+    """scripts/experiment as a module (it has no .py suffix)."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "experiment")
+    loader = importlib.machinery.SourceFileLoader("experiment_script", path)
+    module = importlib.util.module_from_spec(importlib.util.spec_from_loader(loader.name, loader))
+    loader.exec_module(module)
+    return module
+
+
 class GraphHardeningTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -174,6 +185,24 @@ class GraphHardeningTest(unittest.TestCase):
         self.assertEqual(r.returncode, 2, r.stdout[-3000:])
         self.assertIn("record: unknown topic 'sim/bogus'; known: sim/observation, agent/observation", r.stdout)
         self.assertFalse(os.path.exists(self.tmp + "/bad_record/run.bag"))
+
+    def test_a_refusal_stays_bad_input_when_roslaunch_stops_the_refusing_process_first(self):
+        # The order of a run seen once: the logger refuses in the manager, whose shutdown makes
+        # the agent's loader die (255, a required node), and roslaunch then kills the manager
+        # before its exit code 2 is reported.
+        output = ["[ERROR] [1.8]: logger: record: unknown topic 'sim/bogus'; known: sim/observation\n",
+                  "pomdp_rl graph exit code 2\n",
+                  "[FATAL] [1.9]: Failed to load nodelet '/agent` of type `pomdp_rl/Agent` to manager\n",
+                  "REQUIRED process [agent-4] has died!\n",
+                  "process has died [pid 4222, exit code 255, cmd /usr/lib/nodelet/nodelet load].\n",
+                  "[pomdp_rl_manager-1] killing on exit\n"]
+        verdicts = {}
+        for name, lines in (("as run", output), ("without the refusal's line", output[:1] + output[2:])):
+            reading = experiment_script().OutputReading()
+            for line in lines:
+                reading.read(line)
+            verdicts[name] = reading.verdict({"mode": "random"}, 0)
+        self.assertEqual(verdicts, {"as run": 2, "without the refusal's line": 1})
 
     def test_the_bag_holds_the_record_list_only(self):
         out = self.tmp + "/recorded"

@@ -10,8 +10,12 @@ namespace ros_graph {
 constexpr int kGraphOk = 0;
 constexpr int kGraphFailed = 1;
 constexpr int kGraphBadInput = 2;
+// The start of the line a process prints when it records a non-zero code; the experiment script
+// reads the code from it (scripts/experiment, GRAPH_EXIT).
+constexpr const char* kGraphExitLine = "pomdp_rl graph exit code ";
 
-// Records `code` (the first non-zero code wins) and asks ROS to shut this process down.
+// Records `code` (the first non-zero code wins, and is printed as kGraphExitLine) and asks ROS to
+// shut this process down.
 void exit_graph(int code);
 // The code to return from main.
 int graph_exit_code();
