@@ -6,8 +6,11 @@ itself before anything runs:
   compared with the run folders that exist)
 """
 
+import re
 import subprocess
+import tempfile
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 from .errors import BAD_INPUT_EXIT_CODE
 from .registry import find_tool, find_train, registry  # noqa: F401 (find_tool, find_train: where tools are)
@@ -23,29 +26,41 @@ def check_options(train, runs, jobs=1, progress=None):
     it builds the run's config, task, variant and agent, writes nothing, and exits 0 or 2 with a
     message naming the field). The seed never makes options bad, so runs that differ only by
     seed are checked once. Returns {run name: message} for the runs whose options it refuses.
+
+    A train tool built before --check (a study's own build, kept so that its runs stay alike) is
+    asked to resume from an empty folder instead: it builds and checks everything the same way,
+    and then finds no run to resume.
     """
     distinct = {}
     for run in runs:
         distinct.setdefault(repr(sorted(run.options_without_seed().items())), []).append(run)
     groups = list(distinct.values())
+    help_text = subprocess.run([train, "--help"], capture_output=True, text=True).stdout
+    knows_check = re.search(r"--check(?![\w-])", help_text) is not None
     refused = {}
 
-    def check(i):
-        command = [train] + train_arguments(groups[i][0].options) + ["--check"]
-        result = subprocess.run(command, capture_output=True, text=True)
-        message = (result.stderr.strip() or result.stdout.strip()).removeprefix("error: ")
-        if result.returncode not in (0, BAD_INPUT_EXIT_CODE):
-            raise RuntimeError(f"the train tool {train} failed (exit {result.returncode}) while "
-                               f"checking options: {message}")
-        return message if result.returncode == BAD_INPUT_EXIT_CODE else None
+    with tempfile.TemporaryDirectory(prefix="pomdp_rl_check_") as scratch:
+        def check(i):
+            if knows_check:
+                command = [train] + train_arguments(groups[i][0].options) + ["--check"]
+            else:
+                command = train_command(train, groups[i][0], Path(scratch) / f"probe_{i}", resume=True)
+            result = subprocess.run(command, capture_output=True, text=True)
+            message = (result.stderr.strip() or result.stdout.strip()).removeprefix("error: ")
+            if not knows_check and message.startswith("out: no run to resume"):
+                return None
+            if result.returncode not in (0, BAD_INPUT_EXIT_CODE):
+                raise RuntimeError(f"the train tool {train} failed (exit {result.returncode}) while "
+                                   f"checking options: {message}")
+            return message if result.returncode == BAD_INPUT_EXIT_CODE else None
 
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        for i, message in enumerate(pool.map(check, range(len(groups)))):
-            if progress and (i + 1) % 20 == 0:
-                progress(f"  checked {i + 1}/{len(groups)}")
-            if message:
-                for run in groups[i]:
-                    refused[run.name] = message
+        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+            for i, message in enumerate(pool.map(check, range(len(groups)))):
+                if progress and (i + 1) % 20 == 0:
+                    progress(f"  checked {i + 1}/{len(groups)}")
+                if message:
+                    for run in groups[i]:
+                        refused[run.name] = message
     return refused
 
 

@@ -209,6 +209,23 @@ class SweepRefusesBadInput(unittest.TestCase):
         data["axes"]["variant"] = [{"name": "flk15", "set": {"variant": "flk:p=1.5"}}]
         self.refused(data, "run inverted_pendulum_flk15_td3_s0: flk:p must be in [0, 1]")
 
+    def test_a_train_tool_without_check_has_the_options_checked_by_an_empty_resume(self):
+        # A study's own build may predate train --check: a tool whose --help does not list it.
+        older = self.work / "older_train"
+        older.write_text("#!/bin/bash\n"
+                         "for a in \"$@\"; do [ \"$a\" = --check ] && { echo 'unexpected --check' >&2; exit 3; }; done\n"
+                         f"if [ \"$1\" = --help ]; then {common.TRAIN} --help | grep -v -- '--check '; exit 0; fi\n"
+                         f"exec {common.TRAIN} \"$@\"\n")
+        older.chmod(0o755)
+        data = common.tiny_experiment(algos=("sac",))
+        data["axes"]["algo"][0]["set"]["act_noise"] = 0.1
+        self.refused(data, "run inverted_pendulum_mdp_sac_s0: act_noise: does not apply to algorithm 'sac'",
+                     args=("--train", older))
+        common.write_experiment(self.work / "good.yaml", common.tiny_experiment(algos=("td3",)))
+        result = common.tool("sweep", self.work / "good.yaml", "--out", self.out, "--dry-run", "--train", older)
+        self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+        self.assertIn("new    inverted_pendulum_mdp_td3_s0", result.stdout)
+
     def test_missing_train_tool(self):
         self.refused(common.tiny_experiment(), "train: no train tool at /nonexistent/train",
                      args=("--train", "/nonexistent/train"))
