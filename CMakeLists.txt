@@ -48,9 +48,10 @@ endfunction()
 
 # torch-free: what a robot computer runs
 pomdp_rl_layer(base SOURCES src/base/random.cpp src/base/state_io.cpp src/base/observation_layout.cpp)
+# Every source of src/tasks/: a new task's file is picked up without an edit here.
+file(GLOB task_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tasks/*.cpp)
 pomdp_rl_layer(tasks
-  SOURCES src/tasks/mujoco_task.cpp src/tasks/ant_task.cpp src/tasks/half_cheetah_task.cpp src/tasks/hopper_task.cpp
-          src/tasks/walker2d_task.cpp src/tasks/inverted_pendulum_task.cpp src/tasks/tasks.cpp
+  SOURCES ${task_sources}
   LINKS pomdp_rl_base mujoco::mujoco)
 target_compile_definitions(pomdp_rl_tasks PRIVATE POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 pomdp_rl_layer(degradation

@@ -234,7 +234,9 @@ TEST_P(EveryTask, DivergingSimulationEndsTheEpisodeWithAFlagAndFiniteObservation
   // MuJoCo's warnings go to stderr (the run's log), not to a file in the working directory.
   const std::string warnings = ::testing::internal::GetCapturedStderr();
   EXPECT_FALSE(std::filesystem::exists("MUJOCO_LOG.TXT"));
-  if (!warnings.empty()) EXPECT_NE(warnings.find("MuJoCo warning: "), std::string::npos) << warnings;
+  if (!warnings.empty()) {
+    EXPECT_NE(warnings.find("MuJoCo warning: "), std::string::npos) << warnings;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Tasks, EveryTask, ::testing::ValuesIn(core::task_names()));
@@ -273,12 +275,13 @@ TEST(ResetNoise, AntVelocitiesAreNormalWithSdPointOne) {
 
 TEST(TaskFactory, UnknownTaskNamesTheFieldAndTheAllowedValues) {
   try {
-    core::make_task({"humanoid", ""});
+    core::make_task({"swimmer", ""});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(),
-                 "task: unknown task 'humanoid' (allowed: ant, half_cheetah, hopper, walker2d, "
-                 "inverted_pendulum)");
+    std::string allowed;
+    for (const auto& name : core::task_names()) allowed += (allowed.empty() ? "" : ", ") + name;
+    EXPECT_EQ(std::string(e.what()), "task: unknown task 'swimmer' (allowed: " + allowed + ")");
+    EXPECT_NE(allowed.find("ant, half_cheetah, hopper, walker2d"), std::string::npos) << allowed;
   }
 }
 

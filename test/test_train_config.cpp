@@ -51,8 +51,7 @@ TEST(TrainConfig, BadInputNamesTheOption) {
   EXPECT_EQ(error_of("{algo: ppo, n: 3}").rfind("n: does not apply to algorithm 'ppo'", 0), 0u);
   EXPECT_EQ(error_of("{algo: td3, history: 5}").rfind("history: does not apply", 0), 0u);
   EXPECT_EQ(error_of("{speed: 11}"), "speed: unknown option");
-  EXPECT_EQ(error_of("{task: humanoid}"),
-            "task: unknown task 'humanoid' (allowed: ant, half_cheetah, hopper, walker2d, inverted_pendulum)");
+  EXPECT_EQ(error_of("{task: swimmer}").rfind("task: unknown task 'swimmer' (allowed: ant, half_cheetah, hopper", 0), 0u);
   EXPECT_EQ(error_of("{hidden: [256, 0]}"), "hidden: every layer needs at least 1 unit, got [256, 0]");
   EXPECT_EQ(error_of("{algo: td3, pi_lr: -1}"), "pi_lr: must be > 0, got -1");
   EXPECT_EQ(error_of("{algo: ppo, vf_lr: .nan}"), "vf_lr: must be > 0, got .nan");

@@ -1,4 +1,4 @@
-#include "pomdp_rl/tasks/tasks.h"
+#include "pomdp_rl/tasks/mujoco_task.h"
 
 namespace pomdp_rl {
 namespace core {
@@ -15,20 +15,28 @@ TaskDefinition half_cheetah_definition() {
   return d;
 }
 
+// HalfCheetah-v4: 17 observations (qpos[1:9], qvel), reward x-velocity - 0.1 |a|^2, never terminates.
+class HalfCheetahTask : public MujocoTask {
+ public:
+  explicit HalfCheetahTask(const std::string& model_path)
+      : MujocoTask(half_cheetah_definition(), model_path) {}
+
+ private:
+  void add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const override {
+    add_uniform_noise(rng, 0.1, model_->nq, qpos);
+    add_normal_noise(rng, 0.1, model_->nv, qvel);
+  }
+
+  void score(double x_velocity, const std::vector<double>& action, StepResult& result) const override {
+    result.reward_terms = {x_velocity, -0.1 * squared_norm(action)};
+    result.terminated = false;
+  }
+};
+
 }  // namespace
 
-HalfCheetahTask::HalfCheetahTask(const std::string& model_path)
-    : MujocoTask(half_cheetah_definition(), model_path) {}
-
-void HalfCheetahTask::add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const {
-  add_uniform_noise(rng, 0.1, model_->nq, qpos);
-  add_normal_noise(rng, 0.1, model_->nv, qvel);
-}
-
-void HalfCheetahTask::score(double x_velocity, const std::vector<double>& action,
-                            StepResult& result) const {
-  result.reward_terms = {x_velocity, -0.1 * squared_norm(action)};
-  result.terminated = false;
+std::unique_ptr<MujocoTask> make_half_cheetah_task(const std::string& model_path) {
+  return std::make_unique<HalfCheetahTask>(model_path);
 }
 
 }  // namespace core

@@ -1,6 +1,6 @@
 #include <cmath>
 
-#include "pomdp_rl/tasks/tasks.h"
+#include "pomdp_rl/tasks/planar_walker_task.h"
 
 namespace pomdp_rl {
 namespace core {
@@ -18,32 +18,28 @@ TaskDefinition hopper_definition() {
   return d;
 }
 
+// Hopper-v4: 11 observations (qpos[1:6], clip(qvel, -10, 10)).
+class HopperTask : public PlanarWalkerTask {
+ public:
+  explicit HopperTask(const std::string& model_path) : PlanarWalkerTask(hopper_definition(), model_path) {}
+
+ private:
+  // Healthy: every entry of qpos[2:] and of the unclipped qvel strictly inside (-100, 100),
+  // height z > 0.7 and |angle| < 0.2.
+  bool is_healthy() const override {
+    const double z = data_->qpos[1];
+    const double angle = data_->qpos[2];
+    bool in_range = true;
+    for (int i = 2; i < model_->nq; ++i) in_range = in_range && std::abs(data_->qpos[i]) < 100.0;
+    for (int i = 0; i < model_->nv; ++i) in_range = in_range && std::abs(data_->qvel[i]) < 100.0;
+    return in_range && z > 0.7 && std::abs(angle) < 0.2;
+  }
+};
+
 }  // namespace
 
-void PlanarWalkerTask::add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const {
-  add_uniform_noise(rng, 5e-3, model_->nq, qpos);
-  add_uniform_noise(rng, 5e-3, model_->nv, qvel);
-}
-
-// The healthy reward is paid on the terminating step too.
-void PlanarWalkerTask::score(double x_velocity, const std::vector<double>& action,
-                             StepResult& result) const {
-  result.reward_terms = {x_velocity, 1.0, -1e-3 * squared_norm(action)};
-  result.terminated = !is_healthy();
-}
-
-HopperTask::HopperTask(const std::string& model_path)
-    : PlanarWalkerTask(hopper_definition(), model_path) {}
-
-// Healthy: every entry of qpos[2:] and of the unclipped qvel strictly inside (-100, 100),
-// height z > 0.7 and |angle| < 0.2.
-bool HopperTask::is_healthy() const {
-  const double z = data_->qpos[1];
-  const double angle = data_->qpos[2];
-  bool in_range = true;
-  for (int i = 2; i < model_->nq; ++i) in_range = in_range && std::abs(data_->qpos[i]) < 100.0;
-  for (int i = 0; i < model_->nv; ++i) in_range = in_range && std::abs(data_->qvel[i]) < 100.0;
-  return in_range && z > 0.7 && std::abs(angle) < 0.2;
+std::unique_ptr<MujocoTask> make_hopper_task(const std::string& model_path) {
+  return std::make_unique<HopperTask>(model_path);
 }
 
 }  // namespace core

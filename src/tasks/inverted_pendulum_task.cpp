@@ -1,6 +1,6 @@
 #include <cmath>
 
-#include "pomdp_rl/tasks/tasks.h"
+#include "pomdp_rl/tasks/mujoco_task.h"
 
 namespace pomdp_rl {
 namespace core {
@@ -16,20 +16,29 @@ TaskDefinition inverted_pendulum_definition() {
   return d;
 }
 
+// InvertedPendulum-v4 (a smoke task, not in the paper): 4 observations (qpos, qvel), reward 1
+// per step, terminated when |pole angle| > 0.2.
+class InvertedPendulumTask : public MujocoTask {
+ public:
+  explicit InvertedPendulumTask(const std::string& model_path)
+      : MujocoTask(inverted_pendulum_definition(), model_path) {}
+
+ private:
+  void add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const override {
+    add_uniform_noise(rng, 0.01, model_->nq, qpos);
+    add_uniform_noise(rng, 0.01, model_->nv, qvel);
+  }
+
+  void score(double /*x_velocity*/, const std::vector<double>& /*action*/, StepResult& result) const override {
+    result.reward_terms = {1.0};
+    result.terminated = !(std::abs(data_->qpos[1]) <= 0.2);  // NaN-safe: a NaN angle terminates
+  }
+};
+
 }  // namespace
 
-InvertedPendulumTask::InvertedPendulumTask(const std::string& model_path)
-    : MujocoTask(inverted_pendulum_definition(), model_path) {}
-
-void InvertedPendulumTask::add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const {
-  add_uniform_noise(rng, 0.01, model_->nq, qpos);
-  add_uniform_noise(rng, 0.01, model_->nv, qvel);
-}
-
-void InvertedPendulumTask::score(double /*x_velocity*/, const std::vector<double>& /*action*/,
-                                 StepResult& result) const {
-  result.reward_terms = {1.0};
-  result.terminated = !(std::abs(data_->qpos[1]) <= 0.2);  // NaN-safe: a NaN angle terminates
+std::unique_ptr<MujocoTask> make_inverted_pendulum_task(const std::string& model_path) {
+  return std::make_unique<InvertedPendulumTask>(model_path);
 }
 
 }  // namespace core

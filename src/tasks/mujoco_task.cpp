@@ -7,6 +7,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace pomdp_rl {
 namespace core {
@@ -51,6 +52,57 @@ std::string entry_name(const mjModel* m, int index, bool use_qvel) {
     case mjJNT_BALL: return name + "." + (use_qvel ? ball_vel : ball_pos)[offset];
     default: return name + (use_qvel ? ".vel" : ".pos");
   }
+}
+
+// The name of degree of freedom `index`: the joint's for a hinge or slide, "root.vx" ... for the
+// coordinates of a free or ball joint.
+std::string dof_name(const mjModel* m, int index) {
+  std::string name = entry_name(m, index, true);
+  const std::string suffix = ".vel";
+  if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+    name.resize(name.size() - suffix.size());
+  return name;
+}
+
+std::string body_name(const mjModel* m, int body) {
+  const char* name = mj_id2name(m, mjOBJ_BODY, body);
+  return name ? name : "body" + std::to_string(body);
+}
+
+// The entries of one block: cinert's 10 values per body are MuJoCo's (inertia about the centre of
+// mass, mass times its offset, mass); the spatial vectors put rotation before translation.
+void add_block_entries(const mjModel* m, DataBlock block, ObservationLayout& layout) {
+  static const char* motion[] = {"wx", "wy", "wz", "vx", "vy", "vz"};
+  static const char* force[] = {"tx", "ty", "tz", "fx", "fy", "fz"};
+  switch (block) {
+    case DataBlock::kComInertia:
+      for (int b = 0; b < m->nbody; ++b)
+        for (int k = 0; k < 10; ++k)
+          layout.push_back({body_name(m, b) + ".cinert" + std::to_string(k), EntryKind::kOther});
+      break;
+    case DataBlock::kComVelocity:
+      for (int b = 0; b < m->nbody; ++b)
+        for (const char* c : motion) layout.push_back({body_name(m, b) + ".cvel." + c, EntryKind::kVelocity});
+      break;
+    case DataBlock::kActuatorForce:
+      for (int i = 0; i < m->nv; ++i) layout.push_back({dof_name(m, i) + ".actuator_force", EntryKind::kOther});
+      break;
+    case DataBlock::kExternalForce:
+      for (int b = 0; b < m->nbody; ++b)
+        for (const char* c : force) layout.push_back({body_name(m, b) + ".cfrc_ext." + c, EntryKind::kOther});
+      break;
+  }
+}
+
+// Where a block's values are in mjData, and how many.
+std::pair<const mjtNum*, int> block_values(const mjModel* m, const mjData* d, DataBlock block) {
+  switch (block) {
+    case DataBlock::kComInertia: return {d->cinert, 10 * m->nbody};
+    case DataBlock::kComVelocity: return {d->cvel, 6 * m->nbody};
+    case DataBlock::kActuatorForce: return {d->qfrc_actuator, m->nv};
+    case DataBlock::kExternalForce: return {d->cfrc_ext, 6 * m->nbody};
+  }
+  return {nullptr, 0};
 }
 
 void check_signature(const mjModel* m, const RobotSignature& sig, const std::string& path) {
@@ -107,7 +159,8 @@ ModelPtr load_model(const std::string& path, const std::string& field) {
 MujocoTask::MujocoTask(const TaskDefinition& definition, const std::string& model_path)
     : model_(load_model(model_path)),
       observed_qpos_from_(definition.observed_qpos_from),
-      velocity_clip_(definition.velocity_clip) {
+      velocity_clip_(definition.velocity_clip),
+      observed_data_(definition.observed_data) {
   check_signature(model_.get(), definition.signature, model_path);
   data_.reset(mj_makeData(model_.get()));
   if (!data_) throw std::runtime_error("MuJoCo could not allocate data for " + model_path);
@@ -139,17 +192,42 @@ ObservationLayout MujocoTask::make_layout() const {
     layout.push_back({entry_name(model_.get(), i, false), EntryKind::kPosition});
   for (int i = 0; i < model_->nv; ++i)
     layout.push_back({entry_name(model_.get(), i, true), EntryKind::kVelocity});
+  for (DataBlock block : observed_data_) add_block_entries(model_.get(), block, layout);
   return layout;
 }
 
-void MujocoTask::observation_of(const double* qpos, const double* qvel, std::vector<double>& out) const {
-  out.resize(spec_.observation_size());
-  double* o = out.data();
+void MujocoTask::write_joint_part(const double* qpos, const double* qvel, double* o) const {
   for (int i = observed_qpos_from_; i < model_->nq; ++i) *o++ = qpos[i];
   for (int i = 0; i < model_->nv; ++i) {
     const double v = qvel[i];
     *o++ = velocity_clip_ > 0.0 ? std::clamp(v, -velocity_clip_, velocity_clip_) : v;
   }
+}
+
+void MujocoTask::write_data_blocks(const mjData* d, double* o) const {
+  o += (model_->nq - observed_qpos_from_) + model_->nv;
+  for (DataBlock block : observed_data_) {
+    const auto [values, n] = block_values(model_.get(), d, block);
+    o = std::copy(values, values + n, o);
+  }
+}
+
+void MujocoTask::write_observation(std::vector<double>& out) const {
+  out.resize(spec_.observation_size());
+  write_joint_part(data_->qpos, data_->qvel, out.data());
+  write_data_blocks(data_.get(), out.data());
+}
+
+void MujocoTask::observation_of(const double* qpos, const double* qvel, std::vector<double>& out) const {
+  out.resize(spec_.observation_size());
+  write_joint_part(qpos, qvel, out.data());
+  if (observed_data_.empty()) return;
+  if (!scratch_) scratch_.reset(mj_makeData(model_.get()));
+  std::copy(qpos, qpos + model_->nq, scratch_->qpos);
+  std::copy(qvel, qvel + model_->nv, scratch_->qvel);
+  mj_forward(model_.get(), scratch_.get());
+  mj_rnePostConstraint(model_.get(), scratch_.get());
+  write_data_blocks(scratch_.get(), out.data());
 }
 
 const std::vector<double>& MujocoTask::reset(RandomStream& rng) {
@@ -179,9 +257,10 @@ namespace {
 
 // The parts of mjData that the next step does not recompute: the state proper (qpos, qvel, act,
 // ctrl, time), the solver's warm start, and the body positions a task reads between steps
-// (Ant's torso x, as the last step left it). mj_step derives everything else from these.
+// (Ant's torso x, as the last step left it). mj_step derives everything else from these. A task
+// that observes mjData blocks also reads them, and the bodies' centres of mass, between steps.
 template <typename Visit>
-void visit_state(const mjModel* m, mjData* d, Visit visit) {
+void visit_state(const mjModel* m, mjData* d, bool observes_data, Visit visit) {
   visit(d->qpos, m->nq);
   visit(d->qvel, m->nv);
   visit(d->act, m->na);
@@ -189,12 +268,19 @@ void visit_state(const mjModel* m, mjData* d, Visit visit) {
   visit(d->qacc_warmstart, m->nv);
   visit(d->xpos, 3 * m->nbody);
   visit(&d->time, 1);
+  if (!observes_data) return;
+  visit(d->xipos, 3 * m->nbody);
+  for (DataBlock block : {DataBlock::kComInertia, DataBlock::kComVelocity, DataBlock::kActuatorForce,
+                          DataBlock::kExternalForce}) {
+    const auto [values, n] = block_values(m, d, block);
+    visit(const_cast<mjtNum*>(values), n);
+  }
 }
 
 }  // namespace
 
 void MujocoTask::save_state(StateWriter& out) const {
-  visit_state(model_.get(), data_.get(), [&](const mjtNum* values, int n) {
+  visit_state(model_.get(), data_.get(), !observed_data_.empty(), [&](const mjtNum* values, int n) {
     out.put(n);
     out.put_bytes(values, n * sizeof(mjtNum));
   });
@@ -202,7 +288,7 @@ void MujocoTask::save_state(StateWriter& out) const {
 }
 
 void MujocoTask::load_state(StateReader& in) {
-  visit_state(model_.get(), data_.get(), [&](mjtNum* values, int n) {
+  visit_state(model_.get(), data_.get(), !observed_data_.empty(), [&](mjtNum* values, int n) {
     if (in.get<int>() != n) in.fail("of another " + spec_.name + " model");
     in.get_bytes(values, n * sizeof(mjtNum));
   });
@@ -232,6 +318,8 @@ const StepResult& MujocoTask::step(const std::vector<double>& action) {
   const double x_before = forward_position();
   std::copy(ctrl_.begin(), ctrl_.end(), data_->ctrl);
   for (int k = 0; k < spec_.frame_skip; ++k) mj_step(model_.get(), data_.get());
+  // v4 then computes the contact forces, which mj_step leaves out without a force sensor.
+  if (!observed_data_.empty()) mj_rnePostConstraint(model_.get(), data_.get());
   ++episode_step_;
 
   result_.unstable = warning_count() > 0 || !state_is_finite();

@@ -8,23 +8,21 @@
 
 namespace pomdp_rl {
 namespace core {
-namespace {
-
-template <typename T>
-std::function<std::unique_ptr<MujocoTask>(const std::string&)> factory() {
-  return [](const std::string& model_path) { return std::make_unique<T>(model_path); };
-}
-
-}  // namespace
+// Each task's factory, defined in the task's source file (src/tasks/<name>_task.cpp).
+std::unique_ptr<MujocoTask> make_ant_task(const std::string& model_path);
+std::unique_ptr<MujocoTask> make_half_cheetah_task(const std::string& model_path);
+std::unique_ptr<MujocoTask> make_hopper_task(const std::string& model_path);
+std::unique_ptr<MujocoTask> make_walker2d_task(const std::string& model_path);
+std::unique_ptr<MujocoTask> make_inverted_pendulum_task(const std::string& model_path);
 
 const std::vector<TaskType>& task_types() {
   static const std::vector<TaskType> registry = {
-      {"ant", "Ant", "Ant-v4 without contact forces: a quadruped with a floating torso", factory<AntTask>()},
-      {"half_cheetah", "HalfCheetah", "HalfCheetah-v4: a planar runner that never falls", factory<HalfCheetahTask>()},
-      {"hopper", "Hopper", "Hopper-v4: a planar one-legged hopper", factory<HopperTask>()},
-      {"walker2d", "Walker2d", "Walker2d-v4: a planar biped", factory<Walker2dTask>()},
+      {"ant", "Ant", "Ant-v4 without contact forces: a quadruped with a floating torso", make_ant_task},
+      {"half_cheetah", "HalfCheetah", "HalfCheetah-v4: a planar runner that never falls", make_half_cheetah_task},
+      {"hopper", "Hopper", "Hopper-v4: a planar one-legged hopper", make_hopper_task},
+      {"walker2d", "Walker2d", "Walker2d-v4: a planar biped", make_walker2d_task},
       {"inverted_pendulum", "InvertedPendulum", "InvertedPendulum-v4: a cart-pole (a smoke task, not in the paper)",
-       factory<InvertedPendulumTask>()},
+       make_inverted_pendulum_task},
   };
   return registry;
 }

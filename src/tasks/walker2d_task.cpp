@@ -1,4 +1,4 @@
-#include "pomdp_rl/tasks/tasks.h"
+#include "pomdp_rl/tasks/planar_walker_task.h"
 
 namespace pomdp_rl {
 namespace core {
@@ -17,16 +17,24 @@ TaskDefinition walker2d_definition() {
   return d;
 }
 
+// Walker2d-v4: 17 observations (qpos[1:9], clip(qvel, -10, 10)).
+class Walker2dTask : public PlanarWalkerTask {
+ public:
+  explicit Walker2dTask(const std::string& model_path) : PlanarWalkerTask(walker2d_definition(), model_path) {}
+
+ private:
+  // Healthy: height strictly inside (0.8, 2.0) and angle strictly inside (-1, 1).
+  bool is_healthy() const override {
+    const double z = data_->qpos[1];
+    const double angle = data_->qpos[2];
+    return z > 0.8 && z < 2.0 && angle > -1.0 && angle < 1.0;
+  }
+};
+
 }  // namespace
 
-Walker2dTask::Walker2dTask(const std::string& model_path)
-    : PlanarWalkerTask(walker2d_definition(), model_path) {}
-
-// Healthy: height strictly inside (0.8, 2.0) and angle strictly inside (-1, 1).
-bool Walker2dTask::is_healthy() const {
-  const double z = data_->qpos[1];
-  const double angle = data_->qpos[2];
-  return z > 0.8 && z < 2.0 && angle > -1.0 && angle < 1.0;
+std::unique_ptr<MujocoTask> make_walker2d_task(const std::string& model_path) {
+  return std::make_unique<Walker2dTask>(model_path);
 }
 
 }  // namespace core

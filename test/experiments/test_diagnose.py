@@ -104,9 +104,9 @@ class Diagnose(unittest.TestCase):
         result = common.tool("diagnose", "--task", TASK, "--steps", "100", "--seeds", "1", "--out", self.work / "x")
         self.assertEqual(result.returncode, 2)
         self.assertIn("seeds: at least 2 are needed for a t-test, got 1", result.stderr)
-        result = common.tool("diagnose", "--task", "humanoid", "--steps", "100", "--out", self.work / "x")
+        result = common.tool("diagnose", "--task", "swimmer", "--steps", "100", "--out", self.work / "x")
         self.assertEqual(result.returncode, 2)
-        self.assertIn("task: unknown task 'humanoid'", result.stderr)
+        self.assertIn("task: unknown task 'swimmer'", result.stderr)
         self.assertFalse((self.work / "x").exists())
 
 

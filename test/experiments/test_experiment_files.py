@@ -171,8 +171,8 @@ class MalformedFiles(unittest.TestCase):
         known = registry.registry()
         self.refused(data, f"x.yaml: axes.algo[2].set.algo: unknown algorithm 'ddpg' (allowed: {', '.join(known.algorithms)})")
         data = self.good()
-        data["base"]["task"] = "humanoid"
-        self.refused(data, f"base.task: unknown task 'humanoid' (allowed: {', '.join(known.tasks)})")
+        data["base"]["task"] = "swimmer"
+        self.refused(data, f"base.task: unknown task 'swimmer' (allowed: {', '.join(known.tasks)})")
         data = self.good()
         data["axes"]["variant"] = ["rn", "rv+blur:p=0.1"]
         self.refused(data, "axes.variant[1]: unknown variant stage 'blur' in 'rv+blur:p=0.1' "

@@ -194,8 +194,8 @@ class SweepRefusesBadInput(unittest.TestCase):
         known = registry.registry()  # the names come from the train tool's --describe, listed in full
         self.refused(data, f"axes.algo[2].set.algo: unknown algorithm 'ddpg' (allowed: {', '.join(known.algorithms)})")
         data = common.tiny_experiment()
-        data["axes"]["task"] = ["inverted_pendulum", "humanoid"]
-        self.refused(data, f"axes.task[1]: unknown task 'humanoid' (allowed: {', '.join(known.tasks)})")
+        data["axes"]["task"] = ["inverted_pendulum", "swimmer"]
+        self.refused(data, f"axes.task[1]: unknown task 'swimmer' (allowed: {', '.join(known.tasks)})")
         data = common.tiny_experiment(variants=("mdp", "rv+fog"))
         self.refused(data, "axes.variant[1]: unknown variant stage 'fog' in 'rv+fog' "
                            f"(allowed: mdp, {', '.join(known.stages)})")

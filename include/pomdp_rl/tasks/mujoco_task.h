@@ -37,6 +37,10 @@ struct RobotSignature {
   std::vector<std::string> bodies;      // bodies that tell this robot from others of its size
 };
 
+// Quantities of mjData beyond qpos and qvel that an observation may append, per body (cinert: 10,
+// cvel: 6, cfrc_ext: 6 values, the world body included) or per degree of freedom (qfrc_actuator).
+enum class DataBlock { kComInertia, kComVelocity, kActuatorForce, kExternalForce };
+
 // The per-robot figures the shared machinery needs.
 struct TaskDefinition {
   std::string name;                       // "hopper", ...
@@ -47,6 +51,9 @@ struct TaskDefinition {
   // [-velocity_clip, velocity_clip] (0: no clipping), as every v4 task here defines it.
   int observed_qpos_from = 0;
   double velocity_clip = 0.0;
+  // Blocks appended after qvel, in this order, as v4 reads them right after the frame_skip
+  // mj_step calls and mj_rnePostConstraint (which computes cfrc_ext). Humanoid has all four.
+  std::vector<DataBlock> observed_data;
 };
 
 class MujocoTask : public Task {
@@ -63,6 +70,8 @@ class MujocoTask : public Task {
   const std::vector<double>& observation();
   // The observation (obs_dim) of the state (qpos, qvel) (nq and nv values), computed as for the
   // current state but without touching the simulation: for joint states of another simulator.
+  // Observed mjData blocks are computed on a scratch copy at rest control (zero actuator force),
+  // as joint states carry no control.
   void observation_of(const double* qpos, const double* qvel, std::vector<double>& out) const;
 
   // The simulation state that the next step builds on (qpos, qvel, act, ctrl, time, the
@@ -101,13 +110,18 @@ class MujocoTask : public Task {
 
  private:
   ObservationLayout make_layout() const;
-  void write_observation(std::vector<double>& out) const { observation_of(data_->qpos, data_->qvel, out); }
+  void write_observation(std::vector<double>& out) const;
+  // Writes the qpos and qvel part of an observation from `o` on, then the observed blocks of `d`.
+  void write_joint_part(const double* qpos, const double* qvel, double* o) const;
+  void write_data_blocks(const mjData* d, double* o) const;
   bool state_is_finite() const;
   int warning_count() const;
 
   TaskSpec spec_;
   int observed_qpos_from_;
   double velocity_clip_;
+  std::vector<DataBlock> observed_data_;
+  mutable DataPtr scratch_;  // for observation_of when blocks are observed; made on first use
   StepResult result_;
   std::vector<double> ctrl_;     // (act_dim) the clipped action
   std::vector<double> qpos_init_;  // (nq) scratch for reset
