@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -63,15 +64,27 @@ TEST_P(ModelReference, OpenLoopRolloutMatches) {
   task->set_state(std::vector<double>(m->qpos0, m->qpos0 + m->nq), std::vector<double>(m->nv, 0.0));
   std::vector<double> action(m->nu);
   double reward_sum = 0;
+  std::vector<double> observation;
   for (int t = 0; t < steps; ++t) {
     for (int u = 0; u < m->nu; ++u) action[u] = 0.5 * std::sin(0.1 * t + u);
-    reward_sum += task->step(action).reward;
+    const auto& result = task->step(action);
+    reward_sum += result.reward;
+    observation = result.observation;
   }
   EXPECT_NEAR(reward_sum, ref["rollout"]["reward_sum_v4"].as<double>(), tolerance);
   const auto qpos = as_vector(ref["rollout"]["qpos"]);
   const auto qvel = as_vector(ref["rollout"]["qvel"]);
   for (int i = 0; i < m->nq; ++i) EXPECT_NEAR(task->data()->qpos[i], qpos[i], tolerance) << "qpos[" << i << "]";
   for (int i = 0; i < m->nv; ++i) EXPECT_NEAR(task->data()->qvel[i], qvel[i], tolerance) << "qvel[" << i << "]";
+  // Where the reference gives the whole observation (Humanoid's holds more than qpos and qvel:
+  // cinert, cvel, actuator and contact forces), each entry to the tolerance times its size.
+  if (ref["rollout"]["observation"]) {
+    const auto expected = as_vector(ref["rollout"]["observation"]);
+    ASSERT_EQ(observation.size(), expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      EXPECT_NEAR(observation[i], expected[i], tolerance * std::max(1.0, std::abs(expected[i])))
+          << task->spec().observation_layout[i].name;
+  }
 }
 
 // Every entry of the reference file, however many it has.

@@ -25,7 +25,7 @@ struct TaskType {
   std::function<std::unique_ptr<MujocoTask>(const std::string& model_path)> make;
 };
 
-// Every task, in the paper's order, then the smoke task.
+// Every task: the paper's, in its order, then the others (Humanoid, the smoke task).
 const std::vector<TaskType>& task_types();
 // The registered task; an unknown name throws std::invalid_argument naming the field "task"
 // and listing every registered name.
