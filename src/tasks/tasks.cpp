@@ -13,6 +13,7 @@ std::unique_ptr<MujocoTask> make_ant_task(const std::string& model_path);
 std::unique_ptr<MujocoTask> make_half_cheetah_task(const std::string& model_path);
 std::unique_ptr<MujocoTask> make_hopper_task(const std::string& model_path);
 std::unique_ptr<MujocoTask> make_walker2d_task(const std::string& model_path);
+std::unique_ptr<MujocoTask> make_humanoid_task(const std::string& model_path);
 std::unique_ptr<MujocoTask> make_inverted_pendulum_task(const std::string& model_path);
 
 const std::vector<TaskType>& task_types() {
@@ -21,6 +22,7 @@ const std::vector<TaskType>& task_types() {
       {"half_cheetah", "HalfCheetah", "HalfCheetah-v4: a planar runner that never falls", make_half_cheetah_task},
       {"hopper", "Hopper", "Hopper-v4: a planar one-legged hopper", make_hopper_task},
       {"walker2d", "Walker2d", "Walker2d-v4: a planar biped", make_walker2d_task},
+      {"humanoid", "Humanoid", "Humanoid-v4: a 3D biped with arms (not in the paper)", make_humanoid_task},
       {"inverted_pendulum", "InvertedPendulum", "InvertedPendulum-v4: a cart-pole (a smoke task, not in the paper)",
        make_inverted_pendulum_task},
   };
