@@ -24,7 +24,10 @@
 #include "pomdp_rl/training/process.h"
 #include "timing.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace tasks = pomdp_rl::tasks;
+namespace learning = pomdp_rl::learning;
+namespace training = pomdp_rl::training;
 namespace fs = std::filesystem;
 using pomdp_rl::bench::seconds_since;
 
@@ -55,9 +58,9 @@ int main(int argc, char** argv) {
   app.add_option("--steps", steps, "Steps of replay checkpoints to measure (a multiple of 4000)")->capture_default_str();
   app.add_option("--train-steps", train_steps, "Steps of the real TD3 run")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  core::configure_training_process();
+  training::configure_training_process();
 
-  const auto probe = core::make_task({task, ""});
+  const auto probe = tasks::make_task({task, ""});
   const int obs = static_cast<int>(probe->spec().observation_size()), act = static_cast<int>(probe->spec().action_size());
   const std::string root = fs::temp_directory_path() / ("bench_checkpoint_" + std::to_string(getpid()));
   fs::remove_all(root);
@@ -65,10 +68,10 @@ int main(int argc, char** argv) {
 
   // 1. The replay alone.
   // Two replays fed the same transitions: each keeps the bookkeeping of its own checkpoints.
-  core::ReplayBuffer whole_replay(static_cast<std::size_t>(kCapacity), obs, act);
-  core::ReplayBuffer append_replay(static_cast<std::size_t>(kCapacity), obs, act);
-  core::RandomStream rng(1);
-  core::Experience e{std::vector<double>(obs), std::vector<double>(act), 0.0, std::vector<double>(obs), false, false};
+  learning::ReplayBuffer whole_replay(static_cast<std::size_t>(kCapacity), obs, act);
+  learning::ReplayBuffer append_replay(static_cast<std::size_t>(kCapacity), obs, act);
+  base::RandomStream rng(1);
+  learning::Experience e{std::vector<double>(obs), std::vector<double>(act), 0.0, std::vector<double>(obs), false, false};
   for (double& x : e.next_observation) x = rng.normal();
   Totals whole, appended;
   std::string previous;
@@ -115,10 +118,10 @@ int main(int argc, char** argv) {
   settings["algo"] = "td3";
   settings["steps"] = train_steps;
   settings["start_steps"] = std::min<long>(10000, train_steps / 2);
-  const core::TrainConfig config = core::make_train_config(settings);
+  const training::TrainConfig config = training::make_train_config(settings);
   const std::string run = root + "/run";
   const auto start = std::chrono::steady_clock::now();
-  core::Trainer trainer(config, run);
+  training::Trainer trainer(config, run);
   trainer.run();
   const double run_seconds = seconds_since(start);
   const auto& totals = trainer.checkpoint_totals();

@@ -1,6 +1,6 @@
-// bench_policy: microseconds per action of the deployable policy (core::EigenPolicy, no
+// bench_policy: microseconds per action of the deployable policy (robot::EigenPolicy, no
 // libtorch) for a 256x256 actor on each task's shapes, and the rate it sustains on one core;
-// beside it, the joint-state adapter's cost (core::JointStateObserver: a JointState, and Ant's
+// beside it, the joint-state adapter's cost (robot::JointStateObserver: a JointState, and Ant's
 // root, to the task's observation) and the two together, what the Policy nodelet does per
 // message on a robot. Weights are random (the arithmetic does not depend on them); observations
 // are the task's own from random states. Each figure is the median of --repeats.
@@ -16,14 +16,17 @@
 #include "pomdp_rl/robot/joint_state_observer.h"
 #include "pomdp_rl/tasks/tasks.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace tasks = pomdp_rl::tasks;
+namespace degradation = pomdp_rl::degradation;
+namespace robot = pomdp_rl::robot;
 using pomdp_rl::bench::median;
 using pomdp_rl::bench::seconds_since;
 
 namespace {
 
-core::PolicyFile random_policy(const core::TaskSpec& spec, const std::vector<int>& hidden, core::RandomStream& rng) {
-  core::PolicyFile p;
+robot::PolicyFile random_policy(const tasks::TaskSpec& spec, const std::vector<int>& hidden, base::RandomStream& rng) {
+  robot::PolicyFile p;
   p.task = spec.name;
   p.algorithm = "td3";
   p.variant = "mdp";
@@ -34,10 +37,10 @@ core::PolicyFile random_policy(const core::TaskSpec& spec, const std::vector<int
   std::vector<int> sizes = hidden;
   sizes.push_back(static_cast<int>(spec.action_size()));
   for (std::size_t l = 0; l < sizes.size(); ++l) {
-    core::PolicyLayer layer;
+    robot::PolicyLayer layer;
     layer.inputs = in;
     layer.outputs = sizes[l];
-    layer.activation = l + 1 < sizes.size() ? core::LayerActivation::kRelu : core::LayerActivation::kNone;
+    layer.activation = l + 1 < sizes.size() ? robot::LayerActivation::kRelu : robot::LayerActivation::kNone;
     const double bound = 1.0 / std::sqrt(in);  // torch's Linear initialisation range
     for (int i = 0; i < in * sizes[l]; ++i) layer.weight.push_back(static_cast<float>(rng.uniform(-bound, bound)));
     for (int i = 0; i < sizes[l]; ++i) layer.bias.push_back(static_cast<float>(rng.uniform(-bound, bound)));
@@ -56,17 +59,17 @@ int main(int argc, char** argv) {
   app.add_option("--repeats", repeats, "Measurements per figure (the median is printed)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
-  core::RandomStream rng(7);
+  base::RandomStream rng(7);
   std::printf("%-18s %4s %4s %12s %14s %14s %16s\n", "task", "obs", "act", "us/action", "actions/s", "adapter us",
               "adapter+policy us");
-  for (const std::string& task_name : core::task_names()) {
-    core::JointStateObserver observer({task_name, ""});
-    const core::TaskSpec& spec = observer.spec();
-    core::EigenPolicy policy(random_policy(spec, {256, 256}, rng));
+  for (const std::string& task_name : tasks::task_names()) {
+    robot::JointStateObserver observer({task_name, ""});
+    const tasks::TaskSpec& spec = observer.spec();
+    robot::EigenPolicy policy(random_policy(spec, {256, 256}, rng));
     // Joint states of random (finite, moderate) states, and Ant's root.
     const std::size_t n = observer.joint_names().size();
-    std::vector<core::JointArrays> joints(64);
-    std::vector<core::RootState> roots(64);
+    std::vector<degradation::JointArrays> joints(64);
+    std::vector<robot::RootState> roots(64);
     std::vector<std::vector<double>> observations;
     for (std::size_t k = 0; k < joints.size(); ++k) {
       joints[k].name = observer.joint_names();

@@ -15,7 +15,9 @@
 #include "timing.h"
 #include "pomdp_rl/environment/environment.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace tasks = pomdp_rl::tasks;
+namespace environment = pomdp_rl::environment;
 
 namespace {
 
@@ -30,9 +32,9 @@ struct Workload {
 };
 
 Workload make_workload(const std::string& task_name, int episodes, std::uint64_t seed) {
-  auto task = core::make_task({task_name, ""});
-  core::RandomStream reset = core::RandomStream::derived(seed, "train/task/reset");
-  core::RandomStream policy = core::RandomStream::derived(seed, "train/policy");
+  auto task = tasks::make_task({task_name, ""});
+  base::RandomStream reset = base::RandomStream::derived(seed, "train/task/reset");
+  base::RandomStream policy = base::RandomStream::derived(seed, "train/policy");
   Workload w;
   for (int e = 0; e < episodes; ++e) {
     task->reset(reset);
@@ -40,7 +42,7 @@ Workload make_workload(const std::string& task_name, int episodes, std::uint64_t
     w.initial_qpos.emplace_back(d->qpos, d->qpos + task->model()->nq);
     w.initial_qvel.emplace_back(d->qvel, d->qvel + task->model()->nv);
   }
-  const core::TaskSpec& spec = task->spec();
+  const tasks::TaskSpec& spec = task->spec();
   for (int t = 0; t < kEpisodeSteps; ++t) {
     std::vector<double> a(spec.action_size());
     for (std::size_t u = 0; u < a.size(); ++u) a[u] = policy.uniform(spec.action_low[u], spec.action_high[u]);
@@ -51,8 +53,8 @@ Workload make_workload(const std::string& task_name, int episodes, std::uint64_t
 
 // The reference: MuJoCo alone, setting ctrl and calling mj_step frame_skip times.
 double time_bare(const std::string& task_name, int frame_skip, const Workload& w) {
-  core::ModelPtr model = core::load_model(core::default_model_path(task_name));
-  core::DataPtr data(mj_makeData(model.get()));
+  tasks::ModelPtr model = tasks::load_model(tasks::default_model_path(task_name));
+  tasks::DataPtr data(mj_makeData(model.get()));
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t e = 0; e < w.initial_qpos.size(); ++e) {
     mj_resetData(model.get(), data.get());
@@ -68,8 +70,8 @@ double time_bare(const std::string& task_name, int frame_skip, const Workload& w
 }
 
 double time_task(const std::string& task_name, const Workload& w, std::uint64_t seed) {
-  auto task = core::make_task({task_name, ""});
-  core::RandomStream reset = core::RandomStream::derived(seed, "train/task/reset");
+  auto task = tasks::make_task({task_name, ""});
+  base::RandomStream reset = base::RandomStream::derived(seed, "train/task/reset");
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t e = 0; e < w.initial_qpos.size(); ++e) {
     task->reset(reset);
@@ -80,11 +82,11 @@ double time_task(const std::string& task_name, const Workload& w, std::uint64_t 
 
 double time_environment(const std::string& task_name, const std::string& variant,
                         const Workload& w, std::uint64_t seed) {
-  core::EnvironmentConfig config;
+  environment::EnvironmentConfig config;
   config.task = {task_name, ""};
   config.variant = variant;
   config.seed = seed;
-  core::Environment env(config);
+  environment::Environment env(config);
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t e = 0; e < w.initial_qpos.size(); ++e) {
     env.reset();
@@ -96,7 +98,7 @@ double time_environment(const std::string& task_name, const std::string& variant
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> tasks = core::task_names();
+  std::vector<std::string> tasks = tasks::task_names();
   std::vector<std::string> variants = {"mdp", "rv", "flk", "rn", "rsm", "dly:k=3"};
   int episodes = 2;
   int repeats = 5;
@@ -117,7 +119,7 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < variants.size(); ++i) std::printf("---|");
   std::printf("\n");
   for (const auto& task_name : tasks) {
-    const int frame_skip = core::make_task({task_name, ""})->spec().frame_skip;
+    const int frame_skip = tasks::make_task({task_name, ""})->spec().frame_skip;
     const Workload w = make_workload(task_name, episodes, seed);
     const double steps = static_cast<double>(episodes) * kEpisodeSteps;
     std::vector<double> bare, task;

@@ -15,15 +15,17 @@
 #include "pomdp_rl/training/train_config.h"
 #include "pomdp_rl/training/process.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace agents = pomdp_rl::agents;
+namespace training = pomdp_rl::training;
 
 namespace {
 
 using pomdp_rl::bench::median;
 using pomdp_rl::bench::seconds_since;
 
-void fill(core::Agent& agent, int obs_dim, int act_dim, int steps) {
-  core::RandomStream rng(1);
+void fill(agents::Agent& agent, int obs_dim, int act_dim, int steps) {
+  base::RandomStream rng(1);
   std::vector<double> obs(obs_dim), next(obs_dim), act(act_dim);
   for (int t = 0; t < steps; ++t) {
     for (auto& x : next) x = rng.normal();
@@ -112,8 +114,8 @@ double pytorch_steps_per_second(const std::string& script, int steps) {
 }
 
 // Gradient steps per second of a fresh off-policy agent on a filled replay buffer.
-double gradient_steps_per_second(const core::TrainConfig& config, const core::AgentShape& shape, int updates) {
-  auto agent = core::make_agent(config, shape);
+double gradient_steps_per_second(const training::TrainConfig& config, const agents::AgentShape& shape, int updates) {
+  auto agent = training::make_agent(config, shape);
   fill(*agent, shape.obs_dim, shape.act_dim, 20000);
   agent->update();  // warm-up
   const auto start = std::chrono::steady_clock::now();
@@ -123,11 +125,11 @@ double gradient_steps_per_second(const core::TrainConfig& config, const core::Ag
   return updates * steps_per_update / seconds_since(start);
 }
 
-core::TrainConfig bench_config(const std::string& algo) {
+training::TrainConfig bench_config(const std::string& algo) {
   YAML::Node settings;
   settings["algo"] = algo;
   settings["update_after"] = 0;
-  return core::make_train_config(settings);
+  return training::make_train_config(settings);
 }
 
 }  // namespace
@@ -147,9 +149,9 @@ int main(int argc, char** argv) {
   app.add_option("--pytorch-script", pytorch_script, "The plain PyTorch TD3 script to compare with (empty: skip)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  core::configure_training_process();
+  training::configure_training_process();
   const int obs_dim = 11, act_dim = 3, batch = 64;
-  const core::AgentShape shape{obs_dim, act_dim, std::vector<double>(act_dim, -1.0), std::vector<double>(act_dim, 1.0)};
+  const agents::AgentShape shape{obs_dim, act_dim, std::vector<double>(act_dim, -1.0), std::vector<double>(act_dim, 1.0)};
 
   const double gflops = sgemm_gflops(64, 256, 256);
   std::printf("single-core sgemm 64x256x256 (torch::mm, OpenBLAS): %.1f GFLOP/s\n\n", gflops);
@@ -179,7 +181,7 @@ int main(int argc, char** argv) {
   };
   for (const char* algo : {"td3", "mtd3", "sac", "msac", "lstm_td3"}) {
     if (!wanted(algo)) continue;
-    const core::TrainConfig config = bench_config(algo);
+    const training::TrainConfig config = bench_config(algo);
     const double per_second = gradient_steps_per_second(config, shape, updates);
     const std::string name = algo;
     const bool sac = name == "sac" || name == "msac";
@@ -195,7 +197,7 @@ int main(int argc, char** argv) {
     if (!wanted(algo)) continue;
     YAML::Node settings;
     settings["algo"] = algo;
-    auto agent = core::make_agent(core::make_train_config(settings), shape);
+    auto agent = training::make_agent(training::make_train_config(settings), shape);
     double total = 0;
     const int epochs = 3;
     for (int e = 0; e < epochs; ++e) {

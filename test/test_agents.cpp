@@ -11,13 +11,16 @@
 #include "pomdp_rl/agents/td3.h"
 #include "pomdp_rl/training/train_config.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace learning = pomdp_rl::learning;
+namespace agents = pomdp_rl::agents;
+namespace training = pomdp_rl::training;
 namespace fs = std::filesystem;
 
 namespace {
 
-core::AdvantageInputs three_steps(bool terminal) {
-  core::AdvantageInputs in;
+agents::AdvantageInputs three_steps(bool terminal) {
+  agents::AdvantageInputs in;
   in.reward = {1, 1, 1};
   in.value = {0.5, 0.4, 0.3};
   in.next_value = {0.4, 0.3, 0.2};
@@ -33,45 +36,45 @@ void expect_near(const std::vector<double>& actual, const std::vector<double>& e
 
 TEST(Gae, MatchesHandComputedAdvantagesAndReturns) {
   // delta_t = r_t + gamma (1 - d_t) V(o_{t+1}) - V(o_t); A_t = delta_t + gamma lambda A_{t+1}
-  const auto terminal = core::gae_advantages(three_steps(true), 0.9, 0.8);
+  const auto terminal = agents::gae_advantages(three_steps(true), 0.9, 0.8);
   expect_near(terminal.advantage, {0.86 + 0.72 * (0.87 + 0.72 * 0.7), 0.87 + 0.72 * 0.7, 0.7});
   expect_near(terminal.target, {1 + 0.9 * (1 + 0.9), 1 + 0.9, 1});
   // A path cut by the epoch boundary (or a truncation) bootstraps V of its last observation.
-  const auto cut = core::gae_advantages(three_steps(false), 0.9, 0.8);
+  const auto cut = agents::gae_advantages(three_steps(false), 0.9, 0.8);
   EXPECT_NEAR(cut.advantage[2], 1 + 0.9 * 0.2 - 0.3, 1e-12);
   EXPECT_NEAR(cut.target[2], 1 + 0.9 * 0.2, 1e-12);
   EXPECT_NEAR(cut.target[0], 1 + 0.9 * (1 + 0.9 * (1 + 0.9 * 0.2)), 1e-12);
 }
 
 TEST(Gae, PathsDoNotLeakIntoEachOther) {
-  core::AdvantageInputs in;
+  agents::AdvantageInputs in;
   in.reward = {1, 2, 3, 4};
   in.value = {0, 0, 0, 0};
   in.next_value = {0.5, 0.25, 0.125, 0.0625};
   in.terminated = {false, false, false, false};
   in.path_end = {false, true, false, true};  // a truncation after step 1
-  const auto a = core::gae_advantages(in, 1.0, 1.0);
+  const auto a = agents::gae_advantages(in, 1.0, 1.0);
   EXPECT_NEAR(a.target[0], 1 + 2 + 0.25, 1e-12);
   EXPECT_NEAR(a.target[2], 3 + 4 + 0.0625, 1e-12);
 }
 
 TEST(PpoNStep, OneStepReturnsAreTdTargets) {
-  const auto a = core::n_step_advantages(three_steps(true), 0.9, 1);
+  const auto a = agents::n_step_advantages(three_steps(true), 0.9, 1);
   expect_near(a.target, {1 + 0.9 * 0.4, 1 + 0.9 * 0.3, 1});
   expect_near(a.advantage, {0.86, 0.87, 0.7});
-  const auto two = core::n_step_advantages(three_steps(true), 0.9, 2);
+  const auto two = agents::n_step_advantages(three_steps(true), 0.9, 2);
   expect_near(two.target, {1 + 0.9 + 0.81 * 0.3, 1 + 0.9, 1});
   expect_near(two.advantage, {1 + 0.9 + 0.81 * 0.3 - 0.5, 1.5, 0.7});
 }
 
 TEST(Ppo, PolicyMeanIsTanhSquashedIntoTheBoundsByDefaultOrLinear) {
-  const core::AgentShape shape{3, 2, {-1.0, -2.0}, {1.0, 2.0}};
-  EXPECT_EQ(core::make_train_config(YAML::Load("{algo: ppo}")).ppo.pi_output, "tanh");
-  core::PpoConfig config;
+  const agents::AgentShape shape{3, 2, {-1.0, -2.0}, {1.0, 2.0}};
+  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: ppo}")).ppo.pi_output, "tanh");
+  agents::PpoConfig config;
   config.hidden = {8, 8};
-  core::Ppo squashed(shape, config, 7);
+  agents::Ppo squashed(shape, config, 7);
   config.pi_output = "linear";
-  core::Ppo linear(shape, config, 7);  // same seed: the same network weights
+  agents::Ppo linear(shape, config, 7);  // same seed: the same network weights
   // Large inputs drive the linear mean outside the bounds; tanh keeps it inside.
   const auto obs = torch::tensor({{40.0f, -30.0f, 25.0f}, {0.1f, 0.2f, -0.3f}});
   torch::NoGradGuard no_grad;
@@ -86,12 +89,12 @@ TEST(Ppo, PolicyMeanIsTanhSquashedIntoTheBoundsByDefaultOrLinear) {
   EXPECT_NEAR(at_mean[0].item<float>(), 1.0 - std::log(2.0 * M_PI), 1e-5);
   // The deterministic action is the mean.
   const std::vector<double> o = {0.1, 0.2, -0.3};
-  const auto action = squashed.act(o, core::EpisodeHistory(0), true);
+  const auto action = squashed.act(o, learning::EpisodeHistory(0), true);
   EXPECT_NEAR(action[0], mean[1][0].item<float>(), 1e-6);
   EXPECT_NEAR(action[1], mean[1][1].item<float>(), 1e-6);
   config.pi_output = "relu";
   try {
-    core::Ppo bad(shape, config, 7);
+    agents::Ppo bad(shape, config, 7);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "pi_output: unknown output 'relu' (allowed: tanh, linear)");
@@ -103,14 +106,14 @@ TEST(SquashedGaussian, LogProbabilityMatchesTheDensityComputedDirectly) {
   const auto u = torch::tensor({{0.3, -1.2}}, torch::kFloat64);
   const auto mean = torch::tensor({{0.1, -1.0}}, torch::kFloat64);
   const auto log_std = torch::log(torch::tensor({{0.5, 2.0}}, torch::kFloat64));
-  EXPECT_NEAR(core::squashed_gaussian_log_prob(u, mean, log_std).item<double>(), -0.6468175833694562, 1e-12);
-  EXPECT_NEAR(core::squashed_gaussian_log_prob(u.slice(1, 0, 1), mean.slice(1, 0, 1), log_std.slice(1, 0, 1))
+  EXPECT_NEAR(learning::squashed_gaussian_log_prob(u, mean, log_std).item<double>(), -0.6468175833694562, 1e-12);
+  EXPECT_NEAR(learning::squashed_gaussian_log_prob(u.slice(1, 0, 1), mean.slice(1, 0, 1), log_std.slice(1, 0, 1))
                   .item<double>(),
               -0.2171098127928467, 1e-12);
   // Stable far in the tails, where 1 - tanh(u)^2 underflows: log(1 - tanh^2) -> 2 (log 2 - |u|).
   const auto far = torch::tensor({{40.0}}, torch::kFloat64);
   const double gaussian = -0.5 * 0 - 0 - 0.5 * std::log(2 * M_PI);
-  EXPECT_NEAR(core::squashed_gaussian_log_prob(far, far, torch::zeros({1, 1}, torch::kFloat64)).item<double>(),
+  EXPECT_NEAR(learning::squashed_gaussian_log_prob(far, far, torch::zeros({1, 1}, torch::kFloat64)).item<double>(),
               gaussian - 2 * (std::log(2.0) - 40), 1e-9);
 }
 
@@ -137,12 +140,12 @@ class WrittenOutPasses : public ::testing::TestWithParam<torch::Dtype> {
   torch::Tensor randn(std::vector<long> sizes) const { return torch::randn(sizes, torch::dtype(GetParam())); }
   const int B = 64, obs = 11, act = 3;
   const std::vector<int> hidden = {256, 256};
-  const core::ActionScale scale{{-1.0, -0.4, 0.0}, {1.0, 0.4, 2.0}};
+  const learning::ActionScale scale{{-1.0, -0.4, 0.0}, {1.0, 0.4, 2.0}};
 };
 
 TEST_P(WrittenOutPasses, OfTheCriticEqualAutograd) {
   torch::manual_seed(1);
-  auto critic = std::make_shared<core::MlpCritic>(obs, act, hidden);
+  auto critic = std::make_shared<learning::MlpCritic>(obs, act, hidden);
   critic->to(GetParam());
   const torch::Tensor o = randn({B, obs}), a = randn({B, act}), weights = randn({B});
   const torch::Tensor leaf = a.clone().requires_grad_(true);
@@ -163,7 +166,7 @@ TEST_P(WrittenOutPasses, OfTheCriticEqualAutograd) {
 
 TEST_P(WrittenOutPasses, OfTheMlpActorEqualAutograd) {
   torch::manual_seed(2);
-  auto actor = std::make_shared<core::MlpActor>(obs, act, hidden, scale);
+  auto actor = std::make_shared<learning::MlpActor>(obs, act, hidden, scale);
   actor->to(GetParam());
   const torch::Tensor o = randn({B, obs}), weights = randn({B, act});
   const torch::Tensor action = actor->forward(o);
@@ -178,7 +181,7 @@ TEST_P(WrittenOutPasses, OfTheMlpActorEqualAutograd) {
 
 TEST_P(WrittenOutPasses, OfTheSquashedGaussianActorEqualAutogradInDoublePrecision) {
   torch::manual_seed(3);
-  core::SquashedGaussianActor actor(obs, act, hidden, scale);
+  learning::SquashedGaussianActor actor(obs, act, hidden, scale);
   {
     // Push two log_std entries outside [-20, 2], where the clamp stops their gradient.
     torch::NoGradGuard no_grad;
@@ -188,8 +191,8 @@ TEST_P(WrittenOutPasses, OfTheSquashedGaussianActorEqualAutogradInDoublePrecisio
   actor->to(GetParam());
   const torch::Tensor o = randn({B, obs}), eps = randn({B, act});
   const torch::Tensor action_weights = randn({B, act}), log_prob_weights = randn({B});
-  const core::SquashedSample sample = actor->forward(o, eps);
-  const core::SquashedSample written = actor->forward_pass(o, eps);
+  const learning::SquashedSample sample = actor->forward(o, eps);
+  const learning::SquashedSample written = actor->forward_pass(o, eps);
   EXPECT_TRUE(torch::equal(written.action, sample.action.detach()));
   EXPECT_TRUE(torch::equal(written.log_prob, sample.log_prob.detach()));
   actor->backward_pass(action_weights, log_prob_weights);
@@ -199,7 +202,7 @@ TEST_P(WrittenOutPasses, OfTheSquashedGaussianActorEqualAutogradInDoublePrecisio
   // float32 cancels terms as large as exp(20) at a clamped log_std of -20.
   actor->to(torch::kFloat64);
   const auto as_double = [](const torch::Tensor& t) { return t.to(torch::kFloat64); };
-  const core::SquashedSample reference = actor->forward(as_double(o), as_double(eps));
+  const learning::SquashedSample reference = actor->forward(as_double(o), as_double(eps));
   ((reference.action * as_double(action_weights)).sum() + (reference.log_prob * as_double(log_prob_weights)).sum())
       .backward();
   std::vector<torch::Tensor> expected = gradients_of(*actor);
@@ -214,8 +217,8 @@ TEST_P(WrittenOutPasses, OfTheSquashedGaussianActorEqualAutogradInDoublePrecisio
 // LSTM-TD3's networks take the autograd defaults, with the same semantics: gradients written.
 TEST(WrittenOutPasses, AutogradDefaultsWriteTheGradientsAndTheActionsGradient) {
   torch::manual_seed(4);
-  core::LstmCritic critic(3, 2, 8);
-  core::PolicyInput in;
+  agents::LstmCritic critic(3, 2, 8);
+  learning::PolicyInput in;
   in.observation = torch::randn({4, 3});
   in.history_observation = torch::randn({4, 2, 3});
   in.history_action = torch::randn({4, 2, 2});
@@ -240,9 +243,9 @@ INSTANTIATE_TEST_SUITE_P(Dtypes, WrittenOutPasses, ::testing::Values(torch::kFlo
                            return info.param == torch::kFloat32 ? "float32" : "float64";
                          });
 
-core::PolicyInput history_input(const std::vector<std::vector<float>>& steps, int H, long length,
+learning::PolicyInput history_input(const std::vector<std::vector<float>>& steps, int H, long length,
                                 float padding) {
-  core::PolicyInput in;
+  learning::PolicyInput in;
   in.observation = torch::zeros({1, 2});
   in.history_observation = torch::full({1, H, 2}, padding);
   in.history_action = torch::full({1, H, 1}, padding);
@@ -256,7 +259,7 @@ core::PolicyInput history_input(const std::vector<std::vector<float>>& steps, in
 
 TEST(LstmTd3, HistoriesAreReadAtTheirTrueLengthAndEmptyOnesGiveZeros) {
   torch::manual_seed(0);
-  core::HistoryEncoder encoder(2, 1, 128);
+  agents::HistoryEncoder encoder(2, 1, 128);
   const std::vector<std::vector<float>> two = {{0.1f, 0.2f, 0.3f}, {0.4f, 0.5f, 0.6f}};
   // Padding content and the padded size never matter, only the true steps.
   const auto a = encoder->forward(history_input(two, 5, 2, 0.0f));
@@ -290,7 +293,7 @@ TEST(LstmLastOutput, MatchesTorchLstmReadAtEachLengthInValueAndGradient) {
   };
   const torch::Tensor x0 = torch::randn({B, H, in});
   const torch::Tensor x = x0.clone().requires_grad_(true), x_ref = x0.clone().requires_grad_(true);
-  const torch::Tensor out = core::lstm_last_output(x, length, lstm);
+  const torch::Tensor out = learning::lstm_last_output(x, length, lstm);
   const auto g = gradients(out, x);
   const torch::Tensor all = std::get<0>(lstm->forward(x_ref));
   const torch::Tensor index = torch::clamp(length - 1, 0).view({-1, 1, 1}).expand({-1, 1, W});
@@ -302,28 +305,28 @@ TEST(LstmLastOutput, MatchesTorchLstmReadAtEachLengthInValueAndGradient) {
   for (std::size_t i = 0; i < g.size(); ++i) EXPECT_TRUE(torch::allclose(g[i], g_ref[i], 1e-5, 1e-6)) << i;
   // Steps past a row's length get no gradient.
   EXPECT_TRUE(torch::equal(g[0][1].narrow(0, 3, 2), torch::zeros({2, in})));
-  EXPECT_THROW(core::lstm_last_output(x, torch::full({B}, H + 1, torch::kInt64), lstm), std::invalid_argument);
+  EXPECT_THROW(learning::lstm_last_output(x, torch::full({B}, H + 1, torch::kInt64), lstm), std::invalid_argument);
 }
 
-core::AgentShape shape() { return {3, 2, {-1.0, -2.0}, {1.0, 2.0}}; }
+agents::AgentShape shape() { return {3, 2, {-1.0, -2.0}, {1.0, 2.0}}; }
 
-core::ReplayBuffer terminal_batch_source() {
-  core::ReplayBuffer replay(10, 3, 2);
+learning::ReplayBuffer terminal_batch_source() {
+  learning::ReplayBuffer replay(10, 3, 2);
   replay.add({{0.1, 0.2, 0.3}, {0.5, -0.5}, 4.0, {0.2, 0.3, 0.4}, true, false});
   return replay;
 }
 
 TEST(CriticTargets, ATerminalTransitionTargetsExactlyItsReward) {
   const auto batch = terminal_batch_source().windows({0}, 5, 0.99);
-  core::Td3 td3(shape(), core::Td3Config{}, 1);
+  agents::Td3 td3(shape(), agents::Td3Config{}, 1);
   EXPECT_FLOAT_EQ(td3.critic_target(batch).item<float>(), 4.0f);
-  core::Sac sac(shape(), core::SacConfig{}, 1);
+  agents::Sac sac(shape(), agents::SacConfig{}, 1);
   EXPECT_FLOAT_EQ(sac.critic_target(batch).item<float>(), 4.0f);
 }
 
 // Feeds the same transitions to an agent; returns the next exploring actions.
-void feed(core::Agent& agent, int steps) {
-  core::RandomStream rng(3);
+void feed(agents::Agent& agent, int steps) {
+  base::RandomStream rng(3);
   std::vector<double> obs = {0, 0, 0};
   for (int t = 0; t < steps; ++t) {
     std::vector<double> next = {rng.normal(), rng.normal(), rng.normal()};
@@ -332,8 +335,8 @@ void feed(core::Agent& agent, int steps) {
   }
 }
 
-std::vector<std::vector<double>> next_actions(core::Agent& agent, int count) {
-  core::EpisodeHistory history(agent.history_length());
+std::vector<std::vector<double>> next_actions(agents::Agent& agent, int count) {
+  learning::EpisodeHistory history(agent.history_length());
   std::vector<std::vector<double>> actions;
   std::vector<double> obs = {0.3, -0.2, 0.1};
   for (int i = 0; i < count; ++i) {
@@ -359,8 +362,8 @@ TEST_P(CheckpointRoundTrip, ResumesToTheSameNextActionsAndUpdates) {
     settings["replay_size"] = 1000;
     if (GetParam() != "lstm_td3") settings["hidden"] = std::vector<int>{16, 16};
   }
-  const core::TrainConfig config = core::make_train_config(settings);
-  auto original = core::make_agent(config, shape());
+  const training::TrainConfig config = training::make_train_config(settings);
+  auto original = training::make_agent(config, shape());
   feed(*original, 100);
   original->update();
   const std::string dir = ::testing::TempDir() + "checkpoint_" + GetParam();
@@ -369,7 +372,7 @@ TEST_P(CheckpointRoundTrip, ResumesToTheSameNextActionsAndUpdates) {
   original->save(dir, "");
   feed(*original, 0);
 
-  auto restored = core::make_agent(config, shape());
+  auto restored = training::make_agent(config, shape());
   restored->load(dir);
   EXPECT_EQ(next_actions(*original, 5), next_actions(*restored, 5));
   feed(*original, 100);
@@ -381,7 +384,7 @@ TEST_P(CheckpointRoundTrip, ResumesToTheSameNextActionsAndUpdates) {
 // Every algorithm of the registry.
 std::vector<std::string> every_algorithm() {
   std::vector<std::string> names;
-  for (const auto& type : core::algorithm_types()) names.push_back(type.name);
+  for (const auto& type : training::algorithm_types()) names.push_back(type.name);
   return names;
 }
 
@@ -392,23 +395,23 @@ INSTANTIATE_TEST_SUITE_P(Agents, CheckpointRoundTrip, ::testing::ValuesIn(every_
 namespace {
 
 TEST(Sac, AutomaticAlphaMovesTowardsTheTargetEntropyAndIsCheckpointed) {
-  core::SacConfig config;
+  agents::SacConfig config;
   config.automatic_alpha = true;
   config.loop.update_after = 0;
   config.loop.update_every = 20;
   config.loop.batch_size = 16;
   config.loop.replay_size = 1000;
   config.loop.hidden = {16, 16};
-  core::Sac sac(shape(), config, 2);
+  agents::Sac sac(shape(), config, 2);
   feed(sac, 200);
-  const core::Metrics m = sac.update();
+  const agents::Metrics m = sac.update();
   EXPECT_NE(sac.alpha(), 0.2);
   EXPECT_DOUBLE_EQ(m.at("alpha"), sac.alpha());
   const std::string dir = ::testing::TempDir() + "checkpoint_sac_automatic_alpha";
   fs::remove_all(dir);
   fs::create_directories(dir);
   sac.save(dir, "");
-  core::Sac restored(shape(), config, 2);
+  agents::Sac restored(shape(), config, 2);
   restored.load(dir);
   EXPECT_DOUBLE_EQ(restored.alpha(), sac.alpha());
   EXPECT_EQ(sac.update(), restored.update());
@@ -423,11 +426,11 @@ namespace {
 
 TEST(FlatAdam, FollowsTorchAdamExactlyAndSurvivesAModuleLoad) {
   torch::manual_seed(5);
-  core::Mlp a(3, std::vector<int>{8}, 2, core::Activation::kRelu);
-  core::Mlp b(3, std::vector<int>{8}, 2, core::Activation::kRelu);
-  core::copy_parameters(*b, *a);
+  learning::Mlp a(3, std::vector<int>{8}, 2, learning::Activation::kRelu);
+  learning::Mlp b(3, std::vector<int>{8}, 2, learning::Activation::kRelu);
+  learning::copy_parameters(*b, *a);
   torch::optim::Adam reference(a->parameters(), torch::optim::AdamOptions(1e-2));
-  core::FlatAdam flat(b->parameters(), 1e-2);
+  learning::FlatAdam flat(b->parameters(), 1e-2);
   const torch::Tensor x = torch::randn({16, 3}), y = torch::randn({16, 2});
   auto train = [&](int steps) {
     for (int i = 0; i < steps; ++i) {
@@ -444,8 +447,8 @@ TEST(FlatAdam, FollowsTorchAdamExactlyAndSurvivesAModuleLoad) {
     EXPECT_TRUE(torch::allclose(a->parameters()[i], b->parameters()[i], 1e-6, 1e-7)) << i;
   // A module load gives the parameters new storage; regather() takes them back.
   const std::string path = ::testing::TempDir() + "flat_adam_module.pt";
-  core::save_module(*b, path);
-  core::load_module(*b, path);
+  learning::save_module(*b, path);
+  learning::load_module(*b, path);
   flat.regather();
   train(20);
   for (std::size_t i = 0; i < a->parameters().size(); ++i)

@@ -9,7 +9,9 @@
 #include "pomdp_rl/degradation/chain.h"
 #include "pomdp_rl/tasks/tasks.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace tasks = pomdp_rl::tasks;
+namespace degradation = pomdp_rl::degradation;
 
 namespace {
 
@@ -19,15 +21,15 @@ std::vector<int> range(int first, int last) {
   return v;
 }
 
-core::ObservationLayout layout_of(int n) {
-  core::ObservationLayout layout;
-  for (int i = 0; i < n; ++i) layout.push_back({"e" + std::to_string(i), core::EntryKind::kPosition});
+base::ObservationLayout layout_of(int n) {
+  base::ObservationLayout layout;
+  for (int i = 0; i < n; ++i) layout.push_back({"e" + std::to_string(i), base::EntryKind::kPosition});
   return layout;
 }
 
 std::string error_of(const std::string& spec) {
   try {
-    core::parse_variant(spec);
+    degradation::parse_variant(spec);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -39,31 +41,31 @@ TEST(RemoveVelocity, KeepsExactlyThePaperIndices) {
       {"ant", range(0, 12)}, {"half_cheetah", range(0, 7)}, {"hopper", range(0, 4)},
       {"walker2d", range(0, 7)}, {"inverted_pendulum", range(0, 1)}};
   for (const auto& e : expected) {
-    auto task = core::make_task({e.first, ""});
-    auto rv = core::make_stage({"rv", {}});
+    auto task = tasks::make_task({e.first, ""});
+    auto rv = degradation::make_stage({"rv", {}});
     const auto out = rv->configure(task->spec().observation_layout);
     std::vector<double> indices, kept;
     for (std::size_t i = 0; i < task->spec().observation_layout.size(); ++i) indices.push_back(i);
     rv->apply(indices, kept);
     EXPECT_EQ(kept, std::vector<double>(e.second.begin(), e.second.end())) << e.first;
-    for (const auto& entry : out) EXPECT_EQ(entry.kind, core::EntryKind::kPosition) << e.first;
+    for (const auto& entry : out) EXPECT_EQ(entry.kind, base::EntryKind::kPosition) << e.first;
   }
 }
 
 TEST(RemoveVelocity, SelectsByKindNotByPosition) {
-  core::ObservationLayout layout = {{"a", core::EntryKind::kPosition},
-                                    {"b", core::EntryKind::kVelocity},
-                                    {"c", core::EntryKind::kOther},
-                                    {"d", core::EntryKind::kPosition},
-                                    {"e", core::EntryKind::kVelocity}};
-  core::DegradationChain chain(core::parse_variant("rv"), layout);
+  base::ObservationLayout layout = {{"a", base::EntryKind::kPosition},
+                                    {"b", base::EntryKind::kVelocity},
+                                    {"c", base::EntryKind::kOther},
+                                    {"d", base::EntryKind::kPosition},
+                                    {"e", base::EntryKind::kVelocity}};
+  degradation::DegradationChain chain(degradation::parse_variant("rv"), layout);
   EXPECT_EQ(chain.output_layout().size(), 3u);
   EXPECT_EQ(chain.apply({1, 2, 3, 4, 5}), (std::vector<double>{1, 3, 4}));
   EXPECT_EQ(chain.output_layout()[2].name, "d");
 }
 
 TEST(Flicker, ZeroesWholeVectorsAtRatePWithinBinomialBounds) {
-  core::DegradationChain chain(core::parse_variant("flk:p=0.2"), layout_of(5), 42);
+  degradation::DegradationChain chain(degradation::parse_variant("flk:p=0.2"), layout_of(5), 42);
   const std::vector<double> in = {1, 2, 3, 4, 5};
   const int n = 20000;
   int zeroed = 0;
@@ -77,7 +79,7 @@ TEST(Flicker, ZeroesWholeVectorsAtRatePWithinBinomialBounds) {
 }
 
 TEST(SensorMissing, ZeroesEachEntryIndependentlyAtRateP) {
-  core::DegradationChain chain(core::parse_variant("rsm:p=0.1"), layout_of(11), 43);
+  degradation::DegradationChain chain(degradation::parse_variant("rsm:p=0.1"), layout_of(11), 43);
   const std::vector<double> in(11, 1.0);
   const int n = 20000;
   std::vector<int> missing(11, 0);
@@ -92,7 +94,7 @@ TEST(SensorMissing, ZeroesEachEntryIndependentlyAtRateP) {
 }
 
 TEST(GaussianNoise, HasZeroMeanAndTheGivenStandardDeviation) {
-  core::DegradationChain chain(core::parse_variant("rn:sigma=0.1"), layout_of(4), 44);
+  degradation::DegradationChain chain(degradation::parse_variant("rn:sigma=0.1"), layout_of(4), 44);
   const std::vector<double> in = {0.5, -1.0, 2.0, 0.0};
   const int n = 20000;
   std::vector<double> mean(4, 0.0), square(4, 0.0);
@@ -111,7 +113,7 @@ TEST(GaussianNoise, HasZeroMeanAndTheGivenStandardDeviation) {
 }
 
 TEST(Delay, DeliversObservationTMinusKRepeatingTheFirstAtEpisodeStart) {
-  core::DegradationChain chain(core::parse_variant("dly:k=3"), layout_of(1));
+  degradation::DegradationChain chain(degradation::parse_variant("dly:k=3"), layout_of(1));
   for (int episode = 0; episode < 2; ++episode) {
     chain.begin_episode();
     std::vector<double> seen;
@@ -119,14 +121,14 @@ TEST(Delay, DeliversObservationTMinusKRepeatingTheFirstAtEpisodeStart) {
     const double b = 100.0 * episode;
     EXPECT_EQ(seen, (std::vector<double>{b, b, b, b, b + 1, b + 2, b + 3, b + 4})) << episode;
   }
-  core::DegradationChain none(core::parse_variant("dly:k=0"), layout_of(1));
+  degradation::DegradationChain none(degradation::parse_variant("dly:k=0"), layout_of(1));
   EXPECT_EQ(none.apply({5.0})[0], 5.0);
   EXPECT_EQ(none.apply({6.0})[0], 6.0);
 }
 
 TEST(Chain, SameSeedGivesTheSameSequenceAndAnotherSeedDoesNot) {
-  const auto stages = core::parse_variant("rn+flk+rsm");
-  core::DegradationChain a(stages, layout_of(6), 9), b(stages, layout_of(6), 9), c(stages, layout_of(6), 10);
+  const auto stages = degradation::parse_variant("rn+flk+rsm");
+  degradation::DegradationChain a(stages, layout_of(6), 9), b(stages, layout_of(6), 9), c(stages, layout_of(6), 10);
   const std::vector<double> in = {1, 2, 3, 4, 5, 6};
   bool differs = false;
   for (int i = 0; i < 200; ++i) {
@@ -140,9 +142,9 @@ TEST(Chain, SameSeedGivesTheSameSequenceAndAnotherSeedDoesNot) {
 TEST(Chain, EachStageHasItsOwnStream) {
   // Changing what one stage draws leaves every other stage's draws unchanged.
   const std::vector<double> in(3, 1.0);
-  core::DegradationChain a(core::parse_variant("rn:sigma=1+flk:p=0.5"), layout_of(3), 5);
-  core::DegradationChain b(core::parse_variant("rn:sigma=1+flk:p=0"), layout_of(3), 5);
-  core::DegradationChain c(core::parse_variant("rn:sigma=1+rsm:p=0.5"), layout_of(3), 5);
+  degradation::DegradationChain a(degradation::parse_variant("rn:sigma=1+flk:p=0.5"), layout_of(3), 5);
+  degradation::DegradationChain b(degradation::parse_variant("rn:sigma=1+flk:p=0"), layout_of(3), 5);
+  degradation::DegradationChain c(degradation::parse_variant("rn:sigma=1+rsm:p=0.5"), layout_of(3), 5);
   for (int i = 0; i < 100; ++i) {
     a.apply(in);
     b.apply(in);
@@ -152,7 +154,7 @@ TEST(Chain, EachStageHasItsOwnStream) {
     ASSERT_EQ(a.stage(0).random_stream().save_state(), c.stage(0).random_stream().save_state());
   }
   // Two noise stages in one chain draw uncorrelated noise.
-  core::DegradationChain twice(core::parse_variant("rn:sigma=1+rn:sigma=1"), layout_of(1), 5);
+  degradation::DegradationChain twice(degradation::parse_variant("rn:sigma=1+rn:sigma=1"), layout_of(1), 5);
   const int n = 10000;
   double s01 = 0, s0 = 0, s1 = 0;
   for (int i = 0; i < n; ++i) {
@@ -164,28 +166,28 @@ TEST(Chain, EachStageHasItsOwnStream) {
   }
   EXPECT_LT(std::abs(s01 / std::sqrt(s0 * s1)), 5.0 / std::sqrt(n));
   // The evaluation instance draws from other streams than the training one.
-  core::DegradationChain train(core::parse_variant("rn"), layout_of(1), 5, "train");
-  core::DegradationChain eval(core::parse_variant("rn"), layout_of(1), 5, "eval");
+  degradation::DegradationChain train(degradation::parse_variant("rn"), layout_of(1), 5, "train");
+  degradation::DegradationChain eval(degradation::parse_variant("rn"), layout_of(1), 5, "eval");
   EXPECT_NE(train.apply({0.0}), eval.apply({0.0}));
 }
 
 TEST(Chain, ComposesInOrder) {
-  auto task = core::make_task({"hopper", ""});
-  core::DegradationChain chain(core::parse_variant("rv+flk:p=1"), task->spec().observation_layout);
+  auto task = tasks::make_task({"hopper", ""});
+  degradation::DegradationChain chain(degradation::parse_variant("rv+flk:p=1"), task->spec().observation_layout);
   EXPECT_EQ(chain.output_layout().size(), 5u);
   EXPECT_EQ(chain.apply(std::vector<double>(11, 1.0)), std::vector<double>(5, 0.0));
   EXPECT_EQ(chain.spec(), "rv+flk:p=1");
 }
 
 TEST(Parse, ShortSpecsWithDefaults) {
-  EXPECT_TRUE(core::parse_variant("mdp").empty());
-  const auto stages = core::parse_variant("rv+flk:p=0.3+rn+rsm+dly:k=2");
+  EXPECT_TRUE(degradation::parse_variant("mdp").empty());
+  const auto stages = degradation::parse_variant("rv+flk:p=0.3+rn+rsm+dly:k=2");
   ASSERT_EQ(stages.size(), 5u);
   EXPECT_EQ(stages[1].params.at("p"), 0.3);
   EXPECT_EQ(stages[2].params.at("sigma"), 0.1);
   EXPECT_EQ(stages[3].params.at("p"), 0.1);
   EXPECT_EQ(stages[4].params.at("k"), 2);
-  core::DegradationChain chain(core::parse_variant("flk"), layout_of(1));
+  degradation::DegradationChain chain(degradation::parse_variant("flk"), layout_of(1));
   EXPECT_EQ(chain.spec(), "flk:p=0.2");
 }
 
@@ -194,37 +196,37 @@ TEST(Parse, BadSpecsNameTheFieldAndTheAllowedValues) {
   EXPECT_EQ(error_of("flk:q=0.1"), "variant: stage 'flk' has no parameter 'q' (allowed: p)");
   EXPECT_NE(error_of("flk:p=abc").find("flk:p must be a finite number"), std::string::npos);
   EXPECT_NE(error_of("flk:p").find("expected key=value"), std::string::npos);
-  EXPECT_THROW(core::make_stage(core::parse_variant("flk:p=1.5")[0]), std::invalid_argument);
+  EXPECT_THROW(degradation::make_stage(degradation::parse_variant("flk:p=1.5")[0]), std::invalid_argument);
   try {
-    core::DegradationChain chain(core::parse_variant("rsm:p=-0.1"), layout_of(1));
+    degradation::DegradationChain chain(degradation::parse_variant("rsm:p=-0.1"), layout_of(1));
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("rsm:p must be in [0, 1]"), std::string::npos) << e.what();
   }
   try {
-    core::DegradationChain chain(core::parse_variant("rn:sigma=-0.5"), layout_of(1));
+    degradation::DegradationChain chain(degradation::parse_variant("rn:sigma=-0.5"), layout_of(1));
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("rn:sigma must be >= 0"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(core::DegradationChain(core::parse_variant("dly:k=-1"), layout_of(1)), std::invalid_argument);
-  EXPECT_THROW(core::DegradationChain(core::parse_variant("dly:k=1.5"), layout_of(1)), std::invalid_argument);
+  EXPECT_THROW(degradation::DegradationChain(degradation::parse_variant("dly:k=-1"), layout_of(1)), std::invalid_argument);
+  EXPECT_THROW(degradation::DegradationChain(degradation::parse_variant("dly:k=1.5"), layout_of(1)), std::invalid_argument);
   EXPECT_EQ(error_of("bias:tau=0.5"), "bias:tau must be >= 1, got 0.5");
-  EXPECT_THROW(core::make_stage({"dly", {}})->set_parameter("k", 2), std::logic_error);
+  EXPECT_THROW(degradation::make_stage({"dly", {}})->set_parameter("k", 2), std::logic_error);
 }
 
 TEST(Quantize, RoundsEachEntryToTheNearestMultipleOfStep) {
-  core::DegradationChain chain(core::parse_variant("qnt:step=0.25"), layout_of(5));
+  degradation::DegradationChain chain(degradation::parse_variant("qnt:step=0.25"), layout_of(5));
   EXPECT_EQ(chain.apply({0.1, 0.13, -0.38, 1.0, 0.125}), (std::vector<double>{0.0, 0.25, -0.5, 1.0, 0.25}));
-  core::DegradationChain none(core::parse_variant("qnt:step=0"), layout_of(2));
+  degradation::DegradationChain none(degradation::parse_variant("qnt:step=0"), layout_of(2));
   EXPECT_EQ(none.apply({0.123456789, -7.5}), (std::vector<double>{0.123456789, -7.5}));
   EXPECT_EQ(error_of("qnt:step=-0.1"), "qnt:step must be >= 0, got -0.1");
-  EXPECT_EQ(core::parse_variant("qnt")[0].params.at("step"), 0.01);
+  EXPECT_EQ(degradation::parse_variant("qnt")[0].params.at("step"), 0.01);
 }
 
 TEST(Bias, IsAnOrnsteinUhlenbeckOffsetWithStdSigmaAndCorrelationTimeTau) {
   const double sigma = 0.2, tau = 20, a = std::exp(-1.0 / tau);
-  core::DegradationChain chain(core::parse_variant("bias:sigma=0.2,tau=20"), layout_of(2), 7);
+  degradation::DegradationChain chain(degradation::parse_variant("bias:sigma=0.2,tau=20"), layout_of(2), 7);
   const int episodes = 4000, length = 41;
   double first = 0, last = 0, lag1 = 0, lag_tau = 0, cross = 0, mean = 0;
   for (int e = 0; e < episodes; ++e) {
@@ -256,25 +258,25 @@ TEST(Bias, IsAnOrnsteinUhlenbeckOffsetWithStdSigmaAndCorrelationTimeTau) {
 // a checkpoint goes on as it would have.
 TEST(Registry, EveryStageKeepsItsRangesSpecAndEpisodeState) {
   const std::vector<double> in = {0.3, -1.2, 2.5, 0.0, 0.7};
-  for (const auto& type : core::stage_types()) {
+  for (const auto& type : degradation::stage_types()) {
     SCOPED_TRACE(type.name);
-    const auto stage = core::make_stage({type.name, {}});
+    const auto stage = degradation::make_stage({type.name, {}});
     EXPECT_EQ(stage->name(), type.name);
-    const auto round_trip = core::parse_variant(stage->spec());
+    const auto round_trip = degradation::parse_variant(stage->spec());
     ASSERT_EQ(round_trip.size(), 1u);
-    EXPECT_EQ(core::make_stage(round_trip[0])->spec(), stage->spec());
+    EXPECT_EQ(degradation::make_stage(round_trip[0])->spec(), stage->spec());
     for (const auto& p : type.parameters) {
       SCOPED_TRACE(p.name);
-      const auto with = [&](double value) { return core::StageSpec{type.name, {{p.name, value}}}; };
-      EXPECT_NO_THROW(core::make_stage(with(p.min)));
-      EXPECT_THROW(core::make_stage(with(p.min - 0.5)), std::invalid_argument);
+      const auto with = [&](double value) { return degradation::StageSpec{type.name, {{p.name, value}}}; };
+      EXPECT_NO_THROW(degradation::make_stage(with(p.min)));
+      EXPECT_THROW(degradation::make_stage(with(p.min - 0.5)), std::invalid_argument);
       if (std::isfinite(p.max)) {
-        EXPECT_NO_THROW(core::make_stage(with(p.max)));
-        EXPECT_THROW(core::make_stage(with(p.max + 0.5)), std::invalid_argument);
+        EXPECT_NO_THROW(degradation::make_stage(with(p.max)));
+        EXPECT_THROW(degradation::make_stage(with(p.max + 0.5)), std::invalid_argument);
       }
-      EXPECT_THROW(core::make_stage(with(std::nan(""))), std::invalid_argument);
+      EXPECT_THROW(degradation::make_stage(with(std::nan(""))), std::invalid_argument);
       if (p.integer) {
-        EXPECT_THROW(core::make_stage(with(p.min + 0.5)), std::invalid_argument);
+        EXPECT_THROW(degradation::make_stage(with(p.min + 0.5)), std::invalid_argument);
       }
       const double other = p.integer ? p.default_value + 1 : p.default_value * 0.5 + p.min * 0.5 + 0.01;
       if (p.run_time) {
@@ -285,13 +287,13 @@ TEST(Registry, EveryStageKeepsItsRangesSpecAndEpisodeState) {
         EXPECT_THROW(stage->set_parameter(p.name, other), std::logic_error);
       }
     }
-    core::DegradationChain original(core::parse_variant(type.name), layout_of(5), 11);
+    degradation::DegradationChain original(degradation::parse_variant(type.name), layout_of(5), 11);
     original.begin_episode();
     for (int t = 0; t < 7; ++t) original.apply(in);
-    core::StateWriter writer;
+    base::StateWriter writer;
     original.stage(0).save_episode(writer);
-    core::DegradationChain resumed(core::parse_variant(type.name), layout_of(5), 0);
-    core::StateReader reader(writer.bytes(), "stage");
+    degradation::DegradationChain resumed(degradation::parse_variant(type.name), layout_of(5), 0);
+    base::StateReader reader(writer.bytes(), "stage");
     resumed.stage(0).load_episode(reader);
     resumed.stage(0).random_stream().load_state(original.stage(0).random_stream().save_state());
     for (int t = 0; t < 20; ++t) ASSERT_EQ(resumed.apply(in), original.apply(in)) << t;
@@ -301,17 +303,17 @@ TEST(Registry, EveryStageKeepsItsRangesSpecAndEpisodeState) {
 TEST(Parse, YamlFilesWithAStringOrAListOfStages) {
   const std::string list_path = ::testing::TempDir() + "variant_list.yaml";
   std::ofstream(list_path) << "stages:\n  - {stage: rv}\n  - {stage: rn, sigma: 0.05}\n";
-  const auto stages = core::parse_variant(list_path);
+  const auto stages = degradation::parse_variant(list_path);
   ASSERT_EQ(stages.size(), 2u);
   EXPECT_EQ(stages[0].name, "rv");
   EXPECT_EQ(stages[1].params.at("sigma"), 0.05);
   const std::string string_path = ::testing::TempDir() + "variant_string.yaml";
   std::ofstream(string_path) << "variant: rv+flk:p=0.2\n";
-  EXPECT_EQ(core::parse_variant(string_path).size(), 2u);
+  EXPECT_EQ(degradation::parse_variant(string_path).size(), 2u);
   const std::string bad_path = ::testing::TempDir() + "variant_bad.yaml";
   std::ofstream(bad_path) << "stages:\n  - {stage: rn, sigma: loud}\n";
-  EXPECT_THROW(core::parse_variant(bad_path), std::invalid_argument);
-  EXPECT_THROW(core::parse_variant("/nonexistent/variant.yaml"), std::invalid_argument);
+  EXPECT_THROW(degradation::parse_variant(bad_path), std::invalid_argument);
+  EXPECT_THROW(degradation::parse_variant("/nonexistent/variant.yaml"), std::invalid_argument);
 }
 
 }  // namespace

@@ -17,7 +17,11 @@
 #include "pomdp_rl/training/process.h"
 #include "error_of.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace environment = pomdp_rl::environment;
+namespace robot = pomdp_rl::robot;
+namespace learning = pomdp_rl::learning;
+namespace training = pomdp_rl::training;
 namespace fs = std::filesystem;
 
 namespace {
@@ -29,8 +33,8 @@ std::string temp_folder() {
 
 // A short run that updates its networks (or a PPO epoch), checkpointed at its end.
 std::string quick_run(const std::string& folder, const std::string& settings_yaml) {
-  const core::TrainConfig config = core::make_train_config(YAML::Load(settings_yaml));
-  core::Trainer trainer(config, folder);
+  const training::TrainConfig config = training::make_train_config(YAML::Load(settings_yaml));
+  training::Trainer trainer(config, folder);
   trainer.run();
   return folder;
 }
@@ -42,23 +46,23 @@ struct Case {
 class ExportedPolicy : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ExportedPolicy, GivesLibtorchsDeterministicActions) {
-  core::configure_training_process();
+  training::configure_training_process();
   const std::string root = temp_folder();
   const std::string run = quick_run(root + "/run", GetParam().settings);
   const std::string path = root + "/policy.bin";
-  core::write_policy_file(core::export_policy(run), path);
-  core::EigenPolicy policy = core::EigenPolicy::load(path);
+  robot::write_policy_file(training::export_policy(run), path);
+  robot::EigenPolicy policy = robot::EigenPolicy::load(path);
 
-  const core::TrainConfig config = core::make_train_config(core::read_run_settings(run));
-  const auto env = core::make_in_process_environment(config, "eval");
-  const auto agent = core::load_trained_agent(run, config, core::agent_shape(*env));
+  const training::TrainConfig config = training::make_train_config(training::read_run_settings(run));
+  const auto env = training::make_in_process_environment(config, "eval");
+  const auto agent = training::load_trained_agent(run, config, training::agent_shape(*env));
   EXPECT_EQ(policy.file().task, config.task);
   EXPECT_EQ(policy.file().algorithm, config.algo);
   policy.check_layout(env->observation_layout());  // the layout after the variant's stages
 
   double largest = 0;
   int observations = 0;
-  core::EpisodeHistory no_history;
+  learning::EpisodeHistory no_history;
   while (observations < 1000) {
     std::vector<double> o = env->reset();
     for (;;) {
@@ -67,7 +71,7 @@ TEST_P(ExportedPolicy, GivesLibtorchsDeterministicActions) {
       ASSERT_EQ(got.size(), expected.size());
       for (std::size_t i = 0; i < got.size(); ++i) largest = std::max(largest, std::abs(got[i] - expected[i]));
       if (++observations == 1000) break;
-      const core::Transition& t = env->step(expected);
+      const environment::Transition& t = env->step(expected);
       if (t.terminated || t.truncated) break;
       o = t.observation;
     }
@@ -93,16 +97,16 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
 
 // A small valid policy, written to a file, for the refusals.
-core::PolicyFile small_policy() {
-  core::PolicyFile p;
+robot::PolicyFile small_policy() {
+  robot::PolicyFile p;
   p.task = "hopper";
   p.algorithm = "td3";
   p.variant = "mdp";
-  p.observation_layout = {{"a.pos", core::EntryKind::kPosition}, {"a.vel", core::EntryKind::kVelocity}};
+  p.observation_layout = {{"a.pos", base::EntryKind::kPosition}, {"a.vel", base::EntryKind::kVelocity}};
   p.action_low = {-1};
   p.action_high = {1};
-  core::PolicyLayer hidden{2, 3, core::LayerActivation::kRelu, {1, 2, 3, 4, 5, 6}, {0.1f, 0.2f, 0.3f}};
-  core::PolicyLayer out{3, 1, core::LayerActivation::kNone, {0.5f, -0.5f, 0.25f}, {0.0f}};
+  robot::PolicyLayer hidden{2, 3, robot::LayerActivation::kRelu, {1, 2, 3, 4, 5, 6}, {0.1f, 0.2f, 0.3f}};
+  robot::PolicyLayer out{3, 1, robot::LayerActivation::kNone, {0.5f, -0.5f, 0.25f}, {0.0f}};
   p.layers = {hidden, out};
   return p;
 }
@@ -117,8 +121,8 @@ void write_bytes(const std::string& path, const std::string& bytes) { std::ofstr
 
 TEST(PolicyFile, ComputesTheDocumentedFunction) {
   const std::string root = temp_folder();
-  core::write_policy_file(small_policy(), root + "/p.bin");
-  core::EigenPolicy policy = core::EigenPolicy::load(root + "/p.bin");
+  robot::write_policy_file(small_policy(), root + "/p.bin");
+  robot::EigenPolicy policy = robot::EigenPolicy::load(root + "/p.bin");
   // h = relu(W1 o + b1) with o = (1, -1): (1-2+0.1, 3-4+0.2, 5-6+0.3) -> all negative -> 0; a = tanh(0) = 0.
   EXPECT_EQ(policy.act({1, -1})[0], 0.0);
   // o = (1, 0): h = (1.1, 3.2, 5.3), z = 0.55 - 1.6 + 1.325 = 0.275.
@@ -128,36 +132,36 @@ TEST(PolicyFile, ComputesTheDocumentedFunction) {
 
 TEST(PolicyFile, RefusesOtherVersionsTruncatedAndCorruptFiles) {
   const std::string root = temp_folder(), path = root + "/p.bin";
-  core::write_policy_file(small_policy(), path);
+  robot::write_policy_file(small_policy(), path);
   const std::string good = read_bytes(path);
 
   std::string other_version = good;
   other_version.replace(0, std::string("pomdp_rl_policy 1").size(), "pomdp_rl_policy 7");
   write_bytes(path, other_version);
-  EXPECT_NE(error_of([&] { core::read_policy_file(path); }).find("format version 7; this build reads version 1"),
+  EXPECT_NE(error_of([&] { robot::read_policy_file(path); }).find("format version 7; this build reads version 1"),
             std::string::npos);
 
   write_bytes(path, good.substr(0, good.size() - 5));
-  EXPECT_NE(error_of([&] { core::read_policy_file(path); }).find("truncated"), std::string::npos);
+  EXPECT_NE(error_of([&] { robot::read_policy_file(path); }).find("truncated"), std::string::npos);
   write_bytes(path, good.substr(0, good.find("layers")));
-  EXPECT_NE(error_of([&] { core::read_policy_file(path); }).find("ends before its 'layers' line: truncated"),
+  EXPECT_NE(error_of([&] { robot::read_policy_file(path); }).find("ends before its 'layers' line: truncated"),
             std::string::npos);
 
   std::string corrupt = good;
   corrupt[corrupt.size() - 3] ^= 0x10;  // one bit of a weight
   write_bytes(path, corrupt);
-  EXPECT_NE(error_of([&] { core::read_policy_file(path); }).find("checksum"), std::string::npos);
+  EXPECT_NE(error_of([&] { robot::read_policy_file(path); }).find("checksum"), std::string::npos);
 
   write_bytes(path, "PK\x03\x04 a zip archive");
-  EXPECT_NE(error_of([&] { core::read_policy_file(path); }).find("not a pomdp_rl policy file"), std::string::npos);
-  EXPECT_NE(error_of([&] { core::read_policy_file(root + "/none.bin"); }).find("cannot open"), std::string::npos);
+  EXPECT_NE(error_of([&] { robot::read_policy_file(path); }).find("not a pomdp_rl policy file"), std::string::npos);
+  EXPECT_NE(error_of([&] { robot::read_policy_file(root + "/none.bin"); }).find("cannot open"), std::string::npos);
   fs::remove_all(root);
 }
 
 TEST(PolicyFile, RefusesAnObservationOfAnotherLayout) {
-  core::EigenPolicy policy(small_policy());
+  robot::EigenPolicy policy(small_policy());
   const std::string error = error_of([&] {
-    policy.check_layout({{"a.pos", core::EntryKind::kPosition}, {"b.vel", core::EntryKind::kVelocity}});
+    policy.check_layout({{"a.pos", base::EntryKind::kPosition}, {"b.vel", base::EntryKind::kVelocity}});
   });
   EXPECT_NE(error.find("entry 1 is b.vel (velocity) where a.vel (velocity) was expected"), std::string::npos) << error;
   EXPECT_NE(error_of([&] { policy.act({1.0}); }).find("1 entries; the policy reads 2"), std::string::npos);
@@ -165,14 +169,14 @@ TEST(PolicyFile, RefusesAnObservationOfAnotherLayout) {
 }
 
 TEST(PolicyExport, RefusesLstmTd3AndAFolderWithoutARun) {
-  core::configure_training_process();
+  training::configure_training_process();
   const std::string root = temp_folder();
-  EXPECT_NE(error_of([&] { core::export_policy(root); }).find("config.yaml"), std::string::npos)
-      << error_of([&] { core::export_policy(root); });
+  EXPECT_NE(error_of([&] { training::export_policy(root); }).find("config.yaml"), std::string::npos)
+      << error_of([&] { training::export_policy(root); });
   // No update: the run only needs a checkpoint.
   const std::string run = quick_run(root + "/lstm", "{task: hopper, algo: lstm_td3, start_steps: 100, "
                                                     "update_after: 1000, steps: 200, eval_every: 200, eval_episodes: 1}");
-  EXPECT_NE(error_of([&] { core::export_policy(run); }).find("algorithm lstm_td3 cannot be exported"), std::string::npos);
+  EXPECT_NE(error_of([&] { training::export_policy(run); }).find("algorithm lstm_td3 cannot be exported"), std::string::npos);
   fs::remove_all(root);
 }
 

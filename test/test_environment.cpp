@@ -7,13 +7,14 @@
 
 #include "pomdp_rl/environment/environment.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace environment = pomdp_rl::environment;
 
 namespace {
 
-core::EnvironmentConfig config(const std::string& task, const std::string& variant,
+environment::EnvironmentConfig config(const std::string& task, const std::string& variant,
                                const std::string& reward = "original", std::uint64_t seed = 0) {
-  core::EnvironmentConfig c;
+  environment::EnvironmentConfig c;
   c.task = {task, ""};
   c.variant = variant;
   c.reward = reward;
@@ -22,17 +23,17 @@ core::EnvironmentConfig config(const std::string& task, const std::string& varia
 }
 
 TEST(Environment, TheResetObservationIsTransformedToo) {
-  core::Environment flicker(config("hopper", "flk:p=1"));
+  environment::Environment flicker(config("hopper", "flk:p=1"));
   EXPECT_EQ(flicker.reset(), std::vector<double>(11, 0.0));
   EXPECT_NE(flicker.last().true_observation, std::vector<double>(11, 0.0));
-  core::Environment rv(config("hopper", "rv"));
+  environment::Environment rv(config("hopper", "rv"));
   EXPECT_EQ(rv.reset().size(), 5u);
   EXPECT_EQ(rv.observation_layout().size(), 5u);
   for (int i = 0; i < 5; ++i) EXPECT_EQ(rv.last().observation[i], rv.last().true_observation[i]);
 }
 
 TEST(Environment, ReportsTheOriginalRewardBesideTheAccumulatedOne) {
-  core::Environment env(config("hopper", "mdp", "sum:3"));
+  environment::Environment env(config("hopper", "mdp", "sum:3"));
   env.reset();
   const std::vector<double> action = {0.1, 0.2, 0.3};
   std::vector<double> originals;
@@ -51,11 +52,11 @@ TEST(Environment, ReportsTheOriginalRewardBesideTheAccumulatedOne) {
 }
 
 TEST(Environment, SameSeedGivesIdenticalEpisodesAndRolesAreSeparate) {
-  core::Environment a(config("walker2d", "rn+rsm", "original", 3));
-  core::Environment b(config("walker2d", "rn+rsm", "original", 3));
-  core::EnvironmentConfig eval_config = config("walker2d", "rn+rsm", "original", 3);
+  environment::Environment a(config("walker2d", "rn+rsm", "original", 3));
+  environment::Environment b(config("walker2d", "rn+rsm", "original", 3));
+  environment::EnvironmentConfig eval_config = config("walker2d", "rn+rsm", "original", 3);
   eval_config.role = "eval";
-  core::Environment eval(eval_config);
+  environment::Environment eval(eval_config);
   const std::vector<double> action(6, 0.3);
   for (int episode = 0; episode < 3; ++episode) {
     ASSERT_EQ(a.reset(), b.reset());
@@ -70,9 +71,9 @@ TEST(Environment, SameSeedGivesIdenticalEpisodesAndRolesAreSeparate) {
 }
 
 TEST(Environment, BadConfigurationFailsBeforeAnythingRuns) {
-  EXPECT_THROW(core::Environment(config("hoper", "mdp")), std::invalid_argument);
-  EXPECT_THROW(core::Environment(config("hopper", "flk:p=3")), std::invalid_argument);
-  EXPECT_THROW(core::Environment(config("hopper", "mdp", "avg:0")), std::invalid_argument);
+  EXPECT_THROW(environment::Environment(config("hoper", "mdp")), std::invalid_argument);
+  EXPECT_THROW(environment::Environment(config("hopper", "flk:p=3")), std::invalid_argument);
+  EXPECT_THROW(environment::Environment(config("hopper", "mdp", "avg:0")), std::invalid_argument);
 }
 
 }  // namespace
@@ -91,7 +92,7 @@ TEST(StreamNames, TheDocsListEveryStreamTheCodeNames) {
   const std::regex item("- `([^`]+)`");
   for (std::sregex_iterator m(section.begin(), section.end(), item), end; m != end; ++m)
     documented.insert((*m)[1]);
-  const std::vector<std::string> names = pomdp_rl::core::stream_names();
+  const std::vector<std::string> names = base::stream_names();
   EXPECT_EQ(documented, std::set<std::string>(names.begin(), names.end()));
-  EXPECT_EQ(pomdp_rl::core::degradation_stream("eval", 2, "rn"), "eval/degrade/2/rn");
+  EXPECT_EQ(base::degradation_stream("eval", 2, "rn"), "eval/degrade/2/rn");
 }

@@ -11,14 +11,17 @@
 #include "pomdp_rl/robot/ghost.h"
 #include "pomdp_rl/tasks/tasks.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace tasks = pomdp_rl::tasks;
+namespace degradation = pomdp_rl::degradation;
+namespace robot = pomdp_rl::robot;
 
 namespace {
 
 // A task after a reset and some random steps, so that every joint is away from 0.
-std::unique_ptr<core::MujocoTask> moved(const std::string& name, int steps = 20) {
-  auto task = core::make_task({name, ""});
-  core::RandomStream rng(7);
+std::unique_ptr<tasks::MujocoTask> moved(const std::string& name, int steps = 20) {
+  auto task = tasks::make_task({name, ""});
+  base::RandomStream rng(7);
   task->reset(rng);
   std::vector<double> action(task->spec().action_size());
   for (int s = 0; s < steps; ++s) {
@@ -29,9 +32,9 @@ std::unique_ptr<core::MujocoTask> moved(const std::string& name, int steps = 20)
 }
 
 // The observation after the variant's stages, and its layout.
-std::pair<std::vector<double>, core::ObservationLayout> degraded(const core::MujocoTask& task, const std::string& variant,
+std::pair<std::vector<double>, base::ObservationLayout> degraded(const tasks::MujocoTask& task, const std::string& variant,
                                                                  const std::vector<double>& observation) {
-  core::DegradationChain chain(core::parse_variant(variant), task.spec().observation_layout, 3, "train");
+  degradation::DegradationChain chain(degradation::parse_variant(variant), task.spec().observation_layout, 3, "train");
   chain.begin_episode();
   const std::vector<double> out = chain.apply(observation);
   return {out, chain.output_layout()};
@@ -40,9 +43,9 @@ std::pair<std::vector<double>, core::ObservationLayout> degraded(const core::Muj
 }  // namespace
 
 TEST(ObservationGhost, FromTheTrueObservationIsTheRobot) {
-  for (const std::string name : core::task_names()) {
+  for (const std::string& name : tasks::task_names()) {
     auto task = moved(name);
-    core::ObservationGhost ghost({name, ""});
+    robot::ObservationGhost ghost({name, ""});
     std::vector<double> observation = task->observation();
     for (const std::string variant : {"mdp", "rv"}) {
       const auto [values, layout] = degraded(*task, variant, observation);
@@ -51,7 +54,7 @@ TEST(ObservationGhost, FromTheTrueObservationIsTheRobot) {
       for (int i = 0; i < m->nq; ++i) EXPECT_EQ(d.qpos[i], task->data()->qpos[i]) << name << " " << variant << " qpos " << i;
       // The robot's poses at its current qpos (after mj_step, mjData holds those of the start of
       // the last physics step).
-      core::DataPtr truth(mj_makeData(task->model()));
+      tasks::DataPtr truth(mj_makeData(task->model()));
       mju_copy(truth->qpos, task->data()->qpos, m->nq);
       mj_kinematics(task->model(), truth.get());
       for (int i = 0; i < 3 * m->ngeom; ++i) EXPECT_EQ(d.geom_xpos[i], truth->geom_xpos[i]) << name;
@@ -61,18 +64,18 @@ TEST(ObservationGhost, FromTheTrueObservationIsTheRobot) {
 }
 
 TEST(ObservationGhost, TheUnobservedRootCoordinatesComeFromTheTrueState) {
-  core::ObservationGhost hopper({"hopper", ""});
+  robot::ObservationGhost hopper({"hopper", ""});
   EXPECT_EQ(hopper.unobserved(), std::vector<int>({0}));
-  core::ObservationGhost ant({"ant", ""});
+  robot::ObservationGhost ant({"ant", ""});
   EXPECT_EQ(ant.unobserved(), std::vector<int>({0, 1}));
-  core::ObservationGhost pendulum({"inverted_pendulum", ""});
+  robot::ObservationGhost pendulum({"inverted_pendulum", ""});
   EXPECT_TRUE(pendulum.unobserved().empty());
 }
 
 TEST(ObservationGhost, AFlickeredObservationPosesEveryObservedCoordinateAtZero) {
-  for (const std::string name : core::task_names()) {
+  for (const std::string& name : tasks::task_names()) {
     auto task = moved(name);
-    core::ObservationGhost ghost({name, ""});
+    robot::ObservationGhost ghost({name, ""});
     const auto [values, layout] = degraded(*task, "flk:p=1", task->observation());
     for (double v : values) ASSERT_EQ(v, 0.0);
     const mjData& d = ghost.pose(layout, values, task->data()->qpos);
@@ -80,14 +83,15 @@ TEST(ObservationGhost, AFlickeredObservationPosesEveryObservedCoordinateAtZero) 
       const bool unobserved = std::find(ghost.unobserved().begin(), ghost.unobserved().end(), i) != ghost.unobserved().end();
       EXPECT_EQ(ghost.qpos()[i], unobserved ? task->data()->qpos[i] : 0.0) << name << " qpos " << i;
     }
-    if (name == "ant")  // the root's zero quaternion, normalised by MuJoCo: the identity
-      for (int i = 3; i < 7; ++i) EXPECT_EQ(d.qpos[i], i == 3 ? 1.0 : 0.0);
+    if (ghost.model()->jnt_type[0] == mjJNT_FREE) {  // a zero root quaternion, normalised by MuJoCo: the identity
+      for (int i = 3; i < 7; ++i) EXPECT_EQ(d.qpos[i], i == 3 ? 1.0 : 0.0) << name;
+    }
     for (int i = 0; i < 3 * ghost.model()->ngeom; ++i) EXPECT_TRUE(std::isfinite(d.geom_xpos[i])) << name;
   }
   // Hopper's rootz has ref 1.25: at qpos 0 the torso (whose geom is centred on the body) lies on
   // the floor at the true x, upright.
   auto hopper = moved("hopper");
-  core::ObservationGhost ghost({"hopper", ""});
+  robot::ObservationGhost ghost({"hopper", ""});
   const auto [values, layout] = degraded(*hopper, "flk:p=1", hopper->observation());
   const mjData& d = ghost.pose(layout, values, hopper->data()->qpos);
   const int torso = mj_name2id(ghost.model(), mjOBJ_GEOM, "torso_geom");
@@ -98,8 +102,8 @@ TEST(ObservationGhost, AFlickeredObservationPosesEveryObservedCoordinateAtZero) 
 
 TEST(ObservationGhost, NoiseOnRootzAndRootyMovesTheTorsoByExactlyThat) {
   auto hopper = moved("hopper");
-  core::ObservationGhost ghost({"hopper", ""});
-  const core::ObservationLayout& layout = hopper->spec().observation_layout;
+  robot::ObservationGhost ghost({"hopper", ""});
+  const base::ObservationLayout& layout = hopper->spec().observation_layout;
   std::vector<double> observation = hopper->observation();
   ASSERT_EQ(layout[0].name, "rootz.pos");
   ASSERT_EQ(layout[1].name, "rooty.pos");
@@ -122,7 +126,7 @@ TEST(ObservationGhost, NoiseOnRootzAndRootyMovesTheTorsoByExactlyThat) {
 
 TEST(ObservationGhost, RefusesAnotherTasksLayoutAndUnequalLengths) {
   auto walker = moved("walker2d", 1);
-  core::ObservationGhost ghost({"hopper", ""});
+  robot::ObservationGhost ghost({"hopper", ""});
   try {
     ghost.pose(walker->spec().observation_layout, walker->observation(), walker->data()->qpos);
     FAIL() << "a walker2d observation was accepted";

@@ -13,12 +13,15 @@
 #include "pomdp_rl/tasks/tasks.h"
 #include "error_of.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace tasks = pomdp_rl::tasks;
+namespace degradation = pomdp_rl::degradation;
+namespace robot = pomdp_rl::robot;
 
 namespace {
 
-core::JointArrays three_joints(double t) {
-  core::JointArrays j;
+degradation::JointArrays three_joints(double t) {
+  degradation::JointArrays j;
   j.name = {"hip", "knee", "ankle"};
   for (int i = 0; i < 3; ++i) {
     j.position.push_back(1.0 + i + std::sin(t + i));
@@ -28,16 +31,16 @@ core::JointArrays three_joints(double t) {
   return j;
 }
 
-std::unique_ptr<core::DegradationStage> stage(const std::string& spec, std::uint64_t seed = 5) {
-  auto s = core::make_stage(core::parse_variant(spec).at(0));
+std::unique_ptr<degradation::DegradationStage> stage(const std::string& spec, std::uint64_t seed = 5) {
+  auto s = degradation::make_stage(degradation::parse_variant(spec).at(0));
   s->seed(seed);
   return s;
 }
 
 TEST(JointStateStage, RemoveVelocityEmptiesVelocityAndKeepsTheRest) {
-  core::JointStateStage rv(stage("rv"), {});
-  const core::JointArrays in = three_joints(0.3);
-  core::JointArrays out;
+  degradation::JointStateStage rv(stage("rv"), {});
+  const degradation::JointArrays in = three_joints(0.3);
+  degradation::JointArrays out;
   rv.apply(in, out);
   EXPECT_EQ(out.name, in.name);
   EXPECT_EQ(out.position, in.position);
@@ -49,17 +52,17 @@ TEST(JointStateStage, RemoveVelocityEmptiesVelocityAndKeepsTheRest) {
 // JointState path is the core stage, not a copy of it.
 TEST(JointStateStage, IsTheCoreStageOnTheEntryVector) {
   for (const std::string spec : {"rn:sigma=0.3", "flk:p=0.5", "rsm:p=0.4", "dly:k=2"}) {
-    core::JointStateStage on_joints(stage(spec), {});
+    degradation::JointStateStage on_joints(stage(spec), {});
     auto reference = stage(spec);
-    core::ObservationLayout layout;
+    base::ObservationLayout layout;
     for (const char* kind : {".pos", ".vel", ".effort"})
       for (const char* joint : {"hip", "knee", "ankle"})
-        layout.push_back({std::string(joint) + kind, core::EntryKind::kPosition});
+        layout.push_back({std::string(joint) + kind, base::EntryKind::kPosition});
     reference->configure(layout);
     reference->begin_episode();
     for (int t = 0; t < 50; ++t) {
-      const core::JointArrays in = three_joints(0.1 * t);
-      core::JointArrays out;
+      const degradation::JointArrays in = three_joints(0.1 * t);
+      degradation::JointArrays out;
       on_joints.apply(in, out);
       std::vector<double> entries = in.position, expected;
       entries.insert(entries.end(), in.velocity.begin(), in.velocity.end());
@@ -74,17 +77,17 @@ TEST(JointStateStage, IsTheCoreStageOnTheEntryVector) {
 }
 
 TEST(JointStateStage, ActsOnTheSelectedArraysOnly) {
-  core::JointStateStage noise(stage("rn:sigma=1"), core::parse_joint_arrays("velocity"));
-  const core::JointArrays in = three_joints(0.0);
-  core::JointArrays out;
+  degradation::JointStateStage noise(stage("rn:sigma=1"), degradation::parse_joint_arrays("velocity"));
+  const degradation::JointArrays in = three_joints(0.0);
+  degradation::JointArrays out;
   noise.apply(in, out);
   EXPECT_EQ(out.position, in.position);
   EXPECT_EQ(out.effort, in.effort);
   EXPECT_NE(out.velocity, in.velocity);
   EXPECT_EQ(out.velocity.size(), 3u);
   // Absent arrays are neither made up nor required.
-  core::JointStateStage flicker(stage("flk:p=1"), {});
-  core::JointArrays positions_only;
+  degradation::JointStateStage flicker(stage("flk:p=1"), {});
+  degradation::JointArrays positions_only;
   positions_only.name = in.name;
   positions_only.position = in.position;
   flicker.apply(positions_only, out);
@@ -94,30 +97,30 @@ TEST(JointStateStage, ActsOnTheSelectedArraysOnly) {
 }
 
 TEST(JointStateStage, RefusesArraysThatDisagreeWithTheNames) {
-  core::JointStateStage noise(stage("rn"), {});
-  core::JointArrays in = three_joints(0.0);
+  degradation::JointStateStage noise(stage("rn"), {});
+  degradation::JointArrays in = three_joints(0.0);
   in.velocity.pop_back();
-  core::JointArrays out;
+  degradation::JointArrays out;
   EXPECT_EQ(error_of([&] { noise.apply(in, out); }), "joint state: velocity has 2 values but name has 3 joints");
   EXPECT_TRUE(noise.input_layout().empty());  // nothing configured by a bad message
   noise.apply(three_joints(0.0), out);
-  core::JointArrays renamed = three_joints(0.0);
+  degradation::JointArrays renamed = three_joints(0.0);
   renamed.name[1] = "elbow";
   EXPECT_NE(error_of([&] { noise.apply(renamed, out); }).find("the names changed from [hip, knee, ankle] to [hip, elbow, ankle]"),
             std::string::npos);
-  core::JointArrays no_effort = three_joints(0.0);
+  degradation::JointArrays no_effort = three_joints(0.0);
   no_effort.effort.clear();
   EXPECT_NE(error_of([&] { noise.apply(no_effort, out); }).find("effort is empty"), std::string::npos);
-  EXPECT_EQ(error_of([] { core::parse_joint_arrays("position,torque"); }),
+  EXPECT_EQ(error_of([] { degradation::parse_joint_arrays("position,torque"); }),
             "arrays: unknown array 'torque' (allowed: position, velocity, effort, comma-separated)");
 }
 
 // The joint states the simulator publishes (every hinge and slide joint) and Ant's odometry
 // (the free joint, twist in the body frame), from a task's state.
-core::JointArrays joints_of(const core::MujocoTask& task, core::RootState& root) {
+degradation::JointArrays joints_of(const tasks::MujocoTask& task, robot::RootState& root) {
   const mjModel* m = task.model();
   const mjData* d = task.data();
-  core::JointArrays j;
+  degradation::JointArrays j;
   for (int k = 0; k < m->njnt; ++k) {
     if (m->jnt_type[k] == mjJNT_FREE) {
       const double* q = d->qpos + m->jnt_qposadr[k];
@@ -138,20 +141,20 @@ core::JointArrays joints_of(const core::MujocoTask& task, core::RootState& root)
 }
 
 TEST(JointStateObserver, ReproducesEveryTasksObservation) {
-  for (const std::string& name : core::task_names()) {
-    auto task = core::make_task({name, ""});
-    core::JointStateObserver observer({name, ""});
+  for (const std::string& name : tasks::task_names()) {
+    auto task = tasks::make_task({name, ""});
+    robot::JointStateObserver observer({name, ""});
     EXPECT_EQ(observer.needs_root(), name == "ant") << name;
-    core::RandomStream rng(11), reset(12);
+    base::RandomStream rng(11), reset(12);
     task->reset(reset);
     double largest = 0;
     for (int t = 0; t < 200; ++t) {
       std::vector<double> action(task->spec().action_size());
       for (auto& a : action) a = rng.uniform(-1, 1);
-      const core::StepResult& r = task->step(action);
+      const tasks::StepResult& r = task->step(action);
       if (r.terminated || r.truncated) task->reset(reset);
-      core::RootState root;
-      core::JointArrays joints = joints_of(*task, root);
+      robot::RootState root;
+      degradation::JointArrays joints = joints_of(*task, root);
       // Any order of the names will do.
       std::reverse(joints.name.begin(), joints.name.end());
       std::reverse(joints.position.begin(), joints.position.end());
@@ -167,8 +170,8 @@ TEST(JointStateObserver, ReproducesEveryTasksObservation) {
 }
 
 TEST(JointStateObserver, NamesTheMissingAndUnexpectedJoints) {
-  core::JointStateObserver hopper({"hopper", ""});
-  core::JointArrays j;
+  robot::JointStateObserver hopper({"hopper", ""});
+  degradation::JointArrays j;
   j.name = {"rootx", "rootz", "rooty", "thigh_joint", "leg_joint", "wrist"};
   j.position.assign(6, 0.0);
   j.velocity.assign(6, 0.0);
@@ -177,8 +180,8 @@ TEST(JointStateObserver, NamesTheMissingAndUnexpectedJoints) {
   j.name.back() = "foot_joint";
   j.velocity.clear();
   EXPECT_NE(error_of([&] { hopper.observe(j, nullptr); }).find("velocity is empty"), std::string::npos);
-  core::JointStateObserver ant({"ant", ""});
-  core::JointArrays ant_joints;
+  robot::JointStateObserver ant({"ant", ""});
+  degradation::JointArrays ant_joints;
   ant_joints.name = ant.joint_names();
   ant_joints.position.assign(8, 0.0);
   ant_joints.velocity.assign(8, 0.0);

@@ -14,7 +14,7 @@
 #include "pomdp_rl/training/trainer.h"
 #include "pomdp_rl/training/process.h"
 
-namespace core = pomdp_rl::core;
+namespace training = pomdp_rl::training;
 
 namespace {
 
@@ -27,7 +27,7 @@ struct Budget {
 class LearnsInvertedPendulum : public ::testing::TestWithParam<Budget> {};
 
 TEST_P(LearnsInvertedPendulum, ReachesFiveHundred) {
-  core::configure_training_process();
+  training::configure_training_process();
   const Budget& b = GetParam();
   const std::string suite = ::testing::UnitTest::GetInstance()->current_test_info()->test_suite_name();
   const bool long_case = suite.rfind("Long/", 0) == 0;
@@ -37,11 +37,11 @@ TEST_P(LearnsInvertedPendulum, ReachesFiveHundred) {
   settings["task"] = "inverted_pendulum";
   settings["algo"] = b.algo;
   settings["eval_every"] = 2000;
-  const core::TrainConfig config = core::make_train_config(settings);
+  const training::TrainConfig config = training::make_train_config(settings);
   const std::string out = ::testing::TempDir() + "learning_" + b.algo + "_" + std::to_string(b.seed);
   std::filesystem::remove_all(out);
-  core::Trainer trainer(config, out);
-  trainer.run(nullptr, [](const core::EvaluationResult& r) { return r.return_mean >= 500; });
+  training::Trainer trainer(config, out);
+  trainer.run(nullptr, [](const training::EvaluationResult& r) { return r.return_mean >= 500; });
   ASSERT_FALSE(trainer.evaluations().empty());
   double best = 0;
   for (const auto& e : trainer.evaluations()) best = std::max(best, e.return_mean);

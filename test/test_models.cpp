@@ -14,7 +14,7 @@
 
 #include "pomdp_rl/tasks/tasks.h"
 
-namespace core = pomdp_rl::core;
+namespace tasks = pomdp_rl::tasks;
 
 namespace {
 
@@ -32,7 +32,7 @@ class ModelReference : public ::testing::TestWithParam<int> {
 
 TEST_P(ModelReference, SizesMassesGearsAndQpos0) {
   const YAML::Node ref = entry();
-  auto task = core::make_task({ref["task"].as<std::string>(), ""});
+  auto task = tasks::make_task({ref["task"].as<std::string>(), ""});
   const mjModel* m = task->model();
   EXPECT_EQ(m->nq, ref["nq"].as<int>());
   EXPECT_EQ(m->nv, ref["nv"].as<int>());
@@ -57,7 +57,7 @@ TEST_P(ModelReference, SizesMassesGearsAndQpos0) {
 // for frame_skip physics steps, t = 0..steps-1; the v4 reward of every step is summed.
 TEST_P(ModelReference, OpenLoopRolloutMatches) {
   const YAML::Node ref = entry();
-  auto task = core::make_task({ref["task"].as<std::string>(), ""});
+  auto task = tasks::make_task({ref["task"].as<std::string>(), ""});
   const mjModel* m = task->model();
   const int steps = ref["rollout"]["steps"].as<int>();
   const double tolerance = steps <= 10 ? 1e-4 : 1e-2;
@@ -99,8 +99,8 @@ INSTANTIATE_TEST_SUITE_P(AllReferenceEntries, ModelReference,
 TEST(ModelReferenceFile, CoversEveryTask) {
   std::set<std::string> covered;
   for (const auto& e : reference()["tasks"]) covered.insert(e["task"].as<std::string>());
-  for (const auto& name : core::task_names()) EXPECT_TRUE(covered.count(name)) << name;
-  EXPECT_EQ(covered.size(), core::task_names().size());  // and no entry of an unregistered task
+  for (const auto& name : tasks::task_names()) EXPECT_TRUE(covered.count(name)) << name;
+  EXPECT_EQ(covered.size(), tasks::task_names().size());  // and no entry of an unregistered task
 }
 
 std::string write_temp(const std::string& text, const std::string& name) {
@@ -116,43 +116,43 @@ std::string read_file(const std::string& path) {
 
 TEST(UserModel, OwnMjcfOfTheSameRobotIsUsed) {
   // A user's hopper with a heavier torso: it loads, and the physics follows the file.
-  std::string text = read_file(core::default_model_path("hopper"));
+  std::string text = read_file(tasks::default_model_path("hopper"));
   text = std::regex_replace(text, std::regex("name=\"torso_geom\""), "name=\"torso_geom\" density=\"2000\"");
   const std::string path = write_temp(text, "heavy_hopper.xml");
-  auto task = core::make_task({"hopper", path});
+  auto task = tasks::make_task({"hopper", path});
   EXPECT_NEAR(task->model()->body_mass[1], 2 * 3.66519143, 1e-6);
   EXPECT_EQ(task->spec().observation_size(), 11u);
 }
 
 TEST(UserModel, AnotherRobotIsRejectedNamingTheField) {
   try {
-    core::make_task({"hopper", core::default_model_path("walker2d")});
+    tasks::make_task({"hopper", tasks::default_model_path("walker2d")});
     FAIL() << "a walker2d model was accepted as a hopper";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("model_path"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("is not a hopper"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(core::make_task({"ant", core::default_model_path("half_cheetah")}), std::invalid_argument);
-  EXPECT_THROW(core::make_task({"half_cheetah", core::default_model_path("walker2d")}), std::invalid_argument);
+  EXPECT_THROW(tasks::make_task({"ant", tasks::default_model_path("half_cheetah")}), std::invalid_argument);
+  EXPECT_THROW(tasks::make_task({"half_cheetah", tasks::default_model_path("walker2d")}), std::invalid_argument);
 }
 
 TEST(UserModel, MissingOrBrokenFileIsRejected) {
   try {
-    core::make_task({"hopper", "/nonexistent/hopper.xml"});
+    tasks::make_task({"hopper", "/nonexistent/hopper.xml"});
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("model_path: cannot load"), std::string::npos) << e.what();
   }
   const std::string broken = write_temp("<mujoco><worldbody><body>", "broken.xml");
-  EXPECT_THROW(core::make_task({"hopper", broken}), std::invalid_argument);
+  EXPECT_THROW(tasks::make_task({"hopper", broken}), std::invalid_argument);
 }
 
 TEST(UserModel, ActuatorWithoutCtrlrangeIsRejected) {
-  std::string text = read_file(core::default_model_path("inverted_pendulum"));
+  std::string text = read_file(tasks::default_model_path("inverted_pendulum"));
   text = std::regex_replace(text, std::regex("ctrllimited=\"true\" ctrlrange=\"-3 3\""), "ctrllimited=\"false\"");
   const std::string path = write_temp(text, "unlimited_pendulum.xml");
   try {
-    core::make_task({"inverted_pendulum", path});
+    tasks::make_task({"inverted_pendulum", path});
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("ctrlrange"), std::string::npos) << e.what();

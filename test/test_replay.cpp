@@ -5,14 +5,14 @@
 
 #include "pomdp_rl/learning/replay_buffer.h"
 
-namespace core = pomdp_rl::core;
+namespace learning = pomdp_rl::learning;
 
 namespace {
 
 // Episode A: rewards 1, 2, 3, terminal at its third step. Episode B: 10, 20, 30, 40, truncated
 // at its fourth. Episode C: 100, 200, still running. Observation = 100 * episode + step.
-core::ReplayBuffer hand_built(std::size_t capacity = 100) {
-  core::ReplayBuffer replay(capacity, 1, 1);
+learning::ReplayBuffer hand_built(std::size_t capacity = 100) {
+  learning::ReplayBuffer replay(capacity, 1, 1);
   auto add = [&](int episode, int step, double reward, bool terminated, bool truncated) {
     const double o = 100.0 * episode + step;
     replay.add({{o}, {double(step)}, reward, {o + 1}, terminated, truncated});
@@ -98,7 +98,7 @@ TEST(History, OverwrittenStepsAreNotRead) {
   EXPECT_EQ(values(replay.windows({1}, 1, 0.5, 3).history_observation[0]), (std::vector<float>{101, 0, 0}));
 }
 
-void expect_same_windows(const core::ReplayBuffer& a, const core::ReplayBuffer& b) {
+void expect_same_windows(const learning::ReplayBuffer& a, const learning::ReplayBuffer& b) {
   ASSERT_EQ(a.size(), b.size());
   std::vector<std::size_t> all(a.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
@@ -119,7 +119,7 @@ TEST(Replay, CheckpointsAreAppendOnlySegmentsThatLoadBackExactly) {
   // Capacity 6: the 9 transitions of hand_built and 4 more wrap the ring around.
   auto replay = hand_built(6);
   replay.save(root + "/a", "");
-  core::ReplayBuffer from_a(6, 1, 1);
+  learning::ReplayBuffer from_a(6, 1, 1);
   from_a.load(root + "/a");
   expect_same_windows(replay, from_a);
 
@@ -135,7 +135,7 @@ TEST(Replay, CheckpointsAreAppendOnlySegmentsThatLoadBackExactly) {
   }
   EXPECT_EQ(segments, 2u);
   EXPECT_EQ(linked, 1u);
-  core::ReplayBuffer from_b(6, 1, 1);
+  learning::ReplayBuffer from_b(6, 1, 1);
   from_b.load(root + "/b");
   expect_same_windows(replay, from_b);
 
@@ -144,7 +144,7 @@ TEST(Replay, CheckpointsAreAppendOnlySegmentsThatLoadBackExactly) {
   replay.save(root + "/c", root + "/b");
   fs::remove_all(root + "/a");
   fs::remove_all(root + "/b");
-  core::ReplayBuffer from_c(6, 1, 1);
+  learning::ReplayBuffer from_c(6, 1, 1);
   from_c.load(root + "/c");
   expect_same_windows(replay, from_c);
   // c holds one segment, transitions 11-16; a segment stores a next observation only where it
@@ -157,7 +157,7 @@ TEST(Replay, CheckpointsAreAppendOnlySegmentsThatLoadBackExactly) {
   EXPECT_EQ(c_segments[0].filename(), "replay_000000000011_000000000017.seg");
   EXPECT_EQ(fs::file_size(c_segments[0]), 8u + 32u + 6u * 23u + 4u);
 
-  core::ReplayBuffer other(7, 1, 1);
+  learning::ReplayBuffer other(7, 1, 1);
   EXPECT_THROW(other.load(root + "/c"), std::invalid_argument);
   for (const auto& entry : fs::directory_iterator(root + "/c"))
     if (entry.path().extension() == ".seg") fs::remove(entry.path());

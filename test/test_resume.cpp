@@ -17,7 +17,11 @@
 #include "pomdp_rl/training/trainer.h"
 #include "pomdp_rl/training/process.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace tasks = pomdp_rl::tasks;
+namespace environment = pomdp_rl::environment;
+namespace learning = pomdp_rl::learning;
+namespace training = pomdp_rl::training;
 namespace fs = std::filesystem;
 
 namespace {
@@ -25,18 +29,18 @@ namespace {
 enum class KillPoint { kNever, kMidEpisode, kMidEvaluation, kMidCheckpoint };
 
 // An in-process environment that sends SIGKILL to its own process at the kill point.
-class KillingEnvironment : public core::EnvironmentInterface {
+class KillingEnvironment : public environment::EnvironmentInterface {
  public:
-  KillingEnvironment(std::unique_ptr<core::EnvironmentInterface> inner, bool evaluation, KillPoint point)
+  KillingEnvironment(std::unique_ptr<environment::EnvironmentInterface> inner, bool evaluation, KillPoint point)
       : inner_(std::move(inner)), evaluation_(evaluation), point_(point) {}
-  const core::TaskSpec& task_spec() const override { return inner_->task_spec(); }
-  const core::ObservationLayout& observation_layout() const override { return inner_->observation_layout(); }
+  const tasks::TaskSpec& task_spec() const override { return inner_->task_spec(); }
+  const base::ObservationLayout& observation_layout() const override { return inner_->observation_layout(); }
   const std::vector<double>& reset() override {
     ++resets_;
     return inner_->reset();
   }
-  const core::Transition& step(const std::vector<double>& action) override {
-    const core::Transition& t = inner_->step(action);
+  const environment::Transition& step(const std::vector<double>& action) override {
+    const environment::Transition& t = inner_->step(action);
     ++steps_;
     const bool episode_goes_on = !t.terminated && !t.truncated;
     // After the first checkpoint (step 500), inside an episode.
@@ -45,7 +49,7 @@ class KillingEnvironment : public core::EnvironmentInterface {
     if (evaluation_ && point_ == KillPoint::kMidEvaluation && resets_ == 4 && t.step == 3) kill(getpid(), SIGKILL);
     return t;
   }
-  const core::Transition& last() const override { return inner_->last(); }
+  const environment::Transition& last() const override { return inner_->last(); }
   std::string save_state() const override {
     // The second checkpoint: the agent and the training environment are written, this is not.
     if (evaluation_ && point_ == KillPoint::kMidCheckpoint && ++saves_ == 2) kill(getpid(), SIGKILL);
@@ -54,7 +58,7 @@ class KillingEnvironment : public core::EnvironmentInterface {
   void load_state(const std::string& state) override { inner_->load_state(state); }
 
  private:
-  std::unique_ptr<core::EnvironmentInterface> inner_;
+  std::unique_ptr<environment::EnvironmentInterface> inner_;
   bool evaluation_;
   KillPoint point_;
   long steps_ = 0;
@@ -62,11 +66,11 @@ class KillingEnvironment : public core::EnvironmentInterface {
   mutable int saves_ = 0;
 };
 
-core::TrainConfig config_of(const std::string& algo) {
+training::TrainConfig config_of(const std::string& algo) {
   // Hopper under noise and a delay, learning from an accumulated reward: every kind of state an
   // episode carries (contacts and warm start, a stage's buffer, the reward window). Small
   // networks and short loops, by the options that apply to the algorithm.
-  const std::vector<std::string> options = core::option_names(algo);
+  const std::vector<std::string> options = training::option_names(algo);
   const auto applies = [&](const std::string& name) {
     return std::find(options.begin(), options.end(), name) != options.end();
   };
@@ -76,12 +80,12 @@ core::TrainConfig config_of(const std::string& algo) {
   if (applies("start_steps")) yaml += ", start_steps: 200, update_after: 200, update_every: 50, batch_size: 16";
   if (applies("width")) yaml += ", width: 8";
   if (applies("hidden")) yaml += ", hidden: [16, 16]";
-  return core::make_train_config(YAML::Load(yaml + "}"));
+  return training::make_train_config(YAML::Load(yaml + "}"));
 }
 
-void train(const core::TrainConfig& config, const std::string& out, KillPoint point) {
-  core::Trainer trainer(config, out, false, [point](const core::TrainConfig& c, const std::string& role) {
-    return std::make_unique<KillingEnvironment>(core::make_in_process_environment(c, role), role == "eval", point);
+void train(const training::TrainConfig& config, const std::string& out, KillPoint point) {
+  training::Trainer trainer(config, out, false, [point](const training::TrainConfig& c, const std::string& role) {
+    return std::make_unique<KillingEnvironment>(training::make_in_process_environment(c, role), role == "eval", point);
   });
   trainer.run();
 }
@@ -113,9 +117,9 @@ struct Case {
 class ExactResume : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ExactResume, WritesTheUninterruptedRunsFiles) {
-  core::configure_training_process();
+  training::configure_training_process();
   const Case& c = GetParam();
-  const core::TrainConfig config = config_of(c.algo);
+  const training::TrainConfig config = config_of(c.algo);
   const std::string root = ::testing::TempDir() + "exact_resume_" + c.name;
   fs::remove_all(root);
   const std::string whole = root + "/whole", killed = root + "/killed";
@@ -132,7 +136,7 @@ TEST_P(ExactResume, WritesTheUninterruptedRunsFiles) {
   ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the run was not killed, status " << status;
   ASSERT_FALSE(fs::exists(killed + "/COMPLETE"));
 
-  core::Trainer resumed(config, killed, true);
+  training::Trainer resumed(config, killed, true);
   resumed.run();
   ASSERT_TRUE(fs::exists(killed + "/COMPLETE"));
   for (const std::string file : {"progress.csv", "episodes.csv"})
@@ -145,7 +149,7 @@ TEST_P(ExactResume, WritesTheUninterruptedRunsFiles) {
 // One algorithm of each family of the registry (the others are the same code with other presets).
 std::vector<std::string> one_per_family() {
   std::vector<std::string> algos, families;
-  for (const auto& type : core::algorithm_types())
+  for (const auto& type : training::algorithm_types())
     if (std::find(families.begin(), families.end(), type.family) == families.end()) {
       families.push_back(type.family);
       algos.push_back(type.name);
@@ -174,13 +178,13 @@ TEST(NamedCheckpointPieces, ReadBackByNameAndRefuseThePositionalFormat) {
   const std::string dir = ::testing::TempDir() + "named_pieces";
   std::filesystem::create_directories(dir);
   torch::Tensor w = torch::arange(6, torch::kFloat32).reshape({2, 3}).requires_grad_();
-  core::FlatAdam adam({w}, 1e-3);
+  learning::FlatAdam adam({w}, 1e-3);
   w.mutable_grad().fill_(1.0);  // the gradient lives in the optimiser's flat buffer: written in place
   adam.step();
   adam.save(dir + "/adam.pt");
   // A copy loaded from the file takes the same next step as the original.
   torch::Tensor v = w.detach().clone().requires_grad_();
-  core::FlatAdam again({v}, 1e-3);
+  learning::FlatAdam again({v}, 1e-3);
   again.load(dir + "/adam.pt");
   for (auto* p : {&w, &v}) p->mutable_grad().fill_(-0.5);
   const torch::Tensor before = w.detach().clone();
@@ -188,7 +192,7 @@ TEST(NamedCheckpointPieces, ReadBackByNameAndRefuseThePositionalFormat) {
   again.step();
   EXPECT_FALSE(torch::equal(w, before));
   EXPECT_TRUE(torch::equal(w, v));
-  core::FlatAdam fresh({before.clone().requires_grad_()}, 1e-3);  // no state: another step
+  learning::FlatAdam fresh({before.clone().requires_grad_()}, 1e-3);  // no state: another step
   EXPECT_THROW(fresh.load(dir + "/nonexistent.pt"), std::invalid_argument);
   torch::save(std::vector<torch::Tensor>{torch::zeros({6}), torch::zeros({6}), torch::tensor({1L})}, dir + "/old.pt");
   try {
@@ -197,8 +201,8 @@ TEST(NamedCheckpointPieces, ReadBackByNameAndRefuseThePositionalFormat) {
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()), "checkpoint: " + dir + "/old.pt has no 'exp_avg' (a checkpoint of another format)");
   }
-  core::save_named_values({{"explore_stream", "1 2 3"}, {"gradient_steps", "7"}}, dir + "/state.yaml");
-  EXPECT_EQ(core::load_named_values(dir + "/state.yaml", {"gradient_steps"}).at("gradient_steps"), "7");
+  learning::save_named_values({{"explore_stream", "1 2 3"}, {"gradient_steps", "7"}}, dir + "/state.yaml");
+  EXPECT_EQ(learning::load_named_values(dir + "/state.yaml", {"gradient_steps"}).at("gradient_steps"), "7");
   std::ofstream(dir + "/old.txt") << "1 2 3\n4 5 6\n7\n";
-  EXPECT_THROW(core::load_named_values(dir + "/old.txt", {"explore_stream"}), std::invalid_argument);
+  EXPECT_THROW(learning::load_named_values(dir + "/old.txt", {"explore_stream"}), std::invalid_argument);
 }

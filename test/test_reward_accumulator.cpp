@@ -3,19 +3,19 @@
 
 #include "pomdp_rl/environment/reward_accumulator.h"
 
-namespace core = pomdp_rl::core;
+namespace environment = pomdp_rl::environment;
 
 namespace {
 
-std::vector<double> push_all(core::RewardAccumulator& acc, const std::vector<double>& rewards) {
+std::vector<double> push_all(environment::RewardAccumulator& acc, const std::vector<double>& rewards) {
   std::vector<double> out;
   for (double r : rewards) out.push_back(acc.push(r));
   return out;
 }
 
 TEST(RewardAccumulator, SumAndAverageOverTheLastNRewards) {
-  core::RewardAccumulator sum(core::parse_reward_shaping("sum:3"));
-  core::RewardAccumulator avg(core::parse_reward_shaping("avg:3"));
+  environment::RewardAccumulator sum(environment::parse_reward_shaping("sum:3"));
+  environment::RewardAccumulator avg(environment::parse_reward_shaping("avg:3"));
   sum.begin_episode();
   avg.begin_episode();
   const std::vector<double> rewards = {1, 2, 3, 4, 5, 6, 7};
@@ -24,12 +24,12 @@ TEST(RewardAccumulator, SumAndAverageOverTheLastNRewards) {
 }
 
 TEST(RewardAccumulator, WindowIsClearedAtEveryEpisodeStart) {
-  core::RewardAccumulator sum(core::parse_reward_shaping("sum:5"));
+  environment::RewardAccumulator sum(environment::parse_reward_shaping("sum:5"));
   sum.begin_episode();
   push_all(sum, {10, 10, 10});
   sum.begin_episode();
   EXPECT_EQ(sum.push(1.0), 1.0);  // nothing of the previous episode leaks in
-  core::RewardAccumulator avg(core::parse_reward_shaping("avg:5"));
+  environment::RewardAccumulator avg(environment::parse_reward_shaping("avg:5"));
   avg.begin_episode();
   push_all(avg, {10, 10, 10});
   avg.begin_episode();
@@ -37,8 +37,8 @@ TEST(RewardAccumulator, WindowIsClearedAtEveryEpisodeStart) {
 }
 
 TEST(RewardAccumulator, OriginalAndWindowOfOnePassTheRewardThrough) {
-  core::RewardAccumulator original(core::parse_reward_shaping("original"));
-  core::RewardAccumulator one(core::parse_reward_shaping("sum:1"));
+  environment::RewardAccumulator original(environment::parse_reward_shaping("original"));
+  environment::RewardAccumulator one(environment::parse_reward_shaping("sum:1"));
   for (double r : {0.5, -2.0, 3.25}) {
     EXPECT_EQ(original.push(r), r);
     EXPECT_EQ(one.push(r), r);
@@ -46,7 +46,7 @@ TEST(RewardAccumulator, OriginalAndWindowOfOnePassTheRewardThrough) {
 }
 
 TEST(RewardAccumulator, LongEpisodesDoNotDrift) {
-  core::RewardAccumulator sum(core::parse_reward_shaping("sum:5"));
+  environment::RewardAccumulator sum(environment::parse_reward_shaping("sum:5"));
   sum.begin_episode();
   double last = 0;
   for (int t = 0; t < 100000; ++t) last = sum.push(0.1 * (t % 7));
@@ -57,14 +57,14 @@ TEST(RewardAccumulator, LongEpisodesDoNotDrift) {
 TEST(RewardShaping, BadTextNamesTheFieldAndTheAllowedValues) {
   for (const char* bad : {"avg:0", "sum:-2", "sum:x", "max:5", "avg", "sum:3.5", "avg(5)", "avg5", "sum:+3", "avg: 4"}) {
     try {
-      core::parse_reward_shaping(bad);
+      environment::parse_reward_shaping(bad);
       FAIL() << bad;
     } catch (const std::invalid_argument& e) {
       EXPECT_EQ(std::string(e.what()).rfind("reward: ", 0), 0u) << e.what();
       EXPECT_NE(std::string(e.what()).find("allowed: original, avg:N, sum:N"), std::string::npos);
     }
   }
-  EXPECT_EQ(core::to_string(core::parse_reward_shaping("avg:5")), "avg:5");
+  EXPECT_EQ(environment::to_string(environment::parse_reward_shaping("avg:5")), "avg:5");
 }
 
 }  // namespace

@@ -8,18 +8,19 @@
 
 #include "pomdp_rl/tasks/tasks.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace tasks = pomdp_rl::tasks;
 
 namespace {
 
-std::vector<double> qpos0(const core::MujocoTask& task) {
+std::vector<double> qpos0(const tasks::MujocoTask& task) {
   return std::vector<double>(task.model()->qpos0, task.model()->qpos0 + task.model()->nq);
 }
 
 std::vector<double> zeros(int n) { return std::vector<double>(n, 0.0); }
 
 // Steps once from the given state with the given action.
-const core::StepResult& step_from(core::MujocoTask& task, std::vector<double> qpos,
+const tasks::StepResult& step_from(tasks::MujocoTask& task, std::vector<double> qpos,
                                   std::vector<double> qvel, const std::vector<double>& action) {
   task.set_state(qpos, qvel);
   return task.step(action);
@@ -30,14 +31,14 @@ double sum(const std::vector<double>& values) {
 }
 
 TEST(Hopper, LayoutIsPositionsThenClippedVelocities) {
-  auto task = core::make_task({"hopper", ""});
+  auto task = tasks::make_task({"hopper", ""});
   const auto& layout = task->spec().observation_layout;
   ASSERT_EQ(layout.size(), 11u);
   EXPECT_EQ(layout[0].name, "rootz.pos");
   EXPECT_EQ(layout[1].name, "rooty.pos");
   EXPECT_EQ(layout[5].name, "rootx.vel");
   for (int i = 0; i < 11; ++i)
-    EXPECT_EQ(layout[i].kind, i < 5 ? core::EntryKind::kPosition : core::EntryKind::kVelocity);
+    EXPECT_EQ(layout[i].kind, i < 5 ? base::EntryKind::kPosition : base::EntryKind::kVelocity);
   // A rootx velocity of 50 is observed clipped to 10; the root keeps moving at 50 in the air.
   auto qvel = zeros(6);
   qvel[0] = 50;
@@ -47,7 +48,7 @@ TEST(Hopper, LayoutIsPositionsThenClippedVelocities) {
 }
 
 TEST(Hopper, RewardIsForwardVelocityPlusHealthyMinusControlCost) {
-  auto task = core::make_task({"hopper", ""});
+  auto task = tasks::make_task({"hopper", ""});
   auto qvel = zeros(6);
   qvel[0] = 1.5;
   task->set_state(qpos0(*task), qvel);
@@ -69,7 +70,7 @@ TEST(Hopper, RewardIsForwardVelocityPlusHealthyMinusControlCost) {
 }
 
 TEST(Hopper, TerminatesOnHeightAngleAndStateRange) {
-  auto task = core::make_task({"hopper", ""});
+  auto task = tasks::make_task({"hopper", ""});
   EXPECT_FALSE(step_from(*task, qpos0(*task), zeros(6), zeros(3)).terminated);
   auto low = qpos0(*task);
   low[1] = 0.65;  // z <= 0.7
@@ -87,7 +88,7 @@ TEST(Hopper, TerminatesOnHeightAngleAndStateRange) {
 }
 
 TEST(Walker2d, TerminatesOutsideHeightAndAngleRanges) {
-  auto task = core::make_task({"walker2d", ""});
+  auto task = tasks::make_task({"walker2d", ""});
   EXPECT_FALSE(step_from(*task, qpos0(*task), zeros(9), zeros(6)).terminated);
   for (const auto& change : std::vector<std::pair<int, double>>{{1, 0.75}, {1, 2.1}, {2, 1.1}, {2, -1.1}}) {
     auto qpos = qpos0(*task);
@@ -104,7 +105,7 @@ TEST(Walker2d, TerminatesOutsideHeightAndAngleRanges) {
 }
 
 TEST(HalfCheetah, NeverTerminatesAndPaysVelocityMinusControlCost) {
-  auto task = core::make_task({"half_cheetah", ""});
+  auto task = tasks::make_task({"half_cheetah", ""});
   auto upside_down = qpos0(*task);
   upside_down[2] = M_PI;
   const std::vector<double> action(6, -1.0);
@@ -122,7 +123,7 @@ TEST(HalfCheetah, NeverTerminatesAndPaysVelocityMinusControlCost) {
 }
 
 TEST(Ant, ForwardVelocityUsesTheTorsoBodyAndHeightBoundsTerminate) {
-  auto task = core::make_task({"ant", ""});
+  auto task = tasks::make_task({"ant", ""});
   EXPECT_EQ(task->spec().observation_size(), 27u);
   EXPECT_EQ(task->spec().observation_layout[0].name, "root.z");
   EXPECT_EQ(task->spec().observation_layout[13].name, "root.vx");
@@ -145,7 +146,7 @@ TEST(Ant, ForwardVelocityUsesTheTorsoBodyAndHeightBoundsTerminate) {
 }
 
 TEST(InvertedPendulum, PaysOnePerStepAndTerminatesPastPointTwoRadians) {
-  auto task = core::make_task({"inverted_pendulum", ""});
+  auto task = tasks::make_task({"inverted_pendulum", ""});
   EXPECT_DOUBLE_EQ(task->spec().action_low[0], -3.0);
   EXPECT_DOUBLE_EQ(task->spec().action_high[0], 3.0);
   const auto& upright = step_from(*task, {0.0, 0.1}, zeros(2), {0.0});
@@ -158,8 +159,8 @@ TEST(InvertedPendulum, PaysOnePerStepAndTerminatesPastPointTwoRadians) {
 class EveryTask : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryTask, TruncatesAtExactlyOneThousandSteps) {
-  auto task = core::make_task({GetParam(), ""});
-  core::RandomStream rng(1);
+  auto task = tasks::make_task({GetParam(), ""});
+  base::RandomStream rng(1);
   task->reset(rng);
   const std::vector<double> action(task->spec().action_size(), 0.0);
   for (int t = 1; t <= 1000; ++t) {
@@ -173,9 +174,9 @@ TEST_P(EveryTask, TruncatesAtExactlyOneThousandSteps) {
 }
 
 TEST_P(EveryTask, ResetDrawsFreshNoiseFromTheStream) {
-  auto a = core::make_task({GetParam(), ""});
-  auto b = core::make_task({GetParam(), ""});
-  core::RandomStream rng_a(7), rng_b(7);
+  auto a = tasks::make_task({GetParam(), ""});
+  auto b = tasks::make_task({GetParam(), ""});
+  base::RandomStream rng_a(7), rng_b(7);
   const auto first = a->reset(rng_a);
   const auto second = a->reset(rng_a);
   EXPECT_NE(first, second) << "every episode must start from a new state";
@@ -184,8 +185,8 @@ TEST_P(EveryTask, ResetDrawsFreshNoiseFromTheStream) {
 }
 
 TEST_P(EveryTask, RejectsWrongLengthAndNonFiniteActionsWithoutStepping) {
-  auto task = core::make_task({GetParam(), ""});
-  core::RandomStream rng(3);
+  auto task = tasks::make_task({GetParam(), ""});
+  base::RandomStream rng(3);
   task->reset(rng);
   const std::size_t n = task->spec().action_size();
   const double time = task->data()->time;
@@ -214,8 +215,8 @@ TEST_P(EveryTask, RejectsWrongLengthAndNonFiniteActionsWithoutStepping) {
 TEST_P(EveryTask, DivergingSimulationEndsTheEpisodeWithAFlagAndFiniteObservation) {
   std::filesystem::remove("MUJOCO_LOG.TXT");
   ::testing::internal::CaptureStderr();
-  auto task = core::make_task({GetParam(), ""});
-  core::RandomStream rng(5);
+  auto task = tasks::make_task({GetParam(), ""});
+  base::RandomStream rng(5);
   const std::vector<double> before = task->reset(rng);
   const std::vector<double> action(task->spec().action_size(), 0.0);
   for (double bad_value : {std::numeric_limits<double>::quiet_NaN(), 1e30}) {
@@ -239,11 +240,11 @@ TEST_P(EveryTask, DivergingSimulationEndsTheEpisodeWithAFlagAndFiniteObservation
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Tasks, EveryTask, ::testing::ValuesIn(core::task_names()));
+INSTANTIATE_TEST_SUITE_P(Tasks, EveryTask, ::testing::ValuesIn(tasks::task_names()));
 
 TEST(ResetNoise, HopperIsUniformWithinFiveThousandths) {
-  auto task = core::make_task({"hopper", ""});
-  core::RandomStream rng(11);
+  auto task = tasks::make_task({"hopper", ""});
+  base::RandomStream rng(11);
   const int n = 4000;
   double mean = 0, square = 0, max_abs = 0;
   for (int i = 0; i < n; ++i) {
@@ -259,8 +260,8 @@ TEST(ResetNoise, HopperIsUniformWithinFiveThousandths) {
 }
 
 TEST(ResetNoise, AntVelocitiesAreNormalWithSdPointOne) {
-  auto task = core::make_task({"ant", ""});
-  core::RandomStream rng(12);
+  auto task = tasks::make_task({"ant", ""});
+  base::RandomStream rng(12);
   const int n = 4000;
   double square = 0, max_qpos_noise = 0;
   for (int i = 0; i < n; ++i) {
@@ -275,11 +276,11 @@ TEST(ResetNoise, AntVelocitiesAreNormalWithSdPointOne) {
 
 TEST(TaskFactory, UnknownTaskNamesTheFieldAndTheAllowedValues) {
   try {
-    core::make_task({"swimmer", ""});
+    tasks::make_task({"swimmer", ""});
     FAIL();
   } catch (const std::invalid_argument& e) {
     std::string allowed;
-    for (const auto& name : core::task_names()) allowed += (allowed.empty() ? "" : ", ") + name;
+    for (const auto& name : tasks::task_names()) allowed += (allowed.empty() ? "" : ", ") + name;
     EXPECT_EQ(std::string(e.what()), "task: unknown task 'swimmer' (allowed: " + allowed + ")");
     EXPECT_NE(allowed.find("ant, half_cheetah, hopper, walker2d"), std::string::npos) << allowed;
   }
@@ -294,8 +295,8 @@ namespace {
 class SavedState : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SavedState, StepsOnExactlyAsTheOriginal) {
-  auto original = core::make_task({GetParam(), ""});
-  core::RandomStream rng(5);
+  auto original = tasks::make_task({GetParam(), ""});
+  base::RandomStream rng(5);
   original->reset(rng);
   std::vector<double> action(original->spec().action_size());
   const auto random_action = [&] {
@@ -303,27 +304,27 @@ TEST_P(SavedState, StepsOnExactlyAsTheOriginal) {
     return action;
   };
   for (int i = 0; i < 15; ++i) random_action(), original->step(action);
-  core::StateWriter saved;
+  base::StateWriter saved;
   original->save_state(saved);
   std::vector<std::vector<double>> actions(40);
   for (auto& a : actions) a = random_action();
 
-  auto restored = core::make_task({GetParam(), ""});
-  core::StateReader reader(saved.bytes(), "state");
+  auto restored = tasks::make_task({GetParam(), ""});
+  base::StateReader reader(saved.bytes(), "state");
   restored->load_state(reader);
   reader.expect_end();
   EXPECT_EQ(restored->episode_step(), original->episode_step());
   for (const auto& a : actions) {
-    const core::StepResult expected = original->step(a);
-    const core::StepResult& got = restored->step(a);
+    const tasks::StepResult expected = original->step(a);
+    const tasks::StepResult& got = restored->step(a);
     ASSERT_EQ(got.observation, expected.observation);
     ASSERT_EQ(got.reward_terms, expected.reward_terms);
     ASSERT_EQ(got.terminated, expected.terminated);
     if (expected.terminated) break;
   }
   // The state of another robot is refused by name.
-  auto other = core::make_task({GetParam() == "hopper" ? "walker2d" : "hopper", ""});
-  core::StateReader wrong(saved.bytes(), "state");
+  auto other = tasks::make_task({GetParam() == "hopper" ? "walker2d" : "hopper", ""});
+  base::StateReader wrong(saved.bytes(), "state");
   EXPECT_THROW(other->load_state(wrong), std::invalid_argument);
 }
 

@@ -8,13 +8,13 @@
 
 #include "pomdp_rl/training/trainer.h"
 
-namespace core = pomdp_rl::core;
+namespace training = pomdp_rl::training;
 
 namespace {
 
 std::string error_of(const std::string& yaml) {
   try {
-    core::make_train_config(YAML::Load(yaml));
+    training::make_train_config(YAML::Load(yaml));
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -22,7 +22,7 @@ std::string error_of(const std::string& yaml) {
 }
 
 TEST(TrainConfig, DefaultsAreThePapers) {
-  const auto td3 = core::make_train_config(YAML::Load("{algo: td3}"));
+  const auto td3 = training::make_train_config(YAML::Load("{algo: td3}"));
   EXPECT_EQ(td3.td3.loop.start_steps, 10000);
   EXPECT_EQ(td3.td3.loop.update_after, 1000);
   EXPECT_EQ(td3.td3.loop.update_every, 50);
@@ -30,11 +30,11 @@ TEST(TrainConfig, DefaultsAreThePapers) {
   EXPECT_EQ(td3.td3.loop.n, 1);
   EXPECT_EQ(td3.eval_every, 4000);
   EXPECT_EQ(td3.eval_episodes, 5);
-  EXPECT_EQ(core::make_train_config(YAML::Load("{algo: mtd3}")).td3.loop.n, 5);
-  EXPECT_EQ(core::make_train_config(YAML::Load("{algo: msac}")).sac.loop.n, 5);
-  EXPECT_EQ(core::make_train_config(YAML::Load("{algo: lstm_td3}")).td3.history, 5);
-  EXPECT_EQ(core::make_train_config(YAML::Load("{algo: lstm_td3}")).td3.width, 128);
-  const auto ppo = core::make_train_config(YAML::Load("{algo: ppo}"));
+  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: mtd3}")).td3.loop.n, 5);
+  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: msac}")).sac.loop.n, 5);
+  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: lstm_td3}")).td3.history, 5);
+  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: lstm_td3}")).td3.width, 128);
+  const auto ppo = training::make_train_config(YAML::Load("{algo: ppo}"));
   EXPECT_EQ(ppo.ppo.steps_per_epoch, 4000);
   EXPECT_DOUBLE_EQ(ppo.ppo.pi_lr, 3e-4);
   EXPECT_DOUBLE_EQ(ppo.ppo.lam, 0.97);
@@ -62,22 +62,22 @@ TEST(TrainConfig, BadInputNamesTheOption) {
 }
 
 TEST(TrainConfig, ConfigYamlHoldsEveryApplicableOptionAndReadsBack) {
-  const auto config = core::make_train_config(YAML::Load("{algo: msac, n: 3, alpha: 0.1, seed: 4}"));
-  const YAML::Node yaml = core::to_yaml(config);
+  const auto config = training::make_train_config(YAML::Load("{algo: msac, n: 3, alpha: 0.1, seed: 4}"));
+  const YAML::Node yaml = training::to_yaml(config);
   EXPECT_EQ(yaml["n"].as<int>(), 3);
   EXPECT_FALSE(yaml["act_noise"]);
-  EXPECT_EQ(YAML::Dump(core::to_yaml(core::make_train_config(yaml))), YAML::Dump(yaml));
+  EXPECT_EQ(YAML::Dump(training::to_yaml(training::make_train_config(yaml))), YAML::Dump(yaml));
 }
 
 TEST(Trainer, RefusesToOverwriteOrToResumeAnotherConfig) {
   const std::string out = ::testing::TempDir() + "trainer_guard";
   std::filesystem::remove_all(out);
-  const auto config = core::make_train_config(YAML::Load("{task: inverted_pendulum, algo: td3, steps: 10}"));
-  { core::Trainer first(config, out); }
-  EXPECT_THROW(core::Trainer(config, out), std::invalid_argument);
-  const auto other = core::make_train_config(YAML::Load("{task: inverted_pendulum, algo: td3, steps: 10, seed: 1}"));
+  const auto config = training::make_train_config(YAML::Load("{task: inverted_pendulum, algo: td3, steps: 10}"));
+  { training::Trainer first(config, out); }
+  EXPECT_THROW(training::Trainer(config, out), std::invalid_argument);
+  const auto other = training::make_train_config(YAML::Load("{task: inverted_pendulum, algo: td3, steps: 10, seed: 1}"));
   try {
-    core::Trainer resumed(other, out, true);
+    training::Trainer resumed(other, out, true);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()).rfind("seed: the run in", 0), 0u) << e.what();
@@ -92,14 +92,14 @@ TEST(Trainer, ANonFiniteLossStopsTheRunWithACheckpointFromBefore) {
   const std::string out = ::testing::TempDir() + "trainer_fault";
   std::filesystem::remove_all(out);
   // A learning rate this large sends the critics to infinity within a few updates.
-  const auto config = core::make_train_config(YAML::Load(
+  const auto config = training::make_train_config(YAML::Load(
       "{task: inverted_pendulum, algo: td3, steps: 5000, start_steps: 100, update_after: 200, update_every: 50,"
       " eval_every: 100, eval_episodes: 1, q_lr: 1.0e+30, pi_lr: 1.0e+30}"));
-  core::Trainer trainer(config, out);
+  training::Trainer trainer(config, out);
   try {
     trainer.run();
     FAIL() << "the run ended normally";
-  } catch (const core::TrainingFault& e) {
+  } catch (const training::TrainingFault& e) {
     EXPECT_NE(std::string(e.what()).find("is not finite at step"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(out + "/COMPLETE"));
@@ -131,7 +131,7 @@ TEST_P(TrainingEpisodes, DoNotDependOnEvalEpisodes) {
     std::filesystem::remove_all(out);
     YAML::Node settings = YAML::Load(common + "}");
     settings["eval_episodes"] = eval_episodes;
-    core::Trainer trainer(core::make_train_config(settings), out);
+    training::Trainer trainer(training::make_train_config(settings), out);
     trainer.run();
     episodes.push_back(read_file(out + "/episodes.csv"));
     std::filesystem::remove_all(out);

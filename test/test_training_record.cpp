@@ -19,7 +19,9 @@
 #include "pomdp_rl/training/trainer.h"
 #include "pomdp_rl/training/process.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace environment = pomdp_rl::environment;
+namespace training = pomdp_rl::training;
 namespace fs = std::filesystem;
 
 namespace {
@@ -36,8 +38,8 @@ std::vector<float> read_record(const std::string& path) {
   return values;
 }
 
-core::TrainConfig config_of(long record_every, long steps = 1500) {
-  return core::make_train_config(YAML::Load(
+training::TrainConfig config_of(long record_every, long steps = 1500) {
+  return training::make_train_config(YAML::Load(
       "{task: hopper, variant: rn, algo: td3, steps: " + std::to_string(steps) +
       ", eval_every: 500, eval_episodes: 2, start_steps: 200, update_after: 200, update_every: 50, batch_size: 16,"
       " hidden: [16, 16], record_every: " + std::to_string(record_every) + "}"));
@@ -61,10 +63,10 @@ std::map<long, double> episode_returns(const std::string& episodes_csv) {  // en
 }
 
 TEST(TrainingRecord, HoldsEveryStepTheRunSaw) {
-  core::configure_training_process();
+  training::configure_training_process();
   const std::string out = ::testing::TempDir() + "record_every_step";
   fs::remove_all(out);
-  core::Trainer trainer(config_of(1), out);
+  training::Trainer trainer(config_of(1), out);
   trainer.run();
   const YAML::Node header = YAML::LoadFile(out + "/record.yaml");
   const auto columns = header["columns"].as<std::vector<std::string>>();
@@ -107,11 +109,11 @@ TEST(TrainingRecord, HoldsEveryStepTheRunSaw) {
 }
 
 TEST(TrainingRecord, ThinnedRowsAndTheSameRecordAfterAKill) {
-  core::configure_training_process();
+  training::configure_training_process();
   const std::string root = ::testing::TempDir() + "record_resume";
   fs::remove_all(root);
-  const core::TrainConfig config = config_of(7);
-  core::Trainer whole(config, root + "/whole");
+  const training::TrainConfig config = config_of(7);
+  training::Trainer whole(config, root + "/whole");
   whole.run();
   const std::vector<float> record = read_record(root + "/whole/record.f32.gz");
   const std::size_t width = 28, rows = (1500 + 6) / 7;
@@ -122,17 +124,17 @@ TEST(TrainingRecord, ThinnedRowsAndTheSameRecordAfterAKill) {
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    core::Trainer killed(config, root + "/killed", false, [](const core::TrainConfig& c, const std::string& role) {
-      struct Killing : core::Environment {
-        using core::Environment::Environment;
+    training::Trainer killed(config, root + "/killed", false, [](const training::TrainConfig& c, const std::string& role) {
+      struct Killing : environment::Environment {
+        using environment::Environment::Environment;
         bool training = false;
         long steps = 0;
-        const core::Transition& step(const std::vector<double>& a) override {
+        const environment::Transition& step(const std::vector<double>& a) override {
           if (training && ++steps == 1234) kill(getpid(), SIGKILL);
-          return core::Environment::step(a);
+          return environment::Environment::step(a);
         }
       };
-      core::EnvironmentConfig e;
+      environment::EnvironmentConfig e;
       e.task = {c.task, c.model_path};
       e.variant = c.variant;
       e.seed = c.seed;
@@ -148,10 +150,10 @@ TEST(TrainingRecord, ThinnedRowsAndTheSameRecordAfterAKill) {
   ASSERT_EQ(waitpid(child, &status, 0), child);
   ASSERT_TRUE(WIFSIGNALED(status)) << "not killed";
   EXPECT_LT(read_record(root + "/killed/record.f32.gz").size(), record.size());
-  core::Trainer resumed(config, root + "/killed", true);
+  training::Trainer resumed(config, root + "/killed", true);
   resumed.run();
-  EXPECT_EQ(core::load_text(root + "/whole/record.f32.gz"), core::load_text(root + "/killed/record.f32.gz"));
-  EXPECT_EQ(core::load_text(root + "/whole/record.yaml"), core::load_text(root + "/killed/record.yaml"));
+  EXPECT_EQ(base::load_text(root + "/whole/record.f32.gz"), base::load_text(root + "/killed/record.f32.gz"));
+  EXPECT_EQ(base::load_text(root + "/whole/record.yaml"), base::load_text(root + "/killed/record.yaml"));
   // The resumed run knows the evaluations before the kill too.
   ASSERT_EQ(resumed.evaluations().size(), whole.evaluations().size());
   for (std::size_t i = 0; i < whole.evaluations().size(); ++i)
@@ -163,7 +165,7 @@ TEST(TrainingRecord, ARecordThatCannotFitIsRefusedBeforeAnythingIsWritten) {
   const std::string out = ::testing::TempDir() + "record_too_big";
   fs::remove_all(out);
   try {
-    core::Trainer trainer(config_of(1, 1'000'000'000'000L), out);
+    training::Trainer trainer(config_of(1, 1'000'000'000'000L), out);
     FAIL() << "a record of 10^12 rows was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()).rfind("record_every: ", 0), 0u) << e.what();

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 namespace pomdp_rl {
-namespace core {
+namespace agents {
 namespace {
 
 std::string shown(double value) { return YAML::Dump(YAML::Node(value)); }  // .nan, .inf, 0.001
@@ -35,5 +35,5 @@ void require_layers(const std::vector<int>& hidden) {
     if (units < 1) throw std::invalid_argument("hidden: every layer needs at least 1 unit, got [" + sizes + "]");
 }
 
-}  // namespace core
+}  // namespace agents
 }  // namespace pomdp_rl

@@ -3,7 +3,7 @@
 #include "pomdp_rl/learning/lstm_sequence.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace agents {
 
 HistoryEncoderImpl::HistoryEncoderImpl(int obs_dim, int act_dim, int width)
     : pre_(register_module("pre", torch::nn::Linear(obs_dim + act_dim, width))),
@@ -43,5 +43,5 @@ Td3Networks lstm_td3_networks(const AgentShape& shape, int width) {
           [=] { return std::make_shared<LstmCritic>(shape.obs_dim, shape.act_dim, width); }};
 }
 
-}  // namespace core
+}  // namespace agents
 }  // namespace pomdp_rl

@@ -10,7 +10,7 @@
 #include "pomdp_rl/learning/parameters.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace agents {
 
 void OffPolicyConfig::validate() const {
   require_at_least("n", n, 1);
@@ -86,5 +86,5 @@ void OffPolicyAgent::load(const std::string& directory) {
   load_generator(update_noise_, directory + "/update_noise.pt");
 }
 
-}  // namespace core
+}  // namespace agents
 }  // namespace pomdp_rl

@@ -7,7 +7,7 @@
 #include "pomdp_rl/learning/parameters.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace agents {
 
 Advantages gae_advantages(const AdvantageInputs& in, double gamma, double lam) {
   const std::size_t T = in.reward.size();
@@ -224,5 +224,5 @@ void Ppo::load(const std::string& d) {
   explore_stream_.load_state(load_named_values(d + "/agent_state.yaml", {"explore_stream"})["explore_stream"]);
 }
 
-}  // namespace core
+}  // namespace agents
 }  // namespace pomdp_rl

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 namespace pomdp_rl {
-namespace core {
+namespace agents {
 
 void SacConfig::validate() const {
   loop.validate();
@@ -132,5 +132,5 @@ void Sac::load_extra(const std::string& d) {
   if (alpha_optimizer_) load_optimizer(*alpha_optimizer_, d + "/alpha_optimizer.pt");
 }
 
-}  // namespace core
+}  // namespace agents
 }  // namespace pomdp_rl

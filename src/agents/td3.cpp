@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 namespace pomdp_rl {
-namespace core {
+namespace agents {
 namespace {
 
 PolicyInput current_input(const NStepBatch& b) {
@@ -135,5 +135,5 @@ std::vector<std::pair<std::string, FlatAdam*>> Td3::checkpointed_optimizers() co
   return {{"pi_optimizer", pi_optimizer_.get()}, {"q_optimizer", q_optimizer_.get()}};
 }
 
-}  // namespace core
+}  // namespace agents
 }  // namespace pomdp_rl

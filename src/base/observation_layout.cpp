@@ -1,7 +1,7 @@
 #include "pomdp_rl/base/observation_layout.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace base {
 
 std::string to_string(EntryKind kind) {
   switch (kind) {
@@ -21,5 +21,5 @@ std::string layout_mismatch(const ObservationLayout& expected, const Observation
   return "";
 }
 
-}  // namespace core
+}  // namespace base
 }  // namespace pomdp_rl

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 namespace pomdp_rl {
-namespace core {
+namespace base {
 std::uint64_t fnv1a64(const std::string& bytes) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
   for (unsigned char c : bytes) {
@@ -93,5 +93,5 @@ std::vector<std::string> stream_names() {
           kExploreStream, kReplayStream, kUpdateNoiseStream, kNetworkInitStream};
 }
 
-}  // namespace core
+}  // namespace base
 }  // namespace pomdp_rl

@@ -4,7 +4,7 @@
 #include <sstream>
 
 namespace pomdp_rl {
-namespace core {
+namespace base {
 
 void save_text(const std::string& text, const std::string& path) {
   std::ofstream out(path, std::ios::trunc);
@@ -20,5 +20,5 @@ std::string load_text(const std::string& path) {
   return text.str();
 }
 
-}  // namespace core
+}  // namespace base
 }  // namespace pomdp_rl

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 namespace pomdp_rl {
-namespace core {
+namespace degradation {
 namespace {
 
 bool ends_with(const std::string& text, const std::string& suffix) {
@@ -147,5 +147,5 @@ std::string DegradationChain::spec() const {
   return text;
 }
 
-}  // namespace core
+}  // namespace degradation
 }  // namespace pomdp_rl

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 namespace pomdp_rl {
-namespace core {
+namespace degradation {
 namespace {
 
 const char* const kArrayNames[3] = {"position", "velocity", "effort"};
@@ -103,5 +103,5 @@ void JointStateStage::apply(const JointArrays& in, JointArrays& out) {
   }
 }
 
-}  // namespace core
+}  // namespace degradation
 }  // namespace pomdp_rl

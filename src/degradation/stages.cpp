@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 namespace pomdp_rl {
-namespace core {
+namespace degradation {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -266,5 +266,5 @@ void DegradationStage::set_parameter(const std::string& name, double) {
   throw std::logic_error("stage '" + this->name() + "' has no run-time parameter '" + name + "'");
 }
 
-}  // namespace core
+}  // namespace degradation
 }  // namespace pomdp_rl

@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 namespace pomdp_rl {
-namespace core {
+namespace environment {
 
 Environment::Environment(const EnvironmentConfig& config)
     : task_(make_task(config.task)),
@@ -89,5 +89,5 @@ void Environment::load_state(const std::string& state) {
   in.expect_end();
 }
 
-}  // namespace core
+}  // namespace environment
 }  // namespace pomdp_rl

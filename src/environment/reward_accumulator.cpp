@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 namespace pomdp_rl {
-namespace core {
+namespace environment {
 
 const std::vector<std::string>& reward_forms() {
   static const std::vector<std::string> forms = {"original", "avg:N", "sum:N"};
@@ -87,5 +87,5 @@ double RewardAccumulator::push(double reward) {
   return sum_ / std::min(count_, n);
 }
 
-}  // namespace core
+}  // namespace environment
 }  // namespace pomdp_rl

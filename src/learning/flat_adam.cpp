@@ -6,7 +6,7 @@
 #include "pomdp_rl/learning/named_state.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 
 FlatAdam::FlatAdam(std::vector<torch::Tensor> parameters, double lr, double beta1, double beta2, double eps)
     : parameters_(std::move(parameters)), lr_(lr), beta1_(beta1), beta2_(beta2), eps_(eps) {
@@ -74,5 +74,5 @@ void FlatAdam::load(const std::string& path) {
   step_ = state.get("step").item<long>();
 }
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

@@ -6,7 +6,7 @@
 #include <string>
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 namespace {
 
 using torch::autograd::AutogradContext;
@@ -146,5 +146,5 @@ torch::Tensor lstm_last_output(const torch::Tensor& x, const torch::Tensor& leng
                                parameters["bias_ih_l0"], parameters["bias_hh_l0"]);
 }
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

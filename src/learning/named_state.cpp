@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 namespace {
 
 std::invalid_argument missing(const std::string& path, const std::string& name) {
@@ -63,5 +63,5 @@ std::map<std::string, std::string> load_named_values(const std::string& path, co
   return values;
 }
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

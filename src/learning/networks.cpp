@@ -3,7 +3,7 @@
 #include <cmath>
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 
 MlpImpl::MlpImpl(int input, const std::vector<int>& hidden, int output, Activation activation)
     : activation_(activation) {
@@ -237,5 +237,5 @@ torch::Tensor squashed_gaussian_log_prob(const torch::Tensor& u, const torch::Te
   return gaussian - correction;
 }
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

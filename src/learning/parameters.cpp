@@ -5,7 +5,7 @@
 #include "pomdp_rl/base/random.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 
 void seed_network_init(std::uint64_t seed) { torch::manual_seed(derive_seed(seed, kNetworkInitStream)); }
 
@@ -71,5 +71,5 @@ void load_generator(at::Generator& generator, const std::string& path) {
   generator.set_state(state);
 }
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 
 void EpisodeHistory::push(const std::vector<double>& observation, const std::vector<double>& action) {
   if (length_ == 0) return;
@@ -33,5 +33,5 @@ PolicyInput single_input(const std::vector<double>& observation, const EpisodeHi
   return input;
 }
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

@@ -9,7 +9,7 @@
 #include "pomdp_rl/base/state_io.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 namespace {
 
 constexpr char kIndexMagic[8] = {'P', 'R', 'L', 'R', 'I', 'X', '0', '2'};
@@ -278,5 +278,5 @@ void ReplayBuffer::load(const std::string& directory) {
   saved_ = added_;
 }
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

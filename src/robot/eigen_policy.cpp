@@ -11,7 +11,7 @@
 #include "pomdp_rl/base/random.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace robot {
 namespace {
 
 const char* const kMagic = "pomdp_rl_policy";
@@ -289,5 +289,5 @@ const std::vector<double>& EigenPolicy::act(const std::vector<double>& observati
   return action_;
 }
 
-}  // namespace core
+}  // namespace robot
 }  // namespace pomdp_rl

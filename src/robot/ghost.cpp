@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 namespace pomdp_rl {
-namespace core {
+namespace robot {
 
 ObservationGhost::ObservationGhost(const TaskConfig& task) : task_(make_task(task)) {
   const mjModel* m = task_->model();
@@ -50,5 +50,5 @@ const mjData& ObservationGhost::pose(const ObservationLayout& layout, const std:
   return *data_;
 }
 
-}  // namespace core
+}  // namespace robot
 }  // namespace pomdp_rl

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 namespace pomdp_rl {
-namespace core {
+namespace robot {
 namespace {
 
 std::string joined(const std::vector<std::string>& names) {
@@ -100,5 +100,5 @@ const std::vector<double>& JointStateObserver::observe(const JointArrays& joints
   return observation_;
 }
 
-}  // namespace core
+}  // namespace robot
 }  // namespace pomdp_rl

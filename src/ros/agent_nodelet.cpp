@@ -110,16 +110,16 @@ class AgentNodelet : public nodelet::Nodelet {
       return;
     }
     // One torch thread, as the train tool: the same arithmetic order, so the same results.
-    core::configure_training_process();
+    training::configure_training_process();
     summary_nh_ = getNodeHandle();
     episode_pub_ = summary_nh_.advertise<EpisodeSummary>("agent/episode", 1000, true);
     evaluation_pub_ = summary_nh_.advertise<EvaluationSummary>("agent/evaluation", 100, true);
     worker_ = std::thread([this] { work(); });
   }
 
-  core::TrainConfig read_config(ros::NodeHandle& pnh) {
+  training::TrainConfig read_config(ros::NodeHandle& pnh) {
     if (mode_ == "play") {  // the trained run's own config
-      return core::make_train_config(core::read_run_settings(checkpoint_));
+      return training::make_train_config(training::read_run_settings(checkpoint_));
     }
     YAML::Node settings(YAML::NodeType::Map);
     std::string file;
@@ -134,7 +134,7 @@ class AgentNodelet : public nodelet::Nodelet {
         throw std::invalid_argument("options: a map of option: value, e.g. {start_steps: 1000}");
       for (auto& kv : options) settings[kv.first] = to_yaml(kv.second);
     }
-    return core::make_train_config(settings);
+    return training::make_train_config(settings);
   }
 
   void work() {
@@ -150,10 +150,10 @@ class AgentNodelet : public nodelet::Nodelet {
       check_simulator(*link);
       link->connect();
       if (wait_for_logger_) wait_for_logger();
-      const core::ObservationLayout layout =
-          core::DegradationChain(core::parse_variant(config_.variant), link->task_spec().observation_layout).output_layout();
-      auto environments = [link, layout](const core::TrainConfig&, const std::string& role) {
-        return std::unique_ptr<core::EnvironmentInterface>(new RosEnvironment(link, role == "eval", layout));
+      const base::ObservationLayout layout =
+          degradation::DegradationChain(degradation::parse_variant(config_.variant), link->task_spec().observation_layout).output_layout();
+      auto environments = [link, layout](const training::TrainConfig&, const std::string& role) {
+        return std::unique_ptr<environment::EnvironmentInterface>(new RosEnvironment(link, role == "eval", layout));
       };
       if (mode_ == "train") train(environments, *link);
       if (mode_ == "play") play(RosEnvironment(link, true, layout));
@@ -201,11 +201,11 @@ class AgentNodelet : public nodelet::Nodelet {
       NODELET_WARN("agent: the simulator runs in real time: steps the agent is too slow for are not learned from");
   }
 
-  void train(const core::EnvironmentFactory& environments, const SimLink& link) {
-    core::Trainer trainer(config_, out_, false, environments);
-    core::TrainerListener listener;
+  void train(const training::EnvironmentFactory& environments, const SimLink& link) {
+    training::Trainer trainer(config_, out_, false, environments);
+    training::TrainerListener listener;
     // Summaries are stamped with the simulation time of the step that ended them.
-    listener.on_episode = [this, &link](const core::EpisodeRecord& r) {
+    listener.on_episode = [this, &link](const training::EpisodeRecord& r) {
       EpisodeSummary::Ptr m(new EpisodeSummary);
       m->header.stamp = link.latest_stamp();
       m->end_step = r.end_step;
@@ -218,7 +218,7 @@ class AgentNodelet : public nodelet::Nodelet {
       m->unstable = r.unstable;
       episode_pub_.publish(m);
     };
-    listener.on_evaluation = [this, &link](const core::EvaluationResult& r, const core::Metrics& metrics) {
+    listener.on_evaluation = [this, &link](const training::EvaluationResult& r, const agents::Metrics& metrics) {
       EvaluationSummary::Ptr m(new EvaluationSummary);
       m->header.stamp = link.latest_stamp();
       m->step = r.step;
@@ -243,10 +243,10 @@ class AgentNodelet : public nodelet::Nodelet {
   }
 
   void play(RosEnvironment env) {
-    std::unique_ptr<core::Agent> agent = core::load_trained_agent(checkpoint_, config_, core::agent_shape(env));
+    std::unique_ptr<agents::Agent> agent = training::load_trained_agent(checkpoint_, config_, training::agent_shape(env));
     double total = 0;
     for (int e = 0; e < episodes_; ++e) {
-      const core::EpisodeScore score = core::run_deterministic_episode(*agent, env);
+      const training::EpisodeScore score = training::run_deterministic_episode(*agent, env);
       total += score.original_return;
       NODELET_INFO("agent: episode %d return %.6f, %d steps", e, score.original_return, score.length);
     }
@@ -255,14 +255,14 @@ class AgentNodelet : public nodelet::Nodelet {
   }
 
   void random(RosEnvironment env) {
-    core::RandomStream stream = core::RandomStream::derived(config_.seed, core::kRandomActionsStream);
-    const core::TaskSpec& spec = env.task_spec();
+    base::RandomStream stream = base::RandomStream::derived(config_.seed, base::kRandomActionsStream);
+    const tasks::TaskSpec& spec = env.task_spec();
     std::vector<double> action(spec.action_size());
     const auto start = std::chrono::steady_clock::now();
     env.reset();
     for (long step = 0; step < config_.steps; ++step) {
       for (std::size_t u = 0; u < action.size(); ++u) action[u] = stream.uniform(spec.action_low[u], spec.action_high[u]);
-      const core::Transition& t = env.step(action);
+      const environment::Transition& t = env.step(action);
       if (t.terminated || t.truncated) env.reset();
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -276,7 +276,7 @@ class AgentNodelet : public nodelet::Nodelet {
   bool wait_for_logger_ = false;
   int cpu_ = -1;  // the CPU the agent's thread runs on; -1: any
   int spin_us_ = kDefaultSpinMicroseconds;
-  core::TrainConfig config_;
+  training::TrainConfig config_;
   std::atomic<bool> stopping_{false};
   std::thread worker_;
   ros::NodeHandle summary_nh_;

@@ -26,7 +26,7 @@
 
 namespace {
 
-using pomdp_rl::core::StageSpec;
+using pomdp_rl::degradation::StageSpec;
 
 // Every stage runs in the one registry-driven nodelet; ~stage says which.
 const char* const kStageNodelet = "pomdp_rl/DegradationStage";
@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
                    "           [_output_topic:=agent/observation] [_spin_us:=100]\n"
                    "           [_message:=observation | _message:=joint_states] [_arrays:=position,velocity,effort]\n"
                    "Loads one degradation nodelet (pomdp_rl/DegradationStage) per stage of the variant, in\n"
-                   "order (stages: " << pomdp_rl::core::allowed_stage_names() << "; mdp: a pass-through;\n"
+                   "order (stages: " << pomdp_rl::degradation::allowed_stage_names() << "; mdp: a pass-through;\n"
                    "their parameters: train --describe). An empty manager runs each stage as its own process. spin_us: microseconds each stage polls for its next message\n"
                    "before it sleeps (0: never polls). message:=joint_states: the stages act on\n"
                    "sensor_msgs/JointState, on the listed arrays.\n";
@@ -81,14 +81,14 @@ int main(int argc, char** argv) {
   output = nh.resolveName(output);
   std::vector<StageSpec> stages;
   try {
-    stages = pomdp_rl::core::parse_variant(variant);
+    stages = pomdp_rl::degradation::parse_variant(variant);
     for (const auto& stage : stages) {
-      pomdp_rl::core::make_stage(stage);  // checks each value's range
+      pomdp_rl::degradation::make_stage(stage);  // checks each value's range
     }
     if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
     if (message != "observation" && message != "joint_states")
       throw std::invalid_argument("message: '" + message + "'; allowed: observation, joint_states");
-    pomdp_rl::core::parse_joint_arrays(arrays);
+    pomdp_rl::degradation::parse_joint_arrays(arrays);
     if (spin_us < 0) throw std::invalid_argument("spin_us: " + std::to_string(spin_us) + "; allowed: an integer >= 0");
   } catch (const std::exception& e) {
     ROS_ERROR("degradation_chain: %s", e.what());
@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
     params.setParam("output_topic", i + 1 == stages.size() ? output : nh.resolveName(group + "stage_" + std::to_string(i)));
     params.setParam("stage", stage.name);
     if (stage.name != "mdp")
-      for (const auto& p : pomdp_rl::core::stage_type(stage.name).parameters) {
+      for (const auto& p : pomdp_rl::degradation::stage_type(stage.name).parameters) {
         if (p.integer) params.setParam(p.name, static_cast<int>(stage.params.at(p.name)));
         else params.setParam(p.name, stage.params.at(p.name));
       }

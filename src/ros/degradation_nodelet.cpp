@@ -16,7 +16,7 @@
 // Gazebo's or the simulator's /joint_states): the core's JointStateStage maps the ~arrays
 // (position, velocity, effort: the present ones of those listed) to the entries every stage
 // knows, by kind, runs the stage and maps its output back, keeping the header, the names and
-// their order. There is one role, seeded core::degradation_stream("train", index, stage), whose
+// their order. There is one role, seeded base::degradation_stream("train", index, stage), whose
 // episode begins at the first message. A message whose arrays disagree with its names, or whose names or present
 // arrays differ from the first message's, is dropped with an error naming it.
 #include <dynamic_reconfigure/ConfigDescription.h>
@@ -53,7 +53,7 @@ class StageReconfigure {
   // Takes a parameter's name and a requested value; returns the value in force after it.
   using Apply = std::function<double(const std::string&, double)>;
 
-  StageReconfigure(ros::NodeHandle& pnh, const core::StageType& type, const std::map<std::string, double>& values,
+  StageReconfigure(ros::NodeHandle& pnh, const degradation::StageType& type, const std::map<std::string, double>& values,
                    Apply apply)
       : pnh_(pnh), apply_(std::move(apply)) {
     dynamic_reconfigure::Group group;
@@ -84,7 +84,7 @@ class StageReconfigure {
   }
 
  private:
-  static void add(dynamic_reconfigure::Config& config, const core::StageParameter& p, double value) {
+  static void add(dynamic_reconfigure::Config& config, const degradation::StageParameter& p, double value) {
     if (p.integer) {
       dynamic_reconfigure::IntParameter i;
       i.name = p.name;
@@ -129,7 +129,7 @@ class StageReconfigure {
 
   ros::NodeHandle pnh_;
   Apply apply_;
-  std::vector<core::StageParameter> parameters_;  // the run-time ones
+  std::vector<degradation::StageParameter> parameters_;  // the run-time ones
   std::map<std::string, double> values_;
   ros::Publisher descriptions_, updates_;
   ros::ServiceServer service_;
@@ -159,25 +159,25 @@ class DegradationNodelet : public nodelet::Nodelet {
       if (message != "observation" && message != "joint_states")
         throw std::invalid_argument("message: '" + message + "'; allowed: observation, joint_states");
       joint_states_ = message == "joint_states";
-      joint_arrays_ = core::parse_joint_arrays(arrays);
+      joint_arrays_ = degradation::parse_joint_arrays(arrays);
       if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
       if (index < 0) throw std::invalid_argument("index: " + std::to_string(index) + "; allowed: an integer >= 0");
       if (spin_us < 0) throw std::invalid_argument("spin_us: " + std::to_string(spin_us) + "; allowed: an integer >= 0");
       if (stage_name_.empty())
-        throw std::invalid_argument("stage: required (allowed: " + core::allowed_stage_names() + ")");
+        throw std::invalid_argument("stage: required (allowed: " + degradation::allowed_stage_names() + ")");
       if (stage_name_ == "mdp") {
         stage_name_.clear();  // the pass-through
       } else {
         spec_.name = stage_name_;
-        const auto& types = core::stage_types();
-        if (std::none_of(types.begin(), types.end(), [&](const core::StageType& t) { return t.name == stage_name_; }))
+        const auto& types = degradation::stage_types();
+        if (std::none_of(types.begin(), types.end(), [&](const degradation::StageType& t) { return t.name == stage_name_; }))
           throw std::invalid_argument("stage: unknown stage '" + stage_name_ + "' (allowed: " +
-                                      core::allowed_stage_names() + ")");
-        for (const auto& parameter : core::stage_type(stage_name_).parameters) {
+                                      degradation::allowed_stage_names() + ")");
+        for (const auto& parameter : degradation::stage_type(stage_name_).parameters) {
           double value = parameter.default_value;
           if (pnh.getParam(parameter.name, value)) spec_.params[parameter.name] = value;
         }
-        spec_ = core::check_stage_spec(spec_);  // checks the values (p in [0, 1], sigma >= 0, ...), naming the field
+        spec_ = degradation::check_stage_spec(spec_);  // checks the values (p in [0, 1], sigma >= 0, ...), naming the field
       }
     } catch (const std::exception& e) {
       NODELET_ERROR("%s: %s", getName().c_str(), e.what());
@@ -208,16 +208,16 @@ class DegradationNodelet : public nodelet::Nodelet {
       connect_timer_.stop();
     });
     if (!stage_name_.empty()) {
-      for (const auto& p : core::stage_type(stage_name_).parameters) {  // what runs, defaults included
+      for (const auto& p : degradation::stage_type(stage_name_).parameters) {  // what runs, defaults included
         if (p.integer) pnh.setParam(p.name, static_cast<int>(spec_.params.at(p.name)));
         else pnh.setParam(p.name, spec_.params.at(p.name));
       }
       reconfigure_ = std::make_unique<StageReconfigure>(
-          pnh, core::stage_type(stage_name_), spec_.params,
+          pnh, degradation::stage_type(stage_name_), spec_.params,
           [this](const std::string& name, double value) { return set_parameter(name, value); });
     }
     NODELET_INFO("%s: stage %d %s on %s, %s -> %s", getName().c_str(), index_,
-                 stage_name_.empty() ? "pass-through" : core::make_stage(spec_)->spec().c_str(),
+                 stage_name_.empty() ? "pass-through" : degradation::make_stage(spec_)->spec().c_str(),
                  joint_states_ ? ("joint states (" + arrays + ")").c_str() : "observations", input.c_str(),
                  output.c_str());
   }
@@ -227,21 +227,21 @@ class DegradationNodelet : public nodelet::Nodelet {
   // (and so shown by dynamic_reconfigure): nothing is clamped.
   double set_parameter(const std::string& name, double value) {
     std::lock_guard<std::mutex> lock(mutex_);
-    core::StageSpec candidate = spec_;
+    degradation::StageSpec candidate = spec_;
     candidate.params[name] = value;
     try {
-      candidate = core::check_stage_spec(candidate);
+      candidate = degradation::check_stage_spec(candidate);
     } catch (const std::invalid_argument& e) {
       const double kept = spec_.params.at(name);
       NODELET_ERROR("%s: refused %s = %g (%s); it stays %g", getName().c_str(), name.c_str(), value, e.what(), kept);
       return kept;
     }
     spec_ = candidate;
-    std::vector<core::DegradationStage*> stages;
+    std::vector<degradation::DegradationStage*> stages;
     for (auto& role : roles_)
       if (role.stage) stages.push_back(role.stage.get());
     if (joint_stage_) stages.push_back(&joint_stage_->stage());
-    for (core::DegradationStage* stage : stages) stage->set_parameter(name, value);
+    for (degradation::DegradationStage* stage : stages) stage->set_parameter(name, value);
     return value;
   }
 
@@ -259,9 +259,9 @@ class DegradationNodelet : public nodelet::Nodelet {
       return;
     }
     if (!joint_stage_) {
-      std::unique_ptr<core::DegradationStage> stage = core::make_stage(spec_);
-      stage->seed(core::derive_seed(seed_, core::degradation_stream(role_of(false), index_, stage->name())));
-      joint_stage_ = std::make_unique<core::JointStateStage>(std::move(stage), joint_arrays_);
+      std::unique_ptr<degradation::DegradationStage> stage = degradation::make_stage(spec_);
+      stage->seed(base::derive_seed(seed_, base::degradation_stream(role_of(false), index_, stage->name())));
+      joint_stage_ = std::make_unique<degradation::JointStateStage>(std::move(stage), joint_arrays_);
     }
     joint_in_.name = in->name;
     joint_in_.position = in->position;
@@ -300,10 +300,10 @@ class DegradationNodelet : public nodelet::Nodelet {
     Role& role = roles_[in->evaluation];
     try {
       if (!role.stage) {
-        role.stage = core::make_stage(spec_);
+        role.stage = degradation::make_stage(spec_);
         role.input_layout = layout_of(in->entry_names, in->entry_kinds);
         role.output_layout = role.stage->configure(role.input_layout);
-        role.stage->seed(core::derive_seed(seed_, core::degradation_stream(role_of(in->evaluation), index_,
+        role.stage->seed(base::derive_seed(seed_, base::degradation_stream(role_of(in->evaluation), index_,
                                                                            role.stage->name())));
         Observation layout;
         set_layout(role.output_layout, layout);
@@ -338,18 +338,18 @@ class DegradationNodelet : public nodelet::Nodelet {
   }
 
   struct Role {
-    std::unique_ptr<core::DegradationStage> stage;  // made at the role's first message
-    core::ObservationLayout input_layout, output_layout;
+    std::unique_ptr<degradation::DegradationStage> stage;  // made at the role's first message
+    base::ObservationLayout input_layout, output_layout;
     std::vector<std::string> output_names;
     std::vector<std::uint8_t> output_kinds;
   };
 
   std::string stage_name_;
-  core::StageSpec spec_;
+  degradation::StageSpec spec_;
   bool joint_states_ = false;  // ~message: joint_states
-  core::JointArraySelection joint_arrays_;
-  std::unique_ptr<core::JointStateStage> joint_stage_;  // made at the first joint state
-  core::JointArrays joint_in_, joint_out_;              // scratch
+  degradation::JointArraySelection joint_arrays_;
+  std::unique_ptr<degradation::JointStateStage> joint_stage_;  // made at the first joint state
+  degradation::JointArrays joint_in_, joint_out_;              // scratch
   std::uint64_t seed_ = 0;
   int index_ = 0;
   Role roles_[2];  // [0] train, [1] eval

@@ -1,6 +1,6 @@
 // pomdp_rl/Ghost: the robot as the agent sees it. For each (degraded) Observation on
 // observation_topic it poses a copy of the task's model from the observation's position entries
-// (core::ObservationGhost: the root's unobserved x, Ant's x and y, from the true state, every
+// (robot::ObservationGhost: the root's unobserved x, Ant's x and y, from the true state, every
 // other coordinate as the observation says it) and publishes the geoms as a MarkerArray on
 // markers_topic, drawn in one translucent colour, at the stamp of the observation. The true state
 // comes from the simulator's sim/joint_states (and sim/odometry for Ant), paired by stamp, so the
@@ -69,7 +69,7 @@ class GhostNodelet : public nodelet::Nodelet {
       pnh.param<std::string>("task", task, "hopper");
       std::string model_path;
       pnh.param<std::string>("model_path", model_path, "");
-      ghost_ = std::make_unique<core::ObservationGhost>(core::TaskConfig{task, model_path});
+      ghost_ = std::make_unique<robot::ObservationGhost>(tasks::TaskConfig{task, model_path});
       input_ = std::make_unique<JointStateInput>(
           nh, pnh, task, [this](const Observation::Ptr& truth) { on_truth(truth); },
           [this](const std::string& error) {
@@ -145,14 +145,14 @@ class GhostNodelet : public nodelet::Nodelet {
     }
   }
 
-  std::unique_ptr<core::ObservationGhost> ghost_;
+  std::unique_ptr<robot::ObservationGhost> ghost_;
   MarkerStyle style_;
   double marker_rate_ = 30;
   std::mutex mutex_;
   ros::Time last_drawn_;  // the stamp of the last observation chosen to be drawn
   std::map<ros::Time, std::vector<double>> truth_;       // true qpos by stamp, awaiting the observation
   std::map<ros::Time, Observation::ConstPtr> pending_;   // chosen observations awaiting the true state
-  core::ObservationLayout layout_;
+  base::ObservationLayout layout_;
   std::vector<std::string> layout_names_;
   std::vector<std::uint8_t> layout_kinds_;
   ros::Publisher markers_pub_;  // advertised once the inputs are connected

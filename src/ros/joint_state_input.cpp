@@ -11,7 +11,7 @@ namespace ros_graph {
 JointStateInput::JointStateInput(ros::NodeHandle& nh, ros::NodeHandle& pnh, const std::string& task,
                                  ObservationCallback on_observation, ErrorCallback on_error)
     : on_observation_(std::move(on_observation)), on_error_(std::move(on_error)) {
-  core::TaskConfig config;
+  tasks::TaskConfig config;
   pnh.param<std::string>("task", config.name, "hopper");
   if (!task.empty()) config.name = task;
   pnh.param<std::string>("model_path", config.model_path, "");
@@ -20,7 +20,7 @@ JointStateInput::JointStateInput(ros::NodeHandle& nh, ros::NodeHandle& pnh, cons
   pnh.param("sync_tolerance", sync_tolerance_, 0.005);
   if (!(sync_tolerance_ >= 0))
     throw std::invalid_argument("sync_tolerance: must be >= 0 seconds, got " + std::to_string(sync_tolerance_));
-  observer_ = std::make_unique<core::JointStateObserver>(config);  // names "task" or "model_path"
+  observer_ = std::make_unique<robot::JointStateObserver>(config);  // names "task" or "model_path"
   set_layout(observer_->spec().observation_layout, layout_);
   joint_topic_ = nh.resolveName(joint_topic_);
   odometry_topic_ = nh.resolveName(odometry_topic_);
@@ -52,7 +52,7 @@ void JointStateInput::on_odometry(const nav_msgs::Odometry::ConstPtr& message) {
 
 void JointStateInput::emit_if_paired() {
   if (!joints_ || joints_used_) return;
-  core::RootState root;
+  robot::RootState root;
   const bool needs_root = observer_->needs_root();
   if (needs_root) {
     if (!odometry_ || std::abs((odometry_->header.stamp - joints_->header.stamp).toSec()) > sync_tolerance_) return;

@@ -7,17 +7,17 @@ namespace pomdp_rl {
 namespace ros_graph {
 namespace {
 
-std::uint8_t kind_code(core::EntryKind kind) {
+std::uint8_t kind_code(base::EntryKind kind) {
   switch (kind) {
-    case core::EntryKind::kPosition: return Observation::POSITION;
-    case core::EntryKind::kVelocity: return Observation::VELOCITY;
+    case base::EntryKind::kPosition: return Observation::POSITION;
+    case base::EntryKind::kVelocity: return Observation::VELOCITY;
     default: return Observation::OTHER;
   }
 }
 
 }  // namespace
 
-void set_layout(const core::ObservationLayout& layout, Observation& message) {
+void set_layout(const base::ObservationLayout& layout, Observation& message) {
   message.entry_names.resize(layout.size());
   message.entry_kinds.resize(layout.size());
   for (std::size_t i = 0; i < layout.size(); ++i) {
@@ -26,17 +26,17 @@ void set_layout(const core::ObservationLayout& layout, Observation& message) {
   }
 }
 
-core::ObservationLayout layout_of(const std::vector<std::string>& names, const std::vector<std::uint8_t>& kinds) {
+base::ObservationLayout layout_of(const std::vector<std::string>& names, const std::vector<std::uint8_t>& kinds) {
   if (names.size() != kinds.size())
     throw std::invalid_argument("layout: " + std::to_string(names.size()) + " entry_names but " +
                                 std::to_string(kinds.size()) + " entry_kinds");
-  core::ObservationLayout layout(names.size());
+  base::ObservationLayout layout(names.size());
   for (std::size_t i = 0; i < names.size(); ++i) {
     layout[i].name = names[i];
     switch (kinds[i]) {
-      case Observation::POSITION: layout[i].kind = core::EntryKind::kPosition; break;
-      case Observation::VELOCITY: layout[i].kind = core::EntryKind::kVelocity; break;
-      case Observation::OTHER: layout[i].kind = core::EntryKind::kOther; break;
+      case Observation::POSITION: layout[i].kind = base::EntryKind::kPosition; break;
+      case Observation::VELOCITY: layout[i].kind = base::EntryKind::kVelocity; break;
+      case Observation::OTHER: layout[i].kind = base::EntryKind::kOther; break;
       default:
         throw std::invalid_argument("layout: entry_kinds[" + std::to_string(i) + "] is " + std::to_string(kinds[i]) +
                                     "; allowed: 0 (position), 1 (velocity), 2 (other)");

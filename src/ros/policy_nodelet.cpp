@@ -50,7 +50,7 @@ class PolicyNodelet : public nodelet::Nodelet {
         throw std::invalid_argument("input: '" + input + "'; allowed: observation, joint_states");
       if (!(rate_ >= 0)) throw std::invalid_argument("rate: must be >= 0 (0: on each message)");
       if (!(timeout_ >= 0)) throw std::invalid_argument("timeout: must be >= 0 seconds (0: no watchdog)");
-      policy_ = std::make_unique<core::EigenPolicy>(core::EigenPolicy::load(path));
+      policy_ = std::make_unique<robot::EigenPolicy>(robot::EigenPolicy::load(path));
       Observation layout;
       set_layout(policy_->file().observation_layout, layout);
       expected_names_ = layout.entry_names;
@@ -76,7 +76,7 @@ class PolicyNodelet : public nodelet::Nodelet {
     if (rate_ > 0) timer_ = nh.createWallTimer(ros::WallDuration(1.0 / rate_), &PolicyNodelet::on_tick, this);
     else if (timeout_ > 0)
       timer_ = nh.createWallTimer(ros::WallDuration(std::max(0.01, timeout_ / 4)), &PolicyNodelet::on_tick, this);
-    const core::PolicyFile& f = policy_->file();
+    const robot::PolicyFile& f = policy_->file();
     NODELET_INFO("%s: %s policy for %s (%s), %zu -> %zu; %s -> %s, %s; %s, watchdog %s", getName().c_str(),
                  f.algorithm.c_str(), f.task.c_str(), f.variant.c_str(), policy_->observation_size(),
                  policy_->action_size(), input_topic.c_str(), nh.resolveName(action_topic).c_str(),
@@ -146,7 +146,7 @@ class PolicyNodelet : public nodelet::Nodelet {
     command_pub_.publish(command);
   }
 
-  std::unique_ptr<core::EigenPolicy> policy_;
+  std::unique_ptr<robot::EigenPolicy> policy_;
   std::vector<std::string> expected_names_;  // the policy's layout, as messages carry it
   std::vector<std::uint8_t> expected_kinds_;
   std::vector<double> zero_;  // (act_dim)

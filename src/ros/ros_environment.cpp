@@ -100,7 +100,7 @@ Observation::ConstPtr SimLink::wait_for(bool evaluation, std::uint32_t episode, 
   }
 }
 
-RosEnvironment::RosEnvironment(std::shared_ptr<SimLink> link, bool evaluation, core::ObservationLayout layout)
+RosEnvironment::RosEnvironment(std::shared_ptr<SimLink> link, bool evaluation, base::ObservationLayout layout)
     : link_(std::move(link)), evaluation_(evaluation), layout_(std::move(layout)) {}
 
 void RosEnvironment::take(const Observation& m) {
@@ -128,7 +128,7 @@ const std::vector<double>& RosEnvironment::reset() {
   return last_.observation;
 }
 
-const core::Transition& RosEnvironment::step(const std::vector<double>& action) {
+const environment::Transition& RosEnvironment::step(const std::vector<double>& action) {
   const auto episode = static_cast<std::uint32_t>(last_.episode), step = static_cast<std::uint32_t>(last_.step);
   link_->send(evaluation_, episode, step, action, stamp_);
   take(*link_->wait_for(evaluation_, episode, step + 1));

@@ -50,7 +50,7 @@ class SimNodelet : public nodelet::Nodelet {
  private:
   // One task instance and where its episode stands.
   struct Instance {
-    std::unique_ptr<core::Environment> env;
+    std::unique_ptr<environment::Environment> env;
     bool evaluation = false;
     bool awaiting_action = false;  // its last observation has not been answered yet
   };
@@ -58,7 +58,7 @@ class SimNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    core::EnvironmentConfig config;
+    environment::EnvironmentConfig config;
     int seed = 0;
     pnh.param<std::string>("task", config.task.name, "hopper");
     pnh.param<std::string>("model_path", config.task.model_path, "");
@@ -80,7 +80,7 @@ class SimNodelet : public nodelet::Nodelet {
       config.variant = "mdp";  // degradation happens downstream, in the nodelets
       for (bool evaluation : {false, true}) {
         config.role = role_of(evaluation);
-        instances_[evaluation].env = std::make_unique<core::Environment>(config);
+        instances_[evaluation].env = std::make_unique<environment::Environment>(config);
         instances_[evaluation].evaluation = evaluation;
       }
     } catch (const std::exception& e) {
@@ -89,7 +89,7 @@ class SimNodelet : public nodelet::Nodelet {
       return;
     }
     config_ = config;
-    const core::TaskSpec& spec = instances_[0].env->task_spec();
+    const tasks::TaskSpec& spec = instances_[0].env->task_spec();
     NODELET_INFO("sim: %s, %zu observations, %zu actions, dt %.4f s, %s, seed %d", spec.name.c_str(),
                  spec.observation_size(), spec.action_size(), spec.dt, lockstep_ ? "lockstep" : "real time", seed);
 
@@ -134,7 +134,7 @@ class SimNodelet : public nodelet::Nodelet {
 
   bool on_describe(Describe::Request&, Describe::Response& response) {
     if (!instances_[0].env) return false;
-    const core::TaskSpec& spec = instances_[0].env->task_spec();
+    const tasks::TaskSpec& spec = instances_[0].env->task_spec();
     Observation layout;
     set_layout(spec.observation_layout, layout);
     response.task = spec.name;
@@ -166,7 +166,7 @@ class SimNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!instances_[0].env) return;
     Instance& instance = instances_[action->evaluation];
-    const core::Transition& last = instance.env->last();
+    const environment::Transition& last = instance.env->last();
     const std::string role = role_of(action->evaluation);
     if (action->torques.size() != latest_size()) {
       reject("torques has " + std::to_string(action->torques.size()) + " values; " + config_.task.name + " takes " +
@@ -197,7 +197,7 @@ class SimNodelet : public nodelet::Nodelet {
   }
 
   void advance(Instance& instance, const std::vector<double>& torques) {
-    const core::Transition& t = instance.env->step(torques);
+    const environment::Transition& t = instance.env->step(torques);
     sim_time_ += instance.env->task_spec().dt;
     instance.awaiting_action = !(t.terminated || t.truncated);
     publish(instance);
@@ -220,7 +220,7 @@ class SimNodelet : public nodelet::Nodelet {
     if (!instances_[0].awaiting_action && !instances_[1].awaiting_action) return;
     const double waited = (ros::WallTime::now() - last_publish_).toSec();
     if (waited <= action_timeout_) return;
-    const core::Transition& last = instances_[last_role_].env->last();
+    const environment::Transition& last = instances_[last_role_].env->last();
     NODELET_ERROR("sim: no action on agent/action for the %s observation of episode %d step %d within %.1f s "
                   "(action_timeout); is the agent running?",
                   role_of(last_role_).c_str(), last.episode, last.step, action_timeout_);
@@ -230,7 +230,7 @@ class SimNodelet : public nodelet::Nodelet {
   std::size_t latest_size() const { return instances_[0].env->task_spec().action_size(); }
 
   void publish(Instance& instance) {
-    const core::Transition& t = instance.env->last();
+    const environment::Transition& t = instance.env->last();
     if (t.step == 0) instance.awaiting_action = true;
     const ros::Time stamp(sim_time_);
     Observation::Ptr message(new Observation);
@@ -342,7 +342,7 @@ class SimNodelet : public nodelet::Nodelet {
     marker_pub_.publish(geom_markers(m, d, stamp, style));
   }
 
-  core::EnvironmentConfig config_;
+  environment::EnvironmentConfig config_;
   Instance instances_[2];  // [0] train, [1] eval
   std::mutex mutex_;       // actions, resets and timers may arrive on several threads
   bool lockstep_ = true;
@@ -356,7 +356,7 @@ class SimNodelet : public nodelet::Nodelet {
   ros::WallTime last_publish_;
   ros::Time last_markers_;  // simulation time of the last markers
   ros::Publisher observation_pub_, rejected_pub_, joint_pub_, odometry_pub_, marker_pub_, tf_pub_, clock_pub_;
-  core::DataPtr view_;   // the poses of the current state, for tf and the markers
+  tasks::DataPtr view_;   // the poses of the current state, for tf and the markers
   int free_joint_ = -1;  // the model's free joint (Ant's root), -1 for none
   ServedQueue inbox_;  // before the subscriptions on it, which must go first
   std::unique_ptr<SinglePublisher> action_publisher_;  // used by the inbox's thread only

@@ -1,7 +1,7 @@
 #include "pomdp_rl/tasks/mujoco_task.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace tasks {
 namespace {
 
 TaskDefinition ant_definition() {
@@ -50,5 +50,5 @@ std::unique_ptr<MujocoTask> make_ant_task(const std::string& model_path) {
   return std::make_unique<AntTask>(model_path);
 }
 
-}  // namespace core
+}  // namespace tasks
 }  // namespace pomdp_rl

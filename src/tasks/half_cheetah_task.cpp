@@ -1,7 +1,7 @@
 #include "pomdp_rl/tasks/mujoco_task.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace tasks {
 namespace {
 
 TaskDefinition half_cheetah_definition() {
@@ -39,5 +39,5 @@ std::unique_ptr<MujocoTask> make_half_cheetah_task(const std::string& model_path
   return std::make_unique<HalfCheetahTask>(model_path);
 }
 
-}  // namespace core
+}  // namespace tasks
 }  // namespace pomdp_rl

@@ -3,7 +3,7 @@
 #include "pomdp_rl/tasks/planar_walker_task.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace tasks {
 namespace {
 
 TaskDefinition hopper_definition() {
@@ -42,5 +42,5 @@ std::unique_ptr<MujocoTask> make_hopper_task(const std::string& model_path) {
   return std::make_unique<HopperTask>(model_path);
 }
 
-}  // namespace core
+}  // namespace tasks
 }  // namespace pomdp_rl

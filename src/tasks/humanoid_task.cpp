@@ -1,7 +1,7 @@
 #include "pomdp_rl/tasks/mujoco_task.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace tasks {
 namespace {
 
 TaskDefinition humanoid_definition() {
@@ -59,5 +59,5 @@ std::unique_ptr<MujocoTask> make_humanoid_task(const std::string& model_path) {
   return std::make_unique<HumanoidTask>(model_path);
 }
 
-}  // namespace core
+}  // namespace tasks
 }  // namespace pomdp_rl

@@ -3,7 +3,7 @@
 #include "pomdp_rl/tasks/mujoco_task.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace tasks {
 namespace {
 
 TaskDefinition inverted_pendulum_definition() {
@@ -41,5 +41,5 @@ std::unique_ptr<MujocoTask> make_inverted_pendulum_task(const std::string& model
   return std::make_unique<InvertedPendulumTask>(model_path);
 }
 
-}  // namespace core
+}  // namespace tasks
 }  // namespace pomdp_rl

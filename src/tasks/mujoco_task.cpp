@@ -10,7 +10,7 @@
 #include <utility>
 
 namespace pomdp_rl {
-namespace core {
+namespace tasks {
 namespace {
 
 const char* joint_type_name(int type) {
@@ -370,5 +370,5 @@ void MujocoTask::add_normal_noise(RandomStream& rng, double scale, int n, double
   for (int i = 0; i < n; ++i) values[i] += scale * rng.normal();
 }
 
-}  // namespace core
+}  // namespace tasks
 }  // namespace pomdp_rl

@@ -1,7 +1,7 @@
 #include "pomdp_rl/tasks/planar_walker_task.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace tasks {
 
 void PlanarWalkerTask::add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const {
   add_uniform_noise(rng, 5e-3, model_->nq, qpos);
@@ -15,5 +15,5 @@ void PlanarWalkerTask::score(double x_velocity, const std::vector<double>& actio
   result.terminated = !is_healthy();
 }
 
-}  // namespace core
+}  // namespace tasks
 }  // namespace pomdp_rl

@@ -7,7 +7,7 @@
 #endif
 
 namespace pomdp_rl {
-namespace core {
+namespace tasks {
 // Each task's factory, defined in the task's source file (src/tasks/<name>_task.cpp).
 std::unique_ptr<MujocoTask> make_ant_task(const std::string& model_path);
 std::unique_ptr<MujocoTask> make_half_cheetah_task(const std::string& model_path);
@@ -55,5 +55,5 @@ std::unique_ptr<MujocoTask> make_task(const TaskConfig& config) {
   return type.make(config.model_path.empty() ? default_model_path(config.name) : config.model_path);
 }
 
-}  // namespace core
+}  // namespace tasks
 }  // namespace pomdp_rl

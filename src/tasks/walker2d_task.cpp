@@ -1,7 +1,7 @@
 #include "pomdp_rl/tasks/planar_walker_task.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace tasks {
 namespace {
 
 TaskDefinition walker2d_definition() {
@@ -37,5 +37,5 @@ std::unique_ptr<MujocoTask> make_walker2d_task(const std::string& model_path) {
   return std::make_unique<Walker2dTask>(model_path);
 }
 
-}  // namespace core
+}  // namespace tasks
 }  // namespace pomdp_rl

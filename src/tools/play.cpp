@@ -18,7 +18,7 @@
 #include "pomdp_rl/training/trainer.h"
 #include "pomdp_rl/training/process.h"
 
-namespace core = pomdp_rl::core;
+namespace training = pomdp_rl::training;
 
 int main(int argc, char** argv) {
   std::string folder;
@@ -29,16 +29,16 @@ int main(int argc, char** argv) {
   app.add_option("--episodes", episodes, "Episodes to run")->check(pomdp_rl::tools::at_least(1))->capture_default_str();
   if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;
 
-  core::configure_training_process();  // one thread, as in training: the same arithmetic
+  training::configure_training_process();  // one thread, as in training: the same arithmetic
   return pomdp_rl::tools::run_tool([&] {
-    const core::TrainConfig config = core::make_train_config(core::read_run_settings(folder));
-    const auto env = core::make_in_process_environment(config, "eval");
-    const auto agent = core::load_trained_agent(folder, config, core::agent_shape(*env));
+    const training::TrainConfig config = training::make_train_config(training::read_run_settings(folder));
+    const auto env = training::make_in_process_environment(config, "eval");
+    const auto agent = training::load_trained_agent(folder, config, training::agent_shape(*env));
     std::printf("%s on %s (%s), seed %llu: %d episodes of %s\n", config.algo.c_str(), config.task.c_str(),
                 config.variant.c_str(), static_cast<unsigned long long>(config.seed), episodes, folder.c_str());
     double total = 0;
     for (int e = 0; e < episodes; ++e) {
-      const core::EpisodeScore score = core::run_deterministic_episode(*agent, *env);
+      const training::EpisodeScore score = training::run_deterministic_episode(*agent, *env);
       total += score.original_return;
       std::printf("episode %d return %.6f, %d steps\n", e, score.original_return, score.length);
     }

@@ -20,7 +20,10 @@
 #include "pomdp_rl/environment/environment.h"
 #include "pomdp_rl/degradation/stages.h"
 
-namespace core = pomdp_rl::core;
+namespace base = pomdp_rl::base;
+namespace tasks = pomdp_rl::tasks;
+namespace degradation = pomdp_rl::degradation;
+namespace environment = pomdp_rl::environment;
 
 namespace {
 
@@ -46,8 +49,8 @@ struct Summary {
 };
 
 // For each degraded entry, the index of the true entry of the same name.
-std::vector<int> match_entries(const core::ObservationLayout& degraded,
-                               const core::ObservationLayout& truth) {
+std::vector<int> match_entries(const base::ObservationLayout& degraded,
+                               const base::ObservationLayout& truth) {
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < truth.size(); ++i) index[truth[i].name] = static_cast<int>(i);
   std::vector<int> matches;
@@ -56,15 +59,15 @@ std::vector<int> match_entries(const core::ObservationLayout& degraded,
 }
 
 Summary run(const Options& options, const std::string& variant) {
-  core::EnvironmentConfig config;
+  environment::EnvironmentConfig config;
   config.task = {options.task, options.model_path};
   config.variant = variant;
   config.reward = options.reward;
   config.seed = options.seed;
-  core::Environment env(config);
-  const core::TaskSpec& spec = env.task_spec();
+  environment::Environment env(config);
+  const tasks::TaskSpec& spec = env.task_spec();
   const std::vector<int> matches = match_entries(env.observation_layout(), spec.observation_layout);
-  core::RandomStream policy_stream = core::RandomStream::derived(options.seed, core::rollout_policy_stream("train"));
+  base::RandomStream policy_stream = base::RandomStream::derived(options.seed, base::rollout_policy_stream("train"));
   std::vector<double> action(spec.action_size(), 0.0);
 
   Summary summary;
@@ -72,7 +75,7 @@ Summary run(const Options& options, const std::string& variant) {
   summary.observation_size = env.observation_layout().size();
   std::vector<double> returns;
   double zeros = 0, entries = 0, squared_error = 0;
-  auto account = [&](const core::Transition& t) {
+  auto account = [&](const environment::Transition& t) {
     for (std::size_t i = 0; i < t.observation.size(); ++i) {
       const double error = t.observation[i] - t.true_observation[matches[i]];
       squared_error += error * error;
@@ -90,7 +93,7 @@ Summary run(const Options& options, const std::string& variant) {
       if (options.policy == "random")
         for (std::size_t u = 0; u < action.size(); ++u)
           action[u] = policy_stream.uniform(spec.action_low[u], spec.action_high[u]);
-      const core::Transition& t = env.step(action);
+      const environment::Transition& t = env.step(action);
       account(t);
       episode_return += t.original_reward;
       learning_return += t.reward;
@@ -135,7 +138,7 @@ int main(int argc, char** argv) {
       "Runs episodes of a MuJoCo task seen through a partial-observability variant, with a\n"
       "random or zero policy, and prints returns, lengths and steps per second."};
   app.add_option("--task", options.task, "Task name")
-      ->check(CLI::IsMember(core::task_names()))
+      ->check(CLI::IsMember(tasks::task_names()))
       ->capture_default_str();
   app.add_option("--variant", options.variant,
                  "Partial-observability variant: mdp, rv, flk[:p=0.2], rn[:sigma=0.1], "
@@ -176,7 +179,7 @@ int main(int argc, char** argv) {
     std::printf("%-14s %7s %12s %14s %12s %10s %10s\n", "variant", "obs dim", "zeroed (%)",
                 "RMS vs truth", "mean return", "length", "steps/s");
     std::vector<std::string> variants = {"mdp"};
-    for (const auto& type : core::stage_types()) variants.push_back(type.name);
+    for (const auto& type : degradation::stage_types()) variants.push_back(type.name);
     for (const std::string& variant : variants) {
       const Summary s = run(options, variant);
       std::printf("%-14s %7zu %12.2f %14.4f %12.3f %10.1f %10.0f\n", s.variant.c_str(),

@@ -27,7 +27,10 @@
 #include "pomdp_rl/training/trainer.h"
 #include "pomdp_rl/training/process.h"
 
-namespace core = pomdp_rl::core;
+namespace tasks = pomdp_rl::tasks;
+namespace degradation = pomdp_rl::degradation;
+namespace environment = pomdp_rl::environment;
+namespace training = pomdp_rl::training;
 
 namespace {
 
@@ -44,7 +47,7 @@ std::string join(const std::vector<std::string>& names) {
 
 std::vector<std::string> algorithm_names() {
   std::vector<std::string> names;
-  for (const auto& type : core::algorithm_types()) names.push_back(type.name);
+  for (const auto& type : training::algorithm_types()) names.push_back(type.name);
   return names;
 }
 
@@ -65,15 +68,15 @@ int main(int argc, char** argv) {
                "Exit codes: 0 done, 2 bad input, 3 non-finite loss, 75 stopped by a signal, 1 other failure."};
   app.add_option("--config", config_file, "YAML file of options (option: value); flags below override it");
   app.add_option("--out", out, "Results folder (required, but with --describe)");
-  app.add_option("--task", task, "Task: " + join(core::task_names()));
+  app.add_option("--task", task, "Task: " + join(tasks::task_names()));
   app.add_option("--variant", variant,
-                 "Partial-observability variant: mdp, or stages joined by '+' (" + core::allowed_stage_names() +
+                 "Partial-observability variant: mdp, or stages joined by '+' (" + degradation::allowed_stage_names() +
                      "), e.g. rv+flk:p=0.2");
   app.add_option("--algo", algo, "Algorithm: " + join(algorithm_names()));
   app.add_option("--n", n, "n of the n-step targets (mtd3, msac default 5) or of PPO(R(n), R(n))");
   app.add_option("--steps", steps, "Environment steps of training")->check(pomdp_rl::tools::at_least(1));
   app.add_option("--seed", seed, "Run seed; every random stream derives from it")->check(pomdp_rl::tools::seed_value());
-  app.add_option("--reward", reward, "Learning reward: " + join(core::reward_forms()));
+  app.add_option("--reward", reward, "Learning reward: " + join(environment::reward_forms()));
   app.add_option("--set", sets, "Any other option as name=value, e.g. --set act_noise=0.01 (repeatable)");
   app.add_flag("--resume", resume, "Continue the run in --out from its last checkpoint");
   app.add_option("--checkpoint-every", checkpoint_every,
@@ -89,21 +92,21 @@ int main(int argc, char** argv) {
                "applies to and their defaults, as JSON, and exit");
   if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;
 
-  core::configure_training_process();  // one thread per training process; run processes in parallel
+  training::configure_training_process();  // one thread per training process; run processes in parallel
   return pomdp_rl::tools::run_tool([&] {
     if (describe) {
       std::vector<std::string> flags;  // the options with a flag of their own; every other goes by --set
-      for (const auto& o : core::option_infos())
+      for (const auto& o : training::option_infos())
         if (app.get_option_no_throw("--" + o.name)) flags.push_back(o.name);
-      core::write_description(std::cout, flags);
+      training::write_description(std::cout, flags);
       return 0;
     }
     if (out.empty() && !check) throw std::invalid_argument("--out: required (the results folder)");
     YAML::Node settings(YAML::NodeType::Map);
     if (resume && config_file.empty() && std::filesystem::exists(out + "/config.yaml")) {
-      settings = core::read_run_settings(out);
+      settings = training::read_run_settings(out);
     } else if (!config_file.empty()) {
-      settings = core::read_settings_file(config_file);
+      settings = training::read_settings_file(config_file);
     }
     // A flag given is used as given, even empty (an empty variant is then refused by name).
     if (app.count("--task")) settings["task"] = task;
@@ -118,15 +121,15 @@ int main(int argc, char** argv) {
       if (eq == std::string::npos) throw std::invalid_argument("--set: expected name=value, got '" + s + "'");
       settings[s.substr(0, eq)] = YAML::Load(s.substr(eq + 1));
     }
-    const core::TrainConfig config = core::make_train_config(settings);
-    core::check_checkpoint_every(checkpoint_every, config);
+    const training::TrainConfig config = training::make_train_config(settings);
+    training::check_checkpoint_every(checkpoint_every, config);
     if (check) {  // what a run builds before it writes anything: the task, the variant's chain, the agent
-      const auto env = core::make_in_process_environment(config, "train");
-      core::make_agent(config, core::agent_shape(*env));
+      const auto env = training::make_in_process_environment(config, "train");
+      training::make_agent(config, training::agent_shape(*env));
       std::cout << "options ok: " << config.algo << " on " << config.task << " (" << config.variant << ")" << std::endl;
       return 0;
     }
-    core::Trainer trainer(config, out, resume);
+    training::Trainer trainer(config, out, resume);
     trainer.set_checkpoint_every(checkpoint_every);
     for (int signal : {SIGTERM, SIGUSR1, SIGINT}) std::signal(signal, request_stop);
     trainer.set_stop_flag(&stop_requested);
@@ -135,7 +138,7 @@ int main(int argc, char** argv) {
                 << ", " << config.steps << " steps -> " << out << std::endl;
     try {
       trainer.run(quiet ? nullptr : &std::cout);
-    } catch (const core::TrainingFault& e) {  // a non-finite loss: its own exit code
+    } catch (const training::TrainingFault& e) {  // a non-finite loss: its own exit code
       std::cerr << "training fault: " << e.what() << "\n";
       return 3;
     }

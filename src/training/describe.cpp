@@ -14,7 +14,7 @@
 #include "pomdp_rl/training/trainer.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace training {
 namespace {
 
 std::string quote(const std::string& text) {
@@ -155,5 +155,5 @@ void write_description(std::ostream& out, const std::vector<std::string>& flags)
       << "\n}\n";
 }
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl

@@ -8,7 +8,7 @@
 #include "pomdp_rl/learning/parameters.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace training {
 namespace {
 
 std::vector<float> values_of(const torch::Tensor& t) {
@@ -98,5 +98,5 @@ PolicyFile export_policy(const std::string& run_folder) {
   return p;
 }
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl

@@ -7,7 +7,7 @@
 extern "C" void openblas_set_num_threads(int) __attribute__((weak));
 
 namespace pomdp_rl {
-namespace core {
+namespace training {
 
 void configure_training_process() {
   torch::set_num_threads(1);
@@ -16,5 +16,5 @@ void configure_training_process() {
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
 }
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl

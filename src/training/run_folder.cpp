@@ -14,7 +14,7 @@
 #include "pomdp_rl/base/state_io.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace training {
 namespace fs = std::filesystem;
 
 FolderLock::FolderLock(const std::string& folder) {
@@ -182,5 +182,5 @@ void RunFolder::mark_complete(long step) {
   save_text("step: " + std::to_string(step) + "\n", path_ + "/COMPLETE");
 }
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl

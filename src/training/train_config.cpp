@@ -14,7 +14,7 @@
 #include "pomdp_rl/tasks/tasks.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace training {
 namespace {
 
 OffPolicyConfig* td3_loop(TrainConfig& c) { return &c.td3.loop; }
@@ -280,5 +280,5 @@ std::unique_ptr<Agent> make_agent(const TrainConfig& config, const AgentShape& s
   return algorithm_type(config.algo).make(config, shape);
 }
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl

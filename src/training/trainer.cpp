@@ -10,7 +10,7 @@
 #include "pomdp_rl/base/state_io.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace training {
 namespace fs = std::filesystem;
 namespace {
 
@@ -413,5 +413,5 @@ void Trainer::load_episode_state(const std::string& bytes, const std::string& pa
   in.expect_end();
 }
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl

@@ -12,7 +12,7 @@
 #include "pomdp_rl/base/state_io.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace training {
 namespace fs = std::filesystem;
 namespace {
 
@@ -99,5 +99,5 @@ std::uint64_t TrainingRecord::flush() {
   return fs::file_size(path_);
 }
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl

@@ -2,6 +2,8 @@
 // an agent is built for.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <map>
 #include <memory>
 #include <string>
@@ -11,7 +13,7 @@
 #include "pomdp_rl/learning/replay_buffer.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace agents {
 
 using Metrics = std::map<std::string, double>;
 
@@ -57,5 +59,5 @@ void require_at_least(const std::string& field, long value, long least);  // >= 
 void require_unit_interval(const std::string& field, double value);       // in [0, 1]
 void require_layers(const std::vector<int>& hidden);                      // at least one, each >= 1 unit
 
-}  // namespace core
+}  // namespace agents
 }  // namespace pomdp_rl

@@ -6,10 +6,12 @@
 // W is the paper's 128 unless the `width` option says otherwise.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include "pomdp_rl/agents/td3.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace agents {
 
 // The memory branch: (B x H x obs), (B x H x act), lengths (B) -> (B x width).
 class HistoryEncoderImpl : public torch::nn::Module {
@@ -46,5 +48,5 @@ class LstmCritic : public CriticNetwork {
 
 Td3Networks lstm_td3_networks(const AgentShape& shape, int width);
 
-}  // namespace core
+}  // namespace agents
 }  // namespace pomdp_rl

@@ -2,6 +2,8 @@
 // replay, the random streams of exploration and sampling, and the checkpointing of all three.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -11,7 +13,7 @@
 #include "pomdp_rl/learning/networks.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace agents {
 
 struct OffPolicyConfig {
   long start_steps = 10000;        // uniformly random actions for the first start_steps steps
@@ -66,5 +68,5 @@ class OffPolicyAgent : public Agent {
   long gradient_steps_ = 0;
 };
 
-}  // namespace core
+}  // namespace agents
 }  // namespace pomdp_rl

@@ -9,13 +9,15 @@
 // observation; only terminal transitions bootstrap nothing.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <memory>
 
 #include "pomdp_rl/agents/agent.h"
 #include "pomdp_rl/learning/networks.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace agents {
 
 enum class PpoReturns { kGae, kNStep };
 
@@ -89,5 +91,5 @@ class Ppo : public Agent {
   std::vector<bool> terminated_, path_end_;
 };
 
-}  // namespace core
+}  // namespace agents
 }  // namespace pomdp_rl

@@ -4,13 +4,15 @@
 // a' drawn from the current policy. Fixed alpha as in the paper; automatic alpha as an option.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <memory>
 
 #include "pomdp_rl/learning/flat_adam.h"
 #include "pomdp_rl/agents/off_policy_agent.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace agents {
 
 struct SacConfig {
   OffPolicyConfig loop;
@@ -49,5 +51,5 @@ class Sac : public OffPolicyAgent {
   std::unique_ptr<torch::optim::Adam> alpha_optimizer_;
 };
 
-}  // namespace core
+}  // namespace agents
 }  // namespace pomdp_rl

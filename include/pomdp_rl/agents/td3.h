@@ -3,6 +3,8 @@
 // that read the episode's history (lstm_td3.h).
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <functional>
 #include <memory>
 
@@ -10,7 +12,7 @@
 #include "pomdp_rl/agents/off_policy_agent.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace agents {
 
 struct Td3Config {
   OffPolicyConfig loop;
@@ -60,5 +62,5 @@ class Td3 : public OffPolicyAgent {
   torch::Tensor actor_target_values_, critic_target_values_;  // the targets' parameters, gathered
 };
 
-}  // namespace core
+}  // namespace agents
 }  // namespace pomdp_rl

@@ -2,11 +2,13 @@
 // Messages carry it, so that a degradation stage never needs to know the task.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <string>
 #include <vector>
 
 namespace pomdp_rl {
-namespace core {
+namespace base {
 
 // What physical quantity an observation entry measures. Degradation stages select entries
 // by kind (velocity removal keeps the positions), so they never need to know the task.
@@ -24,5 +26,5 @@ using ObservationLayout = std::vector<ObservationEntry>;
 // Empty when `got` equals `expected`, else what differs (the first entry), for an error message.
 std::string layout_mismatch(const ObservationLayout& expected, const ObservationLayout& got);
 
-}  // namespace core
+}  // namespace base
 }  // namespace pomdp_rl

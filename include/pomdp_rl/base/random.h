@@ -9,13 +9,15 @@
 // same numbers with any standard library.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
 
 namespace pomdp_rl {
-namespace core {
+namespace base {
 
 // FNV-1a, 64 bits, of `bytes`: the hash in the seed rule, and the checksum of policy files.
 std::uint64_t fnv1a64(const std::string& bytes);
@@ -61,5 +63,5 @@ constexpr const char* kNetworkInitStream = "train/network_init";      // torch's
 // Every stream name, with <role>, <index> and <stage> for the parts that vary.
 std::vector<std::string> stream_names();
 
-}  // namespace core
+}  // namespace base
 }  // namespace pomdp_rl

@@ -4,6 +4,8 @@
 // format_version guards that), so no portability between machines is attempted.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
@@ -12,7 +14,7 @@
 #include <vector>
 
 namespace pomdp_rl {
-namespace core {
+namespace base {
 
 class StateWriter {
  public:
@@ -89,5 +91,5 @@ class StateReader {
 void save_text(const std::string& text, const std::string& path);
 std::string load_text(const std::string& path);
 
-}  // namespace core
+}  // namespace base
 }  // namespace pomdp_rl

@@ -6,6 +6,8 @@
 // either such a string under `variant:` or a list of stages: `stages: [{stage: rn, sigma: 0.05}]`.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <map>
 #include <memory>
 #include <string>
@@ -18,7 +20,7 @@ class Node;
 }
 
 namespace pomdp_rl {
-namespace core {
+namespace degradation {
 
 // Parses a spec string (or a YAML file, see above); throws std::invalid_argument naming
 // the field "variant" and the allowed values.
@@ -52,5 +54,5 @@ class DegradationChain {
   std::vector<std::vector<double>> buffers_;  // one output buffer per stage
 };
 
-}  // namespace core
+}  // namespace degradation
 }  // namespace pomdp_rl

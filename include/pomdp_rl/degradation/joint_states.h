@@ -5,6 +5,8 @@
 // robot/joint_state_observer.h.)
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,7 +14,7 @@
 #include "pomdp_rl/degradation/stages.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace degradation {
 
 // One joint state: names (n) and, each either empty or of n values, the arrays.
 struct JointArrays {
@@ -59,5 +61,5 @@ class JointStateStage {
   std::vector<double> entries_, degraded_;  // (entries) scratch
 };
 
-}  // namespace core
+}  // namespace degradation
 }  // namespace pomdp_rl

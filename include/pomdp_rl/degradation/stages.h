@@ -10,6 +10,8 @@
 // take it from there.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -22,7 +24,7 @@
 #include "pomdp_rl/base/observation_layout.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace degradation {
 
 class DegradationStage {
  public:
@@ -94,5 +96,5 @@ StageSpec check_stage_spec(StageSpec spec);
 // check_stage_spec, then the registry's factory.
 std::unique_ptr<DegradationStage> make_stage(const StageSpec& spec);
 
-}  // namespace core
+}  // namespace degradation
 }  // namespace pomdp_rl

@@ -4,6 +4,8 @@
 // the learning reward and the original reward.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -14,7 +16,7 @@
 #include "pomdp_rl/tasks/tasks.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace environment {
 
 struct EnvironmentConfig {
   TaskConfig task;
@@ -85,5 +87,5 @@ class Environment : public EnvironmentInterface {
   int episodes_started_ = 0;
 };
 
-}  // namespace core
+}  // namespace environment
 }  // namespace pomdp_rl

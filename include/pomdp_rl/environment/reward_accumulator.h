@@ -5,13 +5,15 @@
 // it divides by; we take the min(n, t) most recent rewards for both.)
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <string>
 #include <vector>
 
 #include "pomdp_rl/base/state_io.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace environment {
 
 enum class RewardMode { kOriginal, kAverage, kSum };
 
@@ -43,5 +45,5 @@ class RewardAccumulator {
   double sum_ = 0.0;            // sum of the rewards in the window
 };
 
-}  // namespace core
+}  // namespace environment
 }  // namespace pomdp_rl

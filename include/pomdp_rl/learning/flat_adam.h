@@ -4,13 +4,15 @@
 // torch::optim::Adam's (no weight decay, no amsgrad), element by element.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <torch/torch.h>
 
 #include <string>
 #include <vector>
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 
 // Copies the parameters into `flat` (allocated to their total size when undefined) and makes
 // each parameter a view of it.
@@ -39,5 +41,5 @@ class FlatAdam {
   double lr_, beta1_, beta2_, eps_;
 };
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

@@ -8,10 +8,12 @@
 // arithmetic in a single pass, and the steps after a batch's longest history are skipped.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <torch/torch.h>
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 
 // x: (B x H x in), batch first, zero-padded after each row's `length` (B, int64, 0..H) real
 // steps. Returns (B x hidden): the LSTM's output after step length - 1 from zero initial state,
@@ -19,5 +21,5 @@ namespace core {
 // be a one-layer, one-direction LSTM.
 torch::Tensor lstm_last_output(const torch::Tensor& x, const torch::Tensor& length, torch::nn::LSTM& lstm);
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

@@ -3,6 +3,8 @@
 // another format does, throws std::invalid_argument naming the file and the name.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <torch/torch.h>
 
 #include <map>
@@ -11,7 +13,7 @@
 #include <vector>
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 
 void save_named_tensors(const std::vector<std::pair<std::string, torch::Tensor>>& tensors, const std::string& path);
 
@@ -29,5 +31,5 @@ void save_named_values(const std::map<std::string, std::string>& values, const s
 // The values of `names`, each of which the file must hold.
 std::map<std::string, std::string> load_named_values(const std::string& path, const std::vector<std::string>& names);
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

@@ -1,6 +1,8 @@
 // Neural network modules shared by the agents (libtorch). Shapes are noted as (batch x dim).
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <torch/torch.h>
 
 #include <vector>
@@ -8,7 +10,7 @@
 #include "pomdp_rl/learning/policy_input.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 
 enum class Activation { kRelu, kTanh };
 
@@ -147,5 +149,5 @@ class MlpCritic : public CriticNetwork {
 torch::Tensor squashed_gaussian_log_prob(const torch::Tensor& u, const torch::Tensor& mean,
                                          const torch::Tensor& log_std);
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

@@ -2,6 +2,8 @@
 // as checkpoint pieces (with optimisers and generators).
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <torch/torch.h>
 
 #include <cstdint>
@@ -9,7 +11,7 @@
 #include <vector>
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 
 // target <- polyak * target + (1 - polyak) * source, over parameters gathered into flat buffers
 // of the same order (gather_into, FlatAdam::values): two passes instead of two per tensor.
@@ -43,5 +45,5 @@ void load_generator(at::Generator& generator, const std::string& path);
 // stream kNetworkInitStream).
 void seed_network_init(std::uint64_t seed);
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

@@ -2,6 +2,8 @@
 // preceding (observation, action) pairs.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <torch/torch.h>
 
 #include <deque>
@@ -9,7 +11,7 @@
 #include <vector>
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 
 // The (observation, action) pairs of the ongoing episode, the newest last, at most `length`.
 class EpisodeHistory {
@@ -38,5 +40,5 @@ struct PolicyInput {
 PolicyInput single_input(const std::vector<double>& observation, const EpisodeHistory& history,
                          int obs_dim, int act_dim);
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

@@ -8,6 +8,8 @@
 // observation; a window never runs into the next episode or past the newest transition.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <torch/torch.h>
 
 #include <cstdint>
@@ -17,7 +19,7 @@
 #include "pomdp_rl/base/random.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace learning {
 
 struct Experience {
   std::vector<double> observation;       // o_t as the agent saw it (obs_dim)
@@ -97,5 +99,5 @@ class ReplayBuffer {
   std::vector<std::uint8_t> next_stored_;    // (capacity) scratch of load(): next observation read
 };
 
-}  // namespace core
+}  // namespace learning
 }  // namespace pomdp_rl

@@ -19,6 +19,8 @@
 // The action is then clipped to [low, high], as the agents' act() does.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <Eigen/Dense>
 
 #include <string>
@@ -27,7 +29,7 @@
 #include "pomdp_rl/tasks/task.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace robot {
 
 enum class LayerActivation { kNone, kRelu, kTanh };
 enum class PolicyOutput { kTanh, kLinear };
@@ -81,5 +83,5 @@ class EigenPolicy {
   std::vector<double> action_;            // (act_dim)
 };
 
-}  // namespace core
+}  // namespace robot
 }  // namespace pomdp_rl

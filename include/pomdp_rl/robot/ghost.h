@@ -13,6 +13,8 @@
 // identity, as MuJoCo normalises it.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <mujoco/mujoco.h>
 
 #include <memory>
@@ -21,7 +23,7 @@
 #include "pomdp_rl/tasks/tasks.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace robot {
 
 class ObservationGhost {
  public:
@@ -51,5 +53,5 @@ class ObservationGhost {
   std::vector<double> qpos_;
 };
 
-}  // namespace core
+}  // namespace robot
 }  // namespace pomdp_rl

@@ -2,6 +2,8 @@
 // user's own simulator or robot can stand in for the package's simulator.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -10,7 +12,7 @@
 #include "pomdp_rl/tasks/tasks.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace robot {
 
 // The root of a floating-base robot (Ant's free joint): what nav_msgs/Odometry carries, in its
 // conventions. Position and orientation in the world frame; the twist in the body frame.
@@ -58,5 +60,5 @@ class JointStateObserver {
   std::vector<double> observation_;        // (obs_dim)
 };
 
-}  // namespace core
+}  // namespace robot
 }  // namespace pomdp_rl

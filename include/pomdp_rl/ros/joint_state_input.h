@@ -1,5 +1,5 @@
 // A task's Observation from a robot's sensor_msgs/JointState and, for a floating-base task (Ant),
-// its root's nav_msgs/Odometry: the ROS side of core::JointStateObserver, shared by the
+// its root's nav_msgs/Odometry: the ROS side of robot::JointStateObserver, shared by the
 // JointStateAdapter and Policy nodelets.
 //
 // Parameters (private): task (hopper; the Policy takes its file's), model_path (""),
@@ -34,7 +34,7 @@ class JointStateInput {
   JointStateInput(ros::NodeHandle& nh, ros::NodeHandle& pnh, const std::string& task, ObservationCallback on_observation,
                   ErrorCallback on_error);
 
-  const core::JointStateObserver& observer() const { return *observer_; }
+  const robot::JointStateObserver& observer() const { return *observer_; }
   std::string topics() const;  // for the start-up log line
   // Every topic it reads has a publisher connected.
   bool connected() const;
@@ -44,7 +44,7 @@ class JointStateInput {
   void on_odometry(const nav_msgs::Odometry::ConstPtr& message);
   void emit_if_paired();  // with mutex_ held
 
-  std::unique_ptr<core::JointStateObserver> observer_;
+  std::unique_ptr<robot::JointStateObserver> observer_;
   ObservationCallback on_observation_;
   ErrorCallback on_error_;
   double sync_tolerance_ = 0.005;
@@ -55,7 +55,7 @@ class JointStateInput {
   bool joints_used_ = true;                   // the latest joint state has given its observation
   unsigned step_ = 0;                          // observations given so far
   Observation layout_;                         // the task's entry names and kinds
-  core::JointArrays arrays_;                   // scratch
+  degradation::JointArrays arrays_;                   // scratch
   ros::Subscriber joint_sub_, odometry_sub_;
 };
 

@@ -11,12 +11,12 @@ namespace pomdp_rl {
 namespace ros_graph {
 
 // Writes `layout` into the message's entry_names and entry_kinds.
-void set_layout(const core::ObservationLayout& layout, Observation& message);
+void set_layout(const base::ObservationLayout& layout, Observation& message);
 // The layout carried by (names, kinds); throws std::invalid_argument on unequal lengths or an
 // unknown kind.
-core::ObservationLayout layout_of(const std::vector<std::string>& names, const std::vector<std::uint8_t>& kinds);
+base::ObservationLayout layout_of(const std::vector<std::string>& names, const std::vector<std::uint8_t>& kinds);
 // Empty when `got` equals `expected`, else what differs, for an error message.
-using core::layout_mismatch;
+using base::layout_mismatch;
 
 // A duration in seconds for messages: "60 s", "0.5 s".
 std::string seconds_text(double seconds);

@@ -36,7 +36,7 @@ class SimLink {
   // delivers agent/observation (each stage connects only once its input is connected).
   void connect();
 
-  const core::TaskSpec& task_spec() const { return spec_; }
+  const tasks::TaskSpec& task_spec() const { return spec_; }
   const std::string& reward_shaping() const { return reward_shaping_; }
   std::uint64_t seed() const { return seed_; }
   bool lockstep() const { return lockstep_; }
@@ -59,7 +59,7 @@ class SimLink {
   ros::ServiceClient reset_client_;
   std::deque<Observation::ConstPtr> arrived_;
   ros::Time latest_stamp_;
-  core::TaskSpec spec_;
+  tasks::TaskSpec spec_;
   std::string reward_shaping_;
   std::uint64_t seed_ = 0;
   bool lockstep_ = true;
@@ -68,16 +68,16 @@ class SimLink {
   const std::atomic<bool>& stopping_;
 };
 
-class RosEnvironment : public core::EnvironmentInterface {
+class RosEnvironment : public environment::EnvironmentInterface {
  public:
   // `layout` is what the agent expects after the degradation chain (the variant's output).
-  RosEnvironment(std::shared_ptr<SimLink> link, bool evaluation, core::ObservationLayout layout);
+  RosEnvironment(std::shared_ptr<SimLink> link, bool evaluation, base::ObservationLayout layout);
 
-  const core::TaskSpec& task_spec() const override { return link_->task_spec(); }
-  const core::ObservationLayout& observation_layout() const override { return layout_; }
+  const tasks::TaskSpec& task_spec() const override { return link_->task_spec(); }
+  const base::ObservationLayout& observation_layout() const override { return layout_; }
   const std::vector<double>& reset() override;
-  const core::Transition& step(const std::vector<double>& action) override;
-  const core::Transition& last() const override { return last_; }
+  const environment::Transition& step(const std::vector<double>& action) override;
+  const environment::Transition& last() const override { return last_; }
   // The graph's random streams live in sim_node and the nodelets: a ROS run does not resume.
   std::string save_state() const override { return "ros graph"; }
   void load_state(const std::string& state) override;
@@ -87,8 +87,8 @@ class RosEnvironment : public core::EnvironmentInterface {
 
   std::shared_ptr<SimLink> link_;
   bool evaluation_;
-  core::ObservationLayout layout_;
-  core::Transition last_;
+  base::ObservationLayout layout_;
+  environment::Transition last_;
   ros::Time stamp_;
 };
 

@@ -3,6 +3,8 @@
 // implements only its reset noise, observation and reward/termination, as in Gymnasium v4.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <mujoco/mujoco.h>
 
 #include <memory>
@@ -13,7 +15,7 @@
 #include "pomdp_rl/tasks/task.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace tasks {
 
 struct MjModelDeleter {
   void operator()(mjModel* m) const { mj_deleteModel(m); }
@@ -129,5 +131,5 @@ class MujocoTask : public Task {
   int episode_step_ = 0;
 };
 
-}  // namespace core
+}  // namespace tasks
 }  // namespace pomdp_rl

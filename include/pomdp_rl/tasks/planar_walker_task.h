@@ -2,10 +2,12 @@
 // U(-5e-3, 5e-3) on qpos and qvel; they differ in their healthy ranges only.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include "pomdp_rl/tasks/mujoco_task.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace tasks {
 
 class PlanarWalkerTask : public MujocoTask {
  protected:
@@ -18,5 +20,5 @@ class PlanarWalkerTask : public MujocoTask {
              StepResult& result) const override;
 };
 
-}  // namespace core
+}  // namespace tasks
 }  // namespace pomdp_rl

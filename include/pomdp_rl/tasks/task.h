@@ -2,6 +2,8 @@
 // A task's spec is immutable; its state changes only through reset() and step().
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <string>
 #include <vector>
 
@@ -9,7 +11,7 @@
 #include "pomdp_rl/base/random.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace tasks {
 
 struct TaskSpec {
   std::string name;                       // "hopper", ...
@@ -54,5 +56,5 @@ class Task {
   virtual int episode_step() const = 0;
 };
 
-}  // namespace core
+}  // namespace tasks
 }  // namespace pomdp_rl

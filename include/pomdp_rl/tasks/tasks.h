@@ -3,6 +3,8 @@
 // the registry reaches through the task's factory.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <functional>
 #include <memory>
 #include <string>
@@ -11,7 +13,7 @@
 #include "pomdp_rl/tasks/mujoco_task.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace tasks {
 
 struct TaskConfig {
   std::string name;        // one of task_names()
@@ -39,5 +41,5 @@ std::string default_model_path(const std::string& task_name);
 // Builds a task; throws std::invalid_argument naming the field ("task" or "model_path").
 std::unique_ptr<MujocoTask> make_task(const TaskConfig& config);
 
-}  // namespace core
+}  // namespace tasks
 }  // namespace pomdp_rl

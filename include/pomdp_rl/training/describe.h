@@ -4,15 +4,17 @@
 // docs' tests read names and defaults from it instead of keeping copies of their own.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <ostream>
 #include <string>
 #include <vector>
 
 namespace pomdp_rl {
-namespace core {
+namespace training {
 
 // `flags`: the options that have a command-line flag of their own (--task, ...).
 void write_description(std::ostream& out, const std::vector<std::string>& flags);
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl

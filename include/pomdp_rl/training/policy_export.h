@@ -2,12 +2,14 @@
 // without libtorch: what `rosrun pomdp_rl export RUN_DIR` writes.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <string>
 
 #include "pomdp_rl/robot/eigen_policy.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace training {
 
 // The actor of the last checkpoint of the results folder `run_folder`, with the run's task,
 // algorithm, variant, observation layout (after the variant's stages) and action bounds:
@@ -20,5 +22,5 @@ PolicyFile export_policy(const std::string& run_folder);
 // The algorithms export_policy takes, e.g. "ppo, td3, ...".
 std::string exportable_algorithms();
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl

@@ -1,8 +1,10 @@
 // The tuning of a training process.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 namespace pomdp_rl {
-namespace core {
+namespace training {
 
 // Prepares this process to run one training: one thread for torch and OpenBLAS (parallel runs
 // are separate processes; a thread pool slows small updates down), and a malloc that keeps the
@@ -10,5 +12,5 @@ namespace core {
 // mmap costs page faults and zeroing).
 void configure_training_process();
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl

@@ -5,6 +5,8 @@
 // that resumes exactly.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
@@ -16,7 +18,7 @@
 #include "pomdp_rl/training/training_record.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace training {
 
 // An exclusive lock on a results folder (flock on its .lock file, which holds the writer's PID),
 // held while a run writes there: a second writer is refused, naming the holder. The kernel
@@ -105,5 +107,5 @@ class RunFolder {
   std::unique_ptr<TrainingRecord> record_;
 };
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl

@@ -3,6 +3,8 @@
 // and written back whole to the run's config.yaml.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
@@ -18,7 +20,7 @@
 #include "pomdp_rl/agents/td3.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace training {
 
 struct TrainConfig {
   std::string task = "hopper";
@@ -78,5 +80,5 @@ std::vector<std::string> option_names(const std::string& algo);
 
 std::unique_ptr<Agent> make_agent(const TrainConfig& config, const AgentShape& shape);
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl

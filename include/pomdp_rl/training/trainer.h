@@ -8,6 +8,8 @@
 // time start with "wall_"; every other column is a function of the config and seed alone.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <chrono>
 #include <csignal>
 #include <functional>
@@ -20,7 +22,7 @@
 #include "pomdp_rl/training/run_folder.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace training {
 
 // A non-finite loss or action: training stops; the last checkpoint predates the fault.
 class TrainingFault : public std::runtime_error {
@@ -181,5 +183,5 @@ class Trainer {
   std::chrono::steady_clock::time_point run_start_ = std::chrono::steady_clock::now();
 };
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl

@@ -13,6 +13,8 @@
 // is the record of the run never interrupted.
 #pragma once
 
+#include "pomdp_rl/base/layers.h"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -20,7 +22,7 @@
 #include "pomdp_rl/tasks/task.h"
 
 namespace pomdp_rl {
-namespace core {
+namespace training {
 
 class TrainingRecord {
  public:
@@ -56,5 +58,5 @@ class TrainingRecord {
   std::vector<float> rows_;  // (rows x width_) not yet written
 };
 
-}  // namespace core
+}  // namespace training
 }  // namespace pomdp_rl
