@@ -1,0 +1,48 @@
+every: 10
+dtype: float32 little-endian
+row_bytes: 172
+data: record.f32.gz
+columns:
+  - step
+  - episode_step
+  - true/rootz.pos
+  - true/rooty.pos
+  - true/thigh_joint.pos
+  - true/leg_joint.pos
+  - true/foot_joint.pos
+  - true/thigh_left_joint.pos
+  - true/leg_left_joint.pos
+  - true/foot_left_joint.pos
+  - true/rootx.vel
+  - true/rootz.vel
+  - true/rooty.vel
+  - true/thigh_joint.vel
+  - true/leg_joint.vel
+  - true/foot_joint.vel
+  - true/thigh_left_joint.vel
+  - true/leg_left_joint.vel
+  - true/foot_left_joint.vel
+  - seen/rootz.pos
+  - seen/rooty.pos
+  - seen/thigh_joint.pos
+  - seen/leg_joint.pos
+  - seen/foot_joint.pos
+  - seen/thigh_left_joint.pos
+  - seen/leg_left_joint.pos
+  - seen/foot_left_joint.pos
+  - seen/rootx.vel
+  - seen/rootz.vel
+  - seen/rooty.vel
+  - seen/thigh_joint.vel
+  - seen/leg_joint.vel
+  - seen/foot_joint.vel
+  - seen/thigh_left_joint.vel
+  - seen/leg_left_joint.vel
+  - seen/foot_left_joint.vel
+  - action/0
+  - action/1
+  - action/2
+  - action/3
+  - action/4
+  - action/5
+  - reward
