@@ -62,9 +62,9 @@ expect_error "reward: bad window in 'avg\(5\)'" --reward "avg(5)" --out "$work/x
 expect_error "n: must be >= 1, got 0" --algo mtd3 --n 0 --out "$work/x"
 expect_error "history: must be >= 1" --algo lstm_td3 --set history=0 --out "$work/x"
 expect_error "act_noise: does not apply to algorithm 'sac'" --algo sac --set act_noise=0.1 --out "$work/x"
-expect_error "task: unknown task" --task humanoid --out "$work/x"
+expect_error "task: unknown task" --task swimmer --out "$work/x"
 expect_error "out: no run to resume" --out "$work/nothing" --resume
-expect_error "task: unknown task 'humanoid' \(allowed: $tasks\)" --task humanoid --out "$work/x"
+expect_error "task: unknown task 'swimmer' \(allowed: $tasks\)" --task swimmer --out "$work/x"
 expect_error "variant: 'rv\+' has an empty stage \(allowed: $stages, joined" --variant "rv+" --out "$work/x"
 expect_error "variant: 'rv\+\+rn' has an empty stage" --variant "rv++rn" --out "$work/x"
 expect_error "variant: empty \(allowed: mdp" --variant "" --out "$work/x"
