@@ -140,14 +140,35 @@ degradation::JointArrays joints_of(const tasks::MujocoTask& task, robot::RootSta
   return j;
 }
 
+// The mjData blocks an observation appends after qvel (Humanoid's), for the state (qpos, qvel) at
+// zero control, computed with MuJoCo alone: what joint states, which carry no control, determine.
+std::vector<double> data_blocks_at_rest(const tasks::MujocoTask& task) {
+  const mjModel* m = task.model();
+  mjData* d = mj_makeData(m);
+  std::copy(task.data()->qpos, task.data()->qpos + m->nq, d->qpos);
+  std::copy(task.data()->qvel, task.data()->qvel + m->nv, d->qvel);
+  mj_forward(m, d);
+  mj_rnePostConstraint(m, d);
+  std::vector<double> blocks(d->cinert, d->cinert + 10 * m->nbody);
+  blocks.insert(blocks.end(), d->cvel, d->cvel + 6 * m->nbody);
+  blocks.insert(blocks.end(), d->qfrc_actuator, d->qfrc_actuator + m->nv);
+  blocks.insert(blocks.end(), d->cfrc_ext, d->cfrc_ext + 6 * m->nbody);
+  mj_deleteData(d);
+  return blocks;
+}
+
 TEST(JointStateObserver, ReproducesEveryTasksObservation) {
   for (const std::string& name : tasks::task_names()) {
     auto task = tasks::make_task({name, ""});
     robot::JointStateObserver observer({name, ""});
-    EXPECT_EQ(observer.needs_root(), name == "ant") << name;
+    EXPECT_EQ(observer.needs_root(), task->model()->jnt_type[0] == mjJNT_FREE) << name;
+    // The qpos and qvel entries come first; a task may append mjData blocks after them.
+    std::size_t joint_part = task->model()->nv;
+    for (const auto& entry : task->spec().observation_layout)
+      joint_part += entry.kind == base::EntryKind::kPosition;
     base::RandomStream rng(11), reset(12);
     task->reset(reset);
-    double largest = 0;
+    double largest = 0, largest_in_blocks = 0;
     for (int t = 0; t < 200; ++t) {
       std::vector<double> action(task->spec().action_size());
       for (auto& a : action) a = rng.uniform(-1, 1);
@@ -162,10 +183,17 @@ TEST(JointStateObserver, ReproducesEveryTasksObservation) {
       const std::vector<double> expected = task->observation();
       const std::vector<double>& got = observer.observe(joints, &root);
       ASSERT_EQ(got.size(), expected.size()) << name;
-      for (std::size_t i = 0; i < got.size(); ++i) largest = std::max(largest, std::abs(got[i] - expected[i]));
+      for (std::size_t i = 0; i < joint_part; ++i) largest = std::max(largest, std::abs(got[i] - expected[i]));
+      if (joint_part == got.size()) continue;
+      const std::vector<double> blocks = data_blocks_at_rest(*task);
+      ASSERT_EQ(joint_part + blocks.size(), got.size()) << name;
+      for (std::size_t i = 0; i < blocks.size(); ++i)
+        largest_in_blocks = std::max(largest_in_blocks, std::abs(got[joint_part + i] - blocks[i]) / std::max(1.0, std::abs(blocks[i])));
     }
-    // Exact but for Ant's linear velocity, rotated into the body frame and back.
+    // Exact but for a free root's linear velocity, rotated into the body frame and back; the
+    // blocks to rounding (the root's velocity, rotated, enters them).
     EXPECT_LE(largest, 1e-12) << name;
+    EXPECT_LE(largest_in_blocks, 1e-9) << name;
   }
 }
 
