@@ -33,7 +33,7 @@ class ExperimentFiles(unittest.TestCase):
         self.assertEqual(files, sorted(["paper.yaml", "reduced.yaml", "multistep.yaml", "accumulated_reward.yaml",
                                         "ppo_nstep.yaml", "exploration_td3.yaml", "exploration_sac.yaml",
                                         "exploration_ppo.yaml", "smoke.yaml", "matrix.yaml", "sensor_faults.yaml",
-                                        "headline.yaml"]))
+                                        "headline.yaml", "hypotheses_small.yaml"]))
 
     def test_paper_design(self):
         runs = load_experiment(EXPERIMENTS / "paper.yaml").runs
@@ -72,6 +72,24 @@ class ExperimentFiles(unittest.TestCase):
             if run.name in recorded:
                 expected["record_every"] = 10
             self.assertEqual(run.options, expected, run.name)
+
+    def test_hypotheses_small_study(self):
+        # Hopper P-RN, seed 0, 100k steps: the matrix's five runs of the cell as they are, and
+        # every run of that cell in the design files of hypotheses 2-4, under the same names and
+        # settings but for the budget.
+        runs = {r.name: r.options for r in load_experiment(EXPERIMENTS / "hypotheses_small.yaml").runs}
+        matrix = {r.name: r.options for r in load_experiment(EXPERIMENTS / "matrix.yaml").runs}
+        reused = [f"hopper_rn_{a}_s0" for a in ("ppo", "td3", "sac", "mtd3_5", "msac_5")]
+        for name in reused:
+            self.assertEqual(runs[name], matrix[name], name)
+        design = {}  # the exploration files first: their default values repeat the others' runs
+        for file in ("exploration_td3.yaml", "exploration_sac.yaml", "exploration_ppo.yaml", "multistep.yaml",
+                     "ppo_nstep.yaml", "accumulated_reward.yaml"):
+            design.update({r.name: r.options for r in load_experiment(EXPERIMENTS / file).runs
+                           if r.name.startswith("hopper_rn_") and r.name.endswith("_s0")})
+        expected = {name: dict(options, steps=100000) for name, options in design.items() if name not in reused}
+        self.assertEqual({name: options for name, options in runs.items() if name not in reused}, expected)
+        self.assertEqual((len(runs), len(expected)), (37, 32))
 
     def test_reduced_design(self):
         runs = load_experiment(EXPERIMENTS / "reduced.yaml").runs
