@@ -179,6 +179,14 @@ class GraphHardeningTest(unittest.TestCase):
         self.assertEqual(r.returncode, 2, r.stdout[-3000:])
         self.assertIn("unknown stage 'bogus'", r.stdout)
 
+    def test_an_unknown_argument_exits_2_naming_it_and_writes_nothing(self):
+        # roslaunch ignores an argument its file lacks: a typo would run the default experiment.
+        out = self.tmp + "/typo"
+        r = self.experiment("tsak:=walker2d", "steps:=20", "out:=" + out)
+        self.assertEqual(r.returncode, 2, r.stdout[-3000:] + r.stderr[-3000:])
+        self.assertIn("experiment: unknown argument 'tsak' (known: task, variant, algo, n, steps,", r.stderr)
+        self.assertFalse(os.path.exists(out))
+
     def test_a_record_list_naming_an_unknown_topic_stops_the_run_naming_it(self):
         r = self.experiment("bag:=true", "mode:=random", "steps:=200", "record:=sim/observation, sim/bogus",
                             "out:=" + self.tmp + "/bad_record")
