@@ -8,8 +8,8 @@
   <arg name="variant" default="mdp" doc="degradation spec: mdp, or registered stages joined by +, e.g. rv+flk:p=0.2 (train --describe lists the stages)"/>
   <arg name="algo" default="td3" doc="a registered algorithm (rosrun pomdp_rl train --describe lists them)"/>
   <arg name="n" default="" doc="multi-step n (empty: the algorithm's default)"/>
-  <arg name="steps" default="300000"/>
-  <arg name="seed" default="0"/>
+  <arg name="steps" default="300000" doc="environment steps of training (mode train)"/>
+  <arg name="seed" default="0" doc="the run seed: every random stream (resets, noise, stages, networks) derives from it"/>
   <arg name="reward" default="original" doc="original, avg:N or sum:N"/>
   <arg name="options" default="{}" doc="any other train option, as a YAML map: {start_steps: 1000}"/>
   <arg name="config" default="" doc="a YAML file of train options (the train tool's --config)"/>
@@ -21,10 +21,10 @@
   <arg name="record" default="" doc="the topics to record, space- or comma-separated (empty: all but agent/ghost_markers, which ghost:=true adds), e.g. record:='sim/observation agent/observation agent/action agent/episode agent/evaluation /clock'"/>
   <arg name="record_every" default="1" doc="record every N-th training episode (and every evaluation episode), whole; 1: all"/>
   <arg name="ghost" default="false" doc="publish agent/ghost_markers: the robot posed from the degraded observation (and record it)"/>
-  <arg name="rviz" default="false"/>
+  <arg name="rviz" default="false" doc="open rviz with the package's view of the run"/>
   <arg name="separate_processes" default="false" doc="every node its own process, instead of one nodelet manager"/>
   <arg name="lockstep" default="true" doc="false: the simulation runs in real time with the latest action held"/>
-  <arg name="manager" default="pomdp_rl_manager"/>
+  <arg name="manager" default="pomdp_rl_manager" doc="the nodelet manager's name (ignored with separate_processes:=true)"/>
   <arg name="agent_cpu" default="-1" doc="pin the agent's thread to this CPU (-1: any)"/>
   <arg name="spin_us" default="100" doc="microseconds a lockstep node polls for its next message before it sleeps (0: never polls)"/>
 

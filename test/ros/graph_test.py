@@ -4,7 +4,8 @@ through the train tool gives identical episodes.csv and progress.csv (all but th
 the bag read back with rosbag holds every topic, with no gap and no duplicate; and the graph's play
 mode runs the trained policy exactly as the in-process play tool does, without learning.
 
-Nothing outside a run corrupts it: the experiment wrapper's exit code says what the run did, a run
+Nothing outside a run corrupts it: the experiment wrapper's exit code says what the run did (and
+an unknown argument or a bad value is refused before anything is written), a run
 starts from its own parameters only (none left by an earlier launch on the same roscore), a
 second publisher on a lockstep topic stops the run naming it, and a stage process of a killed
 degradation_chain dies with it."""
@@ -174,10 +175,18 @@ class GraphHardeningTest(unittest.TestCase):
         return subprocess.run(["rosrun", "pomdp_rl", "experiment", "bag:=false"] + list(arguments),
                               capture_output=True, text=True, timeout=timeout)
 
-    def test_bad_input_exits_2(self):
-        r = self.experiment("variant:=bogus", "steps:=20", "out:=" + self.tmp + "/bad")
-        self.assertEqual(r.returncode, 2, r.stdout[-3000:])
-        self.assertIn("unknown stage 'bogus'", r.stdout)
+    def test_a_refused_value_exits_2_naming_it_and_writes_nothing(self):
+        # Checked by the train tool before roslaunch starts: no results folder, no empty bag.
+        for argument, message in (("variant:=bogus", "unknown stage 'bogus'"),
+                                  ("task:=hoper", "task: unknown task 'hoper' (allowed: ant,"),
+                                  ("options:={batch_size: 0}", "batch_size: must be >= 1, got 0"),
+                                  ("mode:=fly", "mode: 'fly'; allowed: train, play, random")):
+            out = self.tmp + "/refused"
+            r = self.experiment("bag:=true", argument, "steps:=20", "out:=" + out)
+            self.assertEqual(r.returncode, 2, argument + r.stdout[-3000:] + r.stderr[-3000:])
+            self.assertIn("experiment: ", r.stderr)
+            self.assertIn(message, r.stderr, argument)
+            self.assertFalse(os.path.exists(out), argument)
 
     def test_an_unknown_argument_exits_2_naming_it_and_writes_nothing(self):
         # roslaunch ignores an argument its file lacks: a typo would run the default experiment.
