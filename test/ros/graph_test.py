@@ -187,6 +187,9 @@ class GraphHardeningTest(unittest.TestCase):
             self.assertIn("experiment: ", r.stderr)
             self.assertIn(message, r.stderr, argument)
             self.assertFalse(os.path.exists(out), argument)
+        r = self.experiment("task:=walker2d", "steps:=20")  # a training run without its folder
+        self.assertEqual(r.returncode, 2, r.stdout[-3000:] + r.stderr[-3000:])
+        self.assertIn("experiment: out: a training run needs its results folder", r.stderr)
 
     def test_an_unknown_argument_exits_2_naming_it_and_writes_nothing(self):
         # roslaunch ignores an argument its file lacks: a typo would run the default experiment.
