@@ -13,6 +13,7 @@
 // an input of the wrong layout, with a non-finite value, or that cannot be read gets zero torque
 // (and an error naming what is wrong); so does every tick while no input has come for
 // ~timeout seconds (the watchdog; 0 turns it off, for lockstep runs whose simulator times out).
+// Before the first input it sends zero torque too, without an error: nothing was due yet.
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
@@ -104,8 +105,12 @@ class PolicyNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     const bool stale = timeout_ > 0 && (last_input_.isZero() || (ros::WallTime::now() - last_input_).toSec() > timeout_);
     if (stale) {
-      NODELET_ERROR_THROTTLE(5.0, "%s: zero torque: no input for more than %s (timeout)", getName().c_str(),
-                             seconds_text(timeout_).c_str());
+      if (last_input_.isZero()) {  // no input was due yet: zero torque until the first, not an error
+        NODELET_INFO_ONCE("%s: zero torque until the first input", getName().c_str());
+      } else {
+        NODELET_ERROR_THROTTLE(5.0, "%s: zero torque: no input for more than %s (timeout)", getName().c_str(),
+                               seconds_text(timeout_).c_str());
+      }
       publish(latest_.get(), zero_);
       return;
     }

@@ -4,7 +4,8 @@ tools; policy_node runs the policy file (Eigen, no libtorch) answering sim_node'
 episodes in lockstep, and gives the returns and lengths that `play` gives for the run; a second
 policy_node, fed by the test, answers an observation of the right layout with the policy's
 action on both of its outputs, sends zero torque for an observation of another layout naming the
-difference, and zero torque with an error once no input has come for its timeout."""
+difference, zero torque without an error before its first input, and zero torque with an error
+once no input has come for its timeout."""
 import queue
 import re
 import shutil
@@ -155,6 +156,21 @@ class PolicyTest(unittest.TestCase):
         self.assertEqual(list(commands.get(timeout=10).data), [0.0] * 3)
         self.wait_for_error("missing foot_joint; unexpected toe_joint")
 
+    def test_before_its_first_input_a_policy_sends_zero_torque_without_an_error(self):
+        actions = queue.Queue()
+        rospy.Subscriber("/fresh/action", Action, actions.put, queue_size=1000)
+        node = start_node("fresh_policy", policy=self.file, input_topic="/fresh/observation",
+                          action_topic="/fresh/action", command_topic="/fresh/command", timeout=0.3)
+        try:
+            self.assertEqual(list(actions.get(timeout=30).torques), [0.0] * 3)
+            rospy.sleep(1.0)  # three timeouts without an input
+            self.assertEqual(list(actions.get(timeout=10).torques), [0.0] * 3)
+            with self.cond:
+                self.assertFalse([e for e in self.errors if "fresh_policy" in e], self.errors)
+        finally:
+            node.terminate()
+            node.wait(timeout=20)
+
     def test_watched_policy_answers_refuses_and_times_out(self):
         commands = queue.Queue()
         actions = queue.Queue()
@@ -171,8 +187,9 @@ class PolicyTest(unittest.TestCase):
         good.episode, good.step = 4, 7
         good.entry_names, good.entry_kinds = describe.entry_names, describe.entry_kinds
         good.observation = GOOD
-        # Before any input, and after its timeout, it sends zero torque.
-        self.wait_for_error("no input for more than 0.3 s")
+        # Its input (the joint-state test's) has stopped: zero torque, with an error.
+        self.wait_for_error("watched_policy: zero torque: no input for more than 0.3 s")
+        self.assertEqual(list(actions.get(timeout=10).torques), [0.0] * 3)
 
         def next_answer(step):
             deadline = rospy.get_time() + 10
@@ -203,6 +220,7 @@ class PolicyTest(unittest.TestCase):
             commands.get()
         command = commands.get(timeout=5)
         self.assertEqual(list(command.data), [0.0] * 3)
+        self.wait_for_error("no input for more than 0.3 s")
 
 
 GOOD = [1.25, 0.01, -0.02, 0.03, 0.1, 0.5, -0.2, 0.1, 0.3, -0.4, 0.2]  # a Hopper observation
