@@ -1,16 +1,19 @@
-<!-- Replays a run's bag into rviz: roslaunch pomdp_rl replay.launch bag:=runs/x/run.bag
+<!-- Replays a run's bag into rviz: rosrun pomdp_rl replay runs/x/run.bag (which ends as the bag
+     ends, with one /clock and /use_sim_time as it was), or roslaunch pomdp_rl replay.launch bag:=runs/x/run.bag
      The true (sim/observation) and degraded (agent/observation) observations play side by side, and
      the robot (sim/markers) with its ghost (agent/ghost_markers, from a run with ghost:=true; or
      recomputed here from the bag with ghost:=true task:=...). -->
 <launch>
   <arg name="bag" doc="the bag to replay"/>
-  <arg name="rate" default="1.0"/>
-  <arg name="rviz" default="true"/>
+  <arg name="rate" default="1.0" doc="playback speed (1: the run's simulated time)"/>
+  <arg name="rviz" default="true" doc="open rviz on the replay"/>
+  <arg name="clock" default="true" doc="publish /clock from the bag's times; false for a bag that holds /clock (rosrun pomdp_rl replay chooses)"/>
   <arg name="ghost" default="false" doc="recompute the ghost (agent/ghost_markers) from the bag's agent/observation and sim/joint_states, for a bag recorded without it"/>
   <arg name="task" default="hopper" doc="with ghost:=true: the run's task"/>
   <!-- The bag is in simulation time; rviz and every node follow the /clock it replays. -->
   <param name="/use_sim_time" value="true"/>
-  <node pkg="rosbag" type="play" name="player" args="--clock --rate $(arg rate) $(arg bag)" required="true" output="screen"/>
+  <node pkg="rosbag" type="play" name="player" args="--clock --rate $(arg rate) $(arg bag)" required="true" output="screen" if="$(arg clock)"/>
+  <node pkg="rosbag" type="play" name="player" args="--rate $(arg rate) $(arg bag)" required="true" output="screen" unless="$(arg clock)"/>
   <include file="$(find pomdp_rl)/launch/ghost.launch" if="$(arg ghost)">
     <arg name="task" value="$(arg task)"/>
   </include>

@@ -17,6 +17,7 @@ import os
 import re
 import shutil
 import subprocess
+import sys
 import tempfile
 import time
 import unittest
@@ -155,7 +156,10 @@ class GraphTest(unittest.TestCase):
 
 def experiment_script():
     """scripts/experiment as a module (it has no .py suffix)."""
-    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "experiment")
+    scripts = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts")
+    if scripts not in sys.path:
+        sys.path.insert(0, scripts)  # where its package, pomdp_rl_experiments, is
+    path = os.path.join(scripts, "experiment")
     loader = importlib.machinery.SourceFileLoader("experiment_script", path)
     module = importlib.util.module_from_spec(importlib.util.spec_from_loader(loader.name, loader))
     loader.exec_module(module)

@@ -1,0 +1,68 @@
+#!/usr/bin/env python3
+"""rosrun pomdp_rl replay: a bag of a short run plays to its end and the replay exits 0 without
+roslaunch's red "REQUIRED process has died"; /clock comes once per recorded /clock message (the
+bag's own, not a second one from rosbag play --clock); /use_sim_time is as it was before; bad
+input exits 2."""
+import shutil
+import subprocess
+import tempfile
+import threading
+import unittest
+
+import rosbag
+import rospy
+import rostest
+from rosgraph_msgs.msg import Clock
+
+
+def run(*args, timeout=180):
+    return subprocess.run(["rosrun", "pomdp_rl"] + list(args), capture_output=True, text=True, timeout=timeout)
+
+
+class ReplayTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("replay_test")
+        cls.tmp = tempfile.mkdtemp(prefix="pomdp_rl_replay_")
+        made = run("experiment", "mode:=random", "task:=hopper", "steps:=150", "seed:=2", "out:=" + cls.tmp + "/run")
+        assert made.returncode == 0, made.stdout[-3000:] + made.stderr[-3000:]
+        cls.bag = cls.tmp + "/run/run.bag"
+        with rosbag.Bag(cls.bag) as bag:
+            cls.recorded_clock = bag.get_type_and_topic_info().topics["/clock"].message_count
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_the_bag_plays_to_its_end_with_one_clock_and_use_sim_time_as_it_was(self):
+        rospy.set_param("/use_sim_time", False)
+        clocks, lock = [0], threading.Lock()
+
+        def count(_):
+            with lock:
+                clocks[0] += 1
+
+        subscriber = rospy.Subscriber("/clock", Clock, count, queue_size=10000)
+        rospy.sleep(1.0)
+        r = run("replay", self.bag, "rviz:=false", "rate:=4")
+        rospy.sleep(1.0)
+        subscriber.unregister()
+        self.assertEqual(r.returncode, 0, r.stdout[-3000:] + r.stderr[-3000:])
+        self.assertIn("replay: the bag has ended", r.stdout)
+        self.assertNotIn("REQUIRED process", r.stdout + r.stderr)
+        self.assertIs(rospy.get_param("/use_sim_time"), False)
+        with lock:
+            self.assertEqual(clocks[0], self.recorded_clock)
+        self.assertGreater(self.recorded_clock, 150)
+
+    def test_bad_input_exits_2(self):
+        for args, message in (((self.tmp + "/no_such.bag",), "replay: bag: cannot read"),
+                              ((self.bag, "colour:=red"), "replay: unknown argument 'colour' (known: rate, rviz,"),
+                              ((self.bag, "clock:=true"), "bag and clock: set by replay itself")):
+            r = run("replay", *args)
+            self.assertEqual(r.returncode, 2, args)
+            self.assertIn(message, r.stderr, args)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("pomdp_rl", "replay", ReplayTest)
