@@ -219,6 +219,10 @@ void Trainer::print_progress(std::ostream& out, ProgressLine& line) const {
   std::snprintf(text, sizeof(text), "step %ld/%ld (%.1f%%)  %.0f steps/s  ETA %s", step_, config_.steps,
                 100.0 * step_ / config_.steps, rate, format_duration((config_.steps - step_) / rate).c_str());
   out << text;
+  // The learning's own figure between evaluations: the mean original return of the training
+  // episodes finished since the last evaluation (what progress.csv's next row will hold).
+  if (train_episodes_ > 0)
+    out << "  train return " << train_return_sum_ / train_episodes_ << " (" << train_episodes_ << " episodes)";
   if (!evaluations_.empty())
     out << "  last eval " << evaluations_.back().return_mean << " +- " << evaluations_.back().return_std
         << " at step " << evaluations_.back().step;
