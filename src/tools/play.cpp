@@ -4,7 +4,7 @@
 // evaluation instance, the ones `roslaunch pomdp_rl experiment.launch mode:=play` plays on the
 // graph, so both print the same returns.
 //
-//   rosrun pomdp_rl play results/hopper_mdp_mtd3_5_s0 --episodes 5
+//   rosrun pomdp_rl play runs/hopper_rn_mtd3_5_s0 --episodes 5
 //
 // Exit codes: 0 success, 2 bad input (named in the message), 1 any other failure.
 #include <CLI/CLI.hpp>
