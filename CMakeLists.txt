@@ -69,9 +69,10 @@ pomdp_rl_layer(learning
           src/learning/replay_buffer.cpp src/learning/named_state.cpp src/learning/policy_input.cpp
           src/learning/parameters.cpp
   LINKS pomdp_rl_base ${TORCH_LIBRARIES} yaml-cpp)
+# Every source of src/agents/, as of src/tasks/: a new algorithm's file needs no edit here.
+file(GLOB agent_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/agents/*.cpp)
 pomdp_rl_layer(agents
-  SOURCES src/agents/agent.cpp src/agents/off_policy_agent.cpp src/agents/td3.cpp src/agents/sac.cpp src/agents/ppo.cpp
-          src/agents/lstm_td3.cpp
+  SOURCES ${agent_sources}
   LINKS pomdp_rl_learning)
 pomdp_rl_layer(training
   SOURCES src/training/train_config.cpp src/training/trainer.cpp src/training/training_record.cpp

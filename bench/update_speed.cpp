@@ -12,6 +12,7 @@
 #include <string>
 
 #include "timing.h"
+#include "pomdp_rl/agents/td3.h"
 #include "pomdp_rl/training/train_config.h"
 #include "pomdp_rl/training/process.h"
 
@@ -120,8 +121,7 @@ double gradient_steps_per_second(const training::TrainConfig& config, const agen
   agent->update();  // warm-up
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < updates; ++i) agent->update();
-  const bool sac = config.algo == "sac" || config.algo == "msac";
-  const int steps_per_update = sac ? config.sac.loop.update_every : config.td3.loop.update_every;
+  const int steps_per_update = training::off_policy_loop(config)->update_every;
   return updates * steps_per_update / seconds_since(start);
 }
 
@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
     const std::string name = algo;
     const bool sac = name == "sac" || name == "msac";
     const double flops = sac                  ? sac_flops
-                         : name == "lstm_td3" ? lstm_td3_flops(config.td3.width, config.td3.history)
+                         : name == "lstm_td3" ? lstm_td3_flops(config.settings<agents::Td3Config>().width, config.settings<agents::Td3Config>().history)
                                               : td3_flops;
     const double bound = gflops * 1e9 / flops;
     std::printf("| %s | %.0f | %.3f | %.1f M | %.0f | %.0f%% |\n", algo, per_second, 1000 / per_second,

@@ -69,7 +69,7 @@ TEST(PpoNStep, OneStepReturnsAreTdTargets) {
 
 TEST(Ppo, PolicyMeanIsTanhSquashedIntoTheBoundsByDefaultOrLinear) {
   const agents::AgentShape shape{3, 2, {-1.0, -2.0}, {1.0, 2.0}};
-  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: ppo}")).ppo.pi_output, "tanh");
+  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: ppo}")).settings<agents::PpoConfig>().pi_output, "tanh");
   agents::PpoConfig config;
   config.hidden = {8, 8};
   agents::Ppo squashed(shape, config, 7);

@@ -4,6 +4,8 @@
 // version, a truncated or corrupt one, and an observation of another layout are refused by name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -85,16 +87,32 @@ const char* const kOffPolicy = "start_steps: 200, update_after: 200, update_ever
                                "eval_episodes: 1";
 const char* const kPpo = "steps_per_epoch: 300, pi_iters: 5, vf_iters: 5, steps: 600, eval_every: 600, eval_episodes: 1";
 
-INSTANTIATE_TEST_SUITE_P(
-    EveryExportableAlgorithm, ExportedPolicy,
-    ::testing::Values(Case{"td3", std::string("{task: hopper, algo: td3, ") + kOffPolicy + "}"},
-                      Case{"mtd3", std::string("{task: walker2d, variant: rv, algo: mtd3, ") + kOffPolicy + "}"},
-                      Case{"sac", std::string("{task: half_cheetah, variant: rn, algo: sac, ") + kOffPolicy + "}"},
-                      Case{"msac", std::string("{task: ant, algo: msac, ") + kOffPolicy + "}"},
-                      Case{"ppo", std::string("{task: inverted_pendulum, algo: ppo, ") + kPpo + "}"},
-                      Case{"ppo_nstep_linear",
-                           std::string("{task: hopper, algo: ppo_nstep, pi_output: linear, ") + kPpo + "}"}),
-    [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+const std::vector<Case> kExportCases = {
+    Case{"td3", std::string("{task: hopper, algo: td3, ") + kOffPolicy + "}"},
+    Case{"mtd3", std::string("{task: walker2d, variant: rv, algo: mtd3, ") + kOffPolicy + "}"},
+    Case{"sac", std::string("{task: half_cheetah, variant: rn, algo: sac, ") + kOffPolicy + "}"},
+    Case{"msac", std::string("{task: ant, algo: msac, ") + kOffPolicy + "}"},
+    Case{"ppo", std::string("{task: inverted_pendulum, algo: ppo, ") + kPpo + "}"},
+    Case{"ppo_nstep_linear", std::string("{task: hopper, algo: ppo_nstep, pi_output: linear, ") + kPpo + "}"}};
+
+INSTANTIATE_TEST_SUITE_P(EveryExportableAlgorithm, ExportedPolicy, ::testing::ValuesIn(kExportCases),
+                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+
+// The registry decides what can be exported: every row with an export has its case above, and
+// the list of exportable algorithms that export's refusal gives is exactly those rows.
+TEST(ExportedPolicy, CasesCoverEveryExportableRowOfTheRegistry) {
+  std::string exportable;
+  for (const auto& type : training::algorithm_types()) {
+    if (!type.export_actor) continue;
+    exportable += (exportable.empty() ? "" : ", ") + type.name;
+    const bool covered = std::any_of(kExportCases.begin(), kExportCases.end(), [&](const Case& c) {
+      return training::make_train_config(YAML::Load(c.settings)).algo == type.name;
+    });
+    EXPECT_TRUE(covered) << type.name << " can be exported but has no export case";
+  }
+  EXPECT_EQ(training::exportable_algorithms(), exportable);
+  EXPECT_EQ(exportable, "ppo, td3, sac, mtd3, msac, ppo_nstep");
+}
 
 // A small valid policy, written to a file, for the refusals.
 robot::PolicyFile small_policy() {

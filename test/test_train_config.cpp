@@ -6,8 +6,12 @@
 #include <fstream>
 #include <iterator>
 
+#include "pomdp_rl/agents/ppo.h"
+#include "pomdp_rl/agents/sac.h"
+#include "pomdp_rl/agents/td3.h"
 #include "pomdp_rl/training/trainer.h"
 
+namespace agents = pomdp_rl::agents;
 namespace training = pomdp_rl::training;
 
 namespace {
@@ -23,21 +27,21 @@ std::string error_of(const std::string& yaml) {
 
 TEST(TrainConfig, DefaultsAreThePapers) {
   const auto td3 = training::make_train_config(YAML::Load("{algo: td3}"));
-  EXPECT_EQ(td3.td3.loop.start_steps, 10000);
-  EXPECT_EQ(td3.td3.loop.update_after, 1000);
-  EXPECT_EQ(td3.td3.loop.update_every, 50);
-  EXPECT_EQ(td3.td3.loop.batch_size, 64);
-  EXPECT_EQ(td3.td3.loop.n, 1);
+  EXPECT_EQ(td3.settings<agents::Td3Config>().loop.start_steps, 10000);
+  EXPECT_EQ(td3.settings<agents::Td3Config>().loop.update_after, 1000);
+  EXPECT_EQ(td3.settings<agents::Td3Config>().loop.update_every, 50);
+  EXPECT_EQ(td3.settings<agents::Td3Config>().loop.batch_size, 64);
+  EXPECT_EQ(td3.settings<agents::Td3Config>().loop.n, 1);
   EXPECT_EQ(td3.eval_every, 4000);
   EXPECT_EQ(td3.eval_episodes, 5);
-  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: mtd3}")).td3.loop.n, 5);
-  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: msac}")).sac.loop.n, 5);
-  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: lstm_td3}")).td3.history, 5);
-  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: lstm_td3}")).td3.width, 128);
+  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: mtd3}")).settings<agents::Td3Config>().loop.n, 5);
+  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: msac}")).settings<agents::SacConfig>().loop.n, 5);
+  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: lstm_td3}")).settings<agents::Td3Config>().history, 5);
+  EXPECT_EQ(training::make_train_config(YAML::Load("{algo: lstm_td3}")).settings<agents::Td3Config>().width, 128);
   const auto ppo = training::make_train_config(YAML::Load("{algo: ppo}"));
-  EXPECT_EQ(ppo.ppo.steps_per_epoch, 4000);
-  EXPECT_DOUBLE_EQ(ppo.ppo.pi_lr, 3e-4);
-  EXPECT_DOUBLE_EQ(ppo.ppo.lam, 0.97);
+  EXPECT_EQ(ppo.settings<agents::PpoConfig>().steps_per_epoch, 4000);
+  EXPECT_DOUBLE_EQ(ppo.settings<agents::PpoConfig>().pi_lr, 3e-4);
+  EXPECT_DOUBLE_EQ(ppo.settings<agents::PpoConfig>().lam, 0.97);
 }
 
 TEST(TrainConfig, BadInputNamesTheOption) {

@@ -193,6 +193,15 @@ void Ppo::save(const std::string& d, const std::string& /*previous: PPO's epoch 
   save_named_values({{"explore_stream", explore_stream_.save_state()}}, d + "/agent_state.yaml");
 }
 
+ExportedActor Ppo::exported_actor(const PpoConfig& config, const AgentShape& shape, const std::string& checkpoint) {
+  Mlp mean(shape.obs_dim, config.hidden, shape.act_dim, Activation::kTanh);
+  load_module(*mean, checkpoint + "/pi_mean.pt");
+  ExportedActor exported;
+  append_mlp_layers(exported, *mean, "", config.hidden.size() + 1, Activation::kTanh, std::nullopt);
+  exported.tanh_output = config.pi_output == "tanh";
+  return exported;
+}
+
 void Ppo::load(const std::string& d) {
   load_module(*mean_, d + "/pi_mean.pt");
   torch::Tensor log_std;

@@ -117,6 +117,18 @@ std::vector<std::pair<std::string, FlatAdam*>> Sac::checkpointed_optimizers() co
   return {{"pi_optimizer", pi_optimizer_.get()}, {"q_optimizer", q_optimizer_.get()}};
 }
 
+ExportedActor Sac::exported_actor(const SacConfig& config, const AgentShape& shape, const std::string& checkpoint) {
+  SquashedGaussianActor actor(shape.obs_dim, shape.act_dim, config.loop.hidden,
+                              ActionScale(shape.action_low, shape.action_high));
+  load_module(*actor, checkpoint + "/actor.pt");
+  // The trunk's layers all end in ReLU (its last one too); the mean head is linear.
+  ExportedActor exported;
+  append_mlp_layers(exported, *actor, "trunk.", config.loop.hidden.size(), Activation::kRelu, Activation::kRelu);
+  exported.layers.push_back(exported_linear(*actor, "mean", std::nullopt));
+  exported.tanh_output = true;
+  return exported;
+}
+
 void Sac::save_extra(const std::string& d) const {
   torch::save(log_alpha_, d + "/log_alpha.pt");
   if (alpha_optimizer_) save_optimizer(*alpha_optimizer_, d + "/alpha_optimizer.pt");

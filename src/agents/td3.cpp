@@ -135,5 +135,15 @@ std::vector<std::pair<std::string, FlatAdam*>> Td3::checkpointed_optimizers() co
   return {{"pi_optimizer", pi_optimizer_.get()}, {"q_optimizer", q_optimizer_.get()}};
 }
 
+ExportedActor Td3::exported_actor(const Td3Config& config, const AgentShape& shape, const std::string& checkpoint) {
+  // Loaded into a network built as the agent builds it: a checkpoint of other sizes fails by name.
+  MlpActor actor(shape.obs_dim, shape.act_dim, config.loop.hidden, ActionScale(shape.action_low, shape.action_high));
+  load_module(actor, checkpoint + "/actor.pt");
+  ExportedActor exported;
+  append_mlp_layers(exported, actor, "net.", config.loop.hidden.size() + 1, Activation::kRelu, std::nullopt);
+  exported.tanh_output = true;
+  return exported;
+}
+
 }  // namespace agents
 }  // namespace pomdp_rl

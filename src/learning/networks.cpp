@@ -1,6 +1,7 @@
 #include "pomdp_rl/learning/networks.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace pomdp_rl {
 namespace learning {
@@ -235,6 +236,37 @@ torch::Tensor squashed_gaussian_log_prob(const torch::Tensor& u, const torch::Te
   // log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)), stable for large |u|.
   const torch::Tensor correction = (2.0 * (std::log(2.0) - u - torch::softplus(-2.0 * u))).sum(-1);
   return gaussian - correction;
+}
+
+namespace {
+
+std::vector<float> values_of(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().to(torch::kFloat32).contiguous();
+  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+}
+
+}  // namespace
+
+ExportedLayer exported_linear(const torch::nn::Module& module, const std::string& prefix,
+                              std::optional<Activation> activation) {
+  const auto parameters = module.named_parameters(true);
+  const torch::Tensor* weight = parameters.find(prefix + ".weight");
+  const torch::Tensor* bias = parameters.find(prefix + ".bias");
+  if (!weight || !bias) throw std::logic_error("export: the actor has no layer " + prefix);
+  ExportedLayer layer;
+  layer.outputs = static_cast<int>(weight->size(0));
+  layer.inputs = static_cast<int>(weight->size(1));
+  layer.weight = values_of(*weight);
+  layer.bias = values_of(*bias);
+  layer.activation = activation;
+  return layer;
+}
+
+void append_mlp_layers(ExportedActor& actor, const torch::nn::Module& module, const std::string& prefix,
+                       std::size_t count, Activation hidden, std::optional<Activation> last) {
+  for (std::size_t i = 0; i < count; ++i)
+    actor.layers.push_back(
+        exported_linear(module, prefix + "linear" + std::to_string(i), i + 1 < count ? hidden : last));
 }
 
 }  // namespace learning

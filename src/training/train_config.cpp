@@ -9,6 +9,9 @@
 #include <stdexcept>
 
 #include "pomdp_rl/agents/lstm_td3.h"
+#include "pomdp_rl/agents/ppo.h"
+#include "pomdp_rl/agents/sac.h"
+#include "pomdp_rl/agents/td3.h"
 #include "pomdp_rl/degradation/chain.h"
 #include "pomdp_rl/environment/reward_accumulator.h"
 #include "pomdp_rl/tasks/tasks.h"
@@ -17,8 +20,11 @@ namespace pomdp_rl {
 namespace training {
 namespace {
 
-OffPolicyConfig* td3_loop(TrainConfig& c) { return &c.td3.loop; }
-OffPolicyConfig* sac_loop(TrainConfig& c) { return &c.sac.loop; }
+// The families' settings in a config (the options of a family's group apply only to its
+// algorithms, so these never meet another family's settings).
+Td3Config& td3(TrainConfig& c) { return c.settings<Td3Config>(); }
+SacConfig& sac(TrainConfig& c) { return c.settings<SacConfig>(); }
+PpoConfig& ppo(TrainConfig& c) { return c.settings<PpoConfig>(); }
 
 // The off-policy loop settings of the config's algorithm (an option of the "off_policy" group
 // applies only to algorithms that have one).
@@ -103,34 +109,34 @@ const std::vector<Option>& options() {
       option<int>("n", "off_policy", "steps of the n-step target (MTD3(n), MSAC(n) when > 1)", FIELD(int, loop_of(c).n)),
       option<std::vector<int>>("hidden", "mlp", "hidden layer sizes of the actor and critics",
                                FIELD(std::vector<int>, loop_of(c).hidden)),
-      option<double>("pi_lr", "td3", "actor learning rate", FIELD(double, c.td3.pi_lr)),
-      option<double>("q_lr", "td3", "critic learning rate", FIELD(double, c.td3.q_lr)),
-      option<double>("act_noise", "td3", "std of the exploration noise on actions", FIELD(double, c.td3.act_noise)),
-      option<double>("target_noise", "td3", "std of the target policy smoothing noise", FIELD(double, c.td3.target_noise)),
-      option<double>("noise_clip", "td3", "bound of the target policy smoothing noise", FIELD(double, c.td3.noise_clip)),
-      option<int>("policy_delay", "td3", "critic updates per actor update", FIELD(int, c.td3.policy_delay)),
-      option<int>("history", "lstm", "previous (observation, action) pairs the networks read", FIELD(int, c.td3.history)),
+      option<double>("pi_lr", "td3", "actor learning rate", FIELD(double, td3(c).pi_lr)),
+      option<double>("q_lr", "td3", "critic learning rate", FIELD(double, td3(c).q_lr)),
+      option<double>("act_noise", "td3", "std of the exploration noise on actions", FIELD(double, td3(c).act_noise)),
+      option<double>("target_noise", "td3", "std of the target policy smoothing noise", FIELD(double, td3(c).target_noise)),
+      option<double>("noise_clip", "td3", "bound of the target policy smoothing noise", FIELD(double, td3(c).noise_clip)),
+      option<int>("policy_delay", "td3", "critic updates per actor update", FIELD(int, td3(c).policy_delay)),
+      option<int>("history", "lstm", "previous (observation, action) pairs the networks read", FIELD(int, td3(c).history)),
       option<int>("width", "lstm", "units of every layer of the memory, current and combined branches",
-                  FIELD(int, c.td3.width)),
-      option<double>("lr", "sac", "learning rate of the actor and critics", FIELD(double, c.sac.lr)),
-      option<double>("alpha", "sac", "entropy coefficient (its start with automatic_alpha)", FIELD(double, c.sac.alpha)),
-      option<bool>("automatic_alpha", "sac", "tune alpha towards entropy -act_dim", FIELD(bool, c.sac.automatic_alpha)),
-      option<int>("steps_per_epoch", "ppo", "environment steps per policy update", FIELD(int, c.ppo.steps_per_epoch)),
+                  FIELD(int, td3(c).width)),
+      option<double>("lr", "sac", "learning rate of the actor and critics", FIELD(double, sac(c).lr)),
+      option<double>("alpha", "sac", "entropy coefficient (its start with automatic_alpha)", FIELD(double, sac(c).alpha)),
+      option<bool>("automatic_alpha", "sac", "tune alpha towards entropy -act_dim", FIELD(bool, sac(c).automatic_alpha)),
+      option<int>("steps_per_epoch", "ppo", "environment steps per policy update", FIELD(int, ppo(c).steps_per_epoch)),
       option<int>("pi_iters", "ppo", "policy gradient steps per epoch (stopped early at 1.5 target_kl)",
-                  FIELD(int, c.ppo.pi_iters)),
-      option<int>("vf_iters", "ppo", "value gradient steps per epoch", FIELD(int, c.ppo.vf_iters)),
-      option<double>("target_kl", "ppo", "KL divergence that stops the policy iterations at 1.5 x", FIELD(double, c.ppo.target_kl)),
-      option<double>("pi_lr", "ppo", "policy learning rate", FIELD(double, c.ppo.pi_lr)),
-      option<double>("vf_lr", "ppo", "value learning rate", FIELD(double, c.ppo.vf_lr)),
-      option<double>("clip", "ppo", "clip ratio epsilon", FIELD(double, c.ppo.clip)),
-      option<double>("gamma", "ppo", "discount", FIELD(double, c.ppo.gamma)),
-      option<double>("lam", "gae", "lambda of GAE(lambda)", FIELD(double, c.ppo.lam)),
-      option<double>("log_std_init", "ppo", "initial log std of the Gaussian policy", FIELD(double, c.ppo.log_std_init)),
+                  FIELD(int, ppo(c).pi_iters)),
+      option<int>("vf_iters", "ppo", "value gradient steps per epoch", FIELD(int, ppo(c).vf_iters)),
+      option<double>("target_kl", "ppo", "KL divergence that stops the policy iterations at 1.5 x", FIELD(double, ppo(c).target_kl)),
+      option<double>("pi_lr", "ppo", "policy learning rate", FIELD(double, ppo(c).pi_lr)),
+      option<double>("vf_lr", "ppo", "value learning rate", FIELD(double, ppo(c).vf_lr)),
+      option<double>("clip", "ppo", "clip ratio epsilon", FIELD(double, ppo(c).clip)),
+      option<double>("gamma", "ppo", "discount", FIELD(double, ppo(c).gamma)),
+      option<double>("lam", "gae", "lambda of GAE(lambda)", FIELD(double, ppo(c).lam)),
+      option<double>("log_std_init", "ppo", "initial log std of the Gaussian policy", FIELD(double, ppo(c).log_std_init)),
       option<std::vector<int>>("hidden", "ppo", "hidden layer sizes of the policy and value networks",
-                               FIELD(std::vector<int>, c.ppo.hidden)),
-      option<int>("n", "nstep_returns", "steps of the n-step return that replaces the lambda-return", FIELD(int, c.ppo.n)),
+                               FIELD(std::vector<int>, ppo(c).hidden)),
+      option<int>("n", "nstep_returns", "steps of the n-step return that replaces the lambda-return", FIELD(int, ppo(c).n)),
       option<std::string>("pi_output", "ppo", "the policy mean: tanh (squashed, the authors') or linear",
-                          FIELD(std::string, c.ppo.pi_output)),
+                          FIELD(std::string, ppo(c).pi_output)),
   };
   return table;
 }
@@ -143,39 +149,69 @@ std::string join(const std::vector<std::string>& names) {
   return text;
 }
 
-std::unique_ptr<Agent> make_td3(const TrainConfig& c, const AgentShape& shape) {
-  return std::make_unique<Td3>(shape, c.td3, c.seed);
+// The parts of a registry row that follow from the family's settings type and agent class.
+// A preset: the settings at their defaults, then what the algorithm changes (`own`).
+template <typename Settings>
+std::function<void(TrainConfig&)> preset(std::function<void(Settings&)> own = nullptr) {
+  return [own](TrainConfig& c) {
+    c.algorithm_settings = Settings{};
+    if (own) own(c.settings<Settings>());
+  };
 }
-std::unique_ptr<Agent> make_sac(const TrainConfig& c, const AgentShape& shape) {
-  return std::make_unique<Sac>(shape, c.sac, c.seed);
+template <typename Settings>
+void validate(const TrainConfig& c) {
+  c.settings<Settings>().validate();
 }
-std::unique_ptr<Agent> make_ppo(const TrainConfig& c, const AgentShape& shape) {
-  return std::make_unique<Ppo>(shape, c.ppo, c.seed);
+template <typename Settings>
+OffPolicyConfig* loop_settings(TrainConfig& c) {
+  return &c.settings<Settings>().loop;
 }
-void no_preset(TrainConfig&) {}
+template <typename AgentClass, typename Settings>
+std::unique_ptr<Agent> make(const TrainConfig& c, const AgentShape& shape) {
+  return std::make_unique<AgentClass>(shape, c.settings<Settings>(), c.seed);
+}
+template <typename AgentClass, typename Settings>
+ExportedActor exported_actor(const TrainConfig& c, const AgentShape& shape, const std::string& checkpoint) {
+  return AgentClass::exported_actor(c.settings<Settings>(), shape, checkpoint);
+}
 
 }  // namespace
 
 const std::vector<AlgorithmType>& algorithm_types() {
   static const std::vector<AlgorithmType> registry = {
-      {"ppo", "ppo", "PPO-clip with GAE(lambda)", "PPO", "", {"run", "ppo", "gae"}, no_preset, nullptr, make_ppo},
-      {"td3", "td3", "TD3; n > 1 gives MTD3(n)", "TD3", "MTD3({n})", {"run", "off_policy", "mlp", "td3"}, no_preset,
-       td3_loop, make_td3},
+      {"ppo", "ppo", "PPO-clip with GAE(lambda)", "PPO", "", {"run", "ppo", "gae"}, preset<PpoConfig>(),
+       validate<PpoConfig>, nullptr, make<Ppo, PpoConfig>, exported_actor<Ppo, PpoConfig>},
+      {"td3", "td3", "TD3; n > 1 gives MTD3(n)", "TD3", "MTD3({n})", {"run", "off_policy", "mlp", "td3"},
+       preset<Td3Config>(), validate<Td3Config>, loop_settings<Td3Config>, make<Td3, Td3Config>,
+       exported_actor<Td3, Td3Config>},
       {"sac", "sac", "SAC, fixed alpha (automatic_alpha tunes it); n > 1 gives MSAC(n)", "SAC", "MSAC({n})",
-       {"run", "off_policy", "mlp", "sac"}, no_preset, sac_loop, make_sac},
+       {"run", "off_policy", "mlp", "sac"}, preset<SacConfig>(), validate<SacConfig>, loop_settings<SacConfig>,
+       make<Sac, SacConfig>, exported_actor<Sac, SacConfig>},
       {"mtd3", "td3", "MTD3(n): TD3 with the paper's n-step target, n = 5", "TD3", "MTD3({n})",
-       {"run", "off_policy", "mlp", "td3"}, [](TrainConfig& c) { c.td3.loop.n = 5; }, td3_loop, make_td3},
+       {"run", "off_policy", "mlp", "td3"}, preset<Td3Config>([](Td3Config& s) { s.loop.n = 5; }),
+       validate<Td3Config>, loop_settings<Td3Config>, make<Td3, Td3Config>, exported_actor<Td3, Td3Config>},
       {"msac", "sac", "MSAC(n): SAC with the n-step target, n = 5", "SAC", "MSAC({n})",
-       {"run", "off_policy", "mlp", "sac"}, [](TrainConfig& c) { c.sac.loop.n = 5; }, sac_loop, make_sac},
+       {"run", "off_policy", "mlp", "sac"}, preset<SacConfig>([](SacConfig& s) { s.loop.n = 5; }),
+       validate<SacConfig>, loop_settings<SacConfig>, make<Sac, SacConfig>, exported_actor<Sac, SacConfig>},
       {"lstm_td3", "lstm_td3", "LSTM-TD3: TD3 whose networks read the history previous (observation, action) pairs",
-       "LSTM-TD3({history})", "", {"run", "off_policy", "td3", "lstm"}, [](TrainConfig& c) { c.td3.history = 5; },
-       td3_loop,
+       "LSTM-TD3({history})", "", {"run", "off_policy", "td3", "lstm"},
+       preset<Td3Config>([](Td3Config& s) { s.history = 5; }),
+       [](const TrainConfig& c) {
+         c.settings<Td3Config>().validate();
+         // LSTM-TD3 is TD3 with a history: its history must be at least one pair.
+         if (c.settings<Td3Config>().history < 1)
+           throw std::invalid_argument("history: must be >= 1, got " + std::to_string(c.settings<Td3Config>().history));
+       },
+       loop_settings<Td3Config>,
        [](const TrainConfig& c, const AgentShape& shape) -> std::unique_ptr<Agent> {
-         return std::make_unique<Td3>(shape, c.td3, c.seed, lstm_td3_networks(shape, c.td3.width));
-       }},
+         const Td3Config& settings = c.settings<Td3Config>();
+         return std::make_unique<Td3>(shape, settings, c.seed, lstm_td3_networks(shape, settings.width));
+       },
+       nullptr},
       {"ppo_nstep", "ppo_nstep", "PPO(R(n), R(n)): the n-step return replaces the lambda-return and the value target",
        "PPO(R({n}),R({n}))", "", {"run", "ppo", "nstep_returns"},
-       [](TrainConfig& c) { c.ppo.returns = PpoReturns::kNStep; }, nullptr, make_ppo},
+       preset<PpoConfig>([](PpoConfig& s) { s.returns = PpoReturns::kNStep; }), validate<PpoConfig>, nullptr,
+       make<Ppo, PpoConfig>, exported_actor<Ppo, PpoConfig>},
   };
   return registry;
 }
@@ -232,19 +268,12 @@ TrainConfig make_train_config(const YAML::Node& settings) {
   }
 
   task_type(config.task);  // names the allowed ones
-  const auto group = [&](const std::string& name) { return in_group(config.algo, name); };
   if (config.steps < 1) throw std::invalid_argument("steps: must be >= 1");
   if (config.eval_every < 1) throw std::invalid_argument("eval_every: must be >= 1");
   if (config.eval_episodes < 1) throw std::invalid_argument("eval_episodes: must be >= 1");
   if (config.record_every < 0)
     throw std::invalid_argument("record_every: must be >= 0 (0: no record), got " + std::to_string(config.record_every));
-  // The algorithm's own config, checked by the same function its agent calls.
-  if (group("td3")) config.td3.validate();
-  if (group("sac")) config.sac.validate();
-  if (group("ppo")) config.ppo.validate();
-  // LSTM-TD3 is TD3 with a history: its history must be at least one pair.
-  if (group("lstm") && config.td3.history < 1)
-    throw std::invalid_argument("history: must be >= 1, got " + std::to_string(config.td3.history));
+  algorithm.validate(config);  // the algorithm's own settings, as its agent checks them
   for (const auto& stage : parse_variant(config.variant)) make_stage(stage);  // names "variant"
   parse_reward_shaping(config.reward);  // throws naming "reward"
   return config;
@@ -274,6 +303,11 @@ void check_replay_fits(const TrainConfig& config, const AgentShape& shape) {
 }
 
 }  // namespace
+
+const OffPolicyConfig* off_policy_loop(const TrainConfig& config) {
+  const auto& loop = algorithm_type(config.algo).loop;
+  return loop ? loop(const_cast<TrainConfig&>(config)) : nullptr;
+}
 
 std::unique_ptr<Agent> make_agent(const TrainConfig& config, const AgentShape& shape) {
   check_replay_fits(config, shape);

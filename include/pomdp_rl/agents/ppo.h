@@ -67,6 +67,8 @@ class Ppo : public Agent {
   std::vector<std::string> metric_names() const override {
     return {"loss_pi", "loss_v", "kl", "pi_iters", "entropy"};
   }
+  // The deterministic actor (the policy mean) of a checkpoint, for a policy file (export).
+  static ExportedActor exported_actor(const PpoConfig& config, const AgentShape& shape, const std::string& checkpoint);
   void save(const std::string& directory, const std::string& previous) const override;
   void load(const std::string& directory) override;
 

@@ -31,6 +31,8 @@ class Sac : public OffPolicyAgent {
                           bool deterministic) override;
   Metrics update() override;
   double alpha() const;
+  // The deterministic actor (tanh of the mean) of a checkpoint, for a policy file (export).
+  static ExportedActor exported_actor(const SacConfig& config, const AgentShape& shape, const std::string& checkpoint);
   std::vector<std::string> metric_names() const override { return {"loss_q", "loss_pi", "entropy", "alpha"}; }
 
   // The critic target y of the formula above (exposed for tests).

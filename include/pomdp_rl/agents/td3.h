@@ -45,6 +45,8 @@ class Td3 : public OffPolicyAgent {
                           bool deterministic) override;
   Metrics update() override;
   int history_length() const override { return config_.history; }
+  // The deterministic actor of a checkpoint of the MLP networks, for a policy file (export).
+  static ExportedActor exported_actor(const Td3Config& config, const AgentShape& shape, const std::string& checkpoint);
   std::vector<std::string> metric_names() const override { return {"loss_q", "loss_pi", "q_mean"}; }
 
   // The critic target y = R + gamma^{n'} (1 - d) min_j Q_targ_j(o_{t+n'}, a'), a' the smoothed

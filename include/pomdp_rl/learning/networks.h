@@ -5,6 +5,8 @@
 
 #include <torch/torch.h>
 
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "pomdp_rl/learning/policy_input.h"
@@ -148,6 +150,28 @@ class MlpCritic : public CriticNetwork {
 // log N(u; mean, std) - sum log(1 - tanh(u)^2), in a numerically stable form. (B x d) -> (B)
 torch::Tensor squashed_gaussian_log_prob(const torch::Tensor& u, const torch::Tensor& mean,
                                          const torch::Tensor& log_std);
+
+// A deterministic actor as plain values, what a deployable policy file holds (export): its
+// Linear layers in order, each with the activation that follows it, and whether tanh maps the
+// last output into the action bounds. Each agent says how its checkpoint gives one.
+struct ExportedLayer {
+  int inputs = 0, outputs = 0;
+  std::vector<float> weight;             // (outputs x inputs), row-major
+  std::vector<float> bias;               // (outputs)
+  std::optional<Activation> activation;  // none: linear
+};
+struct ExportedActor {
+  std::vector<ExportedLayer> layers;
+  bool tanh_output = true;
+};
+// The Linear layer registered as `prefix`.weight and `prefix`.bias in `module`; throws
+// std::logic_error when it has none.
+ExportedLayer exported_linear(const torch::nn::Module& module, const std::string& prefix,
+                              std::optional<Activation> activation);
+// The `count` layers of an Mlp registered in `module` as `prefix`linear0, linear1, ...: `hidden`
+// after each but the last, `last` after the last.
+void append_mlp_layers(ExportedActor& actor, const torch::nn::Module& module, const std::string& prefix,
+                       std::size_t count, Activation hidden, std::optional<Activation> last);
 
 }  // namespace learning
 }  // namespace pomdp_rl

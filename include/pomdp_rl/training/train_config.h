@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <any>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -15,9 +16,7 @@
 
 #include "pomdp_rl/agents/agent.h"
 #include "pomdp_rl/agents/off_policy_agent.h"
-#include "pomdp_rl/agents/ppo.h"
-#include "pomdp_rl/agents/sac.h"
-#include "pomdp_rl/agents/td3.h"
+#include "pomdp_rl/learning/networks.h"
 
 namespace pomdp_rl {
 namespace training {
@@ -33,14 +32,18 @@ struct TrainConfig {
   long eval_every = 4000;           // evaluate (and checkpoint) every eval_every steps
   int eval_episodes = 5;            // deterministic episodes per evaluation, original reward
   long record_every = 0;            // keep every this many training steps in record.f32.gz; 0: none
-  Td3Config td3;                    // td3, mtd3, lstm_td3
-  SacConfig sac;                    // sac, msac
-  PpoConfig ppo;                    // ppo, ppo_nstep
+  // The algorithm's own settings: its family's config struct (Td3Config, SacConfig, PpoConfig),
+  // set by its registry row's preset, so that a new family needs no field here.
+  std::any algorithm_settings;
+  template <typename Settings>
+  Settings& settings() { return std::any_cast<Settings&>(algorithm_settings); }
+  template <typename Settings>
+  const Settings& settings() const { return std::any_cast<const Settings&>(algorithm_settings); }
 };
 
-// An algorithm of the registry, the one place where algorithm names, their presets and the
-// options that apply to them live. A new algorithm is a row of algorithm_types() in
-// train_config.cpp (and the option groups it takes).
+// An algorithm of the registry, the one place where algorithm names, their presets, the
+// options that apply to them and the ways to build, validate and export them live. A new
+// algorithm is a row of algorithm_types() in train_config.cpp (and its family's options there).
 struct AlgorithmType {
   std::string name;         // the algo option's value
   std::string family;       // algorithms of one family are one implementation with other presets
@@ -48,11 +51,18 @@ struct AlgorithmType {
   // The report's column: {option} stands for the run's value of the option; multi_step_label,
   // where there is one, labels the runs with n > 1.
   std::string label, multi_step_label;
-  std::vector<std::string> option_groups;    // the options that apply: those of these groups
-  std::function<void(TrainConfig&)> preset;  // defaults that differ from the family's (mtd3: n = 5)
+  std::vector<std::string> option_groups;  // the options that apply: those of these groups
+  // Sets the family's settings with their defaults and the algorithm's own (mtd3: n = 5).
+  std::function<void(TrainConfig&)> preset;
+  // Throws std::invalid_argument naming the first bad setting: the check its agent's constructor
+  // makes, so that a bad value is refused before anything runs.
+  std::function<void(const TrainConfig&)> validate;
   // The off-policy loop's settings in a config; null for an on-policy algorithm.
-  OffPolicyConfig* (*loop)(TrainConfig&) = nullptr;
+  std::function<OffPolicyConfig*(TrainConfig&)> loop;
   std::function<std::unique_ptr<Agent>(const TrainConfig&, const AgentShape&)> make;
+  // The deterministic actor of a run's checkpoint folder, for a policy file; null when the actor
+  // cannot be deployed as a plain network of the observation (it reads the episode's history).
+  std::function<ExportedActor(const TrainConfig&, const AgentShape&, const std::string& checkpoint)> export_actor;
 };
 
 // Every algorithm, in the paper's column order, then the studies'.
@@ -79,6 +89,8 @@ YAML::Node to_yaml(const TrainConfig& config);
 std::vector<std::string> option_names(const std::string& algo);
 
 std::unique_ptr<Agent> make_agent(const TrainConfig& config, const AgentShape& shape);
+// The off-policy loop settings of config.algo; null for an on-policy algorithm.
+const OffPolicyConfig* off_policy_loop(const TrainConfig& config);
 
 }  // namespace training
 }  // namespace pomdp_rl
