@@ -3,6 +3,8 @@
 import csv
 import fcntl
 import math
+import os
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -56,16 +58,49 @@ class Evaluations:
     returns: list  # eval_return_mean: the mean return of that evaluation's episodes
 
 
+def whole_rows(path, tail_bytes=None):
+    """The rows of a CSV file the train tool writes (progress.csv, episodes.csv), as dicts, and
+    whether a last row cut off (by a write in progress, or a kill) was left out: a row without
+    its newline, or with another number of fields than the header. With tail_bytes, only the rows
+    in the file's last tail_bytes bytes (a live file's recent rows, read cheaply). Raises OSError."""
+    with open(path, "rb") as f:
+        header = f.readline().decode()
+        if tail_bytes is None:
+            body = f.read().decode()
+        else:
+            f.seek(0, os.SEEK_END)
+            start = max(len(header), f.tell() - tail_bytes)
+            f.seek(start)
+            body = f.read().decode(errors="replace")
+            if start > len(header):
+                body = body.split("\n", 1)[1] if "\n" in body else ""  # a partial first line
+    columns = header.rstrip("\n").split(",")
+    lines = body.split("\n")
+    cut = lines[-1] != ""  # the last line has no newline yet
+    lines = lines[:-1]
+    rows = []
+    for line in lines:
+        fields = line.split(",")
+        if len(fields) != len(columns):
+            cut = True
+            continue
+        rows.append(dict(zip(columns, fields)))
+    return rows, cut
+
+
 def read_evaluations(folder):
     path = Path(folder) / "progress.csv"
     steps, returns = [], []
     try:
-        with open(path, newline="") as f:
-            for row in csv.DictReader(f):
-                steps.append(int(row["step"]))
-                returns.append(float(row["eval_return_mean"]))
+        rows, cut = whole_rows(path)
+        for row in rows:
+            steps.append(int(row["step"]))
+            returns.append(float(row["eval_return_mean"]))
     except (OSError, KeyError, ValueError) as e:
         raise BadInput(f"{path}: cannot read the evaluations ({e})")
+    if cut:
+        print(f"note: {path}: a row cut off mid-line (a run writing, or killed while it wrote) is left out",
+              file=sys.stderr)
     return Evaluations(steps, returns)
 
 

@@ -8,6 +8,7 @@ set(POMDP_RL_EXPERIMENT_TESTS
   test_diagnose          # the staged diagnostic with a tiny budget
   test_registry          # the Python tools and the docs hold no names of their own
   test_coverage          # TriMap on known clusters, the coverage figures from real training records
+  test_watch             # the live table and PNG of real runs, read only
 )
 foreach(name ${POMDP_RL_EXPERIMENT_TESTS})
   string(REGEX REPLACE "^test_" "experiments_" test_name ${name})  # e.g. experiments_sweep_local

@@ -1,0 +1,119 @@
+"""watch: the table of a real run (finished, and while it trains) and of a folder of runs, from the
+files alone; the PNG of its curves; a cut-off last row left out; bad input refused; the run's
+folder unchanged by watching it."""
+
+import hashlib
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+from pathlib import Path
+
+import common
+from common import tool
+
+
+def snapshot(folder):
+    """Every file under folder: its bytes' digest and its modification time."""
+    return {str(p.relative_to(folder)): (hashlib.sha256(p.read_bytes()).hexdigest(), p.stat().st_mtime_ns)
+            for p in sorted(Path(folder).rglob("*")) if p.is_file()}
+
+
+def train(out, steps, algo="td3", *extra):
+    return [common.TRAIN, "--task", "inverted_pendulum", "--algo", algo, "--steps", str(steps),
+            "--set", "eval_every=1000", "--set", "eval_episodes=2", "--set", "start_steps=500",
+            "--out", str(out), *extra]
+
+
+class Watch(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = Path(tempfile.mkdtemp(prefix="pomdp_rl_watch_"))
+        cls.sweep = cls.tmp / "sweep"
+        cls.finished = cls.sweep / "pendulum_td3_s0"
+        subprocess.run(train(cls.finished, 3000), check=True, capture_output=True, timeout=600)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def evaluations(self, folder):
+        lines = (Path(folder) / "progress.csv").read_text().splitlines()[1:]
+        return [float(line.split(",")[1]) for line in lines]
+
+    def row_of(self, output, name):
+        rows = [line.split() for line in output.splitlines() if line.startswith(name + " ")]
+        self.assertEqual(len(rows), 1, output)
+        return rows[0]
+
+    def test_a_finished_run_shows_its_last_and_best_evaluation(self):
+        before = snapshot(self.finished)
+        r = tool("watch", self.finished, "--once")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        row = self.row_of(r.stdout, self.finished.name)
+        returns = self.evaluations(self.finished)
+        self.assertEqual(row[1], "done")
+        self.assertEqual(row[2], "3000/3000")
+        self.assertAlmostEqual(float(row[6]), returns[-1], delta=0.05)  # last eval, to one decimal
+        self.assertAlmostEqual(float(row[7]), max(returns), delta=0.05)  # best eval
+        self.assertEqual(before, snapshot(self.finished))
+
+    def test_a_folder_of_runs_lists_each_and_its_png_shows_the_curves(self):
+        png = self.tmp / "curves.png"
+        r = tool("watch", self.sweep, "--once", "--plot", png)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("1 runs (1 done)", r.stdout)
+        self.row_of(r.stdout, self.finished.name)
+        self.assertEqual(png.read_bytes()[:8], b"\x89PNG\r\n\x1a\n")
+
+    def test_a_run_in_progress_is_running_and_stopped_once_killed(self):
+        out = self.tmp / "live"
+        process = subprocess.Popen(train(out, 200000, "td3"), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            deadline = time.time() + 300
+            while time.time() < deadline and len(self.evaluations(out) if (out / "progress.csv").exists() else []) < 2:
+                time.sleep(0.5)
+            r = tool("watch", out, "--once")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            row = self.row_of(r.stdout, out.name)
+            self.assertEqual(row[1], "running")
+            self.assertTrue(row[2].endswith("/200000"), row)
+        finally:
+            process.terminate()  # the train tool checkpoints and stops on SIGTERM
+            process.wait(timeout=120)
+        r = tool("watch", out, "--once")
+        self.assertEqual(self.row_of(r.stdout, out.name)[1], "stopped")
+
+    def test_a_row_cut_off_mid_line_is_left_out(self):
+        cut = self.tmp / "cut"
+        shutil.copytree(self.finished, cut)
+        progress = cut / "progress.csv"
+        text = progress.read_text()
+        progress.write_text(text + "4000,99999.5,1")  # a row being written: no newline, fields missing
+        r = tool("watch", cut, "--once")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        row = self.row_of(r.stdout, "cut")
+        self.assertAlmostEqual(float(row[7]), max(self.evaluations(self.finished)), delta=0.05)
+        self.assertNotIn("99999", r.stdout)
+
+    def test_a_folder_that_holds_no_run_is_refused_and_left_as_it_was(self):
+        empty = self.tmp / "not_a_run"
+        empty.mkdir()
+        (empty / "notes.txt").write_text("x")
+        before = snapshot(empty)
+        r = tool("watch", empty, "--once")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("not a run (no config.yaml) and no run under it", r.stderr)
+        self.assertEqual(before, snapshot(empty))
+        r = tool("watch", self.tmp / "missing", "--once")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("missing: not a folder", r.stderr)
+        r = tool("watch", self.finished, "--interval", "0")
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("--interval: must be > 0", r.stderr)
+
+
+if __name__ == "__main__":
+    common.main()
