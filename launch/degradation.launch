@@ -1,19 +1,19 @@
 <!-- The degradation chain of a variant, sim/observation -> agent/observation:
      roslaunch pomdp_rl degradation.launch variant:=rv+flk:p=0.2 manager:=pomdp_rl_manager
-     One nodelet per stage; with manager:="" each stage is its own process. -->
+     One nodelet per stage; with manager:=none each stage is its own process. -->
 <launch>
-  <arg name="variant" default="mdp"/>
-  <arg name="seed" default="0"/>
-  <arg name="manager" default=""/>
+  <arg name="variant" default="mdp" doc="degradation spec: mdp, or registered stages joined by +, e.g. rv+flk:p=0.2"/>
+  <arg name="seed" default="0" doc="the run seed the stages' random streams derive from"/>
+  <arg name="manager" default="none" doc="a nodelet manager to load the stages into; none: one process each"/>
   <arg name="spin_us" default="100" doc="microseconds each stage polls for its next message before it sleeps"/>
-  <arg name="input_topic" default="sim/observation"/>
-  <arg name="output_topic" default="agent/observation"/>
+  <arg name="input_topic" default="sim/observation" doc="the true observation (pomdp_rl/Observation)"/>
+  <arg name="output_topic" default="agent/observation" doc="the degraded observation"/>
 
   <node pkg="pomdp_rl" type="degradation_chain" name="degradation_chain" clear_params="true" output="screen"
-        required="$(eval manager == '')">
+        required="$(eval manager in ('', 'none'))">
     <param name="variant" value="$(arg variant)"/>
     <param name="seed" value="$(arg seed)" type="int"/>
-    <param name="manager" value="$(arg manager)"/>
+    <param name="manager" value="$(eval '' if manager == 'none' else manager)"/>
     <param name="spin_us" value="$(arg spin_us)" type="int"/>
     <param name="input_topic" value="$(arg input_topic)"/>
     <param name="output_topic" value="$(arg output_topic)"/>

@@ -4,19 +4,19 @@
      RV empties velocity; RN, FLK, RSM and DLY act on the listed arrays (those of them present).
      The header, the names and their order are kept. One process per stage, or a manager's. -->
 <launch>
-  <arg name="input" default="/joint_states"/>
-  <arg name="output" default="/joint_states_degraded"/>
-  <arg name="variant" default="mdp"/>
-  <arg name="seed" default="0"/>
+  <arg name="input" default="/joint_states" doc="the sensor_msgs/JointState to degrade"/>
+  <arg name="output" default="/joint_states_degraded" doc="the degraded joint states"/>
+  <arg name="variant" default="mdp" doc="degradation spec: mdp, or registered stages joined by +, e.g. rv+rn"/>
+  <arg name="seed" default="0" doc="the seed the stages' random streams derive from"/>
   <arg name="arrays" default="position,velocity,effort" doc="the arrays the stages act on (comma-separated)"/>
-  <arg name="manager" default="" doc="a nodelet manager to load the stages into; empty: one process each"/>
-  <arg name="spin_us" default="100"/>
+  <arg name="manager" default="none" doc="a nodelet manager to load the stages into; none: one process each"/>
+  <arg name="spin_us" default="100" doc="microseconds each stage polls for its next message before it sleeps"/>
 
   <node pkg="pomdp_rl" type="degradation_chain" name="joint_state_degradation" clear_params="true" output="screen"
-        required="$(eval manager == '')">
+        required="$(eval manager in ('', 'none'))">
     <param name="variant" value="$(arg variant)"/>
     <param name="seed" value="$(arg seed)" type="int"/>
-    <param name="manager" value="$(arg manager)"/>
+    <param name="manager" value="$(eval '' if manager == 'none' else manager)"/>
     <param name="spin_us" value="$(arg spin_us)" type="int"/>
     <param name="input_topic" value="$(arg input)"/>
     <param name="output_topic" value="$(arg output)"/>

@@ -7,18 +7,18 @@
   <arg name="task" default="hopper" doc="a registered task (rosrun pomdp_rl train --describe lists them)"/>
   <arg name="variant" default="mdp" doc="degradation spec: mdp, or registered stages joined by +, e.g. rv+flk:p=0.2 (train --describe lists the stages)"/>
   <arg name="algo" default="td3" doc="a registered algorithm (rosrun pomdp_rl train --describe lists them)"/>
-  <arg name="n" default="" doc="multi-step n (empty: the algorithm's default)"/>
+  <arg name="n" default="default" doc="multi-step n; default: the algorithm's own (1; mtd3 and msac: 5; ppo_nstep: 5)"/>
   <arg name="steps" default="300000" doc="environment steps of training (mode train)"/>
   <arg name="seed" default="0" doc="the run seed: every random stream (resets, noise, stages, networks) derives from it"/>
   <arg name="reward" default="original" doc="original, avg:N or sum:N"/>
   <arg name="options" default="{}" doc="any other train option, as a YAML map: {start_steps: 1000}"/>
-  <arg name="config" default="" doc="a YAML file of train options (the train tool's --config)"/>
+  <arg name="config" default="none" doc="a YAML file of train options (the train tool's --config); none: the defaults and options:="/>
   <arg name="out" default="$(env HOME)/pomdp_rl_runs/$(arg task)_$(arg algo)_s$(arg seed)" doc="the results folder"/>
   <arg name="mode" default="train" doc="train, play (a trained run's policy, from checkpoint) or random"/>
-  <arg name="checkpoint" default="" doc="play: the results folder of a trained run"/>
+  <arg name="checkpoint" default="none" doc="play: the results folder of a trained run (required with mode:=play)"/>
   <arg name="episodes" default="5" doc="play: episodes to run"/>
   <arg name="bag" default="true" doc="record the run to out/run.bag"/>
-  <arg name="record" default="" doc="the topics to record, space- or comma-separated (empty: all but agent/ghost_markers, which ghost:=true adds), e.g. record:='sim/observation agent/observation agent/action agent/episode agent/evaluation /clock'"/>
+  <arg name="record" default="default" doc="the topics to record, space- or comma-separated; default: all but agent/ghost_markers, which ghost:=true adds, e.g. record:='sim/observation agent/observation agent/action agent/episode agent/evaluation /clock'"/>
   <arg name="record_every" default="1" doc="record every N-th training episode (and every evaluation episode), whole; 1: all"/>
   <arg name="ghost" default="false" doc="publish agent/ghost_markers: the robot posed from the degraded observation (and record it)"/>
   <arg name="rviz" default="false" doc="open rviz with the package's view of the run"/>
@@ -60,13 +60,13 @@
     <param name="task" value="$(arg task)"/>
     <param name="variant" value="$(arg variant)"/>
     <param name="algo" value="$(arg algo)"/>
-    <param name="n" value="$(arg n)" type="int" if="$(eval str(arg('n')) != '')"/>
+    <param name="n" value="$(arg n)" type="int" if="$(eval str(arg('n')) not in ('', 'default'))"/>
     <param name="steps" value="$(arg steps)" type="int"/>
     <param name="seed" value="$(arg seed)" type="int"/>
     <param name="reward" value="$(arg reward)"/>
-    <param name="config" value="$(arg config)"/>
+    <param name="config" value="$(arg config)" unless="$(eval arg('config') == 'none')"/>
     <param name="out" value="$(arg out)"/>
-    <param name="checkpoint" value="$(arg checkpoint)"/>
+    <param name="checkpoint" value="$(arg checkpoint)" unless="$(eval arg('checkpoint') == 'none')"/>
     <param name="episodes" value="$(arg episodes)"/>
     <param name="wait_for_logger" value="$(arg bag)"/>
     <param name="cpu" value="$(arg agent_cpu)" type="int"/>
@@ -81,7 +81,7 @@
     <node pkg="nodelet" type="nodelet" name="logger" args="$(arg logger_args)" required="true" clear_params="true" output="screen">
       <param name="bag" value="$(arg out)/run.bag"/>
       <param name="config" value="$(arg out)/config.yaml"/>
-      <param name="record" value="$(arg record)"/>
+      <param name="record" value="$(arg record)" unless="$(eval arg('record') == 'default')"/>
       <param name="record_every" value="$(arg record_every)"/>
       <param name="ghost" value="$(arg ghost)"/>
     </node>

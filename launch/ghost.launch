@@ -1,25 +1,25 @@
 <!-- The ghost: the robot posed from the degraded observation's positions (pomdp_rl/Ghost):
        roslaunch pomdp_rl ghost.launch task:=hopper
      agent/observation + sim/joint_states (+ sim/odometry for Ant) -> agent/ghost_markers, drawn
-     translucent over the robot of sim/markers. With manager:="" it runs as its own process. -->
+     translucent over the robot of sim/markers. With manager:=none it runs as its own process. -->
 <launch>
-  <arg name="task" default="hopper"/>
-  <arg name="model_path" default="" doc="your own MJCF of the same robot"/>
+  <arg name="task" default="hopper" doc="a registered task (rosrun pomdp_rl train --describe lists them)"/>
+  <arg name="model_path" default="default" doc="your own MJCF of the same robot; default: the package's model"/>
   <arg name="observation" default="agent/observation" doc="the degraded observation"/>
   <arg name="joint_states" default="sim/joint_states" doc="the true state"/>
   <arg name="odometry" default="sim/odometry" doc="the true root (Ant only)"/>
-  <arg name="markers" default="agent/ghost_markers"/>
+  <arg name="markers" default="agent/ghost_markers" doc="the ghost's visualization_msgs/MarkerArray"/>
   <arg name="marker_rate" default="30" doc="Hz of simulated time, as sim_node's markers (0: every observation)"/>
-  <arg name="color" default="0.2 0.6 1.0"/>
-  <arg name="alpha" default="0.4"/>
+  <arg name="color" default="0.2 0.6 1.0" doc="the ghost's RGB, each in [0, 1]"/>
+  <arg name="alpha" default="0.4" doc="the ghost's opacity in [0, 1]"/>
   <arg name="offset_y" default="0" doc="metres along y: 0 draws the ghost over the robot"/>
-  <arg name="manager" default=""/>
+  <arg name="manager" default="none" doc="a nodelet manager to load into; none: its own process"/>
 
-  <arg name="ghost_args" value="load pomdp_rl/Ghost $(arg manager)" if="$(eval manager != '')"/>
-  <arg name="ghost_args" value="standalone pomdp_rl/Ghost" if="$(eval manager == '')"/>
+  <arg name="ghost_args" value="load pomdp_rl/Ghost $(arg manager)" if="$(eval manager not in ('', 'none'))"/>
+  <arg name="ghost_args" value="standalone pomdp_rl/Ghost" if="$(eval manager in ('', 'none'))"/>
   <node pkg="nodelet" type="nodelet" name="ghost" args="$(arg ghost_args)" clear_params="true" output="screen">
     <param name="task" value="$(arg task)"/>
-    <param name="model_path" value="$(arg model_path)"/>
+    <param name="model_path" value="$(eval '' if model_path == 'default' else model_path)"/>
     <param name="observation_topic" value="$(arg observation)"/>
     <param name="joint_states_topic" value="$(arg joint_states)"/>
     <param name="odometry_topic" value="$(arg odometry)"/>

@@ -2,16 +2,16 @@
        roslaunch pomdp_rl joint_state_adapter.launch task:=hopper joint_states:=/joint_states
      Ant also needs its root's nav_msgs/Odometry (odometry:=...). -->
 <launch>
-  <arg name="task" default="hopper"/>
-  <arg name="model_path" default="" doc="your own MJCF of the same robot"/>
-  <arg name="joint_states" default="/joint_states"/>
+  <arg name="task" default="hopper" doc="a registered task (rosrun pomdp_rl train --describe lists them)"/>
+  <arg name="model_path" default="default" doc="your own MJCF of the same robot; default: the package's model"/>
+  <arg name="joint_states" default="/joint_states" doc="the robot's sensor_msgs/JointState"/>
   <arg name="odometry" default="/odometry" doc="the root's pose and twist (Ant only)"/>
   <arg name="sync_tolerance" default="0.005" doc="seconds between the stamps of a joint state and its odometry"/>
-  <arg name="output" default="sim/observation"/>
+  <arg name="output" default="sim/observation" doc="the task's observation (pomdp_rl/Observation)"/>
 
   <node pkg="pomdp_rl" type="joint_state_adapter" name="joint_state_adapter" clear_params="true" output="screen">
     <param name="task" value="$(arg task)"/>
-    <param name="model_path" value="$(arg model_path)"/>
+    <param name="model_path" value="$(eval '' if model_path == 'default' else model_path)"/>
     <param name="joint_states_topic" value="$(arg joint_states)"/>
     <param name="odometry_topic" value="$(arg odometry)"/>
     <param name="sync_tolerance" value="$(arg sync_tolerance)" type="double"/>

@@ -3,13 +3,13 @@
      Publishes pomdp_rl/Action on action and std_msgs/Float64MultiArray on command; zero torque
      on bad input and while no input has come for timeout seconds. -->
 <launch>
-  <arg name="policy"/>
+  <arg name="policy" doc="the policy file (rosrun pomdp_rl export RUN_DIR --out FILE); required"/>
   <arg name="input" default="observation" doc="observation (pomdp_rl/Observation) or joint_states"/>
   <arg name="input_topic" default="agent/observation" doc="with input:=observation"/>
   <arg name="joint_states" default="/joint_states" doc="with input:=joint_states"/>
   <arg name="odometry" default="/odometry" doc="with input:=joint_states, Ant only"/>
-  <arg name="action_topic" default="agent/action"/>
-  <arg name="command_topic" default="command"/>
+  <arg name="action_topic" default="agent/action" doc="the pomdp_rl/Action it publishes"/>
+  <arg name="command_topic" default="command" doc="the std_msgs/Float64MultiArray effort command it publishes"/>
   <arg name="rate" default="0" doc="actions per second on the latest input; 0: one per input message"/>
   <arg name="timeout" default="0.5" doc="seconds without input before zero torque; 0: no watchdog"/>
 
