@@ -196,7 +196,7 @@ if(CATKIN_ENABLE_TESTING)
   add_test(NAME test_layers_self_test COMMAND python3 ${PROJECT_SOURCE_DIR}/test/check_layers.py --self-test)
   # the ROS graph on a real roscore (rostest)
   find_package(rostest REQUIRED)
-  foreach(name nodelets stages sim graph joint_states joint_state_adapter policy ghost replay)
+  foreach(name nodelets stages sim graph joint_states joint_state_adapter policy ghost replay drive)
     add_rostest(test/ros/${name}.test DEPENDENCIES pomdp_rl_nodelets pomdp_rl_agent_nodelet manager sim_node agent_node degradation_chain train
                 policy_node joint_state_adapter ghost_node export_tool play)
   endforeach()

@@ -1,25 +1,31 @@
 <!-- The simulator alone: roslaunch pomdp_rl sim.launch task:=walker2d
      Publishes sim/observation, sim/joint_states, sim/odometry (Ant), /tf, sim/markers and /clock; answers sim/reset
-     and sim/describe; steps on agent/action. With manager:="" it runs as its own process. -->
+     and sim/describe; steps on agent/action. With manager:=none it runs as its own process. -->
 <launch>
-  <arg name="task" default="hopper"/>
-  <arg name="model_path" default="" doc="your own MJCF of the same robot"/>
-  <arg name="seed" default="0"/>
-  <arg name="reward" default="original"/>
-  <arg name="lockstep" default="true"/>
+  <arg name="task" default="hopper" doc="a registered task (rosrun pomdp_rl train --describe lists them)"/>
+  <arg name="model_path" default="default" doc="your own MJCF of the same robot; default: the package's model"/>
+  <arg name="seed" default="0" doc="the seed of the resets' random stream"/>
+  <arg name="reward" default="original" doc="the reward published with each step: original, avg:N or sum:N"/>
+  <arg name="lockstep" default="true" doc="true: one step per action; false: real time with the latest action held"/>
   <arg name="action_timeout" default="60" doc="seconds to wait for an answer in lockstep (0: forever)"/>
   <arg name="spin_us" default="100" doc="microseconds it polls for the next action before it sleeps"/>
-  <arg name="manager" default="" doc="a nodelet manager to load into; empty: its own process"/>
+  <arg name="command_topic" default="command" doc="std_msgs/Float64MultiArray effort commands (one per actuator), besides agent/action"/>
+  <arg name="episodes" default="0" doc="0: sim/reset starts episodes; N: the simulator runs N episodes itself, logs their returns, then ends"/>
+  <arg name="evaluation" default="false" doc="with episodes:=N, run them on the evaluation instance (the episodes play gives)"/>
+  <arg name="manager" default="none" doc="a nodelet manager to load into; none: its own process"/>
 
-  <arg name="sim_args" value="load pomdp_rl/Sim $(arg manager)" if="$(eval manager != '')"/>
-  <arg name="sim_args" value="standalone pomdp_rl/Sim" if="$(eval manager == '')"/>
+  <arg name="sim_args" value="load pomdp_rl/Sim $(arg manager)" if="$(eval manager not in ('', 'none'))"/>
+  <arg name="sim_args" value="standalone pomdp_rl/Sim" if="$(eval manager in ('', 'none'))"/>
   <node pkg="nodelet" type="nodelet" name="sim" args="$(arg sim_args)" required="true" clear_params="true" output="screen">
     <param name="task" value="$(arg task)"/>
-    <param name="model_path" value="$(arg model_path)"/>
+    <param name="model_path" value="$(eval '' if model_path == 'default' else model_path)"/>
     <param name="seed" value="$(arg seed)" type="int"/>
     <param name="reward" value="$(arg reward)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="action_timeout" value="$(arg action_timeout)" type="double"/>
     <param name="spin_us" value="$(arg spin_us)" type="int"/>
+    <param name="command_topic" value="$(arg command_topic)"/>
+    <param name="episodes" value="$(arg episodes)" type="int"/>
+    <param name="evaluation" value="$(arg evaluation)"/>
   </node>
 </launch>

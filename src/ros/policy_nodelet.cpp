@@ -45,6 +45,7 @@ class PolicyNodelet : public nodelet::Nodelet {
     pnh.param<std::string>("command_topic", command_topic, "command");
     pnh.param("rate", rate_, 0.0);
     pnh.param("timeout", timeout_, 0.5);
+    std::unique_lock<std::mutex> setting_up(mutex_);  // no input is answered before the publishers exist
     try {
       if (path.empty()) throw std::invalid_argument("policy: required (a file written by `rosrun pomdp_rl export`)");
       if (input != "observation" && input != "joint_states")
@@ -57,8 +58,6 @@ class PolicyNodelet : public nodelet::Nodelet {
       expected_names_ = layout.entry_names;
       expected_kinds_ = layout.entry_kinds;
       zero_.assign(policy_->action_size(), 0.0);
-      action_pub_ = nh.advertise<Action>(action_topic, 100);
-      command_pub_ = nh.advertise<std_msgs::Float64MultiArray>(command_topic, 100);
       if (input == "joint_states") {
         joint_input_ = std::make_unique<JointStateInput>(
             nh, pnh, policy_->file().task, [this](const Observation::Ptr& o) { on_input(o); },
@@ -69,11 +68,16 @@ class PolicyNodelet : public nodelet::Nodelet {
                                                ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
         input_topic = nh.resolveName(input_topic);
       }
+      // Advertised after the input is subscribed: a simulator that starts its episodes once the
+      // command has a publisher (sim episodes:=N) then finds this node listening.
+      action_pub_ = nh.advertise<Action>(action_topic, 100);
+      command_pub_ = nh.advertise<std_msgs::Float64MultiArray>(command_topic, 100);
     } catch (const std::exception& e) {
       NODELET_ERROR("%s: %s", getName().c_str(), e.what());
       exit_graph(kGraphBadInput);
       return;
     }
+    setting_up.unlock();
     if (rate_ > 0) timer_ = nh.createWallTimer(ros::WallDuration(1.0 / rate_), &PolicyNodelet::on_tick, this);
     else if (timeout_ > 0)
       timer_ = nh.createWallTimer(ros::WallDuration(std::max(0.01, timeout_ / 4)), &PolicyNodelet::on_tick, this);

@@ -8,6 +8,15 @@
 // rejected on sim/rejected and the simulation does not advance. A missing answer times out.
 // Real-time: the training instance runs at its own rate with the latest action held.
 //
+// Commands also come as std_msgs/Float64MultiArray on `command` (the ros_control effort-group
+// convention, what the Policy node publishes): one torque per actuator, in the model's actuator
+// order, checked as an Action's torques are. A command carries no (episode, step): in lockstep it
+// answers the observation that awaits an answer. With episodes:=N the simulator drives its own
+// episodes (lockstep or real time) on the instance `evaluation` names: it resets the first once a
+// command publisher and an observation subscriber are connected, resets again after each episode
+// ends, logs each episode's original return and length, and after N episodes stops the graph
+// with exit code 0. Every finished episode's return and length are logged in every mode.
+//
 // Also published: sim/joint_states (every hinge and slide joint), sim/odometry (a robot whose root
 // is a free joint, Ant: its pose and twist, nav_msgs' conventions, the twist in the body frame),
 // /tf (every body, in the world frame), sim/markers (the geoms, so rviz shows the robot with no
@@ -21,6 +30,7 @@
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
+#include <std_msgs/Float64MultiArray.h>
 #include <std_msgs/String.h>
 #include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -53,6 +63,7 @@ class SimNodelet : public nodelet::Nodelet {
     std::unique_ptr<environment::Environment> env;
     bool evaluation = false;
     bool awaiting_action = false;  // its last observation has not been answered yet
+    double episode_return = 0;     // original reward so far in its episode
   };
 
   void onInit() override {
@@ -69,6 +80,10 @@ class SimNodelet : public nodelet::Nodelet {
     pnh.param("real_time_factor", real_time_factor_, 1.0);
     pnh.param("marker_rate", marker_rate_, 30.0);
     pnh.param<std::string>("frame_id", frame_id_, "world");
+    std::string command_topic;
+    pnh.param<std::string>("command_topic", command_topic, "command");
+    pnh.param("episodes", episodes_, 0);
+    pnh.param("evaluation", driven_, false);
     int spin_us = 0;
     pnh.param("spin_us", spin_us, kDefaultSpinMicroseconds);
     try {
@@ -76,6 +91,9 @@ class SimNodelet : public nodelet::Nodelet {
       if (action_timeout_ < 0) throw std::invalid_argument("action_timeout: must be >= 0 seconds (0: wait forever)");
       if (!(real_time_factor_ > 0)) throw std::invalid_argument("real_time_factor: must be > 0");
       if (spin_us < 0) throw std::invalid_argument("spin_us: " + std::to_string(spin_us) + "; allowed: an integer >= 0");
+      if (episodes_ < 0)
+        throw std::invalid_argument("episodes: " + std::to_string(episodes_) + "; allowed: 0 (sim/reset starts episodes) "
+                                    "or the number of episodes the simulator runs itself");
       config.seed = static_cast<std::uint64_t>(seed);
       config.variant = "mdp";  // degradation happens downstream, in the nodelets
       for (bool evaluation : {false, true}) {
@@ -108,16 +126,45 @@ class SimNodelet : public nodelet::Nodelet {
     inbox_nh.setCallbackQueue(inbox_.get());
     action_publisher_ = std::make_unique<SinglePublisher>(nh.resolveName("agent/action"));
     action_sub_ = inbox_nh.subscribe("agent/action", 1000, &SimNodelet::on_action, this, ros::TransportHints().tcpNoDelay());
+    command_publisher_ = std::make_unique<SinglePublisher>(nh.resolveName(command_topic));
+    command_sub_ = inbox_nh.subscribe(command_topic, 1000, &SimNodelet::on_command, this, ros::TransportHints().tcpNoDelay());
     reset_srv_ = inbox_nh.advertiseService("sim/reset", &SimNodelet::on_reset, this);
     describe_srv_ = inbox_nh.advertiseService("sim/describe", &SimNodelet::on_describe, this);
     inbox_.start(std::chrono::microseconds(spin_us));
+    if (episodes_ > 0) {
+      NODELET_INFO("sim: %d %s episodes, started once %s has a publisher and sim/observation a subscriber",
+                   episodes_, role_of(driven_).c_str(), nh.resolveName(command_topic).c_str());
+      start_timer_ = nh.createWallTimer(ros::WallDuration(0.05), &SimNodelet::on_start, this);
+    }
     if (lockstep_) {
       if (action_timeout_ > 0)
         watchdog_ = nh.createWallTimer(ros::WallDuration(std::min(1.0, action_timeout_ / 4)), &SimNodelet::on_watchdog, this);
     } else {
       latest_action_.assign(spec.action_size(), 0.0);
-      real_time_timer_ = nh.createWallTimer(ros::WallDuration(spec.dt / real_time_factor_), &SimNodelet::on_real_time_tick, this);
+      real_time_timer_ = nh.createWallTimer(ros::WallDuration(spec.dt / real_time_factor_), &SimNodelet::on_real_time_tick, this,
+                                            false, episodes_ == 0);  // self-driven: from the first reset
     }
+  }
+
+  // episodes:=N: the first episode starts once the driver can hear it and answer. In lockstep a
+  // lost first observation would wait forever, and the simulator sees only the first node after
+  // it (a stage, say) and the last (the command's publisher), so it also gives the nodes between
+  // a second to connect.
+  void on_start(const ros::WallTimerEvent&) {
+    if (observation_pub_.getNumSubscribers() == 0 || command_sub_.getNumPublishers() == 0) {
+      connected_since_ = ros::WallTime();
+      return;
+    }
+    if (connected_since_.isZero()) connected_since_ = ros::WallTime::now();
+    if ((ros::WallTime::now() - connected_since_).toSec() < 1.0) return;
+    start_timer_.stop();
+    std::lock_guard<std::mutex> lock(mutex_);
+    Instance& instance = instances_[driven_];
+    instance.env->reset();
+    sim_time_ += instance.env->task_spec().dt;
+    active_ = driven_;
+    publish(instance);
+    if (!lockstep_) real_time_timer_.start();
   }
 
   bool on_reset(Reset::Request& request, Reset::Response& response) {
@@ -168,16 +215,11 @@ class SimNodelet : public nodelet::Nodelet {
     Instance& instance = instances_[action->evaluation];
     const environment::Transition& last = instance.env->last();
     const std::string role = role_of(action->evaluation);
-    if (action->torques.size() != latest_size()) {
-      reject("torques has " + std::to_string(action->torques.size()) + " values; " + config_.task.name + " takes " +
-             std::to_string(latest_size()));
+    const std::string refused = refused_torques(action->torques, "torques");
+    if (!refused.empty()) {
+      reject(refused);
       return;
     }
-    for (std::size_t i = 0; i < action->torques.size(); ++i)
-      if (!std::isfinite(action->torques[i])) {
-        reject("torques[" + std::to_string(i) + "] is not finite");
-        return;
-      }
     if (!lockstep_) {  // real time: the latest action is held until the next one
       latest_action_ = action->torques;
       return;
@@ -196,11 +238,67 @@ class SimNodelet : public nodelet::Nodelet {
     advance(instance, action->torques);
   }
 
+  // Torques of the length the model takes, all finite; or why not (the `field` named).
+  std::string refused_torques(const std::vector<double>& torques, const std::string& field) const {
+    if (torques.size() != latest_size())
+      return field + " has " + std::to_string(torques.size()) + " values; " + config_.task.name + " takes " +
+             std::to_string(latest_size()) + " (one per actuator, in the model's order)";
+    for (std::size_t i = 0; i < torques.size(); ++i)
+      if (!std::isfinite(torques[i])) return field + "[" + std::to_string(i) + "] is not finite";
+    return "";
+  }
+
+  void on_command(const ros::MessageEvent<std_msgs::Float64MultiArray const>& event) {
+    if (!command_publisher_->accept(event.getPublisherName())) return;
+    const std::vector<double>& torques = event.getMessage()->data;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!instances_[0].env) return;
+    const std::string refused = refused_torques(torques, "command data");
+    if (!refused.empty()) {
+      reject(refused);
+      return;
+    }
+    if (!lockstep_) {
+      latest_action_ = torques;
+      return;
+    }
+    Instance& instance = instances_[last_role_];  // the observation published last awaits this answer
+    if (!instance.awaiting_action) {
+      reject("command: no observation awaits an answer (the " + role_of(last_role_) + " episode " +
+             std::to_string(instance.env->last().episode) + " has ended; call sim/reset to start one)");
+      return;
+    }
+    advance(instance, torques);
+  }
+
   void advance(Instance& instance, const std::vector<double>& torques) {
     const environment::Transition& t = instance.env->step(torques);
     sim_time_ += instance.env->task_spec().dt;
     instance.awaiting_action = !(t.terminated || t.truncated);
+    instance.episode_return += t.original_reward;
     publish(instance);
+    if (!instance.awaiting_action) episode_ended(instance);
+  }
+
+  // Logs the episode's return; with episodes:=N starts the next one, or stops after the last.
+  void episode_ended(Instance& instance) {
+    const environment::Transition& t = instance.env->last();
+    ++episodes_done_;
+    returns_sum_ += instance.episode_return;
+    NODELET_INFO("sim: %s episode %d: return %.9g, length %d%s", role_of(instance.evaluation).c_str(), t.episode,
+                 instance.episode_return, t.step, t.terminated ? " (terminated)" : " (truncated)");
+    if (episodes_ == 0 || instance.evaluation != driven_) return;
+    if (episodes_done_ >= episodes_) {
+      NODELET_INFO("sim: %d episodes done: mean return %.9g", episodes_done_, returns_sum_ / episodes_done_);
+      real_time_timer_.stop();
+      exit_graph(kGraphOk);
+      return;
+    }
+    if (lockstep_) {  // real time resets on its next tick
+      instance.env->reset();
+      sim_time_ += instance.env->task_spec().dt;
+      publish(instance);
+    }
   }
 
   void on_real_time_tick(const ros::WallTimerEvent&) {
@@ -221,9 +319,9 @@ class SimNodelet : public nodelet::Nodelet {
     const double waited = (ros::WallTime::now() - last_publish_).toSec();
     if (waited <= action_timeout_) return;
     const environment::Transition& last = instances_[last_role_].env->last();
-    NODELET_ERROR("sim: no action on agent/action for the %s observation of episode %d step %d within %.1f s "
-                  "(action_timeout); is the agent running?",
-                  role_of(last_role_).c_str(), last.episode, last.step, action_timeout_);
+    NODELET_ERROR("sim: no action on agent/action (nor command on %s) for the %s observation of episode %d step %d "
+                  "within %.1f s (action_timeout); is the agent running?",
+                  command_sub_.getTopic().c_str(), role_of(last_role_).c_str(), last.episode, last.step, action_timeout_);
     exit_graph(kGraphFailed);
   }
 
@@ -231,7 +329,10 @@ class SimNodelet : public nodelet::Nodelet {
 
   void publish(Instance& instance) {
     const environment::Transition& t = instance.env->last();
-    if (t.step == 0) instance.awaiting_action = true;
+    if (t.step == 0) {
+      instance.awaiting_action = true;
+      instance.episode_return = 0;
+    }
     const ros::Time stamp(sim_time_);
     Observation::Ptr message(new Observation);
     message->header.stamp = stamp;
@@ -359,10 +460,15 @@ class SimNodelet : public nodelet::Nodelet {
   tasks::DataPtr view_;   // the poses of the current state, for tf and the markers
   int free_joint_ = -1;  // the model's free joint (Ant's root), -1 for none
   ServedQueue inbox_;  // before the subscriptions on it, which must go first
-  std::unique_ptr<SinglePublisher> action_publisher_;  // used by the inbox's thread only
-  ros::Subscriber action_sub_;
+  std::unique_ptr<SinglePublisher> action_publisher_, command_publisher_;  // used by the inbox's thread only
+  ros::Subscriber action_sub_, command_sub_;
   ros::ServiceServer reset_srv_, describe_srv_;
-  ros::WallTimer watchdog_, real_time_timer_;
+  ros::WallTimer watchdog_, real_time_timer_, start_timer_;
+  int episodes_ = 0;      // episodes:=N, the simulator's own episodes; 0: sim/reset starts them
+  bool driven_ = false;   // with episodes:=N, the instance they run on (evaluation)
+  int episodes_done_ = 0;
+  ros::WallTime connected_since_;  // when on_start first saw both ends connected
+  double returns_sum_ = 0;
 };
 
 }  // namespace ros_graph

@@ -203,6 +203,25 @@ class GraphHardeningTest(unittest.TestCase):
         self.assertIn("experiment: unknown argument 'tsak' (known: task, variant, algo, n, steps,", r.stderr)
         self.assertFalse(os.path.exists(out))
 
+    def test_every_launch_argument_has_a_doc_and_a_real_default(self):
+        # roslaunch lists an argument with an empty default as required and one without a doc
+        # string as undocumented. Only the file a launch is about has no default.
+        required = {"replay.launch": ["bag"], "policy.launch": ["policy"], "drive.launch": ["policy"]}
+        launch_dir = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "launch")
+        launches = sorted(f for f in os.listdir(launch_dir) if f.endswith(".launch"))
+        self.assertIn("experiment.launch", launches)
+        for launch in launches:
+            r = subprocess.run(["roslaunch", "--ros-args", os.path.join(launch_dir, launch)],
+                               capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertNotIn("undocumented", r.stdout, launch)
+            listed = r.stdout.split("Optional Arguments:")[0]
+            names = re.findall(r"^  ([a-z_]+):", listed, re.M) if "Required Arguments" in listed else []
+            self.assertEqual(names, required.get(launch, []), launch)
+        r = subprocess.run(["roslaunch", "--ros-args", os.path.join(launch_dir, "experiment.launch")],
+                           capture_output=True, text=True)
+        self.assertIn('n (default "default"): multi-step n', r.stdout)
+
     def test_a_record_list_naming_an_unknown_topic_stops_the_run_naming_it(self):
         r = self.experiment("bag:=true", "mode:=random", "steps:=200", "record:=sim/observation, sim/bogus",
                             "out:=" + self.tmp + "/bad_record")

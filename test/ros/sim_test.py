@@ -13,7 +13,7 @@ import rostest
 from pomdp_rl.msg import Action, Observation
 from pomdp_rl.srv import Describe, Reset
 from sensor_msgs.msg import JointState
-from std_msgs.msg import String
+from std_msgs.msg import Float64MultiArray, String
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
@@ -77,6 +77,30 @@ class SimTest(unittest.TestCase):
             self.assertAlmostEqual(o.header.stamp.to_sec(), 0.008 * (step + 1) + self.stamp_offset(first), places=6)
         self.assert_nothing_arrives(self.observations)  # exactly one per action
         self.assertTrue(self.rejections.empty())
+
+    def test_lockstep_takes_effort_commands_checked_as_actions(self):
+        # std_msgs/Float64MultiArray on /command answers the observation that awaits an answer.
+        commands = rospy.Publisher("/command", Float64MultiArray, queue_size=100)
+        while commands.get_num_connections() == 0:
+            rospy.sleep(0.05)
+        rospy.sleep(0.3)  # the connection itself follows the registration
+        while not self.observations.empty():  # what earlier tests left
+            self.observations.get_nowait()
+        episode = self.reset(False).episode
+        first = self.observations.get(timeout=5)
+        self.assertEqual((first.episode, first.step), (episode, 0))
+        for data, why in (([0.1, 0.2], "command data has 2 values; hopper takes 3"),
+                          ([0.0, math.nan, 0.0], "command data[1] is not finite")):
+            commands.publish(Float64MultiArray(data=data))
+            self.assertIn(why, self.rejections.get(timeout=5).data)
+            self.assert_nothing_arrives(self.observations)
+        for step in range(3):  # well-formed: one observation each, the next step
+            commands.publish(Float64MultiArray(data=[0.5, -0.5, 0.25]))
+            o = self.observations.get(timeout=5)
+            self.assertEqual((o.episode, o.step, o.evaluation), (episode, step + 1, False))
+        self.assert_nothing_arrives(self.observations)
+        self.assertTrue(self.rejections.empty())
+        commands.unregister()
 
     def stamp_offset(self, first):
         return first.header.stamp.to_sec()
