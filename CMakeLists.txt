@@ -61,7 +61,7 @@ pomdp_rl_layer(environment
   SOURCES src/environment/environment.cpp src/environment/reward_accumulator.cpp
   LINKS pomdp_rl_tasks pomdp_rl_degradation)
 pomdp_rl_layer(robot
-  SOURCES src/robot/eigen_policy.cpp src/robot/ghost.cpp src/robot/joint_state_observer.cpp
+  SOURCES src/robot/eigen_policy.cpp src/robot/ghost.cpp src/robot/joint_state_observer.cpp src/robot/urdf.cpp
   LINKS pomdp_rl_environment Eigen3::Eigen)
 # libtorch: learning
 pomdp_rl_layer(learning
@@ -135,6 +135,9 @@ set_target_properties(play PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PR
 add_executable(export_tool src/tools/export.cpp)
 target_link_libraries(export_tool pomdp_rl_training CLI11::CLI11)
 set_target_properties(export_tool PROPERTIES OUTPUT_NAME export RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+add_executable(urdf src/tools/urdf.cpp)
+target_link_libraries(urdf pomdp_rl_robot CLI11::CLI11)
+set_target_properties(urdf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 add_executable(train src/tools/train.cpp)
 target_link_libraries(train pomdp_rl_training CLI11::CLI11)
 set_target_properties(train PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -173,7 +176,7 @@ if(CATKIN_ENABLE_TESTING)
   enable_testing()
   set(POMDP_RL_TEST_DATA ${PROJECT_SOURCE_DIR}/test/data)
   foreach(name test_models test_tasks test_degradation test_reward_accumulator test_environment test_joint_states
-               test_ghost)
+               test_ghost test_urdf)
     catkin_add_gtest(${name} test/${name}.cpp)
     target_link_libraries(${name} pomdp_rl_robot gtest_main)
     target_compile_definitions(${name} PRIVATE
