@@ -19,9 +19,12 @@
 //
 // Also published: sim/joint_states (every hinge and slide joint), sim/odometry (a robot whose root
 // is a free joint, Ant: its pose and twist, nav_msgs' conventions, the twist in the body frame),
-// /tf (every body, in the world frame), sim/markers (the geoms, so rviz shows the robot with no
-// URDF; both posed by forward kinematics of the current qpos, so they show the state the
-// observation reports) and /clock (simulation time). These are built only while someone subscribes, so lockstep
+// /tf and /tf_static (the robot's tree as its URDF has it, `rosrun pomdp_rl urdf`: each joint's
+// child frame in its parent's at the current qpos, as robot_state_publisher would publish it from
+// sim/joint_states; publish_tf:=false leaves that to a robot_state_publisher), sim/markers (the
+// geoms, posed by forward kinematics of the current qpos, so they show the state the observation
+// reports) and /clock (simulation time). sim/joint_states carries each joint's applied actuator
+// torque (or force) of the last step as its effort. These are built only while someone subscribes, so lockstep
 // runs pay nothing for them.
 #include <mujoco/mujoco.h>
 #include <nav_msgs/Odometry.h>
@@ -49,6 +52,7 @@
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/served_queue.h"
 #include "pomdp_rl/ros/single_publisher.h"
+#include "pomdp_rl/robot/urdf.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -80,6 +84,7 @@ class SimNodelet : public nodelet::Nodelet {
     pnh.param("real_time_factor", real_time_factor_, 1.0);
     pnh.param("marker_rate", marker_rate_, 30.0);
     pnh.param<std::string>("frame_id", frame_id_, "world");
+    pnh.param("publish_tf", publish_tf_, true);
     std::string command_topic;
     pnh.param<std::string>("command_topic", command_topic, "command");
     pnh.param("episodes", episodes_, 0);
@@ -101,6 +106,7 @@ class SimNodelet : public nodelet::Nodelet {
         instances_[evaluation].env = std::make_unique<environment::Environment>(config);
         instances_[evaluation].evaluation = evaluation;
       }
+      urdf_ = robot::urdf_of(instances_[0].env->task().model(), config.task.name);  // names a joint URDF lacks
     } catch (const std::exception& e) {
       NODELET_ERROR("sim: %s", e.what());
       exit_graph(kGraphBadInput);
@@ -120,6 +126,7 @@ class SimNodelet : public nodelet::Nodelet {
     if (free_joint_ >= 0) odometry_pub_ = nh.advertise<nav_msgs::Odometry>("sim/odometry", 1000);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("sim/markers", 10);
     tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 1000);
+    if (publish_tf_) publish_static_transforms(nh);
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 100);
     // Actions and resets, the lockstep input, are served one at a time by the inbox's own thread.
     ros::NodeHandle inbox_nh = nh;
@@ -372,6 +379,7 @@ class SimNodelet : public nodelet::Nodelet {
         joints->name.push_back(mj_id2name(m, mjOBJ_JOINT, j));
         joints->position.push_back(d->qpos[m->jnt_qposadr[j]]);
         joints->velocity.push_back(d->qvel[m->jnt_dofadr[j]]);
+        joints->effort.push_back(d->qfrc_actuator[m->jnt_dofadr[j]]);
       }
       joint_pub_.publish(joints);
     }
@@ -412,22 +420,11 @@ class SimNodelet : public nodelet::Nodelet {
     mju_copy(view_->qpos, d->qpos, m->nq);
     mj_kinematics(m, view_.get());
     d = view_.get();
-    if (tf_pub_.getNumSubscribers() > 0) {
+    if (publish_tf_ && tf_pub_.getNumSubscribers() > 0) {
       tf2_msgs::TFMessage::Ptr transforms(new tf2_msgs::TFMessage);
-      for (int b = 1; b < m->nbody; ++b) {
-        geometry_msgs::TransformStamped tf;
-        tf.header.stamp = stamp;
-        tf.header.frame_id = frame_id_;
-        tf.child_frame_id = mj_id2name(m, mjOBJ_BODY, b);
-        tf.transform.translation.x = d->xpos[3 * b];
-        tf.transform.translation.y = d->xpos[3 * b + 1];
-        tf.transform.translation.z = d->xpos[3 * b + 2];
-        tf.transform.rotation.w = d->xquat[4 * b];
-        tf.transform.rotation.x = d->xquat[4 * b + 1];
-        tf.transform.rotation.y = d->xquat[4 * b + 2];
-        tf.transform.rotation.z = d->xquat[4 * b + 3];
-        transforms->transforms.push_back(tf);
-      }
+      const std::vector<robot::Pose> poses = robot::joint_poses(urdf_, d->qpos);
+      for (std::size_t i = 0; i < poses.size(); ++i)
+        if (urdf_.joints[i].type != "fixed") transforms->transforms.push_back(transform(urdf_.joints[i], poses[i], stamp));
       tf_pub_.publish(transforms);
     }
     // Markers at marker_rate of simulated time, so that a replay at physical speed shows them at it.
@@ -435,6 +432,31 @@ class SimNodelet : public nodelet::Nodelet {
       last_markers_ = stamp;
       publish_markers(m, d, stamp);
     }
+  }
+
+  geometry_msgs::TransformStamped transform(const robot::UrdfJoint& joint, const robot::Pose& pose,
+                                            const ros::Time& stamp) const {
+    geometry_msgs::TransformStamped tf;
+    tf.header.stamp = stamp;
+    tf.header.frame_id = joint.parent == "world" ? frame_id_ : joint.parent;
+    tf.child_frame_id = joint.child;
+    tf.transform.translation.x = pose.pos[0];
+    tf.transform.translation.y = pose.pos[1];
+    tf.transform.translation.z = pose.pos[2];
+    tf.transform.rotation.w = pose.quat[0];
+    tf.transform.rotation.x = pose.quat[1];
+    tf.transform.rotation.y = pose.quat[2];
+    tf.transform.rotation.z = pose.quat[3];
+    return tf;
+  }
+
+  // The fixed joints' transforms, once, latched (robot_state_publisher's /tf_static).
+  void publish_static_transforms(ros::NodeHandle& nh) {
+    tf_static_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true);
+    tf2_msgs::TFMessage transforms;
+    for (const auto& joint : urdf_.joints)
+      if (joint.type == "fixed") transforms.transforms.push_back(transform(joint, joint.origin, ros::Time(0)));
+    tf_static_pub_.publish(transforms);
   }
 
   void publish_markers(const mjModel* m, const mjData* d, const ros::Time& stamp) {
@@ -456,7 +478,10 @@ class SimNodelet : public nodelet::Nodelet {
   Observation layout_cache_;
   ros::WallTime last_publish_;
   ros::Time last_markers_;  // simulation time of the last markers
-  ros::Publisher observation_pub_, rejected_pub_, joint_pub_, odometry_pub_, marker_pub_, tf_pub_, clock_pub_;
+  ros::Publisher observation_pub_, rejected_pub_, joint_pub_, odometry_pub_, marker_pub_, tf_pub_, tf_static_pub_,
+      clock_pub_;
+  robot::UrdfRobot urdf_;  // the robot's tree, for /tf and /tf_static
+  bool publish_tf_ = true;
   tasks::DataPtr view_;   // the poses of the current state, for tf and the markers
   int free_joint_ = -1;  // the model's free joint (Ant's root), -1 for none
   ServedQueue inbox_;  // before the subscriptions on it, which must go first

@@ -112,8 +112,15 @@ class SimTest(unittest.TestCase):
         self.observations.get(timeout=5)
         joints = self.joints.get(timeout=5)
         self.assertEqual(list(joints.name), ["rootx", "rootz", "rooty", "thigh_joint", "leg_joint", "foot_joint"])
-        frames = {t.child_frame_id for t in self.tf.get(timeout=5).transforms}
-        self.assertTrue({"torso", "thigh", "leg", "foot"} <= frames, frames)
+        # The URDF's tree: the moving joints' child frames on /tf (leg and foot hang from their
+        # joints' anchor links by fixed joints, on /tf_static)
+        frames = {(t.header.frame_id, t.child_frame_id) for t in self.tf.get(timeout=5).transforms}
+        self.assertEqual(frames, {("world", "rootx_link"), ("rootx_link", "rootz_link"), ("rootz_link", "torso"),
+                                  ("torso", "thigh"), ("thigh", "leg_joint_link"), ("leg", "foot_joint_link")})
+        static = rospy.wait_for_message("/tf_static", TFMessage, timeout=5)
+        self.assertEqual({(t.header.frame_id, t.child_frame_id) for t in static.transforms},
+                         {("leg_joint_link", "leg"), ("foot_joint_link", "foot")})
+        self.assertEqual(len(joints.effort), 6)
         markers = self.markers.get(timeout=5).markers
         self.assertGreaterEqual(len(markers), 5)
         self.assertTrue(all(m.header.frame_id == "world" for m in markers))
@@ -142,7 +149,7 @@ class SimTest(unittest.TestCase):
         rospy.ServiceProxy("/dead_agent/sim/reset", Reset)(False)  # and then no action comes
         output, _ = sim.communicate(timeout=30)
         self.assertEqual(sim.returncode, 1, output)
-        self.assertIn("no action on agent/action for the train observation of episode 0 step 0", output)
+        self.assertIn("no action on agent/action (nor command on /dead_agent/command) for the train observation of episode 0 step 0", output)
 
     def test_a_missing_simulator_stops_the_agent(self):
         r = subprocess.run(tool("agent_node") + ["__ns:=/no_sim", "_out:=/tmp/pomdp_rl_no_sim", "_observation_timeout:=1"],

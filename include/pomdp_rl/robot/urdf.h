@@ -8,9 +8,9 @@
 // is not the body's origin becomes a joint at the anchor and a fixed joint back to the body's
 // origin, and a body of several joints (the planar walkers' rootx, rootz, rooty) a chain through
 // links named <joint>_link: each link's frame is MuJoCo's body frame, and a joint's value is its
-// qpos entry. A free joint (Ant's, Humanoid's root) is a floating joint, whose pose
-// robot_state_publisher leaves to the odometry; URDF has no ball joint, so a model with one is
-// refused, naming it.
+// qpos entry. A free joint (Ant's, Humanoid's root) is a floating joint of the tree here, and in
+// the XML the root body is the URDF's root, placed by the odometry as a mobile robot's base is;
+// URDF has no ball joint, so a model with one is refused, naming it.
 #pragma once
 
 #include "pomdp_rl/base/layers.h"
@@ -65,7 +65,7 @@ struct UrdfRobot {
 
 // The URDF of a compiled model. Throws std::invalid_argument naming the joint for a ball joint.
 UrdfRobot urdf_of(const mjModel* model, const std::string& name);
-// The robot as URDF XML.
+// The robot as URDF XML (without a floating root's joint and the world link it hangs from).
 std::string urdf_xml(const UrdfRobot& robot);
 // Each joint's child frame in its parent's at `qpos` (the model's qpos vector), as
 // robot_state_publisher computes it from the joint values (a floating joint: its qpos pose).
