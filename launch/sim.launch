@@ -14,6 +14,9 @@
   <arg name="evaluation" default="false" doc="with episodes:=N, run them on the evaluation instance (the episodes play gives)"/>
   <arg name="manager" default="none" doc="a nodelet manager to load into; none: its own process"/>
 
+  <!-- The robot's URDF, made from the same model (rviz's RobotModel, robot_state_publisher) -->
+  <param name="robot_description"
+         command="$(eval 'rosrun pomdp_rl urdf --task ' + task + ('' if model_path == 'default' else ' --model ' + model_path))"/>
   <arg name="sim_args" value="load pomdp_rl/Sim $(arg manager)" if="$(eval manager not in ('', 'none'))"/>
   <arg name="sim_args" value="standalone pomdp_rl/Sim" if="$(eval manager in ('', 'none'))"/>
   <node pkg="nodelet" type="nodelet" name="sim" args="$(arg sim_args)" required="true" clear_params="true" output="screen">
