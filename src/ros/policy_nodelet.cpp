@@ -14,11 +14,15 @@
 // (and an error naming what is wrong); so does every tick while no input has come for
 // ~timeout seconds (the watchdog; 0 turns it off, for lockstep runs whose simulator times out).
 // Before the first input it sends zero torque too, without an error: nothing was due yet.
+// Every zero command has the robot's actuator count: ~actuators when given (a policy that drives
+// another number of actuators is refused at start), else, for an observation of another task's
+// layout, that task's (the registered task whose observation it is), else the policy's own.
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <std_msgs/Float64MultiArray.h>
 
+#include <map>
 #include <memory>
 #include <mutex>
 
@@ -28,6 +32,7 @@
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/joint_state_input.h"
 #include "pomdp_rl/ros/messages.h"
+#include "pomdp_rl/tasks/tasks.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -45,6 +50,8 @@ class PolicyNodelet : public nodelet::Nodelet {
     pnh.param<std::string>("command_topic", command_topic, "command");
     pnh.param("rate", rate_, 0.0);
     pnh.param("timeout", timeout_, 0.5);
+    int actuators = 0;
+    pnh.param("actuators", actuators, 0);
     std::unique_lock<std::mutex> setting_up(mutex_);  // no input is answered before the publishers exist
     try {
       if (path.empty()) throw std::invalid_argument("policy: required (a file written by `rosrun pomdp_rl export`)");
@@ -57,7 +64,13 @@ class PolicyNodelet : public nodelet::Nodelet {
       set_layout(policy_->file().observation_layout, layout);
       expected_names_ = layout.entry_names;
       expected_kinds_ = layout.entry_kinds;
-      zero_.assign(policy_->action_size(), 0.0);
+      if (actuators < 0) throw std::invalid_argument("actuators: " + std::to_string(actuators) + "; allowed: the robot's "
+                                                     "actuator count, or 0 (unknown: the policy's own)");
+      if (actuators > 0 && static_cast<std::size_t>(actuators) != policy_->action_size())
+        throw std::invalid_argument("actuators: the robot has " + std::to_string(actuators) + "; this policy (" +
+                                    policy_->file().task + ") drives " + std::to_string(policy_->action_size()));
+      robot_actuators_ = static_cast<std::size_t>(actuators);
+      zero_.assign(policy_->action_size(), 0.0);  // equal to ~actuators when given
       if (input == "joint_states") {
         joint_input_ = std::make_unique<JointStateInput>(
             nh, pnh, policy_->file().task, [this](const Observation::Ptr& o) { on_input(o); },
@@ -130,10 +143,38 @@ class PolicyNodelet : public nodelet::Nodelet {
         policy_->check_layout(layout_of(o.entry_names, o.entry_kinds));  // throws, naming the difference
       publish(&o, policy_->act(o.observation));
     } catch (const std::exception& e) {
-      NODELET_ERROR_THROTTLE(1.0, "%s: zero torque for the observation of episode %u step %u: %s", getName().c_str(),
-                             o.episode, o.step, e.what());
-      publish(&o, zero_);
+      const std::vector<double>& zero = zero_for(o);
+      const auto robot = robot_of_.find(o.entry_names);
+      const std::string whose = robot != robot_of_.end() && !robot->second.first.empty()
+                                    ? ", the input is " + robot->second.first + "'s observation"
+                                    : "";
+      NODELET_ERROR_THROTTLE(1.0, "%s: zero torque (%zu actuators%s) for the observation of episode %u step %u: %s",
+                             getName().c_str(), zero.size(), whose.c_str(), o.episode, o.step, e.what());
+      publish(&o, zero);
     }
+  }
+
+  // The zero command for the robot that sent `o`: ~actuators', else that of the registered task
+  // whose observation has o's layout (looked up once per layout), else the policy's own.
+  const std::vector<double>& zero_for(const Observation& o) {
+    if (robot_actuators_ > 0 || o.entry_names == expected_names_) return zero_;
+    auto known = robot_of_.find(o.entry_names);
+    if (known == robot_of_.end()) {
+      std::pair<std::string, std::vector<double>> robot{"", zero_};
+      const base::ObservationLayout layout = layout_of(o.entry_names, o.entry_kinds);
+      for (const auto& name : tasks::task_names()) {
+        try {
+          const auto task = tasks::make_task({name, ""});
+          if (base::layout_mismatch(task->spec().observation_layout, layout).empty()) {
+            robot = {name, std::vector<double>(task->spec().action_size(), 0.0)};
+            break;
+          }
+        } catch (const std::exception&) {  // a task whose model cannot load here is not the robot
+        }
+      }
+      known = robot_of_.emplace(o.entry_names, robot).first;
+    }
+    return known->second.second;
   }
 
   void publish(const Observation* answered, const std::vector<double>& torques) {
@@ -158,7 +199,11 @@ class PolicyNodelet : public nodelet::Nodelet {
   std::unique_ptr<robot::EigenPolicy> policy_;
   std::vector<std::string> expected_names_;  // the policy's layout, as messages carry it
   std::vector<std::uint8_t> expected_kinds_;
-  std::vector<double> zero_;  // (act_dim)
+  std::vector<double> zero_;  // (the robot's actuators: ~actuators, else the policy's act_dim)
+  std::size_t robot_actuators_ = 0;  // ~actuators; 0: not given
+  // The task whose observation layout an input of another layout has (by its entry names): its
+  // name ("" for none) and zero command.
+  std::map<std::vector<std::string>, std::pair<std::string, std::vector<double>>> robot_of_;
   double rate_ = 0, timeout_ = 0.5;
   std::mutex mutex_;  // the input's and the timer's callbacks
   Observation::ConstPtr latest_;

@@ -6,6 +6,7 @@ policy_node, fed by the test, answers an observation of the right layout with th
 action on both of its outputs, sends zero torque for an observation of another layout naming the
 difference, zero torque without an error before its first input, and zero torque with an error
 once no input has come for its timeout."""
+import json
 import queue
 import re
 import shutil
@@ -156,6 +157,12 @@ class PolicyTest(unittest.TestCase):
         self.assertEqual(list(commands.get(timeout=10).data), [0.0] * 3)
         self.wait_for_error("missing foot_joint; unexpected toe_joint")
 
+    def test_a_policy_for_another_number_of_actuators_is_refused(self):
+        r = subprocess.run(["rosrun", "pomdp_rl", "policy_node", "__name:=six_motors", "_policy:=" + self.file,
+                            "_actuators:=6"], capture_output=True, text=True, timeout=60)
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertIn("actuators: the robot has 6; this policy (hopper) drives 3", r.stdout + r.stderr)
+
     def test_before_its_first_input_a_policy_sends_zero_torque_without_an_error(self):
         actions = queue.Queue()
         rospy.Subscriber("/fresh/action", Action, actions.put, queue_size=1000)
@@ -213,6 +220,18 @@ class PolicyTest(unittest.TestCase):
         pub.publish(bad)
         self.assertEqual(list(next_answer(8).torques), [0.0] * 3)
         self.wait_for_error("5 entries where 11 were expected")
+
+        # Another robot's observation (Walker2d's, 6 motors): zero torque for that robot.
+        described = json.loads(tool("train", "--describe").stdout)
+        walker = next(t for t in described["tasks"] if t["name"] == "walker2d")
+        other = Observation()
+        other.episode, other.step = 4, 9
+        other.entry_names = [e["name"] for e in walker["observation"]]
+        other.entry_kinds = [{"position": 0, "velocity": 1, "other": 2}[e["kind"]] for e in walker["observation"]]
+        other.observation = [0.0] * len(other.entry_names)
+        pub.publish(other)
+        self.assertEqual(list(next_answer(9).torques), [0.0] * 6)
+        self.wait_for_error("zero torque (6 actuators, the input is walker2d's observation)")
 
         # The input stops: zero torque on both outputs, with an error.
         rospy.sleep(0.5)
