@@ -9,7 +9,8 @@
   <arg name="rviz" default="true" doc="open rviz on the replay"/>
   <arg name="clock" default="true" doc="publish /clock from the bag's times; false for a bag that holds /clock (rosrun pomdp_rl replay chooses)"/>
   <arg name="ghost" default="false" doc="recompute the ghost (agent/ghost_markers) from the bag's agent/observation and sim/joint_states, for a bag recorded without it"/>
-  <arg name="task" default="hopper" doc="with ghost:=true: the run's task"/>
+  <arg name="task" default="hopper" doc="the run's task: the robot_description of rviz's RobotModel (and the ghost's with ghost:=true)"/>
+  <param name="robot_description" command="rosrun pomdp_rl urdf --task $(arg task)"/>
   <!-- The bag is in simulation time; rviz and every node follow the /clock it replays. -->
   <param name="/use_sim_time" value="true"/>
   <node pkg="rosbag" type="play" name="player" args="--clock --rate $(arg rate) $(arg bag)" required="true" output="screen" if="$(arg clock)"/>

@@ -64,7 +64,7 @@ struct KnownTopic {
 };
 const KnownTopic kTopics[] = {
     {"sim/observation", true}, {"agent/observation", true},   {"agent/action", true},   {"sim/joint_states", true},
-    {"/tf", true},             {"sim/markers", true},         {"agent/ghost_markers", false},
+    {"/tf", true},             {"/tf_static", true},          {"sim/markers", true},   {"agent/ghost_markers", false},
     {"agent/episode", true},   {"agent/evaluation", true},    {"/clock", true},
 };
 
@@ -149,7 +149,7 @@ class BagLoggerNodelet : public nodelet::Nodelet {
       if (topic == "sim/observation" || topic == "agent/observation") record<Observation>(nh, topic);
       else if (topic == "agent/action") record<Action>(nh, topic);
       else if (topic == "sim/joint_states") record<sensor_msgs::JointState>(nh, topic);
-      else if (topic == "/tf") record<tf2_msgs::TFMessage>(nh, topic);
+      else if (topic == "/tf" || topic == "/tf_static") record<tf2_msgs::TFMessage>(nh, topic);
       else if (topic == "sim/markers" || topic == "agent/ghost_markers") record<visualization_msgs::MarkerArray>(nh, topic);
       else if (topic == "agent/episode") record<EpisodeSummary>(nh, topic);
       else if (topic == "agent/evaluation") record<EvaluationSummary>(nh, topic);

@@ -31,7 +31,7 @@ from pomdp_rl.msg import Action
 
 RUN = {"task": "hopper", "variant": "rn", "algo": "td3", "steps": "5000", "seed": "3"}
 OPTIONS = {"start_steps": 1000, "update_after": 1000, "update_every": 50, "eval_every": 1000}
-TOPICS = ["/sim/observation", "/agent/observation", "/agent/action", "/sim/joint_states", "/tf", "/sim/markers",
+TOPICS = ["/sim/observation", "/agent/observation", "/agent/action", "/sim/joint_states", "/tf", "/tf_static", "/sim/markers",
           "/agent/episode", "/agent/evaluation", "/clock"]
 
 
@@ -96,8 +96,11 @@ class GraphTest(unittest.TestCase):
         steps = [b - a for (a, _), (b, _) in zip(times, times[1:])]
         self.assertAlmostEqual(min(steps), dt, places=6)
         self.assertAlmostEqual(max(steps), dt, places=6)
-        span = self.bag.get_end_time() - self.bag.get_start_time()
-        self.assertAlmostEqual(span, (len(times) - 1) * dt, delta=1e-6)
+        self.assertAlmostEqual(times[-1][0] - times[0][0], (len(times) - 1) * dt, delta=1e-6)
+        # /tf_static is latched: recorded once, before the first step (a bag's times are > 0)
+        static = [t.to_sec() for _, _, t in self.bag.read_messages(topics=["/tf_static"])]
+        self.assertEqual(len(static), 1)
+        self.assertLessEqual(static[0], times[0][0])
         self.assertEqual(len(self.messages["/clock"]), len(times))
         # Replayed with --clock at rate 1, two seconds of the bag take two seconds.
         start = time.monotonic()
