@@ -161,6 +161,18 @@ dupes=$(tail -n +2 "$work/c/episodes.csv" | cut -d, -f2 | sort | uniq -d | wc -l
 [ "$dupes" -eq 0 ] || fail "episodes.csv repeats episodes after the resume"
 same_as_uninterrupted "$work/c" "SIGKILL"
 
+# A checkpoint that lost its trainer_state.yaml is refused by name, and nothing is cut.
+"$train" "${common[@]}" --out "$work/lost_state" &
+pid=$!
+wait_for_checkpoint "$work/lost_state"
+kill -9 "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+rm "$work/lost_state/checkpoint/trainer_state.yaml"
+cp "$work/lost_state/progress.csv" "$work/lost_state.progress.csv"
+expect_error "checkpoint: .*/lost_state/checkpoint has no trainer_state.yaml .*: it is damaged; the folder is left as it was" \
+  --out "$work/lost_state" --resume
+cmp -s "$work/lost_state/progress.csv" "$work/lost_state.progress.csv" || fail "a refused resume changed progress.csv"
+
 # SIGUSR1 or SIGTERM (Slurm's warning before a time limit, a preemption): a checkpoint at the next
 # step and exit 75; the resumed run writes the uninterrupted run's files.
 for sig in USR1 TERM; do

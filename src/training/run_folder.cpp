@@ -166,7 +166,14 @@ std::string RunFolder::checkpoint_to_resume(const std::string& marker) const {
   const std::string current = path_ + "/checkpoint", old = path_ + "/checkpoint.old";
   if (fs::exists(current + "/" + marker)) return current;
   if (fs::exists(old + "/" + marker)) return old;  // killed between the two renames
-  return "";
+  // A checkpoint swapped in is complete: one without its last file was damaged afterwards. Never
+  // a restart, which would cut the tables back to their headers.
+  for (const std::string& damaged : {current, old})
+    if (fs::exists(damaged))
+      throw std::invalid_argument("checkpoint: " + damaged + " has no " + marker +
+                                  " (the file a checkpoint writes last): it is damaged; the folder is left as it was. "
+                                  "Restore the file, or start the run again in a new folder");
+  return "";  // killed before its first checkpoint was swapped in
 }
 
 void RunFolder::resume_at(long step, std::uint64_t record_bytes) {

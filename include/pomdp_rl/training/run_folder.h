@@ -93,7 +93,8 @@ class RunFolder {
   std::string commit_checkpoint();
   // The checkpoint to resume from ("" when the run was killed before its first one): the
   // current one, or the previous one when a kill fell between the swap's two renames. `marker`
-  // is the file a checkpoint writes last: its presence marks the checkpoint complete.
+  // is the file a checkpoint writes last: its presence marks the checkpoint complete. A checkpoint
+  // folder without it is damaged, and refused (std::invalid_argument naming it), never restarted.
   std::string checkpoint_to_resume(const std::string& marker) const;
   // After a resume from the checkpoint of `step`: the rows after it go, and COMPLETE.
   void resume_at(long step, std::uint64_t record_bytes);
