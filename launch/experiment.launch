@@ -42,6 +42,9 @@
     <arg name="spin_us" value="$(arg spin_us)"/>
     <arg name="manager" value="$(arg manager)" unless="$(arg separate_processes)"/>
     <arg name="manager" value="" if="$(arg separate_processes)"/>
+    <!-- only the run's agent resets the simulator: its manager's node, or its own process -->
+    <arg name="reset_caller" value="$(arg manager)" unless="$(arg separate_processes)"/>
+    <arg name="reset_caller" value="agent" if="$(arg separate_processes)"/>
   </include>
 
   <include file="$(find pomdp_rl)/launch/degradation.launch">

@@ -12,6 +12,7 @@
   <arg name="command_topic" default="command" doc="std_msgs/Float64MultiArray effort commands (one per actuator), besides agent/action"/>
   <arg name="episodes" default="0" doc="0: sim/reset starts episodes; N: the simulator runs N episodes itself, logs their returns, then ends"/>
   <arg name="evaluation" default="false" doc="with episodes:=N, run them on the evaluation instance (the episodes play gives)"/>
+  <arg name="reset_caller" default="anyone" doc="the node (or nodelet manager) whose sim/reset calls are served, the run's agent; anyone: every node's"/>
   <arg name="manager" default="none" doc="a nodelet manager to load into; none: its own process"/>
 
   <!-- The robot's URDF, made from the same model (rviz's RobotModel, robot_state_publisher) -->
@@ -30,5 +31,6 @@
     <param name="command_topic" value="$(arg command_topic)"/>
     <param name="episodes" value="$(arg episodes)" type="int"/>
     <param name="evaluation" value="$(arg evaluation)"/>
+    <param name="reset_caller" value="$(arg reset_caller)" unless="$(eval reset_caller == 'anyone')"/>
   </node>
 </launch>

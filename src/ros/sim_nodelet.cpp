@@ -85,6 +85,8 @@ class SimNodelet : public nodelet::Nodelet {
     pnh.param("marker_rate", marker_rate_, 30.0);
     pnh.param<std::string>("frame_id", frame_id_, "world");
     pnh.param("publish_tf", publish_tf_, true);
+    pnh.param<std::string>("reset_caller", reset_caller_, "");
+    if (!reset_caller_.empty()) reset_caller_ = ros::names::resolve(nh.getNamespace(), reset_caller_, false);
     std::string command_topic;
     pnh.param<std::string>("command_topic", command_topic, "command");
     pnh.param("episodes", episodes_, 0);
@@ -174,7 +176,16 @@ class SimNodelet : public nodelet::Nodelet {
     if (!lockstep_) real_time_timer_.start();
   }
 
-  bool on_reset(Reset::Request& request, Reset::Response& response) {
+  bool on_reset(ros::ServiceEvent<Reset::Request, Reset::Response>& event) {
+    const Reset::Request& request = event.getRequest();
+    Reset::Response& response = event.getResponse();
+    // A reset changes the run: with ~reset_caller only the run's agent (its node, or its nodelet
+    // manager's) may call it; anyone else's call is refused and changes nothing.
+    if (!reset_caller_.empty() && event.getCallerName() != reset_caller_) {
+      NODELET_ERROR("sim: sim/reset refused from %s: only %s (the run's agent) resets this simulator",
+                    event.getCallerName().c_str(), reset_caller_.c_str());
+      return false;
+    }
     std::lock_guard<std::mutex> lock(mutex_);
     if (!instances_[0].env) return false;
     Instance& instance = instances_[request.evaluation];
@@ -482,6 +493,7 @@ class SimNodelet : public nodelet::Nodelet {
       clock_pub_;
   robot::UrdfRobot urdf_;  // the robot's tree, for /tf and /tf_static
   bool publish_tf_ = true;
+  std::string reset_caller_;  // the only node whose sim/reset calls are served; "": anyone's
   tasks::DataPtr view_;   // the poses of the current state, for tf and the markers
   int free_joint_ = -1;  // the model's free joint (Ant's root), -1 for none
   ServedQueue inbox_;  // before the subscriptions on it, which must go first

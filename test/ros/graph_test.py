@@ -28,6 +28,7 @@ import rostest
 import yaml
 
 from pomdp_rl.msg import Action
+from pomdp_rl.srv import Reset
 
 RUN = {"task": "hopper", "variant": "rn", "algo": "td3", "steps": "5000", "seed": "3"}
 OPTIONS = {"start_steps": 1000, "update_after": 1000, "update_every": 50, "eval_every": 1000}
@@ -331,6 +332,42 @@ class GraphHardeningTest(unittest.TestCase):
         self.assertEqual(run.returncode, 1, output[-3000:])
         self.assertIn("a second publisher, %s, besides" % rospy.get_name(), output)
         self.assertFalse(os.path.exists(self.tmp + "/intruded/COMPLETE"))
+
+    def test_an_outside_reset_is_refused_and_changes_nothing(self):
+        # Someone else's sim/reset during a lockstep run: refused (only the run's agent resets
+        # the simulator), and the run's files are an undisturbed run's.
+        run = dict(RUN, steps="2000")
+        local = self.tmp + "/reset_local"
+        train = ["rosrun", "pomdp_rl", "train", "--out", local, "--quiet"]
+        train += ["--%s=%s" % kv for kv in run.items()] + ["--set=%s=%s" % kv for kv in OPTIONS.items()]
+        self.assertEqual(subprocess.run(train, capture_output=True, timeout=300).returncode, 0)
+        out = self.tmp + "/reset_intruded"
+        options = "{" + ", ".join("%s: %s" % kv for kv in OPTIONS.items()) + "}"
+        launch = ["rosrun", "pomdp_rl", "experiment", "bag:=false", "out:=" + out, "options:=" + options]
+        launch += ["%s:=%s" % kv for kv in run.items()]
+        process = subprocess.Popen(launch, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        refused = 0
+        try:
+            rospy.wait_for_service("/sim/reset", 60)
+            reset = rospy.ServiceProxy("/sim/reset", Reset)
+            while process.poll() is None:
+                try:
+                    reset(True)
+                except rospy.ServiceException:
+                    refused += 1
+                except rospy.ROSException:
+                    break  # the simulator has gone with the run's end
+                time.sleep(0.05)
+            output, _ = process.communicate(timeout=120)
+        finally:
+            if process.poll() is None:
+                process.kill()
+        self.assertEqual(process.returncode, 0, output[-3000:])
+        self.assertGreater(refused, 0)
+        self.assertIn("sim: sim/reset refused from %s: only /pomdp_rl_manager (the run's agent)" % rospy.get_name(),
+                      output)
+        for name in ("progress.csv", "episodes.csv"):
+            self.assertEqual(read_csv(out + "/" + name), read_csv(local + "/" + name), name)
 
     def test_a_stage_process_dies_with_its_degradation_chain(self):
         chain = subprocess.Popen(["rosrun", "pomdp_rl", "degradation_chain", "_variant:=rn", "_manager:=",
