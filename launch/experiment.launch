@@ -42,9 +42,9 @@
     <arg name="spin_us" value="$(arg spin_us)"/>
     <arg name="manager" value="$(arg manager)" unless="$(arg separate_processes)"/>
     <arg name="manager" value="" if="$(arg separate_processes)"/>
-    <!-- only the run's agent resets the simulator: its manager's node, or its own process -->
-    <arg name="reset_caller" value="$(arg manager)" unless="$(arg separate_processes)"/>
-    <arg name="reset_caller" value="agent" if="$(arg separate_processes)"/>
+    <!-- only the run's agent resets the simulator and steps it: its manager's node, or its own process -->
+    <arg name="agent_node" value="$(arg manager)" unless="$(arg separate_processes)"/>
+    <arg name="agent_node" value="agent" if="$(arg separate_processes)"/>
   </include>
 
   <include file="$(find pomdp_rl)/launch/degradation.launch">
@@ -74,6 +74,8 @@
     <param name="wait_for_logger" value="$(arg bag)"/>
     <param name="cpu" value="$(arg agent_cpu)" type="int"/>
     <param name="spin_us" value="$(arg spin_us)" type="int"/>
+    <!-- in one manager the last stage is the manager's node: no other may publish agent/observation -->
+    <param name="observation_publisher" value="$(arg manager)" unless="$(arg separate_processes)"/>
     <rosparam param="options" subst_value="true">$(arg options)</rosparam>
   </node>
 

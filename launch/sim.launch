@@ -12,7 +12,7 @@
   <arg name="command_topic" default="command" doc="std_msgs/Float64MultiArray effort commands (one per actuator), besides agent/action"/>
   <arg name="episodes" default="0" doc="0: sim/reset starts episodes; N: the simulator runs N episodes itself, logs their returns, then ends"/>
   <arg name="evaluation" default="false" doc="with episodes:=N, run them on the evaluation instance (the episodes play gives)"/>
-  <arg name="reset_caller" default="anyone" doc="the node (or nodelet manager) whose sim/reset calls are served, the run's agent; anyone: every node's"/>
+  <arg name="agent_node" default="anyone" doc="the run's agent node (or its nodelet manager): the only caller of sim/reset and publisher of agent/action; anyone: every node, the first publisher"/>
   <arg name="manager" default="none" doc="a nodelet manager to load into; none: its own process"/>
 
   <!-- The robot's URDF, made from the same model (rviz's RobotModel, robot_state_publisher) -->
@@ -31,6 +31,6 @@
     <param name="command_topic" value="$(arg command_topic)"/>
     <param name="episodes" value="$(arg episodes)" type="int"/>
     <param name="evaluation" value="$(arg evaluation)"/>
-    <param name="reset_caller" value="$(arg reset_caller)" unless="$(eval reset_caller == 'anyone')"/>
+    <param name="agent_node" value="$(arg agent_node)" unless="$(eval agent_node == 'anyone')"/>
   </node>
 </launch>

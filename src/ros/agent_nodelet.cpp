@@ -96,6 +96,7 @@ class AgentNodelet : public nodelet::Nodelet {
     pnh.param("wait_for_logger", wait_for_logger_, false);
     pnh.param("cpu", cpu_, -1);
     pnh.param("spin_us", spin_us_, kDefaultSpinMicroseconds);
+    pnh.param<std::string>("observation_publisher", observation_publisher_, "");
     try {
       if (mode_ != "train" && mode_ != "play" && mode_ != "random")
         throw std::invalid_argument("mode: '" + mode_ + "'; allowed: train, play, random");
@@ -148,7 +149,7 @@ class AgentNodelet : public nodelet::Nodelet {
     try {
       auto link = std::make_shared<SimLink>(getNodeHandle(), timeout_, std::chrono::microseconds(spin_us_), stopping_);
       check_simulator(*link);
-      link->connect();
+      link->connect(observation_publisher_);
       if (wait_for_logger_) wait_for_logger();
       const base::ObservationLayout layout =
           degradation::DegradationChain(degradation::parse_variant(config_.variant), link->task_spec().observation_layout).output_layout();
@@ -271,6 +272,7 @@ class AgentNodelet : public nodelet::Nodelet {
   }
 
   std::string mode_, out_, checkpoint_;
+  std::string observation_publisher_;  // the node that must publish agent/observation; "": the first
   int episodes_ = 5;
   double timeout_ = 60;
   bool wait_for_logger_ = false;

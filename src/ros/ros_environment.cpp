@@ -34,10 +34,12 @@ SimLink::SimLink(ros::NodeHandle nh, double timeout, std::chrono::microseconds s
   lockstep_ = r.lockstep;
 }
 
-void SimLink::connect() {
+void SimLink::connect(const std::string& observation_publisher) {
   reset_client_ = nh_.serviceClient<Reset>("sim/reset", true);
   action_pub_ = nh_.advertise<Action>("agent/action", 1000);
-  observation_publisher_ = SinglePublisher(nh_.resolveName("agent/observation"));
+  observation_publisher_ = SinglePublisher(
+      nh_.resolveName("agent/observation"),
+      observation_publisher.empty() ? "" : ros::names::resolve(nh_.getNamespace(), observation_publisher, false));
   const boost::function<void(const ros::MessageEvent<Observation const>&)> on_observation =
       [this](const ros::MessageEvent<Observation const>& event) {
         if (observation_publisher_.accept(event.getPublisherName())) arrived_.push_back(event.getMessage());

@@ -85,8 +85,8 @@ class SimNodelet : public nodelet::Nodelet {
     pnh.param("marker_rate", marker_rate_, 30.0);
     pnh.param<std::string>("frame_id", frame_id_, "world");
     pnh.param("publish_tf", publish_tf_, true);
-    pnh.param<std::string>("reset_caller", reset_caller_, "");
-    if (!reset_caller_.empty()) reset_caller_ = ros::names::resolve(nh.getNamespace(), reset_caller_, false);
+    pnh.param<std::string>("agent_node", agent_node_, "");
+    if (!agent_node_.empty()) agent_node_ = ros::names::resolve(nh.getNamespace(), agent_node_, false);
     std::string command_topic;
     pnh.param<std::string>("command_topic", command_topic, "command");
     pnh.param("episodes", episodes_, 0);
@@ -133,7 +133,7 @@ class SimNodelet : public nodelet::Nodelet {
     // Actions and resets, the lockstep input, are served one at a time by the inbox's own thread.
     ros::NodeHandle inbox_nh = nh;
     inbox_nh.setCallbackQueue(inbox_.get());
-    action_publisher_ = std::make_unique<SinglePublisher>(nh.resolveName("agent/action"));
+    action_publisher_ = std::make_unique<SinglePublisher>(nh.resolveName("agent/action"), agent_node_);
     action_sub_ = inbox_nh.subscribe("agent/action", 1000, &SimNodelet::on_action, this, ros::TransportHints().tcpNoDelay());
     command_publisher_ = std::make_unique<SinglePublisher>(nh.resolveName(command_topic));
     command_sub_ = inbox_nh.subscribe(command_topic, 1000, &SimNodelet::on_command, this, ros::TransportHints().tcpNoDelay());
@@ -179,11 +179,11 @@ class SimNodelet : public nodelet::Nodelet {
   bool on_reset(ros::ServiceEvent<Reset::Request, Reset::Response>& event) {
     const Reset::Request& request = event.getRequest();
     Reset::Response& response = event.getResponse();
-    // A reset changes the run: with ~reset_caller only the run's agent (its node, or its nodelet
+    // A reset changes the run: with ~agent_node only the run's agent (its node, or its nodelet
     // manager's) may call it; anyone else's call is refused and changes nothing.
-    if (!reset_caller_.empty() && event.getCallerName() != reset_caller_) {
+    if (!agent_node_.empty() && event.getCallerName() != agent_node_) {
       NODELET_ERROR("sim: sim/reset refused from %s: only %s (the run's agent) resets this simulator",
-                    event.getCallerName().c_str(), reset_caller_.c_str());
+                    event.getCallerName().c_str(), agent_node_.c_str());
       return false;
     }
     std::lock_guard<std::mutex> lock(mutex_);
@@ -493,7 +493,7 @@ class SimNodelet : public nodelet::Nodelet {
       clock_pub_;
   robot::UrdfRobot urdf_;  // the robot's tree, for /tf and /tf_static
   bool publish_tf_ = true;
-  std::string reset_caller_;  // the only node whose sim/reset calls are served; "": anyone's
+  std::string agent_node_;  // the run's agent: the only caller of sim/reset and publisher of agent/action; "": anyone
   tasks::DataPtr view_;   // the poses of the current state, for tf and the markers
   int free_joint_ = -1;  // the model's free joint (Ant's root), -1 for none
   ServedQueue inbox_;  // before the subscriptions on it, which must go first

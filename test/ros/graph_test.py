@@ -19,6 +19,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 import unittest
 
@@ -27,7 +28,7 @@ import rospy
 import rostest
 import yaml
 
-from pomdp_rl.msg import Action
+from pomdp_rl.msg import Action, Observation
 from pomdp_rl.srv import Reset
 
 RUN = {"task": "hopper", "variant": "rn", "algo": "td3", "steps": "5000", "seed": "3"}
@@ -368,6 +369,32 @@ class GraphHardeningTest(unittest.TestCase):
                       output)
         for name in ("progress.csv", "episodes.csv"):
             self.assertEqual(read_csv(out + "/" + name), read_csv(local + "/" + name), name)
+
+    def test_an_intruder_publishing_before_the_run_is_named(self):
+        # The launch names each lockstep topic's publisher, so a node already publishing on
+        # agent/observation (or agent/action) when the run starts is the intruder, not the run.
+        for topic, message in (("/agent/observation", Observation(entry_names=["x"], observation=[0.0])),
+                               ("/agent/action", Action(torques=[0.0, 0.0, 0.0]))):
+            stray = rospy.Publisher(topic, type(message), queue_size=10)
+            stop = threading.Event()
+
+            def publish():
+                while not stop.is_set():
+                    stray.publish(message)
+                    time.sleep(0.01)
+
+            thread = threading.Thread(target=publish)
+            thread.start()
+            try:
+                r = self.experiment("steps:=200000", "out:=" + self.tmp + "/early" + topic.replace("/", "_"),
+                                    timeout=120)
+            finally:
+                stop.set()
+                thread.join()
+                stray.unregister()
+            output = r.stdout + r.stderr
+            self.assertEqual(r.returncode, 1, output[-3000:])
+            self.assertIn("%s: a second publisher, %s, besides /pomdp_rl_manager" % (topic, rospy.get_name()), output)
 
     def test_a_stage_process_dies_with_its_degradation_chain(self):
         chain = subprocess.Popen(["rosrun", "pomdp_rl", "degradation_chain", "_variant:=rn", "_manager:=",

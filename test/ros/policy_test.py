@@ -229,6 +229,7 @@ class PolicyTest(unittest.TestCase):
         other.entry_names = [e["name"] for e in walker["observation"]]
         other.entry_kinds = [{"position": 0, "velocity": 1, "other": 2}[e["kind"]] for e in walker["observation"]]
         other.observation = [0.0] * len(other.entry_names)
+        rospy.sleep(1.1)  # the node logs a zero torque's error at most once a second
         pub.publish(other)
         self.assertEqual(list(next_answer(9).torques), [0.0] * 6)
         self.wait_for_error("zero torque (6 actuators, the input is walker2d's observation)")

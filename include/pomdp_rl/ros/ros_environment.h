@@ -34,7 +34,8 @@ class SimLink {
   SimLink(ros::NodeHandle nh, double timeout, std::chrono::microseconds spin, const std::atomic<bool>& stopping);
   // Offers agent/action and waits until the simulator listens to it and the degradation chain
   // delivers agent/observation (each stage connects only once its input is connected).
-  void connect();
+  // `observation_publisher`: the node that must publish agent/observation ("": the first one).
+  void connect(const std::string& observation_publisher = "");
 
   const tasks::TaskSpec& task_spec() const { return spec_; }
   const std::string& reward_shaping() const { return reward_shaping_; }

@@ -1,7 +1,9 @@
-// A lockstep topic has exactly one publisher: the node before this one in the graph. The first
-// node a message comes from is the topic's publisher; a message from any other node (a stray
-// publisher, or a stage left running by an earlier run on the same roscore) is an intruder's: it
-// is never used, and the graph stops with exit code 1, naming the intruder.
+// A lockstep topic has exactly one publisher: the node before this one in the graph. When the
+// launch names that node (`expected`), only its messages are used from the start; otherwise the
+// first node a message comes from is the topic's publisher. A message from any other node (a
+// stray publisher, or a stage left running by an earlier run on the same roscore, even one that
+// was publishing before the run began) is an intruder's: it is never used, and the graph stops
+// with exit code 1, naming the intruder.
 #pragma once
 
 #include <string>
@@ -11,7 +13,8 @@ namespace ros_graph {
 
 class SinglePublisher {
  public:
-  explicit SinglePublisher(std::string topic) : topic_(std::move(topic)) {}
+  explicit SinglePublisher(std::string topic, std::string expected = "")
+      : topic_(std::move(topic)), publisher_(std::move(expected)) {}
 
   // True when a message from `caller_id` may be used; false for an intruder's, once the error
   // has been logged and the graph asked to stop. Called from one thread at a time.
