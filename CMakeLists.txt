@@ -47,7 +47,7 @@ function(pomdp_rl_layer name)
 endfunction()
 
 # torch-free: what a robot computer runs
-pomdp_rl_layer(base SOURCES src/base/random.cpp src/base/state_io.cpp src/base/observation_layout.cpp)
+pomdp_rl_layer(base SOURCES src/base/random.cpp src/base/state_io.cpp src/base/checked_file.cpp src/base/observation_layout.cpp)
 # Every source of src/tasks/: a new task's file is picked up without an edit here.
 file(GLOB task_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tasks/*.cpp)
 pomdp_rl_layer(tasks
@@ -192,6 +192,11 @@ if(CATKIN_ENABLE_TESTING)
   set_tests_properties(test_learning_long PROPERTIES LABELS long ENVIRONMENT POMDP_RL_LONG_TESTS=1)
   add_test(NAME test_train_cli
     COMMAND ${PROJECT_SOURCE_DIR}/test/train_cli_test.sh $<TARGET_FILE:train> ${POMDP_RL_TEST_DATA})
+  # checkpoints against their manifests, and a full disk at every file a run writes (an LD_PRELOAD shim)
+  add_library(full_disk MODULE test/fault/full_disk.cpp)
+  target_link_libraries(full_disk ${CMAKE_DL_LIBS})
+  add_test(NAME test_checkpoint_integrity
+    COMMAND ${PROJECT_SOURCE_DIR}/test/checkpoint_integrity_test.sh $<TARGET_FILE:train> $<TARGET_FILE:full_disk>)
   add_test(NAME test_rollout_cli
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
   # every include against the layer order, and the check's own proof that it can fail

@@ -169,7 +169,7 @@ kill -9 "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 rm "$work/lost_state/checkpoint/trainer_state.yaml"
 cp "$work/lost_state/progress.csv" "$work/lost_state.progress.csv"
-expect_error "checkpoint: .*/lost_state/checkpoint has no trainer_state.yaml .*: it is damaged; the folder is left as it was" \
+expect_error "checkpoint: .*/lost_state/checkpoint/trainer_state.yaml is missing \(its manifest lists it, [0-9]+ bytes\); the folder is left as it was" \
   --out "$work/lost_state" --resume
 cmp -s "$work/lost_state/progress.csv" "$work/lost_state.progress.csv" || fail "a refused resume changed progress.csv"
 
@@ -188,13 +188,13 @@ for sig in USR1 TERM; do
   same_as_uninterrupted "$work/signalled_$sig" "SIG$sig"
 done
 
-# A checkpoint of an older format (checkpoint format 2, its state stored by position; written
-# before the update passes were written out and stopped by SIGUSR1 at step 550) is refused by
-# name, and the folder is left as it was. Its run's config still reruns: TD3's passes are
+# A checkpoint of an older format (checkpoint format 2, its state stored by position, without a
+# manifest; written before the update passes were written out and stopped by SIGUSR1 at step
+# 550) is refused by name, and the folder is left as it was. Its run's config still reruns: TD3's passes are
 # autograd's, bit for bit, so the rerun writes the very files the old build's uninterrupted run wrote.
 for algo in td3 sac; do
   cp -r "$data/format2_checkpoint/$algo" "$work/format2_$algo"
-  expect_error "checkpoint: .* has checkpoint format 2 \(its state stored by position\), this build reads format 3" \
+  expect_error "checkpoint: .*/format2_$algo/checkpoint has no manifest.yaml .*written by a build before checkpoint manifests; the folder is left as it was" \
     --out "$work/format2_$algo" --resume
   diff -r --exclude=.lock "$data/format2_checkpoint/$algo" "$work/format2_$algo" > /dev/null ||
     fail "$algo: a refused checkpoint's folder was changed"

@@ -175,7 +175,7 @@ Metrics Ppo::update() {
 
 void Ppo::save(const std::string& d, const std::string& /*previous: PPO's epoch is small*/) const {
   save_module(*mean_, d + "/pi_mean.pt");
-  torch::save(log_std_, d + "/pi_log_std.pt");
+  save_tensor(log_std_, d + "/pi_log_std.pt");
   save_module(*value_, d + "/value.pt");
   save_optimizer(*pi_optimizer_, d + "/pi_optimizer.pt");
   save_optimizer(*vf_optimizer_, d + "/vf_optimizer.pt");

@@ -130,7 +130,7 @@ ExportedActor Sac::exported_actor(const SacConfig& config, const AgentShape& sha
 }
 
 void Sac::save_extra(const std::string& d) const {
-  torch::save(log_alpha_, d + "/log_alpha.pt");
+  save_tensor(log_alpha_, d + "/log_alpha.pt");
   if (alpha_optimizer_) save_optimizer(*alpha_optimizer_, d + "/alpha_optimizer.pt");
 }
 

@@ -6,6 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pomdp_rl/base/checked_file.h"
+#include "pomdp_rl/learning/parameters.h"
+
 namespace pomdp_rl {
 namespace learning {
 namespace {
@@ -19,7 +22,7 @@ std::invalid_argument missing(const std::string& path, const std::string& name) 
 void save_named_tensors(const std::vector<std::pair<std::string, torch::Tensor>>& tensors, const std::string& path) {
   torch::serialize::OutputArchive archive;
   for (const auto& [name, tensor] : tensors) archive.write(name, tensor);
-  archive.save_to(path);
+  save_archive(archive, path);
 }
 
 NamedTensors::NamedTensors(const std::string& path) : path_(path) {
@@ -39,9 +42,7 @@ torch::Tensor NamedTensors::get(const std::string& name) {
 void save_named_values(const std::map<std::string, std::string>& values, const std::string& path) {
   YAML::Node node(YAML::NodeType::Map);
   for (const auto& [name, value] : values) node[name] = value;
-  std::ofstream out(path, std::ios::trunc);
-  out << YAML::Dump(node) << "\n";
-  if (!out) throw std::runtime_error("cannot write " + path);
+  write_file(path, YAML::Dump(node) + "\n");
 }
 
 std::map<std::string, std::string> load_named_values(const std::string& path, const std::vector<std::string>& names) {

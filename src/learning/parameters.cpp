@@ -1,7 +1,9 @@
 #include "pomdp_rl/learning/parameters.h"
 
+#include <sstream>
 #include <stdexcept>
 
+#include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/base/random.h"
 
 namespace pomdp_rl {
@@ -27,10 +29,22 @@ void copy_parameters(torch::nn::Module& target, const torch::nn::Module& source)
   for (std::size_t i = 0; i < target_params.size(); ++i) target_params[i].copy_(source_params[i]);
 }
 
+void save_archive(torch::serialize::OutputArchive& archive, const std::string& path) {
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  write_file(path, bytes.str());
+}
+
+void save_tensor(const torch::Tensor& tensor, const std::string& path) {
+  std::ostringstream bytes;
+  torch::save(tensor, bytes);
+  write_file(path, bytes.str());
+}
+
 void save_module(const torch::nn::Module& module, const std::string& path) {
   torch::serialize::OutputArchive archive;
   module.save(archive);
-  archive.save_to(path);
+  save_archive(archive, path);
 }
 
 namespace {
@@ -62,7 +76,7 @@ void load_module(torch::nn::Module& module, const std::string& path) {
 }
 
 void save_generator(const at::Generator& generator, const std::string& path) {
-  torch::save(generator.get_state(), path);
+  save_tensor(generator.get_state(), path);
 }
 
 void load_generator(at::Generator& generator, const std::string& path) {

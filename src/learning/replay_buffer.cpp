@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/base/state_io.h"
 
 namespace pomdp_rl {
@@ -168,7 +169,7 @@ std::string ReplayBuffer::write_segment(const std::string& directory, std::uint6
     out.put<std::uint8_t>(stored);
     if (stored) out.put_bytes(&next_observation_[s * obs_dim_], obs_dim_ * sizeof(float));
   }
-  save_text(out.bytes(), path);
+  write_file(path, out.bytes());
   return name;
 }
 
@@ -236,7 +237,7 @@ void ReplayBuffer::save(const std::string& directory, const std::string& previou
     index.put(segment.last);
     index.put_string(segment.name);
   }
-  save_text(index.bytes(), directory + "/replay.index");
+  write_file(directory + "/replay.index", index.bytes());
   segments_ = kept;
   saved_ = added_;
 }

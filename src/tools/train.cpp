@@ -20,6 +20,7 @@
 #include <iostream>
 
 #include "command_line.h"
+#include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/degradation/stages.h"
 #include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/describe.h"
@@ -141,6 +142,10 @@ int main(int argc, char** argv) {
     } catch (const training::TrainingFault& e) {  // a non-finite loss: its own exit code
       std::cerr << "training fault: " << e.what() << "\n";
       return 3;
+    } catch (const pomdp_rl::base::WriteError& e) {  // a full disk, a quota, an I/O error: exit 1
+      std::cerr << "error: " << e.what() << "\nthe last checkpoint written is kept: make room, then continue with "
+                << "train --out " << out << " --resume\n";
+      return 1;
     }
     if (trainer.preempted()) {
       std::cout << "stopped by a signal at step " << trainer.step() << ": checkpoint written; continue with "

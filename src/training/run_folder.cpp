@@ -3,14 +3,19 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <stdexcept>
+#include <vector>
 
+#include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/base/state_io.h"
 
 namespace pomdp_rl {
@@ -43,15 +48,11 @@ FolderLock::~FolderLock() {
 }
 
 void CsvTable::open(bool resume) {
-  if (resume) {
-    file_.open(path_, std::ios::app);
-    return;
-  }
-  file_.open(path_, std::ios::trunc);
+  file_.open(path_, !resume);
+  if (resume) return;
   std::string header;
   for (const auto& c : columns_) header += (header.empty() ? "" : ",") + c;
-  file_ << header << "\n";
-  file_.flush();
+  file_.append(header + "\n");
 }
 
 void CsvTable::append(const std::vector<std::string>& fields) {
@@ -60,16 +61,14 @@ void CsvTable::append(const std::vector<std::string>& fields) {
                            std::to_string(columns_.size()) + " columns");
   std::string row;
   for (const auto& f : fields) row += (row.empty() ? "" : ",") + f;
-  file_ << row << "\n";
+  file_.append(row + "\n");
 }
 
-void CsvTable::flush() { file_.flush(); }
+void CsvTable::flush() { file_.sync(); }
 
 void CsvTable::truncate(long step) {
   file_.close();
-  std::ifstream in(path_);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  in.close();
+  const std::string text = load_text(path_);
   std::string kept;
   long columns = -1;
   for (std::size_t begin = 0, end; (end = text.find('\n', begin)) != std::string::npos; begin = end + 1) {
@@ -82,8 +81,124 @@ void CsvTable::truncate(long step) {
     }
     if (fields == columns && std::stol(line.substr(0, line.find(','))) <= step) kept += line + "\n";
   }
-  save_text(kept, path_);
-  file_.open(path_, std::ios::app);
+  if (kept != text) replace_file(path_, kept);
+  file_.open(path_, false);
+}
+
+namespace {
+
+std::uint32_t file_crc32(const std::string& path, std::uint64_t* bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("checkpoint: cannot read " + path);
+  std::vector<char> block(1 << 20);
+  uLong crc = crc32(0L, Z_NULL, 0);
+  *bytes = 0;
+  while (in) {
+    in.read(block.data(), block.size());
+    const std::streamsize n = in.gcount();
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(block.data()), static_cast<uInt>(n));
+    *bytes += static_cast<std::uint64_t>(n);
+  }
+  if (in.bad()) throw std::invalid_argument("checkpoint: cannot read " + path);
+  return static_cast<std::uint32_t>(crc);
+}
+
+std::uint32_t text_crc32(const std::string& text) {
+  return static_cast<std::uint32_t>(
+      crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(text.data()), static_cast<uInt>(text.size())));
+}
+
+std::string hex(std::uint32_t value) {
+  char text[9];
+  std::snprintf(text, sizeof(text), "%08x", value);
+  return text;
+}
+
+constexpr const char* kManifestCrcKey = "manifest_crc32: ";
+
+}  // namespace
+
+CheckpointManifest CheckpointManifest::of_folder(const std::string& folder, const std::string& previous,
+                                                 const CheckpointManifest* previous_manifest) {
+  CheckpointManifest manifest;
+  for (const auto& file : fs::directory_iterator(folder)) {
+    const std::string name = file.path().filename().string();
+    if (name == kFile) continue;
+    if (!file.is_regular_file())
+      throw std::logic_error("checkpoint: " + file.path().string() + " is not a file (a checkpoint holds only files)");
+    std::error_code error;
+    if (previous_manifest && file.hard_link_count() > 1 && previous_manifest->entries_.count(name) &&
+        fs::equivalent(file.path(), previous + "/" + name, error) && !error &&
+        previous_manifest->entries_.at(name).bytes == file.file_size()) {
+      manifest.entries_[name] = previous_manifest->entries_.at(name);  // the same bytes on disk
+      continue;
+    }
+    Entry& entry = manifest.entries_[name];
+    entry.crc32 = file_crc32(file.path().string(), &entry.bytes);
+  }
+  return manifest;
+}
+
+void CheckpointManifest::write(const std::string& folder) const {
+  std::string text = "# Every file of this checkpoint: its size in bytes and its CRC-32 (zlib's); the last line is\n"
+                     "# the CRC-32 of the lines above it. A resume verifies them all.\nfiles:\n";
+  for (const auto& [name, entry] : entries_)
+    text += "  " + name + ": [" + std::to_string(entry.bytes) + ", \"" + hex(entry.crc32) + "\"]\n";
+  write_file(folder + "/" + kFile, text + kManifestCrcKey + "\"" + hex(text_crc32(text)) + "\"\n");
+}
+
+CheckpointManifest CheckpointManifest::read(const std::string& folder) {
+  const std::string path = folder + "/" + kFile;
+  if (!fs::exists(path))
+    throw std::invalid_argument("checkpoint: " + folder + " has no " + kFile +
+                                " (the file a checkpoint writes last): it is damaged, or written by a build before "
+                                "checkpoint manifests; the folder is left as it was. Restore the file, or start the "
+                                "run again in a new folder");
+  const std::string text = load_text(path);
+  const auto damaged = [&](const std::string& why) {
+    return std::invalid_argument("checkpoint: " + path + " is damaged (" + why + "); the folder is left as it was");
+  };
+  const std::size_t last = text.rfind(kManifestCrcKey);
+  if (last == std::string::npos || (last > 0 && text[last - 1] != '\n')) throw damaged("no checksum line");
+  const std::string body = text.substr(0, last);
+  if (text.substr(last) != std::string(kManifestCrcKey) + "\"" + hex(text_crc32(body)) + "\"\n")
+    throw damaged("its checksum line does not match its text");
+  CheckpointManifest manifest;
+  try {
+    const YAML::Node files = YAML::Load(body)["files"];
+    if (!files.IsMap()) throw damaged("no files");
+    for (const auto& file : files) {
+      Entry& entry = manifest.entries_[file.first.as<std::string>()];
+      entry.bytes = file.second[0].as<std::uint64_t>();
+      entry.crc32 = static_cast<std::uint32_t>(std::stoul(file.second[1].as<std::string>(), nullptr, 16));
+    }
+  } catch (const YAML::Exception& e) {
+    throw damaged(e.what());
+  }
+  return manifest;
+}
+
+void CheckpointManifest::verify(const std::string& folder) const {
+  const CheckpointManifest found = of_folder(folder);
+  for (const auto& [name, entry] : entries_) {
+    const std::string path = folder + "/" + name;
+    const auto it = found.entries_.find(name);
+    if (it == found.entries_.end())
+      throw std::invalid_argument("checkpoint: " + path + " is missing (its manifest lists it, " +
+                                  std::to_string(entry.bytes) + " bytes); the folder is left as it was");
+    if (it->second.bytes != entry.bytes)
+      throw std::invalid_argument("checkpoint: " + path + " holds " + std::to_string(it->second.bytes) +
+                                  " bytes, its manifest says " + std::to_string(entry.bytes) +
+                                  " (cut short or grown); the folder is left as it was");
+    if (it->second.crc32 != entry.crc32)
+      throw std::invalid_argument("checkpoint: " + path + " is altered (CRC-32 " + hex(it->second.crc32) +
+                                  ", its manifest says " + hex(entry.crc32) + "); the folder is left as it was");
+  }
+  for (const auto& [name, entry] : found.entries_)
+    if (!entries_.count(name))
+      throw std::invalid_argument("checkpoint: " + folder + "/" + name +
+                                  " is not in its manifest (added after the checkpoint was written); the folder is "
+                                  "left as it was");
 }
 
 std::vector<std::string> RunFolder::progress_columns(const std::vector<std::string>& metric_names) {
@@ -135,7 +250,7 @@ RunFolder::RunFolder(const std::string& path, const YAML::Node& config, const YA
     if (error) throw std::invalid_argument("out: cannot create " + path + ": " + error.message());
     lock_ = std::make_unique<FolderLock>(path);
     holds_a_run();  // a run that started here while this one was being set up
-    save_text(YAML::Dump(config), config_path);
+    write_file(config_path, YAML::Dump(config));
   }
   if (record_every > 0) record_ = std::make_unique<TrainingRecord>(path, record_every, record_columns);
   progress_.open(resume);
@@ -155,25 +270,35 @@ std::string RunFolder::begin_checkpoint() {
 
 std::string RunFolder::commit_checkpoint() {
   const std::string next = path_ + "/checkpoint.new", current = path_ + "/checkpoint", old = path_ + "/checkpoint.old";
+  const CheckpointManifest manifest =
+      CheckpointManifest::of_folder(next, last_checkpoint_, last_checkpoint_.empty() ? nullptr : &last_manifest_);
+  manifest.write(next);
+  CheckpointManifest::read(next).verify(next);  // what a resume will check, before it replaces anything
+  sync_directory(next);
   fs::remove_all(old);
-  if (fs::exists(current)) fs::rename(current, old);
-  fs::rename(next, current);
+  if (fs::exists(current)) rename_file(current, old);
+  rename_file(next, current);
+  sync_directory(path_);
   fs::remove_all(old);
+  last_checkpoint_ = current;
+  last_manifest_ = manifest;
   return current;
 }
 
-std::string RunFolder::checkpoint_to_resume(const std::string& marker) const {
+std::string RunFolder::checkpoint_to_resume() {
   const std::string current = path_ + "/checkpoint", old = path_ + "/checkpoint.old";
-  if (fs::exists(current + "/" + marker)) return current;
-  if (fs::exists(old + "/" + marker)) return old;  // killed between the two renames
-  // A checkpoint swapped in is complete: one without its last file was damaged afterwards. Never
-  // a restart, which would cut the tables back to their headers.
-  for (const std::string& damaged : {current, old})
-    if (fs::exists(damaged))
-      throw std::invalid_argument("checkpoint: " + damaged + " has no " + marker +
-                                  " (the file a checkpoint writes last): it is damaged; the folder is left as it was. "
-                                  "Restore the file, or start the run again in a new folder");
-  return "";  // killed before its first checkpoint was swapped in
+  // The current one, or the previous one when a kill fell between the two renames; a folder
+  // without its manifest (the file written last) is damaged: refused, never a restart, which
+  // would cut the tables back to their headers.
+  std::string dir;
+  if (fs::exists(current)) dir = current;
+  else if (fs::exists(old)) dir = old;
+  if (dir.empty()) return "";  // killed before its first checkpoint was swapped in
+  CheckpointManifest manifest = CheckpointManifest::read(dir);
+  manifest.verify(dir);
+  last_checkpoint_ = dir;
+  last_manifest_ = std::move(manifest);
+  return dir;
 }
 
 void RunFolder::resume_at(long step, std::uint64_t record_bytes) {
@@ -184,9 +309,10 @@ void RunFolder::resume_at(long step, std::uint64_t record_bytes) {
 }
 
 void RunFolder::mark_complete(long step) {
-  progress_.flush();
-  episodes_.flush();
-  save_text("step: " + std::to_string(step) + "\n", path_ + "/COMPLETE");
+  progress_.close();
+  episodes_.close();
+  write_file(path_ + "/COMPLETE", "step: " + std::to_string(step) + "\n");
+  sync_directory(path_);
 }
 
 }  // namespace training

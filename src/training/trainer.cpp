@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
+#include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/base/state_io.h"
 
 namespace pomdp_rl {
@@ -281,6 +283,8 @@ std::unique_ptr<Agent> load_trained_agent(const std::string& folder, const Train
   const std::string checkpoint = folder + "/checkpoint";
   if (!fs::exists(checkpoint))
     throw std::invalid_argument(checkpoint + ": not found (the run has not evaluated yet, or its checkpoint was removed)");
+  // A checkpoint written before manifests (the committed results of older builds) loads as it is.
+  if (fs::exists(checkpoint + "/" + CheckpointManifest::kFile)) CheckpointManifest::read(checkpoint).verify(checkpoint);
   std::unique_ptr<Agent> agent = make_agent(config, shape);
   agent->load(checkpoint);
   return agent;
@@ -327,11 +331,10 @@ void Trainer::write_checkpoint() {
   state["wall_time_s"] = wall_time();
   state["random_actions"] = random_action_stream_.save_state();
   if (folder_->record()) state["record_bytes"] = folder_->record()->flush();  // the rows up to this step
-  save_text(env_->save_state(), next + "/train_env.state");
-  save_text(eval_env_->save_state(), next + "/eval_env.state");
-  save_text(episode_state(), next + "/episode.state");
-  // Written last: its presence marks the checkpoint complete.
-  save_text(YAML::Dump(state), next + "/" + kStateFile);
+  write_file(next + "/train_env.state", env_->save_state());
+  write_file(next + "/eval_env.state", eval_env_->save_state());
+  write_file(next + "/episode.state", episode_state());
+  write_file(next + "/" + kStateFile, YAML::Dump(state));
   // What this checkpoint wrote: its files but those linked from the last one.
   for (const auto& entry : fs::directory_iterator(next))
     if (entry.is_regular_file() && entry.hard_link_count() == 1) checkpoints_.bytes += entry.file_size();
@@ -342,7 +345,7 @@ void Trainer::write_checkpoint() {
 }
 
 void Trainer::resume_from_checkpoint() {
-  const std::string dir = folder_->checkpoint_to_resume(kStateFile);
+  const std::string dir = folder_->checkpoint_to_resume();
   if (dir.empty()) {
     // Killed before the first evaluation: nothing to keep but the config; start over.
     folder_->resume_at(0, 0);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/base/state_io.h"
 
 namespace pomdp_rl {
@@ -51,8 +52,8 @@ TrainingRecord::TrainingRecord(const std::string& folder, long every, const std:
       throw std::invalid_argument("record_every: " + header_path +
                                   " describes another record than this run's (other columns or thinning)");
   } else {
-    save_text(header, header_path);
-    save_text("", path_);
+    write_file(header_path, header);
+    write_file(path_, "");
   }
 }
 
@@ -85,7 +86,7 @@ void TrainingRecord::add(long step, int episode_step, const std::vector<double>&
 std::uint64_t TrainingRecord::flush() {
   if (!rows_.empty()) {
     const auto fail = [&](const std::string& what) {
-      throw std::runtime_error(path_ + ": " + what + " (" + std::strerror(errno ? errno : EIO) + ")");
+      throw WriteError(path_ + ": " + what + ": " + std::strerror(errno ? errno : EIO));
     };
     errno = 0;
     gzFile file = gzopen(path_.c_str(), "ab6");  // a new gzip member at the end
@@ -96,6 +97,7 @@ std::uint64_t TrainingRecord::flush() {
     if (!written || !closed) fail("cannot write the training record");
     rows_.clear();
   }
+  sync_file(path_);  // the checkpoint about to record this size vouches for these bytes
   return fs::file_size(path_);
 }
 

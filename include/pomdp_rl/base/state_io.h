@@ -86,9 +86,8 @@ class StateReader {
   std::size_t offset_ = 0;
 };
 
-// A whole text file, written (replacing it) or read. save_text throws std::runtime_error naming
-// the file when it cannot write it; load_text std::invalid_argument naming "checkpoint".
-void save_text(const std::string& text, const std::string& path);
+// A whole file, read; std::invalid_argument naming "checkpoint" when it cannot be. (Files are
+// written by checked_file.h's write_file.)
 std::string load_text(const std::string& path);
 
 }  // namespace base

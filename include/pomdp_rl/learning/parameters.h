@@ -21,7 +21,11 @@ std::vector<torch::Tensor> joined_parameters(const torch::nn::Module& a, const t
 // target <- source, parameter by parameter.
 void copy_parameters(torch::nn::Module& target, const torch::nn::Module& source);
 
-// Checkpoint pieces.
+// Checkpoint pieces. Each is serialised in memory and written by base::write_file, which checks
+// every byte reaches the disk: torch's own file writer reports a full disk from a destructor, as
+// a terminate.
+void save_archive(torch::serialize::OutputArchive& archive, const std::string& path);
+void save_tensor(const torch::Tensor& tensor, const std::string& path);
 void save_module(const torch::nn::Module& module, const std::string& path);
 // Loads the saved values into the module's own parameter and buffer tensors (by name, sizes
 // checked), so that views of them (flat buffers of optimisers and targets) stay valid.
@@ -30,7 +34,7 @@ template <typename Optimizer>
 void save_optimizer(const Optimizer& optimizer, const std::string& path) {
   torch::serialize::OutputArchive archive;
   optimizer.save(archive);
-  archive.save_to(path);
+  save_archive(archive, path);
 }
 template <typename Optimizer>
 void load_optimizer(Optimizer& optimizer, const std::string& path) {

@@ -9,12 +9,14 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <fstream>
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/training/training_record.h"
 
 namespace pomdp_rl {
@@ -36,6 +38,8 @@ class FolderLock {
 };
 
 // A CSV file whose header and rows come from one column list: a row of another width is a bug.
+// Each row reaches the file when it is appended (one checked write), so that a reader such as
+// `watch` sees it at once; flush() makes the rows durable.
 class CsvTable {
  public:
   CsvTable(std::string path, std::vector<std::string> columns) : path_(std::move(path)), columns_(std::move(columns)) {}
@@ -52,15 +56,46 @@ class CsvTable {
   // Appends one row; throws std::logic_error when its width is not the header's.
   void append(const std::vector<std::string>& fields);
   void flush();
+  void close() { file_.close(); }  // checked: the last rows on disk, or a WriteError
   // Keeps the header and the whole rows whose first column (a step) is at most `step`; a row
-  // cut off by a kill (no newline, or fewer columns than the header) goes too.
+  // cut off by a kill (no newline, or fewer columns than the header) goes too. The kept rows
+  // replace the file at once (base::replace_file): a kill while cutting loses nothing.
   void truncate(long step);
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
   std::vector<std::string> columns_;
-  std::ofstream file_;
+  base::AppendFile file_;
+};
+
+// What a checkpoint holds: each file's size and CRC-32, written into the checkpoint last (its
+// presence marks the checkpoint complete), with the CRC-32 of its own text on its last line.
+// A checkpoint is swapped in only after it was verified against it, and resumed only after the
+// same check: a file missing, cut short, grown, altered or unlisted is refused by name.
+class CheckpointManifest {
+ public:
+  static constexpr const char* kFile = "manifest.yaml";
+  struct Entry {
+    std::uint64_t bytes = 0;
+    std::uint32_t crc32 = 0;
+  };
+  // Lists every file of `folder`; a file that is a hard link of `previous`'s file of the same
+  // name (a replay segment kept from the last checkpoint) takes its entry from `previous`'s
+  // manifest instead of being read again.
+  static CheckpointManifest of_folder(const std::string& folder, const std::string& previous = "",
+                                      const CheckpointManifest* previous_manifest = nullptr);
+  // Reads `folder`'s manifest; std::invalid_argument naming "checkpoint" and the file when it is
+  // missing or damaged.
+  static CheckpointManifest read(const std::string& folder);
+  void write(const std::string& folder) const;
+  // Every file of `folder` against this manifest: std::invalid_argument naming the first file
+  // that is missing, of another size, altered or not listed.
+  void verify(const std::string& folder) const;
+  const std::map<std::string, Entry>& entries() const { return entries_; }
+
+ private:
+  std::map<std::string, Entry> entries_;
 };
 
 class RunFolder {
@@ -86,16 +121,18 @@ class RunFolder {
   TrainingRecord* record() { return record_.get(); }  // null without one
 
   // Checkpoints. begin_checkpoint() gives an empty folder to write the next checkpoint into
-  // (the tables are flushed first: they hold every row up to the checkpoint that vouches for
-  // them); commit_checkpoint() swaps it in for the current one, so that a kill at any moment
-  // leaves one complete checkpoint, and returns its path.
+  // (the tables are made durable first: they hold every row up to the checkpoint that vouches
+  // for them); commit_checkpoint() writes its manifest, verifies it against the files and swaps
+  // it in for the current one (fsyncing the folders), so that a kill or a crash at any moment
+  // leaves one complete, verified checkpoint, and returns its path. A write that fails throws
+  // base::WriteError naming the file; the current checkpoint is then left as it was.
   std::string begin_checkpoint();
   std::string commit_checkpoint();
-  // The checkpoint to resume from ("" when the run was killed before its first one): the
-  // current one, or the previous one when a kill fell between the swap's two renames. `marker`
-  // is the file a checkpoint writes last: its presence marks the checkpoint complete. A checkpoint
-  // folder without it is damaged, and refused (std::invalid_argument naming it), never restarted.
-  std::string checkpoint_to_resume(const std::string& marker) const;
+  // The checkpoint to resume from ("" when the run was killed before its first one), verified
+  // against its manifest: the current one, or the previous one when a kill fell between the
+  // swap's two renames. A checkpoint folder without a manifest, or with a file that does not
+  // match it, is refused (std::invalid_argument naming the file), never restarted from.
+  std::string checkpoint_to_resume();
   // After a resume from the checkpoint of `step`: the rows after it go, and COMPLETE.
   void resume_at(long step, std::uint64_t record_bytes);
 
@@ -106,6 +143,8 @@ class RunFolder {
   std::unique_ptr<FolderLock> lock_;
   CsvTable progress_, episodes_;
   std::unique_ptr<TrainingRecord> record_;
+  std::string last_checkpoint_;  // the checkpoint the next one links its unchanged files from
+  CheckpointManifest last_manifest_;
 };
 
 }  // namespace training

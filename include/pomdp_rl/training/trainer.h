@@ -129,9 +129,10 @@ class Trainer {
   static constexpr int kFormatVersion = 2;
   // The checkpoint's own format, in its trainer_state.yaml. 3: every piece stored by name
   // (the optimisers' state, PPO's epoch in progress, the agents' random streams and counters);
-  // a checkpoint of an older format is refused, naming both formats.
-  static constexpr int kCheckpointVersion = 3;
-  // The checkpoint's file written last (its presence marks the checkpoint complete).
+  // a checkpoint of an older format is refused, naming both formats. 4: a manifest of every
+  // file's size and CRC-32 (CheckpointManifest), verified before a resume.
+  static constexpr int kCheckpointVersion = 4;
+  // The checkpoint's counters and random streams (its manifest is written after it).
   static constexpr const char* kStateFile = "trainer_state.yaml";
 
  private:
