@@ -9,6 +9,7 @@ observability. Stage 2 (multi-step integration) then trains MTD3(n) and MSAC(n) 
 
 import argparse
 import math
+import os
 import re
 import statistics
 import sys
@@ -21,6 +22,7 @@ from .experiment import experiment_from_data
 from .results import DONE, max_average_return, read_evaluations, run_state
 from .stats import student_t_test
 from .sweep import run_experiment
+from .train_tool import check_options
 from .train_options import check_option
 from .registry import find_train, registry, use
 
@@ -106,11 +108,19 @@ def diagnose(args):
 
     stage1_data = experiment_data([bundle(a) for a in stage1_algos], "Stage 1 (detection)")
     stage2_data = experiment_data([bundle(a, n) for a, n in stage2_algos], "Stage 2 (multi-step integration)")
+    stage1 = experiment_from_data(stage1_data, source=str(out / "stage1.yaml"), name="stage1")
+    stage2 = experiment_from_data(stage2_data, source=str(out / "stage2.yaml"), name="stage2")
+    # The train tool's verdict on every run of both stages (a bad variant, an option's value)
+    # before the stage files or the folder are written.
+    one_seed = {repr(sorted((k, v) for k, v in run.options.items() if k != "seed")): run
+                for run in stage1.runs + stage2.runs}
+    refused = check_options(train, list(one_seed.values()), jobs=min(os.cpu_count() or 1, 4))
+    if refused:
+        name, message = next(iter(refused.items()))
+        raise BadInput(f"the train tool refuses {name}: {message}")
     out.mkdir(parents=True, exist_ok=True)
     for file_name, data in (("stage1.yaml", stage1_data), ("stage2.yaml", stage2_data)):
         (out / file_name).write_text(yaml.safe_dump(data, sort_keys=False))
-    stage1 = experiment_from_data(stage1_data, source=str(out / "stage1.yaml"), name="stage1")
-    stage2 = experiment_from_data(stage2_data, source=str(out / "stage2.yaml"), name="stage2")
 
     print(f"Stage 1: PPO, TD3 and SAC on {args.task} ({args.variant}), {args.steps} steps, {args.seeds} seeds",
           flush=True)

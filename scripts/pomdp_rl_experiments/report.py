@@ -230,6 +230,23 @@ def write_claims_csv(pairs, path):
                                  "" if c.paper_worse is None else c.paper_worse])
 
 
+def one_condition_note(sections, verdict_list):
+    """What a tree with one condition per comparison (one task and variant, as a small study has)
+    can decide: each count is a single comparison of two means, and no t-test over conditions."""
+    totals = {c.total for comparisons in sections.values() for c in comparisons}
+    if not totals or max(totals) > 1:
+        return []
+    decided = [v.hypothesis for v in verdict_list if v.supported is not None]
+    undecided = [v.hypothesis for v in verdict_list if v.supported is None]
+    text = ("One condition per comparison: every count is 1/1 or 0/1, one run's figure against another's, and "
+            "no t-test over conditions can be made (it needs two conditions a side). ")
+    text += (f"Decided here, each by those single comparisons: {', '.join(decided)}. " if decided else "")
+    text += (f"Not decidable on these runs: {', '.join(undecided)} (no runs for its comparisons)."
+             if undecided else "Every part has its runs.")
+    return ["", text + " What one cell cannot tell: whether the verdict holds on other tasks and "
+            "variants (the paper's rule is a majority of its 16 POMDPs)."]
+
+
 def report_text(results, out, cells, incomplete, table_md, sections, verdict_list, figures, sigma,
                 ppo_statistic, other, random, claims, final_cells, pairs):
     other_statistic, other_md, other_problem, other_cells, paper = other
@@ -327,6 +344,7 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
     lines += ["## Hypotheses", "", "| hypothesis | claim | ours | paper | evidence |", "|---|---|---|---|---|"]
     for v in verdict_list:
         lines.append(f"| {v.hypothesis} | {v.claim} | {v.text} | {v.paper} | {v.evidence} |")
+    lines += one_condition_note(sections, verdict_list)
     if other_cells is not None:
         h1 = next(v for v in verdicts(summaries(other_cells, paper)) if v.hypothesis == "H1")
         lines += ["", f"With {PPO_STATISTICS[other_statistic]}: H1 {h1.text} ({h1.evidence})."]

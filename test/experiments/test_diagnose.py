@@ -108,6 +108,12 @@ class Diagnose(unittest.TestCase):
         self.assertEqual(result.returncode, 2)
         self.assertIn("task: unknown task 'swimmer'", result.stderr)
         self.assertFalse((self.work / "x").exists())
+        # A variant the train tool refuses: refused before the stage files are written.
+        result = common.tool("diagnose", "--task", TASK, "--variant", "rn:sigma=-1", "--steps", "100",
+                             "--out", self.work / "x")
+        self.assertEqual(result.returncode, 2, result.stderr)
+        self.assertIn("rn:sigma must be >= 0, got -1", result.stderr)
+        self.assertFalse((self.work / "x").exists())
 
 
 if __name__ == "__main__":

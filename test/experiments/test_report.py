@@ -24,7 +24,7 @@ from pomdp_rl_experiments.cells import Cell, RunResult
 from pomdp_rl_experiments.hypotheses import compare, summaries, verdicts
 from pomdp_rl_experiments.paper_table import load_paper_table
 from pomdp_rl_experiments.plots import cell_curve, default_smoothing
-from pomdp_rl_experiments.report import robustness_ratios
+from pomdp_rl_experiments.report import one_condition_note, robustness_ratios
 from pomdp_rl_experiments.stats import student_t_test
 
 # The maximum average return of each seed (0, 1, 2) of each cell.
@@ -344,6 +344,27 @@ class CountsOnThePapersTable(unittest.TestCase):
         self.assertEqual(found["H2(1)"].text, "supported")
         self.assertEqual(found["H1"].paper, "supported")
         self.assertEqual(found["H2(2)"].text, "not tested")
+
+
+class OneCondition(unittest.TestCase):
+    """A tree of one task and variant (a small hypotheses study): every count is one comparison,
+    and the report says what such a tree can decide and what it cannot."""
+
+    def test_what_one_cell_decides(self):
+        paper = load_paper_table()
+        cells = [c for c in paper_cells() if (c.task, c.variant) in (("hopper", "P-RN"), ("hopper", "MDP"))]
+        self.assertEqual(len({(c.task, c.variant) for c in cells}), 2)
+        sections = summaries(cells, paper)
+        self.assertEqual({c.total for comparisons in sections.values() for c in comparisons}, {1})
+        found = verdicts(sections)
+        note = " ".join(one_condition_note(sections, found))
+        decided = [v.hypothesis for v in found if v.supported is not None]
+        self.assertIn("H1", decided)
+        self.assertIn("Decided here, each by those single comparisons: " + ", ".join(decided), note)
+        self.assertIn("Not decidable on these runs: " + ", ".join(v.hypothesis for v in found if v.supported is None),
+                      note)
+        self.assertEqual(one_condition_note(summaries(paper_cells(), paper), verdicts(summaries(paper_cells(), paper))),
+                         [])
 
 
 class OneSeedCells(unittest.TestCase):
