@@ -8,6 +8,7 @@
   <arg name="spin_us" default="100" doc="microseconds each stage polls for its next message before it sleeps"/>
   <arg name="input_topic" default="sim/observation" doc="the true observation (pomdp_rl/Observation)"/>
   <arg name="output_topic" default="agent/observation" doc="the degraded observation"/>
+  <arg name="reconfigure" default="true" doc="false: the stages refuse dynamic_reconfigure (a training run's stages keep its config's values)"/>
 
   <node pkg="pomdp_rl" type="degradation_chain" name="degradation_chain" clear_params="true" output="screen"
         required="$(eval manager in ('', 'none'))">
@@ -17,5 +18,6 @@
     <param name="spin_us" value="$(arg spin_us)" type="int"/>
     <param name="input_topic" value="$(arg input_topic)"/>
     <param name="output_topic" value="$(arg output_topic)"/>
+    <param name="reconfigure" value="$(arg reconfigure)"/>
   </node>
 </launch>

@@ -53,6 +53,8 @@
     <arg name="spin_us" value="$(arg spin_us)"/>
     <arg name="manager" value="$(arg manager)" unless="$(arg separate_processes)"/>
     <arg name="manager" value="" if="$(arg separate_processes)"/>
+    <!-- a training run's variant is its config.yaml's: its stages refuse dynamic_reconfigure -->
+    <arg name="reconfigure" value="$(eval mode != 'train')"/>
   </include>
 
   <arg name="agent_args" value="load pomdp_rl/Agent $(arg manager)" unless="$(arg separate_processes)"/>

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
@@ -61,6 +62,9 @@ std::vector<StageSpec> parse_spec_string(const std::string& spec) {
           throw std::invalid_argument("variant: expected key=value in '" + part + "', got '" +
                                       param + "'");
         const std::string key = param.substr(0, eq);
+        if (stage.params.count(key))
+          throw std::invalid_argument("variant: " + stage.name + ":" + key + " is given twice in '" + part +
+                                      "'; give each parameter once");
         stage.params[key] = parse_number(stage.name + ":" + key, param.substr(eq + 1));
       }
     }
@@ -73,12 +77,18 @@ std::vector<StageSpec> parse_spec_string(const std::string& spec) {
 
 std::vector<StageSpec> parse_variant(const std::string& spec) {
   if (ends_with(spec, ".yaml") || ends_with(spec, ".yml")) {
+    if (std::filesystem::is_directory(spec))
+      throw std::invalid_argument("variant: '" + spec + "' is a folder, not a YAML file");
     YAML::Node root;
     try {
       root = YAML::LoadFile(spec);
     } catch (const YAML::Exception& e) {
       throw std::invalid_argument("variant: cannot read YAML file '" + spec + "': " + e.what());
     }
+    if (!root.IsMap())
+      throw std::invalid_argument("variant: YAML file '" + spec +
+                                  "' must be a map with a 'variant' string or a 'stages' list, not a " +
+                                  (root.IsScalar() ? "scalar" : root.IsSequence() ? "list" : "null document"));
     if (root["variant"] && root["stages"])
       throw std::invalid_argument("variant: YAML file '" + spec +
                                   "' has both 'variant' and 'stages'; give one of them");
@@ -98,12 +108,18 @@ std::vector<StageSpec> parse_variant_yaml(const YAML::Node& node) {
   for (const auto& item : node) {
     if (!item.IsMap() || !item["stage"])
       throw std::invalid_argument("variant: each stage needs a 'stage' name, e.g. {stage: rn}");
+    if (!item["stage"].IsScalar())
+      throw std::invalid_argument("variant: a stage's 'stage' must be a name such as rn, got " +
+                                  YAML::Dump(item["stage"]) + " (allowed: " + allowed_stage_names() + ")");
     StageSpec stage;
     stage.name = item["stage"].as<std::string>();
     for (const auto& kv : item) {
       const std::string key = kv.first.as<std::string>();
-      if (key != "stage")
-        stage.params[key] = parse_number(stage.name + ":" + key, kv.second.as<std::string>());
+      if (key == "stage") continue;
+      if (!kv.second.IsScalar())
+        throw std::invalid_argument("variant: " + stage.name + ":" + key + " must be a number, got " +
+                                    YAML::Dump(kv.second));
+      stage.params[key] = parse_number(stage.name + ":" + key, kv.second.as<std::string>());
     }
     stages.push_back(check_stage_spec(stage));
   }

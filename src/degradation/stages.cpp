@@ -201,7 +201,9 @@ const std::vector<StageType>& stage_types() {
       {"rsm", "random sensor missing: each entry becomes 0 with probability p",
        {{"p", 0.1, 0.0, 1.0, false, true, "probability of zeroing each entry"}}, factory<SensorMissing>()},
       {"dly", "delay: the observation arrives k steps late (not in the paper)",
-       {{"k", 1, 0.0, kInfinity, true, false, "steps of delay"}}, factory<Delay>()},
+       // At most 1000 steps (an episode's length): the ring holds k + 1 observations, each copied
+       // at every episode's start.
+       {{"k", 1, 0.0, 1000.0, true, false, "steps of delay"}}, factory<Delay>()},
       {"qnt", "quantisation: each entry rounded to a multiple of step, as encoders report (not in the paper)",
        {{"step", 0.01, 0.0, kInfinity, false, true, "quantum of every entry (0: none)"}}, factory<Quantize>()},
       {"bias", "drifting bias: an Ornstein-Uhlenbeck offset per entry, std sigma, correlation time tau steps "

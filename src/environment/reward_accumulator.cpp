@@ -16,7 +16,7 @@ const std::vector<std::string>& reward_forms() {
 RewardShaping parse_reward_shaping(const std::string& text) {
   std::string allowed;
   for (const auto& form : reward_forms()) allowed += (allowed.empty() ? " (allowed: " : ", ") + form;
-  allowed += " with N an integer >= 1)";
+  allowed += " with N an integer in [1, " + std::to_string(kMaxRewardWindow) + "])";
   if (text == "original") return {};
   RewardShaping shaping;
   const std::string kind = text.substr(0, 3);
@@ -32,7 +32,8 @@ RewardShaping parse_reward_shaping(const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != digits.size() || n < 1 || !std::isdigit(static_cast<unsigned char>(digits[0])))
+  if (used == 0 || used != digits.size() || n < 1 || n > kMaxRewardWindow ||
+      !std::isdigit(static_cast<unsigned char>(digits[0])))
     throw std::invalid_argument("reward: bad window in '" + text + "'" + allowed);
   shaping.n = n;
   return shaping;

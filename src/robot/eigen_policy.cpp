@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/base/random.h"
 
 namespace pomdp_rl {
@@ -101,14 +102,7 @@ void write_policy_file(const PolicyFile& p, const std::string& path) {
   }
   head << "weights " << data.size() / sizeof(float) << " " << hex(fnv1a64(data)) << "\n";
   // Written beside the target and renamed: a reader never sees half a file under its name.
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    out << head.str();
-    out.write(data.data(), static_cast<std::streamsize>(data.size()));
-    if (!out) throw std::runtime_error(path + ": cannot write " + partial);
-  }
-  if (std::rename(partial.c_str(), path.c_str()) != 0) throw std::runtime_error(path + ": cannot write it");
+  replace_file(path, head.str() + data);
 }
 
 PolicyFile read_policy_file(const std::string& path) {

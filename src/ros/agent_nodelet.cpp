@@ -14,6 +14,7 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_msgs/Bool.h>
+#include <std_msgs/UInt64.h>
 
 #include <pthread.h>
 #include <sched.h>
@@ -124,7 +125,7 @@ class AgentNodelet : public nodelet::Nodelet {
     }
     YAML::Node settings(YAML::NodeType::Map);
     std::string file;
-    if (pnh.getParam("config", file) && !file.empty()) settings = YAML::LoadFile(file);
+    if (pnh.getParam("config", file) && !file.empty()) settings = training::read_settings_file(file);
     for (const char* name : {"task", "variant", "algo", "reward", "model_path", "n", "steps", "seed"}) {
       XmlRpc::XmlRpcValue value;
       if (pnh.getParam(name, value)) settings[name] = to_yaml(value);
@@ -187,6 +188,28 @@ class AgentNodelet : public nodelet::Nodelet {
     }
   }
 
+  // Until the logger reports every summary published here in the bag (logger/summaries): the
+  // run's end stops the graph, and in separate processes the last summary may still be on its way.
+  void wait_for_summaries() {
+    ros::NodeHandle nh = getNodeHandle();
+    ros::CallbackQueue queue;
+    nh.setCallbackQueue(&queue);
+    std::uint64_t recorded = 0;
+    ros::Subscriber sub = nh.subscribe<std_msgs::UInt64>(
+        "logger/summaries", 1, [&](const std_msgs::UInt64::ConstPtr& m) { recorded = m->data; });
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_);
+    while (recorded < summaries_published_) {
+      if (stopping_ || !ros::ok()) throw GraphStopped("the graph stopped");
+      if (ros::WallTime::now() > deadline) {
+        NODELET_WARN("agent: the logger reports %lu of the %lu summaries in the bag after %s",
+                     static_cast<unsigned long>(recorded), static_cast<unsigned long>(summaries_published_),
+                     seconds_text(timeout_).c_str());
+        return;
+      }
+      queue.callAvailable(ros::WallDuration(0.05));
+    }
+  }
+
   // The simulator must run the task, reward and seed of this config: a mismatch is an error.
   void check_simulator(const SimLink& link) const {
     if (link.task_spec().name != config_.task)
@@ -218,6 +241,7 @@ class AgentNodelet : public nodelet::Nodelet {
       m->truncated = r.truncated;
       m->unstable = r.unstable;
       episode_pub_.publish(m);
+      ++summaries_published_;
     };
     listener.on_evaluation = [this, &link](const training::EvaluationResult& r, const agents::Metrics& metrics) {
       EvaluationSummary::Ptr m(new EvaluationSummary);
@@ -232,6 +256,7 @@ class AgentNodelet : public nodelet::Nodelet {
         m->metric_values.push_back(kv.second);
       }
       evaluation_pub_.publish(m);
+      ++summaries_published_;
     };
     trainer.set_listener(listener);
     NODELET_INFO("agent: training %s on %s %s, %ld steps, seed %lu, results in %s", config_.algo.c_str(),
@@ -240,6 +265,7 @@ class AgentNodelet : public nodelet::Nodelet {
     LogLines lines;
     std::ostream progress(&lines);
     trainer.run(&progress);
+    if (wait_for_logger_) wait_for_summaries();
     NODELET_INFO("agent: run complete; results in %s", out_.c_str());
   }
 
@@ -276,6 +302,7 @@ class AgentNodelet : public nodelet::Nodelet {
   int episodes_ = 5;
   double timeout_ = 60;
   bool wait_for_logger_ = false;
+  std::uint64_t summaries_published_ = 0;  // on agent/episode and agent/evaluation
   int cpu_ = -1;  // the CPU the agent's thread runs on; -1: any
   int spin_us_ = kDefaultSpinMicroseconds;
   training::TrainConfig config_;

@@ -26,9 +26,12 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Bool.h>
+#include <std_msgs/UInt64.h>
 #include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -141,6 +144,10 @@ class BagLoggerNodelet : public nodelet::Nodelet {
     }
     open_ = true;
     ros::NodeHandle& nh = getNodeHandle();
+    // logger/summaries (latched): how many episode and evaluation summaries the bag holds; the
+    // agent waits for its own count before it ends the run, so that the last summary, still in
+    // flight when a run in separate processes ends, is not lost.
+    summaries_pub_ = nh.advertise<std_msgs::UInt64>("logger/summaries", 1, true);
     summary_topics_[0] = nh.resolveName("agent/episode");
     summary_topics_[1] = nh.resolveName("agent/evaluation");
     std::string names;
@@ -155,6 +162,10 @@ class BagLoggerNodelet : public nodelet::Nodelet {
       else if (topic == "agent/evaluation") record<EvaluationSummary>(nh, topic);
       else if (topic == "/clock") record<rosgraph_msgs::Clock>(nh, topic);
     }
+    // A summary topic left out of the bag is still counted on logger/summaries.
+    const auto recorded = [&](const std::string& topic) { return std::find(topics.begin(), topics.end(), topic) != topics.end(); };
+    if (!recorded("agent/episode")) count_only<EpisodeSummary>(nh, "agent/episode");
+    if (!recorded("agent/evaluation")) count_only<EvaluationSummary>(nh, "agent/evaluation");
     if (record_every_ > 1) {
       steps_sub_ = nh.subscribe<Observation>(
           "sim/observation", 0, [this](const Observation::ConstPtr& o) { decide(*o); }, ros::VoidConstPtr(),
@@ -198,11 +209,26 @@ class BagLoggerNodelet : public nodelet::Nodelet {
   }
 
   template <class M>
+  void count_only(ros::NodeHandle& nh, const std::string& topic) {
+    count_subs_.push_back(nh.subscribe<M>(topic, 0, [this](const boost::shared_ptr<const M>&) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      count_summary();
+    }));
+  }
+
+  template <class M>
   void write(const std::string& name, const ros::Time& stamp, const M& m) {
     // A bag's times are strictly positive; a message without a time takes the latest one.
     if (stamp > latest_) latest_ = stamp;
     bag_.write(name, stamp.isZero() ? std::max(latest_, ros::Time(0, 1)) : stamp, m);
     ++counts_[name];
+    if (name == summary_topics_[0] || name == summary_topics_[1]) count_summary();
+  }
+
+  void count_summary() {
+    std_msgs::UInt64 recorded;
+    recorded.data = ++summaries_;
+    summaries_pub_.publish(recorded);
   }
 
   // The step of `o` is recorded when it belongs to an evaluation or to every record_every-th
@@ -224,6 +250,7 @@ class BagLoggerNodelet : public nodelet::Nodelet {
     if (!open_) return;
     open_ = false;
     subscribers_.clear();
+    count_subs_.clear();
     steps_sub_.shutdown();
     bag_.close();
     std::string summary;
@@ -242,13 +269,14 @@ class BagLoggerNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   std::map<std::string, long> counts_;
   ros::Time latest_;  // the latest simulation time recorded
-  std::vector<ros::Subscriber> subscribers_;
+  std::vector<ros::Subscriber> subscribers_, count_subs_;
   int record_every_ = 1;
   std::map<ros::Time, bool> keep_;                                  // stamp: its step is recorded
   std::multimap<ros::Time, std::function<void(bool)>> waiting_;     // messages of steps not decided yet
   ros::Subscriber steps_sub_;                                       // sim/observation, for the decisions
   std::string summary_topics_[2];                                   // never decimated
-  ros::Publisher ready_pub_;
+  ros::Publisher ready_pub_, summaries_pub_;
+  std::uint64_t summaries_ = 0;  // episode and evaluation summaries written
   ros::WallTimer ready_timer_;
 };
 

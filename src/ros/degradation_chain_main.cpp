@@ -62,14 +62,17 @@ int main(int argc, char** argv) {
                    "order (stages: " << pomdp_rl::degradation::allowed_stage_names() << "; mdp: a pass-through;\n"
                    "their parameters: train --describe). An empty manager runs each stage as its own process. spin_us: microseconds each stage polls for its next message\n"
                    "before it sleeps (0: never polls). message:=joint_states: the stages act on\n"
-                   "sensor_msgs/JointState, on the listed arrays.\n";
+                   "sensor_msgs/JointState, on the listed arrays. reconfigure:=false: the stages refuse\n"
+                   "dynamic_reconfigure (a training run's stages are its config's).\n";
       return 0;
     }
   ros::init(argc, argv, "degradation_chain", ros::init_options::NoSigintHandler);
   ros::NodeHandle pnh("~"), nh;
   std::string variant, manager, input, output, message, arrays;
   int seed = 0, spin_us = 0;
+  bool reconfigure = true;
   pnh.param<std::string>("variant", variant, "mdp");
+  pnh.param("reconfigure", reconfigure, true);
   pnh.param<std::string>("manager", manager, "pomdp_rl_manager");
   pnh.param<std::string>("input_topic", input, "sim/observation");
   pnh.param<std::string>("output_topic", output, "agent/observation");
@@ -112,6 +115,7 @@ int main(int argc, char** argv) {
     params.setParam("input_topic", i == 0 ? input : nh.resolveName(group + "stage_" + std::to_string(i - 1)));
     params.setParam("output_topic", i + 1 == stages.size() ? output : nh.resolveName(group + "stage_" + std::to_string(i)));
     params.setParam("stage", stage.name);
+    params.setParam("reconfigure", reconfigure);
     if (stage.name != "mdp")
       for (const auto& p : pomdp_rl::degradation::stage_type(stage.name).parameters) {
         if (p.integer) params.setParam(p.name, static_cast<int>(stage.params.at(p.name)));

@@ -10,7 +10,8 @@
 // and the stage's own, as the registry names them (sigma, p, k, ...). The parameters that the
 // registry marks run_time can be changed with dynamic_reconfigure; a change applies from the next
 // message on. The reconfigure server is the registry's: it offers those parameters with the
-// core's ranges, and a value the core refuses is refused, never clamped.
+// core's ranges, and a value the core refuses is refused, never clamped. With ~reconfigure false
+// (experiment.launch's training runs) every change is refused, naming the caller.
 //
 // With ~message:=joint_states the same stage runs on sensor_msgs/JointState instead (a robot's,
 // Gazebo's or the simulator's /joint_states): the core's JointStateStage maps the ~arrays
@@ -53,9 +54,10 @@ class StageReconfigure {
   // Takes a parameter's name and a requested value; returns the value in force after it.
   using Apply = std::function<double(const std::string&, double)>;
 
+  // `allowed` false: every change is refused (a training run's stages), the parameters still shown.
   StageReconfigure(ros::NodeHandle& pnh, const degradation::StageType& type, const std::map<std::string, double>& values,
-                   Apply apply)
-      : pnh_(pnh), apply_(std::move(apply)) {
+                   Apply apply, bool allowed)
+      : pnh_(pnh), apply_(std::move(apply)), allowed_(allowed) {
     dynamic_reconfigure::Group group;
     group.name = "Default";
     group.id = group.parent = 0;
@@ -111,7 +113,16 @@ class StageReconfigure {
     c.groups.push_back(group_state());
     return c;
   }
-  bool on_set(dynamic_reconfigure::Reconfigure::Request& request, dynamic_reconfigure::Reconfigure::Response& response) {
+  bool on_set(ros::ServiceEvent<dynamic_reconfigure::Reconfigure::Request, dynamic_reconfigure::Reconfigure::Response>& event) {
+    const dynamic_reconfigure::Reconfigure::Request& request = event.getRequest();
+    dynamic_reconfigure::Reconfigure::Response& response = event.getResponse();
+    if (!allowed_) {
+      // A training run's stages are its config.yaml's: a change would make its results another
+      // variant's without a trace in the folder.
+      ROS_ERROR("%s: set_parameters refused from %s: the stages of a training run keep its config's values "
+                "(reconfigure is false)", pnh_.getNamespace().c_str(), event.getCallerName().c_str());
+      return false;
+    }
     std::map<std::string, double> asked;
     for (const auto& d : request.config.doubles) asked[d.name] = d.value;
     for (const auto& i : request.config.ints) asked[i.name] = i.value;
@@ -129,6 +140,7 @@ class StageReconfigure {
 
   ros::NodeHandle pnh_;
   Apply apply_;
+  bool allowed_;
   std::vector<degradation::StageParameter> parameters_;  // the run-time ones
   std::map<std::string, double> values_;
   ros::Publisher descriptions_, updates_;
@@ -155,6 +167,8 @@ class DegradationNodelet : public nodelet::Nodelet {
     std::string message, arrays;
     pnh.param<std::string>("message", message, "observation");
     pnh.param<std::string>("arrays", arrays, "position,velocity,effort");
+    bool reconfigure = true;
+    pnh.param("reconfigure", reconfigure, true);
     try {
       if (message != "observation" && message != "joint_states")
         throw std::invalid_argument("message: '" + message + "'; allowed: observation, joint_states");
@@ -214,7 +228,7 @@ class DegradationNodelet : public nodelet::Nodelet {
       }
       reconfigure_ = std::make_unique<StageReconfigure>(
           pnh, degradation::stage_type(stage_name_), spec_.params,
-          [this](const std::string& name, double value) { return set_parameter(name, value); });
+          [this](const std::string& name, double value) { return set_parameter(name, value); }, reconfigure);
     }
     NODELET_INFO("%s: stage %d %s on %s, %s -> %s", getName().c_str(), index_,
                  stage_name_.empty() ? "pass-through" : degradation::make_stage(spec_)->spec().c_str(),

@@ -4,9 +4,16 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
+#include <string>
 
 namespace pomdp_rl {
 namespace tools {
@@ -49,11 +56,27 @@ inline CLI::Validator at_least(long minimum) {
 inline CLI::Validator seed_value() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
-          return "must be an integer in [0, 2^64 - 1], got '" + text + "'";
+        const std::string bad = "must be an integer in [0, 2^64 - 1 = 18446744073709551615], got '" + text + "'";
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) return bad;
+        // Beyond 2^64 - 1 the conversion would cap it silently: compared as digits instead.
+        const std::string digits = text.substr(std::min(text.find_first_not_of('0'), text.size() - 1));
+        const std::string largest = "18446744073709551615";
+        if (digits.size() > largest.size() || (digits.size() == largest.size() && digits > largest)) return bad;
         return "";
       },
       "SEED >= 0");
+}
+
+// An output file the tool is to write, checked before any work: its folder exists and takes a
+// new file, and it is not itself a folder. Throws std::invalid_argument naming `option`.
+inline void check_output_file(const std::string& option, const std::string& path) {
+  namespace fs = std::filesystem;
+  if (fs::is_directory(path)) throw std::invalid_argument(option + ": " + path + " is a folder; give a file name");
+  const fs::path folder = fs::absolute(path).parent_path();
+  if (!fs::is_directory(folder))
+    throw std::invalid_argument(option + ": " + path + ": its folder " + folder.string() + " does not exist");
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw std::invalid_argument(option + ": cannot write in " + folder.string() + ": " + std::strerror(errno));
 }
 
 // Runs a tool's body and turns what it throws into the package's exit codes: bad input

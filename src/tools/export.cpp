@@ -28,8 +28,9 @@ int main(int argc, char** argv) {
 
   training::configure_training_process();
   return pomdp_rl::tools::run_tool([&] {
-    const robot::PolicyFile policy = training::export_policy(folder);
     if (out.empty()) out = folder + "/policy.bin";
+    pomdp_rl::tools::check_output_file("out", out);
+    const robot::PolicyFile policy = training::export_policy(folder);
     robot::write_policy_file(policy, out);
     std::string sizes;
     for (const auto& layer : policy.layers) sizes += (sizes.empty() ? "" : "x") + std::to_string(layer.outputs);

@@ -9,11 +9,11 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <string>
 
 #include "command_line.h"
+#include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/robot/urdf.h"
 #include "pomdp_rl/tasks/tasks.h"
 
@@ -32,16 +32,14 @@ int main(int argc, char** argv) {
   if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;
 
   return pomdp_rl::tools::run_tool([&] {
+    if (!out.empty()) pomdp_rl::tools::check_output_file("out", out);
     const auto mujoco_task = tasks::make_task({task, model});  // names "task" or "model_path"
     const std::string xml = robot::urdf_xml(robot::urdf_of(mujoco_task->model(), task));
     if (out.empty()) {
       std::cout << xml;
       return 0;
     }
-    std::ofstream file(out);
-    file << xml;
-    file.close();
-    if (!file) throw std::runtime_error(out + ": cannot write the URDF");
+    pomdp_rl::base::replace_file(out, xml);
     std::fprintf(stderr, "%s: the URDF of %s\n", out.c_str(), task.c_str());
     return 0;
   });

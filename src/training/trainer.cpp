@@ -253,6 +253,7 @@ EpisodeScore run_deterministic_episode(Agent& agent, EnvironmentInterface& env) 
 }
 
 YAML::Node read_settings_file(const std::string& path) {
+  if (fs::is_directory(path)) throw std::invalid_argument("config: " + path + " is a folder, not a YAML file");
   YAML::Node settings;
   try {
     settings = YAML::LoadFile(path);

@@ -28,6 +28,8 @@ import rospy
 import rostest
 import yaml
 
+from dynamic_reconfigure.msg import Config, DoubleParameter
+from dynamic_reconfigure.srv import Reconfigure
 from pomdp_rl.msg import Action, Observation
 from pomdp_rl.srv import Reset
 
@@ -189,7 +191,10 @@ class GraphHardeningTest(unittest.TestCase):
         for argument, message in (("variant:=bogus", "unknown stage 'bogus'"),
                                   ("task:=hoper", "task: unknown task 'hoper' (allowed: ant,"),
                                   ("options:={batch_size: 0}", "batch_size: must be >= 1, got 0"),
-                                  ("mode:=fly", "mode: 'fly'; allowed: train, play, random")):
+                                  ("mode:=fly", "mode: 'fly'; allowed: train, play, random"),
+                                  ("manager:=", "manager: '' is not a node name"),
+                                  ("variant:=rn:sigma=0.1,sigma=0.2", "rn:sigma is given twice"),
+                                  ("seed:=18446744073709551616", "must be an integer in [0, 2^64 - 1")):
             out = self.tmp + "/refused"
             r = self.experiment("bag:=true", argument, "steps:=20", "out:=" + out)
             self.assertEqual(r.returncode, 2, argument + r.stdout[-3000:] + r.stderr[-3000:])
@@ -292,6 +297,26 @@ class GraphHardeningTest(unittest.TestCase):
         self.assertTrue(set(m.header.stamp for m in messages["/agent/action"]) <= set(stamps))
         self.assertEqual(len(messages["/agent/evaluation"]), 3)
 
+    def test_the_summaries_in_the_bag_are_the_csv_rows_in_both_process_layouts(self):
+        # The one-process run of setUpClass, and the same run with every node its own process:
+        # there the run's end stops the graph while the last summary may still be on its way.
+        separate = self.tmp + "/separate"
+        r = self.experiment("bag:=true", "separate_processes:=true", "steps:=1500", "out:=" + separate,
+                            "options:={start_steps: 500, update_after: 500, eval_every: 500, eval_episodes: 1}")
+        self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+        for folder, bag_path in ((self.ros_out, None), (separate, separate + "/run.bag")):
+            messages = self.messages if bag_path is None else {}
+            if bag_path:
+                with rosbag.Bag(bag_path) as bag:
+                    for topic, message, _ in bag.read_messages(topics=["/agent/episode", "/agent/evaluation"]):
+                        messages.setdefault(topic, []).append(message)
+            progress = read_csv(folder + "/progress.csv")[1:]
+            episodes = read_csv(folder + "/episodes.csv")[1:]
+            self.assertEqual([(m.step, "%g" % m.return_mean) for m in messages["/agent/evaluation"]],
+                             [(int(row[0]), row[1]) for row in progress], folder)
+            self.assertEqual([(m.end_step, m.episode, m.length) for m in messages["/agent/episode"]],
+                             [(int(row[0]), int(row[1]), int(row[2])) for row in episodes], folder)
+
     def test_a_record_every_below_one_stops_the_run_naming_it(self):
         r = self.experiment("bag:=true", "mode:=random", "steps:=200", "record_every:=0", "out:=" + self.tmp + "/bad_every")
         self.assertEqual(r.returncode, 2, r.stdout[-3000:])
@@ -336,7 +361,8 @@ class GraphHardeningTest(unittest.TestCase):
 
     def test_an_outside_reset_is_refused_and_changes_nothing(self):
         # Someone else's sim/reset during a lockstep run: refused (only the run's agent resets
-        # the simulator), and the run's files are an undisturbed run's.
+        # the simulator), and so is a dynamic_reconfigure of its stage (a training run's variant
+        # is its config's); the run's files are an undisturbed run's.
         run = dict(RUN, steps="2000")
         local = self.tmp + "/reset_local"
         train = ["rosrun", "pomdp_rl", "train", "--out", local, "--quiet"]
@@ -347,10 +373,13 @@ class GraphHardeningTest(unittest.TestCase):
         launch = ["rosrun", "pomdp_rl", "experiment", "bag:=false", "out:=" + out, "options:=" + options]
         launch += ["%s:=%s" % kv for kv in run.items()]
         process = subprocess.Popen(launch, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        refused = 0
+        refused = reconfigure_refused = 0
         try:
             rospy.wait_for_service("/sim/reset", 60)
             reset = rospy.ServiceProxy("/sim/reset", Reset)
+            rospy.wait_for_service("/degradation/stage_0_rn/set_parameters", 60)
+            reconfigure = rospy.ServiceProxy("/degradation/stage_0_rn/set_parameters", Reconfigure)
+            louder = Config(doubles=[DoubleParameter(name="sigma", value=0.5)])
             while process.poll() is None:
                 try:
                     reset(True)
@@ -358,6 +387,12 @@ class GraphHardeningTest(unittest.TestCase):
                     refused += 1
                 except rospy.ROSException:
                     break  # the simulator has gone with the run's end
+                try:
+                    reconfigure(louder)
+                except rospy.ServiceException:
+                    reconfigure_refused += 1
+                except rospy.ROSException:
+                    break
                 time.sleep(0.05)
             output, _ = process.communicate(timeout=120)
         finally:
@@ -365,8 +400,10 @@ class GraphHardeningTest(unittest.TestCase):
                 process.kill()
         self.assertEqual(process.returncode, 0, output[-3000:])
         self.assertGreater(refused, 0)
+        self.assertGreater(reconfigure_refused, 0)
         self.assertIn("sim: sim/reset refused from %s: only /pomdp_rl_manager (the run's agent)" % rospy.get_name(),
                       output)
+        self.assertIn("/degradation/stage_0_rn: set_parameters refused from %s" % rospy.get_name(), output)
         for name in ("progress.csv", "episodes.csv"):
             self.assertEqual(read_csv(out + "/" + name), read_csv(local + "/" + name), name)
 

@@ -22,6 +22,10 @@ struct RewardShaping {
   int n = 1;  // window length, >= 1
 };
 
+// The longest reward window: an episode's length (a window over more steps than an episode holds
+// only zeros beyond it, and its ring would take memory for nothing).
+constexpr int kMaxRewardWindow = 1000;
+
 // The forms a reward is written in: "original", "avg:N", "sum:N" (N an integer >= 1).
 const std::vector<std::string>& reward_forms();
 // Parses one of reward_forms(); throws std::invalid_argument naming the field "reward".
