@@ -298,24 +298,24 @@ class GraphHardeningTest(unittest.TestCase):
         self.assertEqual(len(messages["/agent/evaluation"]), 3)
 
     def test_the_summaries_in_the_bag_are_the_csv_rows_in_both_process_layouts(self):
-        # The one-process run of setUpClass, and the same run with every node its own process:
-        # there the run's end stops the graph while the last summary may still be on its way.
-        separate = self.tmp + "/separate"
-        r = self.experiment("bag:=true", "separate_processes:=true", "steps:=1500", "out:=" + separate,
-                            "options:={start_steps: 500, update_after: 500, eval_every: 500, eval_episodes: 1}")
-        self.assertEqual(r.returncode, 0, r.stdout[-3000:])
-        for folder, bag_path in ((self.ros_out, None), (separate, separate + "/run.bag")):
-            messages = self.messages if bag_path is None else {}
-            if bag_path:
-                with rosbag.Bag(bag_path) as bag:
-                    for topic, message, _ in bag.read_messages(topics=["/agent/episode", "/agent/evaluation"]):
-                        messages.setdefault(topic, []).append(message)
-            progress = read_csv(folder + "/progress.csv")[1:]
-            episodes = read_csv(folder + "/episodes.csv")[1:]
+        # With every node its own process the run's end stops the graph while the last summary
+        # may still be on its way to the logger: the agent waits for logger/summaries.
+        for layout in ("false", "true"):
+            out = self.tmp + "/summaries_separate_" + layout
+            r = self.experiment("bag:=true", "separate_processes:=" + layout, "steps:=1500", "out:=" + out,
+                                "options:={start_steps: 500, update_after: 500, eval_every: 500, eval_episodes: 1}")
+            self.assertEqual(r.returncode, 0, r.stdout[-3000:])
+            messages = {}
+            with rosbag.Bag(out + "/run.bag") as bag:
+                for topic, message, _ in bag.read_messages(topics=["/agent/episode", "/agent/evaluation"]):
+                    messages.setdefault(topic, []).append(message)
+            progress = read_csv(out + "/progress.csv")[1:]
+            episodes = read_csv(out + "/episodes.csv")[1:]
+            self.assertEqual(len(progress), 3, layout)
             self.assertEqual([(m.step, "%g" % m.return_mean) for m in messages["/agent/evaluation"]],
-                             [(int(row[0]), row[1]) for row in progress], folder)
+                             [(int(row[0]), row[1]) for row in progress], layout)
             self.assertEqual([(m.end_step, m.episode, m.length) for m in messages["/agent/episode"]],
-                             [(int(row[0]), int(row[1]), int(row[2])) for row in episodes], folder)
+                             [(int(row[0]), int(row[1]), int(row[2])) for row in episodes], layout)
 
     def test_a_record_every_below_one_stops_the_run_naming_it(self):
         r = self.experiment("bag:=true", "mode:=random", "steps:=200", "record_every:=0", "out:=" + self.tmp + "/bad_every")
