@@ -241,7 +241,7 @@ def one_condition_note(sections, verdict_list):
     text = ("One condition per comparison: every count is 1/1 or 0/1, one run's figure against another's, and "
             "no t-test over conditions can be made (it needs two conditions a side). ")
     text += (f"Decided here, each by those single comparisons: {', '.join(decided)}. " if decided else "")
-    text += (f"Not decidable on these runs: {', '.join(undecided)} (no runs for its comparisons)."
+    text += (f"Not decidable on these runs: {', '.join(undecided)} (the runs some of its comparisons need are missing; see its evidence)."
              if undecided else "Every part has its runs.")
     return ["", text + " What one cell cannot tell: whether the verdict holds on other tasks and "
             "variants (the paper's rule is a majority of its 16 POMDPs)."]
