@@ -32,9 +32,9 @@ expect 2 "--task: swimmer not in" --task swimmer
 expect 2 "variant: unknown stage 'xyz'" --variant xyz
 expect 2 "flk:p must be in \[0, 1\]" --variant flk:p=1.5
 expect 2 "rn:sigma must be >= 0" --variant rn:sigma=-1
-expect 2 "dly:k must be an integer >= 0" --variant dly:k=-2
+expect 2 "dly:k must be an integer in \[0, 1000\], got -2" --variant dly:k=-2
 expect 2 "--episodes: must be an integer >= 1, got '0'" --episodes 0
-expect 2 "--seed: must be an integer in \[0, 2\^64 - 1\], got '-1'" --seed=-1
+expect 2 "--seed: must be an integer in \[0, 2\^64 - 1 = 18446744073709551615\], got '-1'" --seed=-1
 expect 2 "variant: 'rv\+' has an empty stage" --variant "rv+"
 expect 2 "--policy" --policy clever
 expect 2 "reward: " --reward avg:0
