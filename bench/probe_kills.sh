@@ -41,7 +41,9 @@ for algo in td3 mtd3 sac msac ppo lstm_td3; do
       resumes=$((resumes + 1))
       total_kills=$((total_kills + 1))
       printf '%s kill %d.%d: checkpoint of step %s\n' "$algo" "$k" "$resumes" "${held:-none}"
-      "$train" --out "$folder" --resume --quiet &
+      # Killed before config.yaml was written: nothing to resume, the run starts again.
+      if [ -f "$folder/config.yaml" ]; then "$train" --out "$folder" --resume --quiet &
+      else rm -rf "$folder"; "$train" "${run[@]}" --out "$folder" & fi
     done
     same=1
     for f in progress.csv episodes.csv; do
