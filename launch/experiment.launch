@@ -78,6 +78,7 @@
     <param name="spin_us" value="$(arg spin_us)" type="int"/>
     <!-- in one manager the last stage is the manager's node: no other may publish agent/observation -->
     <param name="observation_publisher" value="$(arg manager)" unless="$(arg separate_processes)"/>
+    <param name="observation_publisher" value="degradation_chain" if="$(arg separate_processes)"/>
     <rosparam param="options" subst_value="true">$(arg options)</rosparam>
   </node>
 

@@ -29,6 +29,7 @@
 #include "pomdp_rl/EvaluationSummary.h"
 #include "pomdp_rl/agents/agent.h"
 #include "pomdp_rl/training/trainer.h"
+#include "pomdp_rl/ros/chain_names.h"
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/ros_environment.h"
@@ -150,10 +151,16 @@ class AgentNodelet : public nodelet::Nodelet {
     try {
       auto link = std::make_shared<SimLink>(getNodeHandle(), timeout_, std::chrono::microseconds(spin_us_), stopping_);
       check_simulator(*link);
-      link->connect(observation_publisher_);
+      const std::vector<degradation::StageSpec> stages = degradation::parse_variant(config_.variant);
+      // "degradation_chain": the chain's last stage for this run's variant, by its own naming.
+      const std::string publisher =
+          observation_publisher_ != "degradation_chain" ? observation_publisher_
+          : stages.empty()                              ? chain_stage_name(0, "mdp")
+                                                        : chain_stage_name(stages.size() - 1, stages.back().name);
+      link->connect(publisher);
       if (wait_for_logger_) wait_for_logger();
       const base::ObservationLayout layout =
-          degradation::DegradationChain(degradation::parse_variant(config_.variant), link->task_spec().observation_layout).output_layout();
+          degradation::DegradationChain(stages, link->task_spec().observation_layout).output_layout();
       auto environments = [link, layout](const training::TrainConfig&, const std::string& role) {
         return std::unique_ptr<environment::EnvironmentInterface>(new RosEnvironment(link, role == "eval", layout));
       };
@@ -298,7 +305,8 @@ class AgentNodelet : public nodelet::Nodelet {
   }
 
   std::string mode_, out_, checkpoint_;
-  std::string observation_publisher_;  // the node that must publish agent/observation; "": the first
+  std::string observation_publisher_;  // the node that must publish agent/observation; "": the first;
+                                       // degradation_chain: the chain's last stage
   int episodes_ = 5;
   double timeout_ = 60;
   bool wait_for_logger_ = false;

@@ -21,6 +21,7 @@
 
 #include "pomdp_rl/degradation/chain.h"
 #include "pomdp_rl/degradation/joint_states.h"
+#include "pomdp_rl/ros/chain_names.h"
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/served_queue.h"
 
@@ -100,11 +101,11 @@ int main(int argc, char** argv) {
   if (stages.empty()) stages.push_back(StageSpec{"mdp", {}});  // pass the observation through
 
   // Joint-state stages get a namespace of their own, so that both chains can run beside each other.
-  const std::string group = message == "joint_states" ? "joint_state_degradation/" : "degradation/";
+  const std::string group = pomdp_rl::ros_graph::chain_group(message == "joint_states");
   std::vector<pid_t> children;
   for (std::size_t i = 0; i < stages.size(); ++i) {
     const StageSpec& stage = stages[i];
-    const std::string name = group + "stage_" + std::to_string(i) + (stage.name == "mdp" ? "" : "_" + stage.name);
+    const std::string name = pomdp_rl::ros_graph::chain_stage_name(i, stage.name, message == "joint_states");
     const std::string node = nh.resolveName(name);
     ros::NodeHandle params(node);
     params.setParam("seed", seed);

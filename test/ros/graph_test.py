@@ -409,9 +409,13 @@ class GraphHardeningTest(unittest.TestCase):
 
     def test_an_intruder_publishing_before_the_run_is_named(self):
         # The launch names each lockstep topic's publisher, so a node already publishing on
-        # agent/observation (or agent/action) when the run starts is the intruder, not the run.
-        for topic, message in (("/agent/observation", Observation(entry_names=["x"], observation=[0.0])),
-                               ("/agent/action", Action(torques=[0.0, 0.0, 0.0]))):
+        # agent/observation (or agent/action) when the run starts is the intruder, not the run;
+        # in separate processes agent/observation's is the chain's last stage.
+        for topic, message, layout, publisher in (
+                ("/agent/observation", Observation(entry_names=["x"], observation=[0.0]), "false", "/pomdp_rl_manager"),
+                ("/agent/action", Action(torques=[0.0, 0.0, 0.0]), "false", "/pomdp_rl_manager"),
+                ("/agent/observation", Observation(entry_names=["x"], observation=[0.0]), "true",
+                 "/degradation/stage_0_rn")):
             stray = rospy.Publisher(topic, type(message), queue_size=10)
             stop = threading.Event()
 
@@ -423,15 +427,15 @@ class GraphHardeningTest(unittest.TestCase):
             thread = threading.Thread(target=publish)
             thread.start()
             try:
-                r = self.experiment("steps:=200000", "out:=" + self.tmp + "/early" + topic.replace("/", "_"),
-                                    timeout=120)
+                r = self.experiment("steps:=200000", "variant:=rn", "separate_processes:=" + layout,
+                                    "out:=" + self.tmp + "/early" + topic.replace("/", "_") + layout, timeout=120)
             finally:
                 stop.set()
                 thread.join()
                 stray.unregister()
             output = r.stdout + r.stderr
             self.assertEqual(r.returncode, 1, output[-3000:])
-            self.assertIn("%s: a second publisher, %s, besides /pomdp_rl_manager" % (topic, rospy.get_name()), output)
+            self.assertIn("%s: a second publisher, %s, besides %s" % (topic, rospy.get_name(), publisher), output)
 
     def test_a_stage_process_dies_with_its_degradation_chain(self):
         chain = subprocess.Popen(["rosrun", "pomdp_rl", "degradation_chain", "_variant:=rn", "_manager:=",
