@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # probe_kills: SIGKILLs at random moments, then resumes, for every algorithm: each resumed run's
 # progress.csv and episodes.csv (but their wall_ columns) must equal its uninterrupted run's.
-# Usage: bench/probe_kills.sh TRAIN [KILLS_PER_ALGORITHM (default 5)] [SEED (default 1)]
+# Usage: [ALGORITHMS="td3 ppo"] bench/probe_kills.sh TRAIN [KILLS_PER_ALGORITHM (default 5)] [SEED (default 1)]
 # Prints one line per kill (where it fell: the steps the checkpoint held) and the totals.
 set -u
 train=${1:?usage: probe_kills.sh TRAIN [KILLS] [SEED]}
@@ -16,10 +16,10 @@ strip_wall() {
 }
 
 identical=0 differing=0 total_kills=0
-for algo in td3 mtd3 sac msac ppo lstm_td3; do
+for algo in ${ALGORITHMS:-td3 mtd3 sac msac ppo lstm_td3}; do
   case $algo in
     ppo) extra=(--set steps_per_epoch=500) ;;
-    lstm_td3) extra=(--set start_steps=300 --set update_after=300 --set history=3 --set hidden=[32]) ;;
+    lstm_td3) extra=(--set start_steps=300 --set update_after=300 --set history=3 --set width=32) ;;
     *) extra=(--set start_steps=300 --set update_after=300) ;;
   esac
   run=(--task hopper --variant rn --algo "$algo" --steps 3000 --seed 2 --set eval_every=500 --set eval_episodes=1
