@@ -10,10 +10,7 @@ RANDOM=${3:-1}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-strip_wall() {
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) keep[i] = $i !~ /^wall_/ }
-           { line = ""; for (i = 1; i <= NF; i++) if (keep[i]) line = line $i ","; print line }' "$1"
-}
+source "$(dirname "$0")/../test/results_files.sh"
 
 identical=0 differing=0 total_kills=0
 for algo in ${ALGORITHMS:-td3 mtd3 sac msac ppo lstm_td3}; do

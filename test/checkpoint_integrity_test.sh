@@ -16,10 +16,7 @@ failures=0
 cases=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
-strip_wall() {  # drops the columns whose names start with wall_
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) keep[i] = $i !~ /^wall_/ }
-           { line = ""; for (i = 1; i <= NF; i++) if (keep[i]) line = line $i ","; print line }' "$1"
-}
+source "$(dirname "$0")/results_files.sh"
 same_files() {  # same_files FOLDER REFERENCE WHAT: the results files equal the reference's
   for f in progress.csv episodes.csv; do
     cmp -s <(strip_wall "$2/$f") <(strip_wall "$1/$f") || fail "$3: $f differs from the uninterrupted run's"

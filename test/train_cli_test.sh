@@ -107,10 +107,7 @@ grep -q "^start_steps: 1000$" "$work/yaml/config.yaml" || fail "the YAML file's 
 common=(--task inverted_pendulum --algo td3 --steps 3000 --seed 3 --set start_steps=500 --set eval_every=500 --quiet)
 "$train" "${common[@]}" --out "$work/a" || fail "run a failed"
 "$train" "${common[@]}" --out "$work/b" || fail "run b failed"
-strip_wall() {  # drops the columns whose names start with wall_
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) keep[i] = $i !~ /^wall_/ }
-           { line = ""; for (i = 1; i <= NF; i++) if (keep[i]) line = line $i ","; print line }' "$1"
-}
+source "$(dirname "$0")/results_files.sh"
 for f in progress.csv episodes.csv; do
   cmp -s <(strip_wall "$work/a/$f") <(strip_wall "$work/b/$f") || fail "$f differs between two runs of one seed"
 done
