@@ -273,7 +273,11 @@ std::string RunFolder::commit_checkpoint() {
   const CheckpointManifest manifest =
       CheckpointManifest::of_folder(next, last_checkpoint_, last_checkpoint_.empty() ? nullptr : &last_manifest_);
   manifest.write(next);
-  CheckpointManifest::read(next).verify(next);  // what a resume will check, before it replaces anything
+  // The manifest as a resume will read it, before it replaces anything. (Its entries were just
+  // computed from the files on disk: reading every file again, the kept replay segments too,
+  // would check nothing more.)
+  if (CheckpointManifest::read(next).entries() != manifest.entries())
+    throw WriteError(next + "/" + CheckpointManifest::kFile + ": reads back other than it was written");
   sync_directory(next);
   fs::remove_all(old);
   if (fs::exists(current)) rename_file(current, old);

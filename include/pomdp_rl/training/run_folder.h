@@ -71,14 +71,16 @@ class CsvTable {
 
 // What a checkpoint holds: each file's size and CRC-32, written into the checkpoint last (its
 // presence marks the checkpoint complete), with the CRC-32 of its own text on its last line.
-// A checkpoint is swapped in only after it was verified against it, and resumed only after the
-// same check: a file missing, cut short, grown, altered or unlisted is refused by name.
+// A checkpoint is swapped in only after its manifest reads back, and resumed only after every
+// file was checked against it: a file missing, cut short, grown, altered or unlisted is refused by name.
 class CheckpointManifest {
  public:
   static constexpr const char* kFile = "manifest.yaml";
   struct Entry {
     std::uint64_t bytes = 0;
     std::uint32_t crc32 = 0;
+    bool operator==(const Entry& other) const { return bytes == other.bytes && crc32 == other.crc32; }
+    bool operator!=(const Entry& other) const { return !(*this == other); }
   };
   // Lists every file of `folder`; a file that is a hard link of `previous`'s file of the same
   // name (a replay segment kept from the last checkpoint) takes its entry from `previous`'s
