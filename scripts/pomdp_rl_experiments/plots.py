@@ -92,8 +92,8 @@ def _plot_curves(cells, path, title, sigma_steps):
         if seeds > 1:
             ax.fill_between(steps, mean - std / 2, mean + std / 2, color=line.get_color(), alpha=0.2)
     band = ", ±½ std" if any(len(c.runs) > 1 for c in cells) else ""
-    ax.set_title(f"{title}: evaluations (points), mean over seeds smoothed by σ = {smoothing_text(sigma_steps)}"
-                 f"{band}")
+    ax.set_title(f"{title}: evaluations (points),\nmean over seeds smoothed by σ = {smoothing_text(sigma_steps)}"
+                 f"{band}")  # two lines: one is cut off at the figure's width
     ax.title.set_fontsize(9)
     ax.set_xlabel("environment steps")
     ax.set_ylabel("average evaluation return")

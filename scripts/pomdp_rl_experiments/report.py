@@ -8,12 +8,12 @@ import sys
 from pathlib import Path
 
 from . import baselines, plots
-from .cells import PPO_STATISTICS, build_cells, is_pomdp, read_results
+from .cells import PPO_STATISTICS, build_cells, is_pomdp, label_rank, read_results
 from .errors import BAD_INPUT_EXIT_CODE, BadInput
 from .cell_claims import cell_claims, claims_table
 from .hypotheses import summaries, verdicts
 from .paper_table import PAPER_TABLE, load_paper_table
-from .results import FINAL_EVALUATIONS
+from .results import FINAL_EVALUATIONS, steps_per_second
 from .return_table import build_table, latex, markdown
 from .registry import find_train, use
 
@@ -178,6 +178,29 @@ def final_return_section(main, final_cells, random):
             markdown(*build_table(final, {}, value_row="Final")),
             f"Learned by the maximum but not by the final figure ({len(flattered)}): {', '.join(flattered) or '–'}.",
             ""]
+
+
+def speed_section(cells):
+    """Whole-run environment steps per second of each algorithm over its runs, from their own
+    progress.csv (results.steps_per_second)."""
+    by_algorithm = {}
+    for c in cells:
+        by_algorithm.setdefault(c.algorithm, []).extend(steps_per_second(r.folder) for r in c.runs)
+    lines = ["## Training speed", "",
+             "Whole-run environment steps per second of each algorithm: each run's last evaluation step over "
+             "its wall time then (progress.csv, wall_time_s, carried on over resumes), training and evaluation "
+             "episodes included; the mean, slowest and fastest of its runs. Measured wherever the runs were "
+             "trained, with whatever ran beside them.", "",
+             "| algorithm | runs | steps/s, mean | slowest | fastest | hours per 100k steps, mean |",
+             "|---|---:|---:|---:|---:|---:|"]
+    for algorithm in sorted(by_algorithm, key=label_rank):
+        speeds = [v for v in by_algorithm[algorithm] if math.isfinite(v)]
+        if not speeds:
+            continue
+        mean = statistics.fmean(speeds)
+        lines.append(f"| {algorithm} | {len(speeds)} | {mean:.1f} | {min(speeds):.1f} | {max(speeds):.1f} | "
+                     f"{100000 / mean / 3600:.2f} |")
+    return lines + [""]
 
 
 def robustness_ratios(cells):
@@ -354,6 +377,7 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
               f"({by_final['H2(1)'].evidence})."]
     lines += ["", "Rules: docs/experiments.md (Report).", ""]
 
+    lines += speed_section(cells)
     lines += ["## Average return", ""]
     for path in figures["bars"]:
         lines += [f"![{path.stem}]({path.relative_to(out)})", ""]

@@ -153,6 +153,21 @@ def max_training_window_return(folder, window):
     return max(sum(v) / len(v) for v in spans.values())
 
 
+def steps_per_second(folder):
+    """Whole-run environment steps per second: the last evaluation's step over the run's wall time
+    then (progress.csv's wall_time_s, which a resumed run carries on from its checkpoint, so the
+    steps redone after a kill count again). NaN when the run has no evaluation yet."""
+    path = Path(folder) / "progress.csv"
+    try:
+        rows, _ = whole_rows(path)
+        if not rows:
+            return math.nan
+        wall = float(rows[-1]["wall_time_s"])
+        return int(rows[-1]["step"]) / wall if wall > 0 else math.nan
+    except (OSError, KeyError, ValueError) as e:
+        raise BadInput(f"{path}: cannot read the run's wall time ({e})")
+
+
 def last_step(folder):
     """The step of the last evaluation written so far (0 before the first), for progress lines."""
     try:

@@ -51,14 +51,14 @@ def config(task, variant, algo, seed, **changes):
     return c
 
 
-def make_run(root, name, cfg, returns, complete=True):
+def make_run(root, name, cfg, returns, complete=True, seconds_per_evaluation=1):
     folder = Path(root) / name
     folder.mkdir(parents=True)
     (folder / "config.yaml").write_text(yaml.safe_dump(cfg))
     with open(folder / "progress.csv", "w") as f:
         f.write("step,eval_return_mean,eval_return_std,eval_length_mean,wall_time_s\n")
         for i, r in enumerate(returns):
-            f.write(f"{2000 * (i + 1)},{r},1.0,100,{i}\n")
+            f.write(f"{2000 * (i + 1)},{r},1.0,100,{seconds_per_evaluation * (i + 1)}\n")
     if complete:
         (folder / "COMPLETE").write_text("step: 8000\n")
 
@@ -458,6 +458,23 @@ class CellAgainstCell(unittest.TestCase):
         self.assertEqual(claims["PPO: MDP > P-RN"].verdict, "reversed (p < 0.05)")
         self.assertNotIn("MTD3(5): MDP > P-RN", claims)  # no MDP cell of MTD3(5)
         self.assertNotIn("PPO > SAC on P-RN", claims)  # no SAC cell
+
+
+class TrainingSpeed(unittest.TestCase):
+    """Whole-run steps per second of each algorithm, from each run's last wall_time_s."""
+
+    def test_mean_slowest_and_fastest_of_each_algorithm(self):
+        with tempfile.TemporaryDirectory() as work:
+            runs = Path(work) / "runs"
+            # 8000 steps in 4, 8 and 16 s (2000, 1000, 500 steps/s) for TD3 on two tasks; PPO in 2 s.
+            for name, task, algo, seed, seconds in [("a", "hopper", "td3", 0, 1), ("b", "hopper", "td3", 1, 2),
+                                                    ("c", "walker2d", "td3", 0, 4), ("d", "hopper", "ppo", 0, 0.5)]:
+                make_run(runs, name, config(task, "mdp", algo, seed), series(100), seconds_per_evaluation=seconds)
+            result = common.tool("report", runs, "--out", Path(work) / "report")
+            self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+            report = (Path(work) / "report" / "report.md").read_text()
+        self.assertIn("| PPO | 1 | 4000.0 | 4000.0 | 4000.0 | 0.01 |", report)
+        self.assertIn(f"| TD3 | 3 | {3500 / 3:.1f} | 500.0 | 2000.0 | {100000 / (3500 / 3) / 3600:.2f} |", report)
 
 
 class Smoothing(unittest.TestCase):
