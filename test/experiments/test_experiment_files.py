@@ -74,12 +74,13 @@ class ExperimentFiles(unittest.TestCase):
             self.assertEqual(run.options, expected, run.name)
 
     def test_hypotheses_small_study(self):
-        # Hopper P-RN, seed 0, 100k steps: the matrix's five runs of the cell as they are, and
-        # every run of that cell in the design files of hypotheses 2-4, under the same names and
-        # settings but for the budget.
+        # Hopper P-RN, seed 0, 100k steps: the matrix's five runs of the cell and its three runs
+        # of Hopper MDP that H1 compares, as they are, and every run of that cell in the design
+        # files of hypotheses 2-4, under the same names and settings but for the budget.
         runs = {r.name: r.options for r in load_experiment(EXPERIMENTS / "hypotheses_small.yaml").runs}
         matrix = {r.name: r.options for r in load_experiment(EXPERIMENTS / "matrix.yaml").runs}
-        reused = [f"hopper_rn_{a}_s0" for a in ("ppo", "td3", "sac", "mtd3_5", "msac_5")]
+        reused = ([f"hopper_rn_{a}_s0" for a in ("ppo", "td3", "sac", "mtd3_5", "msac_5")]
+                  + [f"hopper_mdp_{a}_s0" for a in ("ppo", "td3", "sac")])
         for name in reused:
             self.assertEqual(runs[name], matrix[name], name)
         design = {}  # the exploration files first: their default values repeat the others' runs
@@ -89,7 +90,7 @@ class ExperimentFiles(unittest.TestCase):
                            if r.name.startswith("hopper_rn_") and r.name.endswith("_s0")})
         expected = {name: dict(options, steps=100000) for name, options in design.items() if name not in reused}
         self.assertEqual({name: options for name, options in runs.items() if name not in reused}, expected)
-        self.assertEqual((len(runs), len(expected)), (37, 32))
+        self.assertEqual((len(runs), len(expected)), (40, 32))
 
     def test_reduced_design(self):
         runs = load_experiment(EXPERIMENTS / "reduced.yaml").runs
