@@ -2,7 +2,9 @@
 # Checkpoints that prove their integrity, and writes that are checked (the train tool), for TD3
 # and PPO on Hopper P-RN:
 # - every file of a real checkpoint, its manifest included, flipped, cut short or deleted, and a
-#   file added to it: the resume is refused naming that file (exit 2), the folder left as it was;
+#   file added to it: the resume is refused naming that file (exit 2), the folder left as it was,
+#   and so is train --check --resume (what a sweep asks before it starts anything), which passes
+#   an intact checkpoint of a stopped run, naming its step;
 # - a full disk (test/fault/full_disk.cpp) at each file of the second checkpoint, at the training
 #   record and at COMPLETE: exit 1 with a message naming the file and "No space left on device";
 #   the first checkpoint stays, and a resume without the fault writes the uninterrupted run's files.
@@ -23,17 +25,19 @@ same_files() {  # same_files FOLDER REFERENCE WHAT: the results files equal the 
   done
   [ -f "$1/COMPLETE" ] || fail "$3: not COMPLETE"
 }
-refused() {  # refused FOLDER PATTERN WHAT: --resume exits 2 naming PATTERN, and changes nothing
+refused() {  # refused FOLDER PATTERN WHAT: --check --resume and --resume exit 2 naming PATTERN, and change nothing
   cases=$((cases + 1))
   cp -a "$1" "$work/before"
   local output status
-  output=$("$train" --out "$1" --resume --quiet 2>&1)
-  status=$?
-  if [ "$status" -ne 2 ] || ! grep -qE -- "$2" <<<"$output"; then
-    fail "$3: resume -> exit $status, output: $output (expected exit 2 and: $2)"
-  else
-    echo "ok: $3 refused: $(tail -n 1 <<<"$output" | cut -c1-160)"
-  fi
+  for check in --check ""; do  # the check first: it must find what the resume finds
+    output=$("$train" --out "$1" --resume --quiet $check 2>&1)
+    status=$?
+    if [ "$status" -ne 2 ] || ! grep -qE -- "$2" <<<"$output"; then
+      fail "$3: resume $check -> exit $status, output: $output (expected exit 2 and: $2)"
+    else
+      echo "ok: $3 refused${check:+ by $check}: $(tail -n 1 <<<"$output" | cut -c1-160)"
+    fi
+  done
   diff -r --exclude=.lock "$work/before" "$1" >/dev/null || fail "$3: the refused resume changed the folder"
   rm -rf "$work/before"
 }
@@ -48,6 +52,17 @@ for algo in td3 ppo; do
   "$train" "${run[@]}" --out "$work/$algo" || fail "$algo: the uninterrupted run failed"
   files=$(cd "$work/$algo/checkpoint" && ls)
   [ -n "$files" ] && grep -q manifest.yaml <<<"$files" || fail "$algo: the checkpoint has no manifest: $files"
+
+  # A stopped run's intact checkpoint: the check passes, naming its step, and changes nothing.
+  cases=$((cases + 1))
+  cp -a "$work/$algo" "$work/stopped" && rm "$work/stopped/COMPLETE"
+  cp -a "$work/stopped" "$work/before"
+  output=$("$train" --out "$work/stopped" --resume --check 2>&1)
+  status=$?
+  [ "$status" -eq 0 ] && grep -q "resumable: $work/stopped from step 300" <<<"$output" ||
+    fail "$algo: check of an intact checkpoint -> exit $status, output: $output"
+  diff -r --exclude=.lock "$work/before" "$work/stopped" >/dev/null || fail "$algo: the check changed the folder"
+  rm -rf "$work/stopped" "$work/before"
 
   # Every file damaged in each way, one at a time.
   for f in $files; do

@@ -12,14 +12,15 @@ from .local_executor import Job
 from .cells import check_cell_settings
 from .results import DONE, NEW, PARTIAL, lock_holder, read_config, run_state
 from .registry import find_train, use
-from .train_tool import check_options, config_differences, expected_config, train_command
+from .train_tool import check_options, check_resumable, config_differences, expected_config, train_command
 
 DESCRIPTION = """\
 Expands an experiment file (config/experiments/, schema in docs/experiments.md) into runs of the
 train tool and trains them into one folder per run name under --out. Finished runs (COMPLETE)
 are skipped; interrupted ones (config.yaml but no COMPLETE) continue with train --resume. Before
-anything runs, the train tool checks every run's options, and every run folder that exists must
-hold the config of its run; bad input stops with a message naming the file and field (exit 2).
+anything runs, the train tool checks every run's options and every stopped run's checkpoint, and
+every run folder that exists must hold the config of its run; bad input stops with a message
+naming the file and field (exit 2).
 """
 
 EPILOG = """\
@@ -107,6 +108,12 @@ def run_experiment(experiment, out, train, jobs=None, executor="local", dry_run=
         if holder:
             say(f"skipping {name}: another process ({holder}) is writing its folder; the same sweep again "
                 "picks it up once that process has ended")
+    unresumable = check_resumable(train, [(run, out / run.name) for run in runs
+                                          if states[run.name] == PARTIAL and not locked.get(run.name)])
+    if unresumable:
+        raise BadInput(f"the train tool {train} would not resume " + _list_problems(
+            [f"{name}: {message}" for name, message in unresumable.items()])
+            + "; resume them with the build that wrote them (--train), or move them away and start again")
     to_run = [Job(run.name, train_command(train, run, out / run.name, resume=states[run.name] == PARTIAL),
                   out / run.name, run.options["steps"], resume=states[run.name] == PARTIAL)
               for run in runs if states[run.name] != DONE and not locked.get(run.name)]

@@ -2,6 +2,7 @@
 itself before anything runs:
 
 - does it accept a run's options? (check_options)
+- would it resume a stopped run's checkpoint? (check_resumable)
 - which config.yaml would a run write? (expected_config, from the defaults of train --describe;
   compared with the run folders that exist)
 """
@@ -35,8 +36,7 @@ def check_options(train, runs, jobs=1, progress=None):
     for run in runs:
         distinct.setdefault(repr(sorted(run.options_without_seed().items())), []).append(run)
     groups = list(distinct.values())
-    help_text = subprocess.run([train, "--help"], capture_output=True, text=True).stdout
-    knows_check = re.search(r"--check(?![\w-])", help_text) is not None
+    knows_check = _knows_check(train)
     refused = {}
 
     with tempfile.TemporaryDirectory(prefix="pomdp_rl_check_") as scratch:
@@ -62,6 +62,32 @@ def check_options(train, runs, jobs=1, progress=None):
                     for run in groups[i]:
                         refused[run.name] = message
     return refused
+
+
+def check_resumable(train, runs_and_folders):
+    """Lets the train tool check, for each stopped run, what its resume would find (train --check
+    --resume: the run's checkpoint against its manifest, and the results and checkpoint formats it
+    was written in), writing nothing. Returns {run name: message} for the runs it would refuse.
+    A train tool built before --check cannot be asked: nothing is refused then, and a run it
+    cannot resume fails when it starts, its folder left as it was."""
+    if not runs_and_folders or not _knows_check(train):
+        return {}
+    refused = {}
+    for run, folder in runs_and_folders:
+        result = subprocess.run(train_command(train, run, folder, resume=True) + ["--check"], capture_output=True,
+                                text=True)
+        message = (result.stderr.strip() or result.stdout.strip()).removeprefix("error: ")
+        if result.returncode == BAD_INPUT_EXIT_CODE:
+            refused[run.name] = message
+        elif result.returncode != 0:
+            raise RuntimeError(f"the train tool {train} failed (exit {result.returncode}) while checking the "
+                               f"checkpoint of {run.name}: {message}")
+    return refused
+
+
+def _knows_check(train):
+    help_text = subprocess.run([train, "--help"], capture_output=True, text=True).stdout
+    return re.search(r"--check(?![\w-])", help_text) is not None
 
 
 def expected_config(run):

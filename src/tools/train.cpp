@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "No progress lines");
   app.add_flag("--check", check,
                "Check the options (build the run's config, task, variant and agent), write nothing, and exit 0, "
-               "or 2 naming the bad field");
+               "or 2 naming the bad field; with --resume, also the checkpoint in --out (its manifest and formats)");
   app.add_flag("--describe", describe,
                "Print the registries (tasks, stages, algorithms) and every option with its type, the algorithms it "
                "applies to and their defaults, as JSON, and exit");
@@ -127,7 +127,11 @@ int main(int argc, char** argv) {
     if (check) {  // what a run builds before it writes anything: the task, the variant's chain, the agent
       const auto env = training::make_in_process_environment(config, "train");
       training::make_agent(config, training::agent_shape(*env));
+      // With --resume, what the resume would find too, so a sweep refuses a run before it starts any.
+      if (resume && out.empty()) throw std::invalid_argument("--out: required with --resume (the run to continue)");
+      const long resume_step = resume ? training::check_resumable(out, config) : 0;
       std::cout << "options ok: " << config.algo << " on " << config.task << " (" << config.variant << ")" << std::endl;
+      if (resume) std::cout << "resumable: " << out << " from step " << resume_step << std::endl;
       return 0;
     }
     training::Trainer trainer(config, out, resume);

@@ -289,8 +289,8 @@ std::string RunFolder::commit_checkpoint() {
   return current;
 }
 
-std::string RunFolder::checkpoint_to_resume() {
-  const std::string current = path_ + "/checkpoint", old = path_ + "/checkpoint.old";
+std::string RunFolder::verified_checkpoint(const std::string& path, CheckpointManifest* manifest) {
+  const std::string current = path + "/checkpoint", old = path + "/checkpoint.old";
   // The current one, or the previous one when a kill fell between the two renames; a folder
   // without its manifest (the file written last) is damaged: refused, never a restart, which
   // would cut the tables back to their headers.
@@ -298,8 +298,16 @@ std::string RunFolder::checkpoint_to_resume() {
   if (fs::exists(current)) dir = current;
   else if (fs::exists(old)) dir = old;
   if (dir.empty()) return "";  // killed before its first checkpoint was swapped in
-  CheckpointManifest manifest = CheckpointManifest::read(dir);
-  manifest.verify(dir);
+  CheckpointManifest found = CheckpointManifest::read(dir);
+  found.verify(dir);
+  if (manifest) *manifest = std::move(found);
+  return dir;
+}
+
+std::string RunFolder::checkpoint_to_resume() {
+  CheckpointManifest manifest;
+  const std::string dir = verified_checkpoint(path_, &manifest);
+  if (dir.empty()) return "";
   last_checkpoint_ = dir;
   last_manifest_ = std::move(manifest);
   return dir;

@@ -345,6 +345,35 @@ void Trainer::write_checkpoint() {
   checkpoints_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+namespace {
+
+// The counters of a verified checkpoint `dir`, refused when a build of another results or
+// checkpoint format wrote it, or, for a run with a training record, when it holds no record size.
+YAML::Node checkpoint_state(const std::string& dir, bool recorded) {
+  const YAML::Node state = YAML::LoadFile(dir + "/" + Trainer::kStateFile);
+  if (state["format_version"].as<int>() != Trainer::kFormatVersion)
+    throw std::invalid_argument("checkpoint: format version " + state["format_version"].as<std::string>() +
+                                ", this build reads " + std::to_string(Trainer::kFormatVersion));
+  const int checkpoint_version = state["checkpoint_version"] ? state["checkpoint_version"].as<int>() : 2;
+  if (checkpoint_version != Trainer::kCheckpointVersion)
+    throw std::invalid_argument("checkpoint: " + dir + " has checkpoint format " + std::to_string(checkpoint_version) +
+                                (checkpoint_version < Trainer::kCheckpointVersion ? " (its state stored by position)" : "") +
+                                ", this build reads format " + std::to_string(Trainer::kCheckpointVersion) +
+                                " (stored by name); resume it with the build that wrote it, or start it again");
+  if (recorded && !state["record_bytes"])
+    throw std::invalid_argument("record_every: " + dir + " has no record size (written without a record)");
+  return state;
+}
+
+}  // namespace
+
+long check_resumable(const std::string& out, const TrainConfig& config) {
+  if (!fs::exists(out + "/config.yaml")) throw std::invalid_argument("out: no run to resume in " + out);
+  const std::string dir = RunFolder::verified_checkpoint(out);
+  if (dir.empty()) return 0;
+  return checkpoint_state(dir, config.record_every > 0)["step"].as<long>();
+}
+
 void Trainer::resume_from_checkpoint() {
   const std::string dir = folder_->checkpoint_to_resume();
   if (dir.empty()) {
@@ -353,20 +382,9 @@ void Trainer::resume_from_checkpoint() {
     start_episode();
     return;
   }
-  const YAML::Node state = YAML::LoadFile(dir + "/" + kStateFile);
+  const YAML::Node state = checkpoint_state(dir, folder_->record() != nullptr);
   last_checkpoint_ = dir;
   checkpointed_step_ = state["step"].as<long>();
-  if (state["format_version"].as<int>() != kFormatVersion)
-    throw std::invalid_argument("checkpoint: format version " + state["format_version"].as<std::string>() +
-                                ", this build reads " + std::to_string(kFormatVersion));
-  const int checkpoint_version = state["checkpoint_version"] ? state["checkpoint_version"].as<int>() : 2;
-  if (checkpoint_version != kCheckpointVersion)
-    throw std::invalid_argument("checkpoint: " + dir + " has checkpoint format " + std::to_string(checkpoint_version) +
-                                (checkpoint_version < kCheckpointVersion ? " (its state stored by position)" : "") +
-                                ", this build reads format " + std::to_string(kCheckpointVersion) +
-                                " (stored by name); resume it with the build that wrote it, or start it again");
-  if (folder_->record() && !state["record_bytes"])
-    throw std::invalid_argument("record_every: " + dir + " has no record size (written without a record)");
   agent_->load(dir);
   step_ = state["step"].as<long>();
   episodes_ = state["episodes"].as<long>();

@@ -93,6 +93,23 @@ class SweepRunsAndSkips(unittest.TestCase):
                       result.stderr)
         self.assertEqual((copy / RUNS[1] / "progress.csv").stat().st_mtime_ns, before)  # nothing resumed
 
+    def test_a_checkpoint_this_build_would_not_resume_is_named_before_anything_runs(self):
+        # A stopped run whose checkpoint lost its manifest, as a checkpoint of a build before
+        # manifests has none, beside a run still to start: the sweep names the run and the
+        # file and starts nothing.
+        copy = self.work / "no_manifest"
+        shutil.copytree(self.out, copy)
+        (copy / RUNS[0] / "COMPLETE").unlink()
+        (copy / RUNS[0] / "checkpoint" / "manifest.yaml").unlink()
+        shutil.rmtree(copy / RUNS[1])
+        before = sorted((p.relative_to(copy), p.stat().st_mtime_ns) for p in copy.rglob("*"))
+        result = common.tool("sweep", self.experiment, "--out", copy)
+        self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+        self.assertIn(f"would not resume {RUNS[0]}: checkpoint: {copy / RUNS[0] / 'checkpoint'} has no manifest.yaml",
+                      result.stderr)
+        self.assertIn("resume them with the build that wrote them (--train)", result.stderr)
+        self.assertEqual(sorted((p.relative_to(copy), p.stat().st_mtime_ns) for p in copy.rglob("*")), before)
+
     def test_a_cell_of_two_budgets_is_refused_before_anything_runs(self):
         mixed = common.tiny_experiment()
         mixed["axes"]["algo"] = [{"name": "td3", "set": {"algo": "td3", "start_steps": 500}},

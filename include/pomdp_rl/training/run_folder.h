@@ -135,6 +135,9 @@ class RunFolder {
   // swap's two renames. A checkpoint folder without a manifest, or with a file that does not
   // match it, is refused (std::invalid_argument naming the file), never restarted from.
   std::string checkpoint_to_resume();
+  // The same choice and verification for the run folder at `path`, without its lock and
+  // writing nothing (train --check --resume); `manifest`, when given, receives the manifest.
+  static std::string verified_checkpoint(const std::string& path, CheckpointManifest* manifest = nullptr);
   // After a resume from the checkpoint of `step`: the rows after it go, and COMPLETE.
   void resume_at(long step, std::uint64_t record_bytes);
 

@@ -74,6 +74,12 @@ YAML::Node read_run_settings(const std::string& folder);
 std::unique_ptr<Agent> load_trained_agent(const std::string& folder, const TrainConfig& config,
                                           const AgentShape& shape);
 
+// What a resume of the run in `out` checks before it loads anything, without its lock and
+// writing nothing: a run is there, and its checkpoint matches its manifest and was written in
+// this build's results and checkpoint formats. Returns the checkpoint's step (0 when the run was
+// stopped before its first one); throws std::invalid_argument naming "out", "checkpoint" or the file.
+long check_resumable(const std::string& out, const TrainConfig& config);
+
 // Told of each finished episode and evaluation as it is written (to publish summaries).
 struct TrainerListener {
   std::function<void(const EpisodeRecord&)> on_episode;
