@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The train tool: bad input (exit 2, naming the option), determinism of the results files, and a
-# run killed with SIGKILL that resumes from its checkpoint to a complete, consistent folder.
+# run killed with SIGKILL that resumes from its checkpoint to a complete, consistent folder,
+# whose closing line names the whole run's best evaluation.
 set -u
 train=$1
 data=$2  # test/data
@@ -171,6 +172,12 @@ sort -t, -k1,1n -c <(tail -n +2 "$work/c/episodes.csv") 2>/dev/null || fail "epi
 dupes=$(tail -n +2 "$work/c/episodes.csv" | cut -d, -f2 | sort | uniq -d | wc -l)
 [ "$dupes" -eq 0 ] || fail "episodes.csv repeats episodes after the resume"
 same_as_uninterrupted "$work/c" "SIGKILL"
+# The closing line covers the whole run, the evaluations before a resume too: resumed at its last
+# checkpoint, the run trains nothing more and still names progress.csv's best and last.
+closing=$("$train" --out "$work/c" --resume | grep '^done:')
+expected=$(python3 -c 'import csv, sys; r = [float(x["eval_return_mean"]) for x in csv.DictReader(open(sys.argv[1]))]; print("done: best evaluation %g, last %g" % (max(r), r[-1]))' "$work/c/progress.csv")
+[ "${closing%%;*}" = "$expected" ] || fail "after a resume the closing line is '$closing', progress.csv gives '$expected'"
+same_as_uninterrupted "$work/c" "resumed when complete"
 
 # A checkpoint that lost its trainer_state.yaml is refused by name, and nothing is cut.
 "$train" "${common[@]}" --out "$work/lost_state" &
