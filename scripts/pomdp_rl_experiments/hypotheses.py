@@ -186,8 +186,9 @@ def verdicts(sections):
     h41_all = [c for c in section("H4(1)") if c.left in ("TD3", "SAC")]
     h41 = (sum(c.wins for c in h41_all) * 2 > sum(c.total for c in h41_all)) if h41_all else None
 
+    # Each H4(2) comparison is "PPO ε=x < PPO": its wins are the POMDPs where the larger clip lost.
     h42_all = [c for c in section("H4(2)") if c.right == "PPO"]
-    h42 = (sum(c.total - c.wins for c in h42_all) * 2 > sum(c.total for c in h42_all)) if h42_all else None
+    h42 = (sum(c.wins for c in h42_all) * 2 > sum(c.total for c in h42_all)) if h42_all else None
 
     return [
         Verdict("H1", "TD3 and SAC beat PPO on MDPs, PPO beats them on POMDPs", h1_supported, evidence(h1)),
@@ -197,6 +198,6 @@ def verdicts(sections):
                 evidence(own + against_multi)),
         Verdict("H4(1)", "less exploration makes TD3 and SAC more robust on POMDPs", h41, evidence(h41_all)),
         Verdict("H4(2)", "more exploration (a larger clip) makes PPO worse on POMDPs", h42,
-                "; ".join(f"{c.right} beats {c.left} on {c.total - c.wins}/{c.total} POMDPs" for c in h42_all)
+                "; ".join(f"{c.right} beats {c.left} on {c.wins}/{c.total} POMDPs" for c in h42_all)
                 or "no runs to compare"),
     ]

@@ -367,6 +367,32 @@ class OneCondition(unittest.TestCase):
                          [])
 
 
+class LargerClip(unittest.TestCase):
+    """H4(2) on cells whose answer is known: supported when a larger clip loses to PPO's 0.2 on
+    more than half of the (POMDP, clip) pairs, and its evidence counts those losses."""
+
+    def cells(self, returns):
+        cells = []
+        for (variant, label), value in returns.items():
+            run = RunResult(Path(), f"hopper_{variant}_{label}", {"seed": 0}, [1], [value])
+            cells.append(Cell("hopper", variant, label, label.split(" ")[0], " " not in label, [run]))
+        return cells
+
+    def verdict(self, returns):
+        found = verdicts(summaries(self.cells(returns), {}))
+        return next(v for v in found if v.hypothesis == "H4(2)")
+
+    def test_a_larger_clip_that_loses_supports_it(self):
+        v = self.verdict({("P-RN", "PPO"): 450, ("P-RN", "PPO ε=0.5"): 340, ("P-RN", "PPO ε=0.99"): 430})
+        self.assertIs(v.supported, True)
+        self.assertEqual(v.evidence, "PPO beats PPO ε=0.5 on 1/1 POMDPs; PPO beats PPO ε=0.99 on 1/1 POMDPs")
+
+    def test_a_larger_clip_that_wins_rejects_it(self):
+        v = self.verdict({("P-RN", "PPO"): 480, ("P-RN", "PPO ε=0.5"): 410, ("P-RN", "PPO ε=0.99"): 900})
+        self.assertIs(v.supported, False)  # 1 loss of 2 is no majority
+        self.assertEqual(v.evidence, "PPO beats PPO ε=0.5 on 1/1 POMDPs; PPO beats PPO ε=0.99 on 0/1 POMDPs")
+
+
 class OneSeedCells(unittest.TestCase):
     """What a one-seed matrix asks of the statistics: tests with a single value on one side, and a
     robustness ratio whose MDP return is not positive."""
