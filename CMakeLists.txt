@@ -88,6 +88,7 @@ add_library(pomdp_rl_nodelets SHARED
   src/ros/graph_exit.cpp
   src/ros/served_queue.cpp
   src/ros/single_publisher.cpp
+  src/ros/topic_setup.cpp
   src/ros/sim_nodelet.cpp
   src/ros/degradation_nodelet.cpp
   src/ros/bag_logger_nodelet.cpp
@@ -208,6 +209,8 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/ros/${name}.test DEPENDENCIES pomdp_rl_nodelets pomdp_rl_agent_nodelet manager sim_node agent_node degradation_chain train
                 policy_node joint_state_adapter ghost_node export_tool play urdf)
   endforeach()
+  add_rostest_gtest(topic_setup_test test/ros/topic_setup.test test/ros/topic_setup_test.cpp)
+  target_link_libraries(topic_setup_test pomdp_rl_nodelets)
   # sweeps, reports and the diagnostic (Python)
   include(test/experiments/tests.cmake OPTIONAL)
 endif()

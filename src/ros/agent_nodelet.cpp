@@ -34,6 +34,7 @@
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/ros_environment.h"
 #include "pomdp_rl/ros/served_queue.h"
+#include "pomdp_rl/ros/topic_setup.h"
 #include "pomdp_rl/training/process.h"
 
 namespace pomdp_rl {
@@ -115,8 +116,9 @@ class AgentNodelet : public nodelet::Nodelet {
     // One torch thread, as the train tool: the same arithmetic order, so the same results.
     training::configure_training_process();
     summary_nh_ = getNodeHandle();
-    episode_pub_ = summary_nh_.advertise<EpisodeSummary>("agent/episode", 1000, true);
-    evaluation_pub_ = summary_nh_.advertise<EvaluationSummary>("agent/evaluation", 100, true);
+    episode_pub_ = set_up_topic([&] { return summary_nh_.advertise<EpisodeSummary>("agent/episode", 1000, true); });
+    evaluation_pub_ =
+        set_up_topic([&] { return summary_nh_.advertise<EvaluationSummary>("agent/evaluation", 100, true); });
     worker_ = std::thread([this] { work(); });
   }
 
@@ -184,7 +186,9 @@ class AgentNodelet : public nodelet::Nodelet {
     ros::CallbackQueue queue;
     nh.setCallbackQueue(&queue);
     bool ready = false;
-    ros::Subscriber sub = nh.subscribe<std_msgs::Bool>("logger/ready", 1, [&](const std_msgs::Bool::ConstPtr& m) { ready = m->data; });
+    ros::Subscriber sub = set_up_topic([&] {
+      return nh.subscribe<std_msgs::Bool>("logger/ready", 1, [&](const std_msgs::Bool::ConstPtr& m) { ready = m->data; });
+    });
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_);
     while (!ready) {
       if (stopping_ || !ros::ok()) throw GraphStopped("the graph stopped");
@@ -202,8 +206,10 @@ class AgentNodelet : public nodelet::Nodelet {
     ros::CallbackQueue queue;
     nh.setCallbackQueue(&queue);
     std::uint64_t recorded = 0;
-    ros::Subscriber sub = nh.subscribe<std_msgs::UInt64>(
-        "logger/summaries", 1, [&](const std_msgs::UInt64::ConstPtr& m) { recorded = m->data; });
+    ros::Subscriber sub = set_up_topic([&] {
+      return nh.subscribe<std_msgs::UInt64>("logger/summaries", 1,
+                                            [&](const std_msgs::UInt64::ConstPtr& m) { recorded = m->data; });
+    });
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_);
     while (recorded < summaries_published_) {
       if (stopping_ || !ros::ok()) throw GraphStopped("the graph stopped");

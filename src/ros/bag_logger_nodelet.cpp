@@ -44,6 +44,7 @@
 #include "pomdp_rl/EvaluationSummary.h"
 #include "pomdp_rl/Observation.h"
 #include "pomdp_rl/ros/graph_exit.h"
+#include "pomdp_rl/ros/topic_setup.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -147,7 +148,7 @@ class BagLoggerNodelet : public nodelet::Nodelet {
     // logger/summaries (latched): how many episode and evaluation summaries the bag holds; the
     // agent waits for its own count before it ends the run, so that the last summary, still in
     // flight when a run in separate processes ends, is not lost.
-    summaries_pub_ = nh.advertise<std_msgs::UInt64>("logger/summaries", 1, true);
+    summaries_pub_ = set_up_topic([&] { return nh.advertise<std_msgs::UInt64>("logger/summaries", 1, true); });
     summary_topics_[0] = nh.resolveName("agent/episode");
     summary_topics_[1] = nh.resolveName("agent/evaluation");
     std::string names;
@@ -167,15 +168,17 @@ class BagLoggerNodelet : public nodelet::Nodelet {
     if (!recorded("agent/episode")) count_only<EpisodeSummary>(nh, "agent/episode");
     if (!recorded("agent/evaluation")) count_only<EvaluationSummary>(nh, "agent/evaluation");
     if (record_every_ > 1) {
-      steps_sub_ = nh.subscribe<Observation>(
-          "sim/observation", 0, [this](const Observation::ConstPtr& o) { decide(*o); }, ros::VoidConstPtr(),
-          ros::TransportHints().tcpNoDelay());
+      steps_sub_ = set_up_topic([&] {
+        return nh.subscribe<Observation>(
+            "sim/observation", 0, [this](const Observation::ConstPtr& o) { decide(*o); }, ros::VoidConstPtr(),
+            ros::TransportHints().tcpNoDelay());
+      });
       names += " (training episodes: every " + std::to_string(record_every_) + ")";
     }
     NODELET_INFO("logger: recording %zu topics to %s:%s", subscribers_.size(), path_.c_str(), names.c_str());
     // logger/ready (latched) says when every topic is connected; an agent started with
     // ~wait_for_logger waits for it, so the bag holds the run from its first message.
-    ready_pub_ = nh.advertise<std_msgs::Bool>("logger/ready", 1, true);
+    ready_pub_ = set_up_topic([&] { return nh.advertise<std_msgs::Bool>("logger/ready", 1, true); });
     ready_timer_ = nh.createWallTimer(ros::WallDuration(0.01), [this](const ros::WallTimerEvent&) {
       for (const auto& s : subscribers_)
         if (s.getNumPublishers() == 0) return;
@@ -189,30 +192,34 @@ class BagLoggerNodelet : public nodelet::Nodelet {
   template <class M>
   void record(ros::NodeHandle& nh, const std::string& topic) {
     const std::string name = nh.resolveName(topic);
-    subscribers_.push_back(nh.subscribe<M>(
-        topic, 0 /* unbounded: nothing is dropped */,
-        [this, name](const boost::shared_ptr<const M>& m) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          if (!open_) return;
-          const ros::Time stamp = stamp_of(*m);
-          const bool summary = name == summary_topics_[0] || name == summary_topics_[1];
-          if (record_every_ == 1 || summary || stamp.isZero()) return write(name, stamp, *m);
-          const auto decided = keep_.find(stamp);
-          if (decided == keep_.end())
-            waiting_.emplace(stamp, [this, name, stamp, m](bool keep) {
-              if (keep) write(name, stamp, *m);
-            });
-          else if (decided->second)
-            write(name, stamp, *m);
-        },
-        ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay()));
+    using Callback = boost::function<void(const boost::shared_ptr<const M>&)>;
+    const Callback on_message = [this, name](const boost::shared_ptr<const M>& m) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!open_) return;
+      const ros::Time stamp = stamp_of(*m);
+      const bool summary = name == summary_topics_[0] || name == summary_topics_[1];
+      if (record_every_ == 1 || summary || stamp.isZero()) return write(name, stamp, *m);
+      const auto decided = keep_.find(stamp);
+      if (decided == keep_.end())
+        waiting_.emplace(stamp, [this, name, stamp, m](bool keep) {
+          if (keep) write(name, stamp, *m);
+        });
+      else if (decided->second)
+        write(name, stamp, *m);
+    };
+    subscribers_.push_back(set_up_topic([&] {
+      return nh.subscribe<M>(topic, 0 /* unbounded: nothing is dropped */, on_message, ros::VoidConstPtr(),
+                             ros::TransportHints().tcpNoDelay());
+    }));
   }
 
   template <class M>
   void count_only(ros::NodeHandle& nh, const std::string& topic) {
-    count_subs_.push_back(nh.subscribe<M>(topic, 0, [this](const boost::shared_ptr<const M>&) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      count_summary();
+    count_subs_.push_back(set_up_topic([&] {
+      return nh.subscribe<M>(topic, 0, [this](const boost::shared_ptr<const M>&) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        count_summary();
+      });
     }));
   }
 

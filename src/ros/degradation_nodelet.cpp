@@ -41,6 +41,7 @@
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/served_queue.h"
 #include "pomdp_rl/ros/single_publisher.h"
+#include "pomdp_rl/ros/topic_setup.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -78,8 +79,9 @@ class StageReconfigure {
     if (parameters_.empty()) return;
     description.groups.push_back(group);
     description.dflt.groups.push_back(group_state());
-    descriptions_ = pnh_.advertise<dynamic_reconfigure::ConfigDescription>("parameter_descriptions", 1, true);
-    updates_ = pnh_.advertise<dynamic_reconfigure::Config>("parameter_updates", 1, true);
+    descriptions_ = set_up_topic(
+        [&] { return pnh_.advertise<dynamic_reconfigure::ConfigDescription>("parameter_descriptions", 1, true); });
+    updates_ = set_up_topic([&] { return pnh_.advertise<dynamic_reconfigure::Config>("parameter_updates", 1, true); });
     descriptions_.publish(description);
     updates_.publish(config());
     service_ = pnh_.advertiseService("set_parameters", &StageReconfigure::on_set, this);
@@ -204,19 +206,21 @@ class DegradationNodelet : public nodelet::Nodelet {
     ros::NodeHandle inbox_nh = nh;  // the lockstep input, served by the inbox's own thread
     inbox_nh.setCallbackQueue(inbox_.get());
     input_publisher_ = std::make_unique<SinglePublisher>(input);
-    if (joint_states_)
-      input_sub_ = inbox_nh.subscribe(input, 1000, &DegradationNodelet::on_joint_state, this,
-                                      ros::TransportHints().tcpNoDelay());
-    else
-      input_sub_ = inbox_nh.subscribe(input, 1000, &DegradationNodelet::on_observation, this,
-                                      ros::TransportHints().tcpNoDelay());
+    input_sub_ = set_up_topic([&] {
+      return joint_states_ ? inbox_nh.subscribe(input, 1000, &DegradationNodelet::on_joint_state, this,
+                                                ros::TransportHints().tcpNoDelay())
+                           : inbox_nh.subscribe(input, 1000, &DegradationNodelet::on_observation, this,
+                                                ros::TransportHints().tcpNoDelay());
+    });
     inbox_.start(std::chrono::microseconds(spin_us));
     // The output is offered only once the input is connected: so when the agent sees the last
     // stage's output, the whole chain up to the simulator is connected and nothing is lost.
     connect_timer_ = nh.createWallTimer(ros::WallDuration(0.01), [this, output](const ros::WallTimerEvent&) {
       if (input_sub_.getNumPublishers() == 0) return;
-      ros::Publisher publisher = joint_states_ ? getNodeHandle().advertise<sensor_msgs::JointState>(output, 1000)
-                                               : getNodeHandle().advertise<Observation>(output, 1000);
+      ros::Publisher publisher = set_up_topic([&] {
+        return joint_states_ ? getNodeHandle().advertise<sensor_msgs::JointState>(output, 1000)
+                             : getNodeHandle().advertise<Observation>(output, 1000);
+      });
       std::lock_guard<std::mutex> lock(mutex_);  // the inbox's thread reads it
       output_pub_ = publisher;
       connect_timer_.stop();

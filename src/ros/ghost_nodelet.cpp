@@ -29,6 +29,7 @@
 #include "pomdp_rl/ros/joint_state_input.h"
 #include "pomdp_rl/ros/markers.h"
 #include "pomdp_rl/ros/messages.h"
+#include "pomdp_rl/ros/topic_setup.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -80,14 +81,17 @@ class GhostNodelet : public nodelet::Nodelet {
       exit_graph(kGraphBadInput);
       return;
     }
-    observation_sub_ = nh.subscribe(observation_topic, 1000, &GhostNodelet::on_observation, this,
-                                    ros::TransportHints().tcpNoDelay());
+    observation_sub_ = set_up_topic([&] {
+      return nh.subscribe(observation_topic, 1000, &GhostNodelet::on_observation, this,
+                          ros::TransportHints().tcpNoDelay());
+    });
     // The markers are offered only once both inputs are connected: a logger that waits for its
     // topics' publishers (ghost:=true) then knows the ghost sees the run from its first step, and
     // draws on the simulator's marker stamps from the first one on.
     connect_timer_ = nh.createWallTimer(ros::WallDuration(0.01), [this, markers_topic](const ros::WallTimerEvent&) {
       if (observation_sub_.getNumPublishers() == 0 || !input_->connected()) return;
-      ros::Publisher publisher = getNodeHandle().advertise<visualization_msgs::MarkerArray>(markers_topic, 100);
+      ros::Publisher publisher = set_up_topic(
+          [&] { return getNodeHandle().advertise<visualization_msgs::MarkerArray>(markers_topic, 100); });
       std::lock_guard<std::mutex> lock(mutex_);
       markers_pub_ = publisher;
       connect_timer_.stop();

@@ -16,6 +16,7 @@
 
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/joint_state_input.h"
+#include "pomdp_rl/ros/topic_setup.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -27,7 +28,7 @@ class JointStateAdapterNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     std::string output;
     pnh.param<std::string>("output_topic", output, "sim/observation");
-    output_pub_ = nh.advertise<Observation>(output, 1000);
+    output_pub_ = set_up_topic([&] { return nh.advertise<Observation>(output, 1000); });
     try {
       input_ = std::make_unique<JointStateInput>(
           nh, pnh, "", [this](const Observation::Ptr& observation) { output_pub_.publish(observation); },

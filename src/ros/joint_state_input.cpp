@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "pomdp_rl/ros/messages.h"
+#include "pomdp_rl/ros/topic_setup.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -24,9 +25,13 @@ JointStateInput::JointStateInput(ros::NodeHandle& nh, ros::NodeHandle& pnh, cons
   set_layout(observer_->spec().observation_layout, layout_);
   joint_topic_ = nh.resolveName(joint_topic_);
   odometry_topic_ = nh.resolveName(odometry_topic_);
-  joint_sub_ = nh.subscribe(joint_topic_, 100, &JointStateInput::on_joint_state, this, ros::TransportHints().tcpNoDelay());
+  joint_sub_ = set_up_topic([&] {
+    return nh.subscribe(joint_topic_, 100, &JointStateInput::on_joint_state, this, ros::TransportHints().tcpNoDelay());
+  });
   if (observer_->needs_root())
-    odometry_sub_ = nh.subscribe(odometry_topic_, 100, &JointStateInput::on_odometry, this, ros::TransportHints().tcpNoDelay());
+    odometry_sub_ = set_up_topic([&] {
+      return nh.subscribe(odometry_topic_, 100, &JointStateInput::on_odometry, this, ros::TransportHints().tcpNoDelay());
+    });
 }
 
 bool JointStateInput::connected() const {

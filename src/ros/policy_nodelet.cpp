@@ -32,6 +32,7 @@
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/joint_state_input.h"
 #include "pomdp_rl/ros/messages.h"
+#include "pomdp_rl/ros/topic_setup.h"
 #include "pomdp_rl/tasks/tasks.h"
 
 namespace pomdp_rl {
@@ -77,14 +78,16 @@ class PolicyNodelet : public nodelet::Nodelet {
             [this](const std::string& error) { on_bad_input(error); });
         input_topic = joint_input_->topics();
       } else {
-        input_sub_ = nh.subscribe<Observation>(input_topic, 100, [this](const Observation::ConstPtr& o) { on_input(o); },
-                                               ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+        input_sub_ = set_up_topic([&] {
+          return nh.subscribe<Observation>(input_topic, 100, [this](const Observation::ConstPtr& o) { on_input(o); },
+                                           ros::VoidConstPtr(), ros::TransportHints().tcpNoDelay());
+        });
         input_topic = nh.resolveName(input_topic);
       }
       // Advertised after the input is subscribed: a simulator that starts its episodes once the
       // command has a publisher (sim episodes:=N) then finds this node listening.
-      action_pub_ = nh.advertise<Action>(action_topic, 100);
-      command_pub_ = nh.advertise<std_msgs::Float64MultiArray>(command_topic, 100);
+      action_pub_ = set_up_topic([&] { return nh.advertise<Action>(action_topic, 100); });
+      command_pub_ = set_up_topic([&] { return nh.advertise<std_msgs::Float64MultiArray>(command_topic, 100); });
     } catch (const std::exception& e) {
       NODELET_ERROR("%s: %s", getName().c_str(), e.what());
       exit_graph(kGraphBadInput);

@@ -5,6 +5,7 @@
 #include "pomdp_rl/Reset.h"
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/served_queue.h"
+#include "pomdp_rl/ros/topic_setup.h"
 
 namespace pomdp_rl {
 namespace ros_graph {
@@ -36,7 +37,7 @@ SimLink::SimLink(ros::NodeHandle nh, double timeout, std::chrono::microseconds s
 
 void SimLink::connect(const std::string& observation_publisher) {
   reset_client_ = nh_.serviceClient<Reset>("sim/reset", true);
-  action_pub_ = nh_.advertise<Action>("agent/action", 1000);
+  action_pub_ = set_up_topic([&] { return nh_.advertise<Action>("agent/action", 1000); });
   observation_publisher_ = SinglePublisher(
       nh_.resolveName("agent/observation"),
       observation_publisher.empty() ? "" : ros::names::resolve(nh_.getNamespace(), observation_publisher, false));
@@ -44,8 +45,10 @@ void SimLink::connect(const std::string& observation_publisher) {
       [this](const ros::MessageEvent<Observation const>& event) {
         if (observation_publisher_.accept(event.getPublisherName())) arrived_.push_back(event.getMessage());
       };
-  observation_sub_ = nh_.subscribe<Observation>("agent/observation", 1000, on_observation, ros::VoidConstPtr(),
-                                                ros::TransportHints().tcpNoDelay());
+  observation_sub_ = set_up_topic([&] {
+    return nh_.subscribe<Observation>("agent/observation", 1000, on_observation, ros::VoidConstPtr(),
+                                      ros::TransportHints().tcpNoDelay());
+  });
   // Lockstep: the simulator's first observation must not be published before this end listens.
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_);
   while (action_pub_.getNumSubscribers() == 0 || observation_sub_.getNumPublishers() == 0) {

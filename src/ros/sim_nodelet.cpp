@@ -52,6 +52,7 @@
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/served_queue.h"
 #include "pomdp_rl/ros/single_publisher.h"
+#include "pomdp_rl/ros/topic_setup.h"
 #include "pomdp_rl/robot/urdf.h"
 
 namespace pomdp_rl {
@@ -119,24 +120,29 @@ class SimNodelet : public nodelet::Nodelet {
     NODELET_INFO("sim: %s, %zu observations, %zu actions, dt %.4f s, %s, seed %d", spec.name.c_str(),
                  spec.observation_size(), spec.action_size(), spec.dt, lockstep_ ? "lockstep" : "real time", seed);
 
-    observation_pub_ = nh.advertise<Observation>("sim/observation", 1000);
-    rejected_pub_ = nh.advertise<std_msgs::String>("sim/rejected", 100);
-    joint_pub_ = nh.advertise<sensor_msgs::JointState>("sim/joint_states", 1000);
+    observation_pub_ = set_up_topic([&] { return nh.advertise<Observation>("sim/observation", 1000); });
+    rejected_pub_ = set_up_topic([&] { return nh.advertise<std_msgs::String>("sim/rejected", 100); });
+    joint_pub_ = set_up_topic([&] { return nh.advertise<sensor_msgs::JointState>("sim/joint_states", 1000); });
     const mjModel* model = instances_[0].env->task().model();
     for (int j = 0; j < model->njnt; ++j)
       if (model->jnt_type[j] == mjJNT_FREE) free_joint_ = j;
-    if (free_joint_ >= 0) odometry_pub_ = nh.advertise<nav_msgs::Odometry>("sim/odometry", 1000);
-    marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("sim/markers", 10);
-    tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 1000);
+    if (free_joint_ >= 0)
+      odometry_pub_ = set_up_topic([&] { return nh.advertise<nav_msgs::Odometry>("sim/odometry", 1000); });
+    marker_pub_ = set_up_topic([&] { return nh.advertise<visualization_msgs::MarkerArray>("sim/markers", 10); });
+    tf_pub_ = set_up_topic([&] { return nh.advertise<tf2_msgs::TFMessage>("/tf", 1000); });
     if (publish_tf_) publish_static_transforms(nh);
-    clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 100);
+    clock_pub_ = set_up_topic([&] { return nh.advertise<rosgraph_msgs::Clock>("/clock", 100); });
     // Actions and resets, the lockstep input, are served one at a time by the inbox's own thread.
     ros::NodeHandle inbox_nh = nh;
     inbox_nh.setCallbackQueue(inbox_.get());
     action_publisher_ = std::make_unique<SinglePublisher>(nh.resolveName("agent/action"), agent_node_);
-    action_sub_ = inbox_nh.subscribe("agent/action", 1000, &SimNodelet::on_action, this, ros::TransportHints().tcpNoDelay());
+    action_sub_ = set_up_topic([&] {
+      return inbox_nh.subscribe("agent/action", 1000, &SimNodelet::on_action, this, ros::TransportHints().tcpNoDelay());
+    });
     command_publisher_ = std::make_unique<SinglePublisher>(nh.resolveName(command_topic));
-    command_sub_ = inbox_nh.subscribe(command_topic, 1000, &SimNodelet::on_command, this, ros::TransportHints().tcpNoDelay());
+    command_sub_ = set_up_topic([&] {
+      return inbox_nh.subscribe(command_topic, 1000, &SimNodelet::on_command, this, ros::TransportHints().tcpNoDelay());
+    });
     reset_srv_ = inbox_nh.advertiseService("sim/reset", &SimNodelet::on_reset, this);
     describe_srv_ = inbox_nh.advertiseService("sim/describe", &SimNodelet::on_describe, this);
     inbox_.start(std::chrono::microseconds(spin_us));
@@ -463,7 +469,7 @@ class SimNodelet : public nodelet::Nodelet {
 
   // The fixed joints' transforms, once, latched (robot_state_publisher's /tf_static).
   void publish_static_transforms(ros::NodeHandle& nh) {
-    tf_static_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true);
+    tf_static_pub_ = set_up_topic([&] { return nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true); });
     tf2_msgs::TFMessage transforms;
     for (const auto& joint : urdf_.joints)
       if (joint.type == "fixed") transforms.transforms.push_back(transform(joint, joint.origin, ros::Time(0)));
