@@ -1,0 +1,25 @@
+task: hopper
+model_path: ""
+variant: mdp
+reward: original
+algo: msac
+seed: 2
+steps: 500000
+eval_every: 4000
+eval_episodes: 5
+record_every: 0
+start_steps: 10000
+update_after: 1000
+update_every: 50
+batch_size: 64
+replay_size: 1000000
+gamma: 0.98999999999999999
+polyak: 0.995
+n: 5
+hidden:
+  - 256
+  - 256
+lr: 0.001
+alpha: 0.20000000000000001
+automatic_alpha: false
+format_version: 2
