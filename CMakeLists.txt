@@ -33,7 +33,9 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES pomdp_rl_base pomdp_rl_tasks pomdp_rl_degradation pomdp_rl_environment pomdp_rl_robot
             pomdp_rl_learning pomdp_rl_agents pomdp_rl_training pomdp_rl_nodelets pomdp_rl_agent_nodelet
-  CATKIN_DEPENDS message_runtime std_msgs
+  # what the exported headers (include/pomdp_rl/ros/) include
+  CATKIN_DEPENDS message_runtime roscpp nodelet rosbag std_msgs sensor_msgs nav_msgs tf2_msgs visualization_msgs
+                 rosgraph_msgs dynamic_reconfigure
 )
 
 # ---- the layers, one library each, bottom first; a layer links only the layers below it, so an
@@ -47,7 +49,18 @@ function(pomdp_rl_layer name)
 endfunction()
 
 # torch-free: what a robot computer runs
-pomdp_rl_layer(base SOURCES src/base/random.cpp src/base/state_io.cpp src/base/checked_file.cpp src/base/observation_layout.cpp)
+# The build's identity (base/build_info.h), refreshed at every build: each run records it.
+set(POMDP_RL_BUILD_INFO ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
+set(POMDP_RL_BUILD_INFO_COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${POMDP_RL_BUILD_INFO}
+    -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake)
+execute_process(COMMAND ${POMDP_RL_BUILD_INFO_COMMAND})
+add_custom_target(pomdp_rl_build_info COMMAND ${POMDP_RL_BUILD_INFO_COMMAND} BYPRODUCTS ${POMDP_RL_BUILD_INFO}
+  COMMENT "Checking the build's commit")
+pomdp_rl_layer(base
+  SOURCES src/base/random.cpp src/base/state_io.cpp src/base/checked_file.cpp src/base/observation_layout.cpp
+          src/base/strict_number.cpp src/base/yaml_file.cpp ${POMDP_RL_BUILD_INFO}
+  LINKS yaml-cpp)
+add_dependencies(pomdp_rl_base pomdp_rl_build_info)
 # Every source of src/tasks/: a new task's file is picked up without an edit here.
 file(GLOB task_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tasks/*.cpp)
 pomdp_rl_layer(tasks
@@ -77,7 +90,7 @@ pomdp_rl_layer(agents
 pomdp_rl_layer(training
   SOURCES src/training/train_config.cpp src/training/trainer.cpp src/training/training_record.cpp
           src/training/run_folder.cpp src/training/policy_export.cpp src/training/describe.cpp
-          src/training/process.cpp
+          src/training/process.cpp src/training/provenance.cpp
   LINKS pomdp_rl_agents pomdp_rl_robot ZLIB::ZLIB)
 
 # ---- the ROS graph: thin adapters around the layers, as nodelets (and one process each). The
@@ -198,6 +211,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(full_disk ${CMAKE_DL_LIBS})
   add_test(NAME test_checkpoint_integrity
     COMMAND ${PROJECT_SOURCE_DIR}/test/checkpoint_integrity_test.sh $<TARGET_FILE:train> $<TARGET_FILE:full_disk>)
+  # a run folder sealed against the edits, copies, deletions and bad numbers a user can throw at it
+  add_test(NAME test_sealed_run
+    COMMAND ${PROJECT_SOURCE_DIR}/test/sealed_run_test.sh $<TARGET_FILE:train> $<TARGET_FILE:play> ${PROJECT_SOURCE_DIR})
   add_test(NAME test_rollout_cli
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
   # every include against the layer order, and the check's own proof that it can fail
@@ -209,6 +225,9 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/ros/${name}.test DEPENDENCIES pomdp_rl_nodelets pomdp_rl_agent_nodelet manager sim_node agent_node degradation_chain train
                 policy_node joint_state_adapter ghost_node export_tool play urdf)
   endforeach()
+  # the wrappers and launch files as a user runs them, from a folder of their own, on a roscore of the test's own
+  add_test(NAME test_ros_day_one COMMAND ${PROJECT_SOURCE_DIR}/test/ros/day_one_test.sh ${CATKIN_DEVEL_PREFIX}/setup.bash)
+  set_tests_properties(test_ros_day_one PROPERTIES TIMEOUT 900)
   add_rostest_gtest(topic_setup_test test/ros/topic_setup.test test/ros/topic_setup_test.cpp)
   target_link_libraries(topic_setup_test pomdp_rl_nodelets)
   # sweeps, reports and the diagnostic (Python)

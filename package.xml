@@ -16,7 +16,7 @@
   <build_depend>libqhull-dev</build_depend>
   <build_depend>yaml-cpp</build_depend>
   <build_depend>libcli11-dev</build_depend>
-  <build_depend>libeigen3-dev</build_depend>
+  <build_depend>eigen</build_depend>
   <depend>libtorch-dev</depend>
   <depend>zlib</depend>
   <exec_depend>libmujoco-dev</exec_depend>
@@ -36,14 +36,22 @@
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rviz</exec_depend>
-  <!-- the sweep, report and diagnose tools -->
+  <!-- the wrappers (experiment, replay) and the launch files -->
+  <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>rosgraph</exec_depend>
+  <exec_depend>rostopic</exec_depend>
+  <!-- the sweep, report, diagnose and coverage tools -->
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-sklearn</exec_depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rospy</test_depend>
+  <test_depend>robot_state_publisher</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -9,10 +9,14 @@
   <arg name="input_topic" default="sim/observation" doc="the true observation (pomdp_rl/Observation)"/>
   <arg name="output_topic" default="agent/observation" doc="the degraded observation"/>
   <arg name="reconfigure" default="true" doc="false: the stages refuse dynamic_reconfigure (a training run's stages keep its config's values)"/>
+  <!-- Paths as the caller gave them: roslaunch starts its nodes in $ROS_HOME, so a relative path
+       is resolved here against the folder roslaunch was started in ($PWD), ~ against $HOME. -->
+  <arg name="variant_spec" value="$(eval str(arg('variant')) if str(arg('variant')).startswith('/') or not str(arg('variant')).endswith(('.yaml', '.yml')) else (env('HOME') + str(arg('variant'))[1:] if str(arg('variant')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('variant'))))"/>
+
 
   <node pkg="pomdp_rl" type="degradation_chain" name="degradation_chain" clear_params="true" output="screen"
         required="$(eval manager in ('', 'none'))">
-    <param name="variant" value="$(arg variant)"/>
+    <param name="variant" value="$(arg variant_spec)"/>
     <param name="seed" value="$(arg seed)" type="int"/>
     <param name="manager" value="$(eval '' if manager == 'none' else manager)"/>
     <param name="spin_us" value="$(arg spin_us)" type="int"/>

@@ -30,6 +30,9 @@
        Its pomdp_rl/Action goes to a topic of its own, so that only the commands drive the robot. -->
   <include file="$(find pomdp_rl)/launch/policy.launch">
     <arg name="policy" value="$(arg policy)"/>
+    <!-- a policy of another robot, or a file that does not open, ends the launch at start -->
+    <arg name="task" value="$(arg task)"/>
+    <arg name="required" value="true"/>
     <arg name="input_topic" value="agent/observation"/>
     <arg name="action_topic" value="policy/action"/>
     <arg name="command_topic" value="command"/>

@@ -27,6 +27,13 @@
   <arg name="manager" default="pomdp_rl_manager" doc="the nodelet manager's name (ignored with separate_processes:=true)"/>
   <arg name="agent_cpu" default="-1" doc="pin the agent's thread to this CPU (-1: any)"/>
   <arg name="spin_us" default="100" doc="microseconds a lockstep node polls for its next message before it sleeps (0: never polls)"/>
+  <!-- Paths as the caller gave them: roslaunch starts its nodes in $ROS_HOME, so a relative path
+       is resolved here against the folder roslaunch was started in ($PWD), ~ against $HOME. -->
+  <arg name="out_path" value="$(eval str(arg('out')) if str(arg('out')).startswith('/') or str(arg('out')) in ('',) else (env('HOME') + str(arg('out'))[1:] if str(arg('out')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('out'))))"/>
+  <arg name="config_path" value="$(eval str(arg('config')) if str(arg('config')).startswith('/') or str(arg('config')) in ('', 'none') else (env('HOME') + str(arg('config'))[1:] if str(arg('config')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('config'))))"/>
+  <arg name="checkpoint_path" value="$(eval str(arg('checkpoint')) if str(arg('checkpoint')).startswith('/') or str(arg('checkpoint')) in ('', 'none') else (env('HOME') + str(arg('checkpoint'))[1:] if str(arg('checkpoint')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('checkpoint'))))"/>
+  <arg name="variant_spec" value="$(eval str(arg('variant')) if str(arg('variant')).startswith('/') or not str(arg('variant')).endswith(('.yaml', '.yml')) else (env('HOME') + str(arg('variant'))[1:] if str(arg('variant')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('variant'))))"/>
+
 
   <group unless="$(arg separate_processes)">
     <node pkg="pomdp_rl" type="manager" name="$(arg manager)" required="true" clear_params="true" output="screen">
@@ -48,7 +55,7 @@
   </include>
 
   <include file="$(find pomdp_rl)/launch/degradation.launch">
-    <arg name="variant" value="$(arg variant)"/>
+    <arg name="variant" value="$(arg variant_spec)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="spin_us" value="$(arg spin_us)"/>
     <arg name="manager" value="$(arg manager)" unless="$(arg separate_processes)"/>
@@ -63,15 +70,15 @@
   <node pkg="nodelet" type="nodelet" name="agent" args="$(arg agent_args)" required="true" clear_params="true" output="screen">
     <param name="mode" value="$(arg mode)"/>
     <param name="task" value="$(arg task)"/>
-    <param name="variant" value="$(arg variant)"/>
+    <param name="variant" value="$(arg variant_spec)"/>
     <param name="algo" value="$(arg algo)"/>
     <param name="n" value="$(arg n)" type="int" if="$(eval str(arg('n')) not in ('', 'default'))"/>
     <param name="steps" value="$(arg steps)" type="int"/>
     <param name="seed" value="$(arg seed)" type="int"/>
     <param name="reward" value="$(arg reward)"/>
-    <param name="config" value="$(arg config)" unless="$(eval arg('config') == 'none')"/>
-    <param name="out" value="$(arg out)"/>
-    <param name="checkpoint" value="$(arg checkpoint)" unless="$(eval arg('checkpoint') == 'none')"/>
+    <param name="config" value="$(arg config_path)" unless="$(eval arg('config') == 'none')"/>
+    <param name="out" value="$(arg out_path)"/>
+    <param name="checkpoint" value="$(arg checkpoint_path)" unless="$(eval arg('checkpoint') == 'none')"/>
     <param name="episodes" value="$(arg episodes)"/>
     <param name="wait_for_logger" value="$(arg bag)"/>
     <param name="cpu" value="$(arg agent_cpu)" type="int"/>
@@ -87,8 +94,8 @@
     <arg name="logger_args" value="standalone pomdp_rl/BagLogger" if="$(arg separate_processes)"/>
     <!-- required: a logger that refuses its record list stops the graph -->
     <node pkg="nodelet" type="nodelet" name="logger" args="$(arg logger_args)" required="true" clear_params="true" output="screen">
-      <param name="bag" value="$(arg out)/run.bag"/>
-      <param name="config" value="$(arg out)/config.yaml"/>
+      <param name="bag" value="$(arg out_path)/run.bag"/>
+      <param name="config" value="$(arg out_path)/config.yaml"/>
       <param name="record" value="$(arg record)" unless="$(eval arg('record') == 'default')"/>
       <param name="record_every" value="$(arg record_every)"/>
       <param name="ghost" value="$(arg ghost)"/>

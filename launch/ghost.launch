@@ -14,12 +14,16 @@
   <arg name="alpha" default="0.4" doc="the ghost's opacity in [0, 1]"/>
   <arg name="offset_y" default="0" doc="metres along y: 0 draws the ghost over the robot"/>
   <arg name="manager" default="none" doc="a nodelet manager to load into; none: its own process"/>
+  <!-- Paths as the caller gave them: roslaunch starts its nodes in $ROS_HOME, so a relative path
+       is resolved here against the folder roslaunch was started in ($PWD), ~ against $HOME. -->
+  <arg name="model_file" value="$(eval str(arg('model_path')) if str(arg('model_path')).startswith('/') or str(arg('model_path')) in ('', 'default') else (env('HOME') + str(arg('model_path'))[1:] if str(arg('model_path')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('model_path'))))"/>
+
 
   <arg name="ghost_args" value="load pomdp_rl/Ghost $(arg manager)" if="$(eval manager not in ('', 'none'))"/>
   <arg name="ghost_args" value="standalone pomdp_rl/Ghost" if="$(eval manager in ('', 'none'))"/>
   <node pkg="nodelet" type="nodelet" name="ghost" args="$(arg ghost_args)" clear_params="true" output="screen">
     <param name="task" value="$(arg task)"/>
-    <param name="model_path" value="$(eval '' if model_path == 'default' else model_path)"/>
+    <param name="model_path" value="$(eval '' if model_file == 'default' else model_file)"/>
     <param name="observation_topic" value="$(arg observation)"/>
     <param name="joint_states_topic" value="$(arg joint_states)"/>
     <param name="odometry_topic" value="$(arg odometry)"/>

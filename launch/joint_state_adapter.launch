@@ -8,10 +8,14 @@
   <arg name="odometry" default="/odometry" doc="the root's pose and twist (Ant only)"/>
   <arg name="sync_tolerance" default="0.005" doc="seconds between the stamps of a joint state and its odometry"/>
   <arg name="output" default="sim/observation" doc="the task's observation (pomdp_rl/Observation)"/>
+  <!-- Paths as the caller gave them: roslaunch starts its nodes in $ROS_HOME, so a relative path
+       is resolved here against the folder roslaunch was started in ($PWD), ~ against $HOME. -->
+  <arg name="model_file" value="$(eval str(arg('model_path')) if str(arg('model_path')).startswith('/') or str(arg('model_path')) in ('', 'default') else (env('HOME') + str(arg('model_path'))[1:] if str(arg('model_path')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('model_path'))))"/>
+
 
   <node pkg="pomdp_rl" type="joint_state_adapter" name="joint_state_adapter" clear_params="true" output="screen">
     <param name="task" value="$(arg task)"/>
-    <param name="model_path" value="$(eval '' if model_path == 'default' else model_path)"/>
+    <param name="model_path" value="$(eval '' if model_file == 'default' else model_file)"/>
     <param name="joint_states_topic" value="$(arg joint_states)"/>
     <param name="odometry_topic" value="$(arg odometry)"/>
     <param name="sync_tolerance" value="$(arg sync_tolerance)" type="double"/>

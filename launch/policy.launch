@@ -12,9 +12,15 @@
   <arg name="command_topic" default="command" doc="the std_msgs/Float64MultiArray effort command it publishes"/>
   <arg name="rate" default="0" doc="actions per second on the latest input; 0: one per input message"/>
   <arg name="timeout" default="0.5" doc="seconds without input before zero torque; 0: no watchdog"/>
+  <arg name="task" default="any" doc="the robot's task, when known: a policy trained on another task is refused at start; any: not checked"/>
+  <arg name="required" default="false" doc="true: the launch ends when the policy node ends (it ends at start on bad input)"/>
+  <!-- Paths as the caller gave them: roslaunch starts its nodes in $ROS_HOME, so a relative path
+       is resolved (below, where it is used) against the folder roslaunch was started in ($PWD), ~
+       against $HOME. -->
 
-  <node pkg="pomdp_rl" type="policy_node" name="policy" clear_params="true" output="screen">
-    <param name="policy" value="$(arg policy)"/>
+
+  <node pkg="pomdp_rl" type="policy_node" name="policy" clear_params="true" output="screen" required="$(arg required)">
+    <param name="policy" value="$(eval str(arg('policy')) if str(arg('policy')).startswith('/') or str(arg('policy')) in ('',) else (env('HOME') + str(arg('policy'))[1:] if str(arg('policy')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('policy'))))"/>
     <param name="input" value="$(arg input)"/>
     <param name="input_topic" value="$(arg input_topic)"/>
     <param name="joint_states_topic" value="$(arg joint_states)"/>
@@ -23,5 +29,6 @@
     <param name="command_topic" value="$(arg command_topic)"/>
     <param name="rate" value="$(arg rate)" type="double"/>
     <param name="timeout" value="$(arg timeout)" type="double"/>
+    <param name="task" value="$(eval '' if task == 'any' else task)"/>
   </node>
 </launch>

@@ -14,15 +14,20 @@
   <arg name="evaluation" default="false" doc="with episodes:=N, run them on the evaluation instance (the episodes play gives)"/>
   <arg name="agent_node" default="anyone" doc="the run's agent node (or its nodelet manager): the only caller of sim/reset and publisher of agent/action; anyone: every node, the first publisher"/>
   <arg name="manager" default="none" doc="a nodelet manager to load into; none: its own process"/>
+  <arg name="publish_tf" default="true" doc="publish /tf and /tf_static (the URDF's tree); false for a robot_state_publisher of your own on sim/joint_states"/>
+  <!-- Paths as the caller gave them: roslaunch starts its nodes in $ROS_HOME, so a relative path
+       is resolved here against the folder roslaunch was started in ($PWD), ~ against $HOME. -->
+  <arg name="model_file" value="$(eval str(arg('model_path')) if str(arg('model_path')).startswith('/') or str(arg('model_path')) in ('', 'default') else (env('HOME') + str(arg('model_path'))[1:] if str(arg('model_path')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('model_path'))))"/>
+
 
   <!-- The robot's URDF, made from the same model (rviz's RobotModel, robot_state_publisher) -->
   <param name="robot_description"
-         command="$(eval 'rosrun pomdp_rl urdf --task ' + task + ('' if model_path == 'default' else ' --model ' + model_path))"/>
+         command="$(eval 'rosrun pomdp_rl urdf --task ' + task + ('' if model_file == 'default' else ' --model ' + model_file))"/>
   <arg name="sim_args" value="load pomdp_rl/Sim $(arg manager)" if="$(eval manager not in ('', 'none'))"/>
   <arg name="sim_args" value="standalone pomdp_rl/Sim" if="$(eval manager in ('', 'none'))"/>
   <node pkg="nodelet" type="nodelet" name="sim" args="$(arg sim_args)" required="true" clear_params="true" output="screen">
     <param name="task" value="$(arg task)"/>
-    <param name="model_path" value="$(eval '' if model_path == 'default' else model_path)"/>
+    <param name="model_path" value="$(eval '' if model_file == 'default' else model_file)"/>
     <param name="seed" value="$(arg seed)" type="int"/>
     <param name="reward" value="$(arg reward)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
@@ -31,6 +36,7 @@
     <param name="command_topic" value="$(arg command_topic)"/>
     <param name="episodes" value="$(arg episodes)" type="int"/>
     <param name="evaluation" value="$(arg evaluation)"/>
+    <param name="publish_tf" value="$(arg publish_tf)"/>
     <param name="agent_node" value="$(arg agent_node)" unless="$(eval agent_node == 'anyone')"/>
   </node>
 </launch>

@@ -7,7 +7,8 @@
 #   an intact checkpoint of a stopped run, naming its step;
 # - a full disk (test/fault/full_disk.cpp) at each file of the second checkpoint, at the training
 #   record and at COMPLETE: exit 1 with a message naming the file and "No space left on device";
-#   the first checkpoint stays, and a resume without the fault writes the uninterrupted run's files.
+#   the first checkpoint stays, nothing half-written is left beside it (no checkpoint.new, no
+#   .partial file), and a resume without the fault writes the uninterrupted run's files.
 # Usage: checkpoint_integrity_test.sh TRAIN FULL_DISK_SHIM
 set -u
 train=$1
@@ -105,6 +106,8 @@ for algo in td3 ppo; do
     else
       echo "ok: $algo: full disk at $at: $(grep -m1 'No space' <<<"$output" | cut -c1-160)"
     fi
+    left=$(cd "$work/full" && ls -d checkpoint.new *.partial 2>/dev/null)
+    [ -z "$left" ] || fail "$algo: full disk at $at left $left behind"
     if [ "$at" != COMPLETE ]; then
       step=$(sed -n 's/^step: //p' "$work/full/checkpoint/trainer_state.yaml" 2>/dev/null)
       [ "$step" = 100 ] || fail "$algo: full disk at $at: the kept checkpoint is of step '$step', expected 100"

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 
+#include "pomdp_rl/base/strict_number.h"
 #include "pomdp_rl/degradation/chain.h"
 #include "pomdp_rl/tasks/tasks.h"
 
@@ -194,7 +195,10 @@ TEST(Parse, ShortSpecsWithDefaults) {
 TEST(Parse, BadSpecsNameTheFieldAndTheAllowedValues) {
   EXPECT_EQ(error_of("xyz"), "variant: unknown stage 'xyz' (allowed: mdp, rv, flk, rn, rsm, dly, qnt, bias)");
   EXPECT_EQ(error_of("flk:q=0.1"), "variant: stage 'flk' has no parameter 'q' (allowed: p)");
-  EXPECT_NE(error_of("flk:p=abc").find("flk:p must be a finite number"), std::string::npos);
+  EXPECT_NE(error_of("flk:p=abc").find("flk:p must be a finite decimal number"), std::string::npos);
+  EXPECT_EQ(error_of("dly:k=0x10"), "variant: dly:k must be a finite decimal number, got '0x10'");
+  EXPECT_EQ(error_of("rn:sigma=inf"), "variant: rn:sigma must be a finite decimal number, got 'inf'");
+  EXPECT_EQ(error_of("rn:sigma= 0.1"), "variant: rn:sigma must be a finite decimal number, got ' 0.1'");
   EXPECT_NE(error_of("flk:p").find("expected key=value"), std::string::npos);
   EXPECT_THROW(degradation::make_stage(degradation::parse_variant("flk:p=1.5")[0]), std::invalid_argument);
   try {
@@ -317,3 +321,34 @@ TEST(Parse, YamlFilesWithAStringOrAListOfStages) {
 }
 
 }  // namespace
+
+// The variant by content: every stage with every parameter, defaults included; a YAML file gives
+// the stages it holds, so a run can keep its variant without the file.
+TEST(Parse, ResolvedVariantGivesEveryParameter) {
+  EXPECT_EQ(degradation::resolved_variant("mdp"), "mdp");
+  EXPECT_EQ(degradation::resolved_variant("rn"), "rn:sigma=0.1");
+  EXPECT_EQ(degradation::resolved_variant("rv+flk"), "rv+flk:p=0.2");
+  const std::string path = testing::TempDir() + "/variant_resolved.yaml";
+  std::ofstream(path) << "stages:\n  - {stage: rn, sigma: 0.123456789012345}\n";
+  EXPECT_EQ(degradation::resolved_variant(path), "rn:sigma=0.123456789012345");
+  std::ofstream(path) << "stages:\n  - {stage: rn, sigma: 0.1, sigma: 0.5}\n";
+  EXPECT_NE(error_of(path).find("key 'sigma' is given twice (lines 2 and 2)"), std::string::npos) << error_of(path);
+  std::ofstream(path) << "variant: rn\nsgima: 0.5\n";
+  EXPECT_NE(error_of(path).find("unknown key 'sgima' (allowed: variant, stages)"), std::string::npos) << error_of(path);
+}
+
+// Numbers as the tools write them, and nothing else.
+TEST(StrictNumber, ReadsDecimalFiniteNumbersOnly) {
+  EXPECT_EQ(base::strict_real("0.1"), 0.1);
+  EXPECT_EQ(base::strict_real("-3"), -3.0);
+  EXPECT_EQ(base::strict_real("1e-4"), 1e-4);
+  EXPECT_EQ(base::strict_real(".5"), 0.5);
+  for (const char* bad : {"", " 5", "5 ", "0x10", ".inf", "inf", "nan", "1e999", "1,5", "+", "e5"})
+    EXPECT_FALSE(base::strict_real(bad).has_value()) << "'" << bad << "'";
+  EXPECT_EQ(base::strict_integer("-7"), -7);
+  for (const char* bad : {"1e3", "1.0", " 5", "0x10", "99999999999999999999"})
+    EXPECT_FALSE(base::strict_integer(bad).has_value()) << "'" << bad << "'";
+  EXPECT_EQ(base::strict_unsigned("18446744073709551615"), 18446744073709551615ull);
+  EXPECT_FALSE(base::strict_unsigned("-1").has_value());
+  EXPECT_FALSE(base::strict_unsigned("18446744073709551616").has_value());
+}

@@ -58,9 +58,17 @@ TEST(TrainConfig, BadInputNamesTheOption) {
   EXPECT_EQ(error_of("{task: swimmer}").rfind("task: unknown task 'swimmer' (allowed: ant, half_cheetah, hopper", 0), 0u);
   EXPECT_EQ(error_of("{hidden: [256, 0]}"), "hidden: every layer needs at least 1 unit, got [256, 0]");
   EXPECT_EQ(error_of("{algo: td3, pi_lr: -1}"), "pi_lr: must be > 0, got -1");
-  EXPECT_EQ(error_of("{algo: ppo, vf_lr: .nan}"), "vf_lr: must be > 0, got .nan");
+  // Numbers as the tools write them: not finite, hex or padded is refused as such, naming the option.
+  EXPECT_EQ(error_of("{algo: ppo, vf_lr: .nan}"), "vf_lr: must be a finite decimal number (such as 0.1 or 1e-4), got '.nan'");
+  EXPECT_EQ(error_of("{act_noise: .inf}"), "act_noise: must be a finite decimal number (such as 0.1 or 1e-4), got '.inf'");
+  EXPECT_EQ(error_of("{steps: 0x10}"), "steps: must be a decimal integer (such as 5), got '0x10'");
+  EXPECT_EQ(error_of("{steps: ' 5'}"), "steps: must be a decimal integer (such as 5), got ' 5'");
+  EXPECT_EQ(error_of("{replay_size: -1}"), "replay_size: must be an integer in [0, 2^64 - 1 = 18446744073709551615], got '-1'");
+  EXPECT_EQ(error_of("{eval_episodes: 99999999999}"), "eval_episodes: 99999999999 is out of range [-2147483648, 2147483647]");
+  EXPECT_EQ(error_of("{hidden: [1e8]}"), "hidden[0]: must be a decimal integer (such as 5), got '1e8'");
+  EXPECT_EQ(error_of("{algo: sac, automatic_alpha: yes}"), "automatic_alpha: must be true or false, got yes");
   EXPECT_EQ(error_of("{algo: ppo, pi_output: relu}"), "pi_output: unknown output 'relu' (allowed: tanh, linear)");
-  EXPECT_EQ(error_of("{steps: many}").rfind("steps: cannot read", 0), 0u);
+  EXPECT_EQ(error_of("{steps: many}").rfind("steps: must be a decimal integer", 0), 0u);
   EXPECT_EQ(error_of("{variant: flk:p=2}").rfind("flk:p must be in [0, 1]", 0), 0u);
   EXPECT_EQ(error_of("{reward: avg:0}").rfind("reward: ", 0), 0u);
 }

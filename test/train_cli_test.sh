@@ -52,7 +52,7 @@ expect_error "--out: required" --task hopper
 expect_error "act_noise: does not apply to algorithm 'ppo'" --algo ppo --set act_noise=0.1 --check
 expect_error "record_every: must be >= 0" --set record_every=-1 --check
 expect_error "variant: unknown stage 'xyz'" --variant "rv+xyz" --check
-expect_error "pi_lr: must be finite, got .inf" --set pi_lr=.inf --check
+expect_error "pi_lr: must be a finite decimal number \(such as 0.1 or 1e-4\), got '.inf'" --set pi_lr=.inf --check
 # A bad --checkpoint-every is refused before the results folder is written.
 expect_error "checkpoint-every: must be 0 \(every evaluation\) or a multiple of eval_every \(4000\), got 3" \
   --checkpoint-every 3 --out "$work/checkpoint_every"
@@ -60,7 +60,8 @@ expect_error "checkpoint-every: must be 0 \(every evaluation\) or a multiple of 
 expect_error "algo: unknown algorithm 'ddpg' \(allowed: $algorithms\)" --algo ddpg --out "$work/x"
 expect_error "variant: unknown stage 'xyz' \(allowed: $stages\)" --variant "rv+xyz" --out "$work/x"
 expect_error "reward: bad window in 'avg\(5\)'" --reward "avg(5)" --out "$work/x"
-expect_error "n: must be >= 1, got 0" --algo mtd3 --n 0 --out "$work/x"
+expect_error "n: must be an integer >= 1, got '0'" --algo mtd3 --n 0 --out "$work/x"
+expect_error "n: must be >= 1, got 0" --algo mtd3 --set n=0 --out "$work/x"
 expect_error "history: must be >= 1" --algo lstm_td3 --set history=0 --out "$work/x"
 expect_error "act_noise: does not apply to algorithm 'sac'" --algo sac --set act_noise=0.1 --out "$work/x"
 expect_error "task: unknown task" --task swimmer --out "$work/x"

@@ -1,17 +1,16 @@
 # The paper's hypotheses 2-4 on one cell, sized for a 2-core machine: Hopper P-RN (random noise,
-# sigma 0.1), seed 0, 100k steps, and H1 on that cell and Hopper's MDP. Beside the eight runs of
-# those two cells in matrix.yaml (PPO, TD3, SAC, MTD3(5), MSAC(5) of P-RN; PPO, TD3 and SAC of
-# the MDP, which H1 compares), listed here under the same names and settings so that copying their
-# folders from results/matrix reuses them, every run the hypotheses need:
+# sigma 0.1), seed 0, 100k steps, and H1 on that cell and Hopper's MDP. The eight runs of those
+# two cells that matrix.yaml has (PPO, TD3, SAC, MTD3(5), MSAC(5) of P-RN; PPO, TD3 and SAC of the
+# MDP, which H1 compares) under the same names and settings, and every run the hypotheses need:
 #   H2: MTD3(n) and MSAC(n) for n = 2, 3, 4; PPO(R(1), R(1)) and PPO(R(5), R(5));
 #   H3: TD3, SAC, MTD3(5) and MSAC(5) learning from avg:5 and sum:5;
 #   H4: TD3 and MTD3(5) with act_noise 0.0001, 0.001, 0.01; SAC and MSAC(5) with alpha 0.001,
 #       0.01, 0.1; PPO and PPO(R(5), R(5)) with clip 0.5 and 0.99.
-# 40 runs (8 reused, 32 to train), about 3 core-hours. Names are those of matrix.yaml,
-# multistep.yaml, ppo_nstep.yaml, accumulated_reward.yaml and the exploration files. One axis of
-# bundles, each setting the variant, because the MDP needs three of the algorithms only.
-#   cp -r results/matrix/hopper_rn_{ppo,td3,sac,mtd3_5,msac_5}_s0 results/hypotheses_small/
-#   cp -r results/matrix/hopper_mdp_{ppo,td3,sac}_s0 results/hypotheses_small/
+# 40 runs, about 3.5 core-hours, all trained by one build (a study is one build: the matrix's
+# folders, of another build, are not copied in; the sweep refuses a tree of two builds). Names are
+# those of matrix.yaml, multistep.yaml, ppo_nstep.yaml, accumulated_reward.yaml and the
+# exploration files. One axis of bundles, each setting the variant, because the MDP needs three
+# of the algorithms only.
 #   rosrun pomdp_rl sweep config/experiments/hypotheses_small.yaml --out results/hypotheses_small
 description: >
   Hypotheses 2-4 on Hopper P-RN, seed 0, 100k steps: MTD3(n) and MSAC(n) for n = 2..5, PPO(R(n),

@@ -12,6 +12,7 @@ order holds but p >= 0.05; "reversed" when the other cell is ahead (significantl
 test says); with one seed a side there is no test, and the verdict says only the order. Beside ours, the paper's two figures and whether its order is the claimed one.
 """
 
+import math
 import re
 from dataclasses import dataclass
 
@@ -34,7 +35,15 @@ class CellClaim:
         return student_t_test(self.better.values, self.worse.values)
 
     @property
+    def empty(self):
+        """'cell X has no runs' when a side has no run with a figure, else None."""
+        empty = [c for c in (self.better, self.worse) if not any(math.isfinite(v) for v in c.values)]
+        return ", ".join(f"cell {c.task} {c.variant} {c.label} has no runs" for c in empty) or None
+
+    @property
     def verdict(self):
+        if self.empty:
+            return f"not computed: {self.empty}"
         test = self.test
         if not test.defined:  # one seed a side: the order, untested
             return "holds (no test)" if self.better.mean > self.worse.mean else "reversed (no test)"
@@ -79,9 +88,10 @@ def cell_claims(cells, paper):
 
 
 def claims_table(claims):
-    """Markdown rows: task, claim, ours (means), t(df); p, verdict, the paper's."""
-    lines = ["| task | claim | ours | t-test | verdict | paper (agrees?) |", "|---|---|---|---|---|---|"]
+    """Markdown rows: task, claim, ours (means), t(df); p, verdict, the paper's (its maxima, the only
+    statistic it gives, whichever statistic ours are)."""
+    lines = ["| task | claim | ours | t-test | verdict | paper's maxima (agrees?) |", "|---|---|---|---|---|---|"]
     for c in claims:
-        lines.append(f"| {c.task} | {c.claim} | {c.better.mean:.1f} vs {c.worse.mean:.1f} | {c.test.text()} | "
-                     f"{c.verdict} | {c.paper_text} |")
+        ours = "–" if c.empty else f"{c.better.mean:.1f} vs {c.worse.mean:.1f}"
+        lines.append(f"| {c.task} | {c.claim} | {ours} | {c.test.text()} | {c.verdict} | {c.paper_text} |")
     return "\n".join(lines) + "\n"

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from .errors import BadInput
 from .paper_table import paper_order
+from .provenance import Provenance, read_provenance
 from .registry import registry
 from .results import (DONE, final_average_return, find_run_folders, finite_mean, max_average_return,
                       max_training_window_return, read_config, read_evaluations, run_state)
@@ -47,6 +48,7 @@ class RunResult:
     returns: list  # eval_return_mean of each evaluation
     ppo_statistic: str = "eval"  # see PPO_STATISTICS
     figure: str = "max"  # see FIGURES
+    provenance: Provenance = Provenance()  # the build that trained it (provenance.yaml); unknown by default
 
     @cached_property
     def value(self):
@@ -118,16 +120,28 @@ def cell_key(config):
 
 
 def read_results(root, exclude=()):
-    """(complete runs, names of the incomplete ones) under a results tree."""
-    complete, incomplete = [], []
+    """(complete runs, names of the incomplete ones, [(name, why)] of the unreadable ones) under a
+    results tree. A complete run is unreadable, and left out, when its progress.csv cannot be read,
+    has a row that is no number where one must be (the message names the file and the line), or
+    has no evaluation at all (only its header)."""
+    complete, incomplete, unreadable = [], [], []
     for folder in find_run_folders(root, exclude):
         name = str(folder.relative_to(root)) if folder != Path(root) else folder.name
         if run_state(folder) != DONE:
             incomplete.append(name)
             continue
-        evaluations = read_evaluations(folder)
-        complete.append(RunResult(folder, name, read_config(folder), evaluations.steps, evaluations.returns))
-    return complete, incomplete
+        config = read_config(folder)
+        try:
+            evaluations = read_evaluations(folder)
+        except BadInput as e:
+            unreadable.append((name, str(e)))
+            continue
+        if not evaluations.steps:
+            unreadable.append((name, f"{Path(folder) / 'progress.csv'}: no evaluation (only its header)"))
+            continue
+        complete.append(RunResult(folder, name, config, evaluations.steps, evaluations.returns,
+                                  provenance=read_provenance(folder)))
+    return complete, incomplete, unreadable
 
 
 def build_cells(runs, ppo_statistic="eval", figure="max"):

@@ -8,6 +8,11 @@
 - Fig. 8 (neighbours.png): an observation sampled from the first window; for each run, the
   observations within a radius of it in the embedding (over all windows), the actions taken in
   them (sized by when), and the histogram of the rewards those actions earned.
+- The control (--control, control.png and control.json; no embedding): per window, the share of
+  points whose nearest other observation belongs to the other run, for two algorithms' runs of one
+  seed (the pairs of Figs. 7-8), of other seeds, for runs of one algorithm, and for each run's even
+  against its odd rows (the reference for sets visited alike); and whether the share between the
+  algorithms is lower than within one (one-sided exact Mann-Whitney U, per window and overall).
 """
 
 import argparse
@@ -32,7 +37,11 @@ def parse_arguments(argv):
     parser = argparse.ArgumentParser(prog="coverage", description=DESCRIPTION,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("runs", nargs="+", help="run folders with a training record (two or more, one task)")
-    parser.add_argument("--out", required=True, help="folder for coverage.png, neighbours.png and coverage.json")
+    parser.add_argument("--out", required=True, help="folder for coverage.png, neighbours.png and coverage.json "
+                                                     "(with --control: control.png and control.json)")
+    parser.add_argument("--control", action="store_true",
+                        help="the control of the neighbour shares instead of the embeddings: runs of exactly two "
+                             "algorithms, two or more runs (seeds) of at least one")
     parser.add_argument("--windows", default="all",
                         help="the windows of --window steps to show, 1-based and comma-separated (e.g. 1,2,10,15), "
                              "or all (default: all that every run has)")
@@ -150,6 +159,9 @@ def coverage(args):
     records = load_records(args.runs, args.observation)
     windows = chosen_windows(args.windows, args.window, records)
     out = Path(args.out)
+    if args.control:
+        from .coverage_control import control
+        return control(records, windows, args.window, args.observation, out)
     out.mkdir(parents=True, exist_ok=True)
     # The points: every run's rows in the chosen windows, run by run, window by window.
     pieces = []  # (run index, window, rows)

@@ -1,5 +1,6 @@
 """The coverage tool's figures (coverage.py): the paper's Fig. 7 (observations and actions by
-window) and Fig. 8 (the actions taken near one observation, and their rewards)."""
+window) and Fig. 8 (the actions taken near one observation, and their rewards), and the control of
+the neighbour shares (coverage_control.py)."""
 
 import math
 
@@ -8,6 +9,8 @@ import matplotlib
 matplotlib.use("Agg")  # files only
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+from .coverage_control import BETWEEN_OTHER_SEED, BETWEEN_SAME_SEED, SELF, WITHIN  # noqa: E402
 
 COLUMNS = 10  # windows per row of panels
 
@@ -104,3 +107,63 @@ def neighbours_figure(path, records, observations, actions, run_of, window_of, s
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return summary
+
+
+# The control's pair kinds, each in its colour; within a kind, each pair has its own marker.
+CONTROL_COLOURS = {SELF: "0.55", BETWEEN_SAME_SEED: "tab:red", BETWEEN_OTHER_SEED: "tab:purple"}
+WITHIN_COLOURS = ("tab:blue", "tab:green")  # the first algorithm's within pairs, the second's
+MARKERS = "os^Dv<>P*X"
+
+
+def _pair_series(ax, pairs, colour_of, window_numbers):
+    """One series per pair (its share per window), coloured by kind, marked by its place in its kind."""
+    placed = {}  # pairs drawn so far, by kind
+    for pair in pairs:
+        colour, kind_label = colour_of(pair)
+        marker = MARKERS[placed.get(kind_label, 0) % len(MARKERS)]
+        placed[kind_label] = placed.get(kind_label, 0) + 1
+        runs = pair["runs"][0] if pair["runs"][0] == pair["runs"][1] else " vs ".join(pair["runs"])
+        ax.plot(window_numbers, pair["share"], color=colour, marker=marker, markersize=3.5, linewidth=0.6,
+                alpha=0.85, label=f"{kind_label}: {runs}")
+
+
+def control_figure(path, summary):
+    """The control: per window, every pair's neighbour share (top: the same-seed pairs of
+    Figs. 7-8 against the within-algorithm pairs and the self split; middle: the other-seed
+    between pairs against the same within pairs), and the one-sided p-value per window of
+    between below within (bottom)."""
+    pairs, windows = summary["pairs"], summary["windows"]
+    algorithms = list(dict.fromkeys(p["algorithm"] for p in pairs if p["kind"] == WITHIN))
+
+    def colour_of(pair):
+        if pair["kind"] == WITHIN:
+            return WITHIN_COLOURS[algorithms.index(pair["algorithm"]) % 2], f"within {pair['algorithm']}"
+        return CONTROL_COLOURS[pair["kind"]], pair["kind"]
+
+    fig, axes = plt.subplots(3, 1, figsize=(14, 12), sharex=True, gridspec_kw={"height_ratios": [3, 3, 1.6]})
+    panels = ((axes[0], (SELF, WITHIN, BETWEEN_SAME_SEED)), (axes[1], (WITHIN, BETWEEN_OTHER_SEED)))
+    for ax, kinds in panels:
+        _pair_series(ax, [p for p in pairs if p["kind"] in kinds], colour_of, windows)
+        ax.axhline(0.5, color="0.3", linestyle=":", linewidth=0.8)
+        ax.set_ylim(0, 1.02)
+        ax.set_ylabel("share of points whose nearest\nother point is the other set's", fontsize=8)
+        ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.005, 1.0))  # beside, not over, the points
+        ax.grid(alpha=0.3)
+    axes[0].set_title("the pairs of Figs. 7-8 (two algorithms, one seed) against runs of one algorithm "
+                      "(other seeds) and each run's even against odd rows", fontsize=9)
+    axes[1].set_title("two algorithms, two seeds against the same within-algorithm pairs", fontsize=9)
+    ax = axes[2]
+    for kind, test in summary["tests"].items():
+        ax.plot(windows, test["p_per_window"], marker="o", markersize=3, linewidth=0.8,
+                color=CONTROL_COLOURS[kind], label=f"{kind} below within ({test['between']} vs {test['within']} pairs)")
+    ax.axhline(0.05, color="0.3", linestyle=":", linewidth=0.8)
+    ax.set_yscale("log")
+    ax.set_ylabel("one-sided p\n(Mann-Whitney U, exact)", fontsize=8)
+    ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.005, 1.0))
+    ax.grid(alpha=0.3)
+    ax.set_xlabel(f"window ({summary['window_steps']:,} steps each; recorded every {summary['every']}th step)")
+    fig.suptitle(f"{summary['task']}: nearest-neighbour shares of the {summary['observation']} observations, "
+                 "per window (0.5: visited alike; 0: apart)", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.98))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

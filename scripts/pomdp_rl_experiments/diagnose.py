@@ -17,6 +17,7 @@ from pathlib import Path
 
 import yaml
 
+from . import yaml_input
 from .errors import BadInput, exit_code_of
 from .experiment import experiment_from_data
 from .results import DONE, max_average_return, read_evaluations, run_state
@@ -227,7 +228,12 @@ def _parse_sets(items):
         name, eq, value = item.partition("=")
         if not eq or not name:
             raise BadInput(f"set: expected NAME=VALUE, got '{item}'")
-        sets[name] = yaml.safe_load(value)
+        if name in sets:
+            raise BadInput(f"set: {name} is given twice; give it once")
+        try:
+            sets[name] = yaml_input.load(value)
+        except yaml.YAMLError as e:
+            raise BadInput(f"set {name}: not valid YAML ({e})")
     return sets
 
 

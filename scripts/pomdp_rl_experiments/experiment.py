@@ -29,6 +29,7 @@ from pathlib import Path
 
 import yaml
 
+from . import yaml_input
 from .errors import BadInput
 from .train_options import REQUIRED, check_option
 
@@ -61,7 +62,7 @@ def load_experiment(path):
     except OSError as e:
         raise BadInput(f"{path}: cannot read the experiment file ({e.strerror})")
     try:
-        data = yaml.safe_load(text)
+        data = yaml_input.load(text)
     except yaml.YAMLError as e:
         where = getattr(e, "problem_mark", None)
         line = f" at line {where.line + 1}" if where else ""

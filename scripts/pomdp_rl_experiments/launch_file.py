@@ -33,12 +33,23 @@ def known_arguments(name):
     return [arg.get("name") for arg in root.findall("arg") if arg.get("value") is None]
 
 
+def boolean_arguments(name):
+    """The arguments of launch/NAME whose default is true or false: roslaunch reads any other
+    value of theirs as it likes (lockstep:=flase ran a lockstep run), so the wrappers refuse it."""
+    root = ElementTree.parse(launch_path(name)).getroot()
+    return [arg.get("name") for arg in root.findall("arg")
+            if arg.get("value") is None and arg.get("default") in ("true", "false")]
+
+
 def check_arguments(arguments, name, own=()):
     """ValueError naming the arguments launch/NAME does not have (roslaunch would ignore them);
     ROS's own special arguments (__name, __ns, ...) pass. `own`: the ones the wrapper sets itself,
-    not the user's to give."""
+    not the user's to give. A boolean argument given another value than true or false is refused too."""
     known = [a for a in known_arguments(name) if a not in own]
     unknown = [a for a in arguments if a not in known and not a.startswith("__")]
     if unknown:
         raise ValueError(f"unknown argument{'s' if len(unknown) > 1 else ''} "
                          f"{', '.join(repr(u) for u in unknown)} (known: {', '.join(known)})")
+    for argument in boolean_arguments(name):
+        if argument in arguments and arguments[argument] not in ("true", "false"):
+            raise ValueError(f"{argument}: {arguments[argument]!r}; allowed: true, false")

@@ -9,7 +9,9 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from .results import last_step, max_average_return, read_evaluations
+from .results import last_step, lock_holder, max_average_return, read_evaluations
+
+SKIPPED = -1  # the code of a job not started because another process writes its folder
 
 EXIT_MEANINGS = {2: "bad input", 3: "training fault: a non-finite loss",
                  75: "stopped by a signal with a checkpoint; the same sweep again resumes it"}
@@ -32,6 +34,11 @@ def run_jobs(jobs, parallel=1, say=print, status_every=60.0):
         while waiting or running:
             while waiting and len(running) < parallel:
                 job = waiting.pop(0)
+                holder = lock_holder(job.folder)
+                if holder:  # started elsewhere since the sweep looked: its train.log is not ours to write
+                    codes[job.name] = SKIPPED
+                    say(f"skipping {job.name}: another process ({holder}) is writing its folder")
+                    continue
                 running[job.name] = (job, _start(job), time.monotonic())
                 say(f"[{len(codes) + len(running)}/{total}] {'resuming' if job.resume else 'starting'} {job.name}")
             time.sleep(0.2)

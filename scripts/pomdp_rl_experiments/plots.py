@@ -1,6 +1,7 @@
-"""The report's figures: learning curves, each evaluation a point under a line smoothed as in the
-paper (a 1-D Gaussian, sigma 20 of its 625 evaluations, as a width in steps) and bar charts of the average return over tasks with 95% confidence intervals and
-t-test brackets."""
+"""The report's figures: learning curves, each evaluation a point (its seed's marker) under a line
+smoothed as in the paper (a 1-D Gaussian, sigma 20 of its 625 evaluations, as a width in steps),
+bar charts of the average return over tasks with 95% confidence intervals and t-test brackets,
+and performance profiles (the fraction of runs above each threshold)."""
 
 import math
 import re
@@ -10,12 +11,15 @@ import matplotlib
 matplotlib.use("Agg")  # files only; no display needed
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 from scipy.ndimage import gaussian_filter1d  # noqa: E402
 
 from .cells import is_paper_column, is_pomdp, label_rank  # noqa: E402
+from .colours import distinct_colours  # noqa: E402
+from .field_stats import fraction_above  # noqa: E402
 from .registry import registry  # noqa: E402
 from .return_table import original_of  # noqa: E402
-from .stats import mean_ci95, stars, student_t_test  # noqa: E402
+from .stats import MIN_INTERVAL_VALUES, mean_ci95, stars, student_t_test  # noqa: E402
 
 
 # The paper smooths its curves of 625 evaluations (2.5M steps, one every 4000) with sigma 20
@@ -63,7 +67,7 @@ def learning_curves(cells, folder, sigma_steps=None):
     written = []
     for task, variant in dict.fromkeys((c.task, c.variant) for c in cells):
         here = [c for c in cells if c.task == task and c.variant == variant]
-        name = f"{task}_{_file_part(variant)}"
+        name = f"{task}_{file_part(variant)}"
         groups = {name: [c for c in here if c.main]}
         for family in dict.fromkeys(_family(c) for c in here if not c.main or not is_paper_column(c.label)):
             groups[f"{name}_{family}"] = [c for c in here if _family(c) == family]
@@ -79,27 +83,80 @@ def _family(cell):
     return registry().family(cell.runs[0].config.get("algo"))
 
 
+# One marker per seed of a figure (filled ones, which stay visible without an edge); beyond 15
+# seeds they repeat, and the legend says so.
+SEED_MARKERS = ("o", "s", "^", "v", "D", "P", "X", "*", "<", ">", "h", "p", "d", "8", "H")
+
+
+def seed_markers(seeds):
+    """{seed: marker} for the seeds of one figure, in the order of the seeds."""
+    return {seed: SEED_MARKERS[i % len(SEED_MARKERS)] for i, seed in enumerate(sorted(seeds, key=str))}
+
+
 def _plot_curves(cells, path, title, sigma_steps):
-    """Each run's evaluations as points (a maximum stays visible), the seeds' mean smoothed as a
-    line, and ±½ std as a band where the cell has more than one seed."""
-    fig, ax = plt.subplots(figsize=(6.4, 4.0))
-    for cell in sorted(cells, key=lambda c: label_rank(c.label)):
+    """Each run's evaluations as its seed's marker on a thin line of its own (so a seed can be
+    followed, and a maximum stays visible), the seeds' mean smoothed as a thick line, and ±½ std
+    as a band where the cell has more than one seed; one colour per cell, no two alike."""
+    cells = sorted(cells, key=lambda c: label_rank(c.label))
+    markers = seed_markers({r.config.get("seed") for c in cells for r in c.runs})
+    fig, ax = plt.subplots(figsize=(8.4, 4.4))
+    series = []
+    for cell, colour in zip(cells, distinct_colours(len(cells))):
+        for run in cell.runs:
+            ax.plot(run.steps, run.returns, color=colour, linewidth=0.4, alpha=0.6,
+                    marker=markers[run.config.get("seed")], markersize=3.2, markeredgewidth=0)
         steps, mean, std = cell_curve(cell, sigma_steps)
         seeds = len(cell.runs)
-        line, = ax.plot(steps, mean, label=f"{cell.label} ({seeds} seed{'s' if seeds > 1 else ''})")
-        for run in cell.runs:
-            ax.scatter(run.steps, run.returns, s=10, color=line.get_color(), alpha=0.6, linewidths=0)
+        series.append(ax.plot(steps, mean, color=colour, linewidth=1.8,
+                              label=f"{cell.label} ({seeds} seed{'s' if seeds > 1 else ''})")[0])
         if seeds > 1:
-            ax.fill_between(steps, mean - std / 2, mean + std / 2, color=line.get_color(), alpha=0.2)
+            ax.fill_between(steps, mean - std / 2, mean + std / 2, color=colour, alpha=0.15, linewidth=0)
     band = ", ±½ std" if any(len(c.runs) > 1 for c in cells) else ""
-    ax.set_title(f"{title}: evaluations (points),\nmean over seeds smoothed by σ = {smoothing_text(sigma_steps)}"
-                 f"{band}")  # two lines: one is cut off at the figure's width
+    ax.set_title(f"{title}: each run's evaluations (its seed's marker, thin line),\nmean over seeds smoothed by "
+                 f"σ = {smoothing_text(sigma_steps)}{band}")  # two lines: one is cut off at the figure's width
     ax.title.set_fontsize(9)
     ax.set_xlabel("environment steps")
     ax.set_ylabel("average evaluation return")
-    ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
+    _series_and_seed_legend(ax, series, markers)
+    _save(fig, path, dpi=150)  # markers of 3 points stay tellable apart
+
+
+def _series_and_seed_legend(ax, series, markers):
+    """One legend right of the plot, where it hides no point: the series' colours, then which
+    marker is which seed."""
+    seeds = [Line2D([], [], color="0.3", linestyle="none", marker=m, markersize=5, label=f"seed {s}")
+             for s, m in markers.items()]
+    title = "series (mean); seed (marker)"
+    if len(markers) > len(SEED_MARKERS):
+        title += f",\nmarkers repeating every {len(SEED_MARKERS)} seeds"
+    ax.legend(handles=series + seeds, fontsize=7, title=title, title_fontsize=7, loc="upper left",
+              bbox_to_anchor=(1.01, 1.0), ncol=1 if len(series) + len(seeds) <= 24 else 2)
+
+
+def performance_profiles(panels, path, title):
+    """The fraction of runs above each threshold, one step line per algorithm, one panel per
+    figure: panels is [(panel title, [(label, [run scores])])]; a colour per label, the same in
+    every panel."""
+    labels = list(dict.fromkeys(label for _, lines in panels for label, _ in lines))
+    colour = dict(zip(labels, distinct_colours(len(labels))))
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.6 * len(panels) + 1.6, 3.8), squeeze=False)
+    for ax, (panel, lines) in zip(axes[0], panels):
+        everything = sorted({v for _, scores in lines for v in scores})
+        pad = 0.05 * ((everything[-1] - everything[0]) or abs(everything[0]) or 1.0)
+        grid = [everything[0] - pad] + everything + [everything[-1] + pad]
+        for label, scores in lines:
+            ax.step(grid, fraction_above(scores, grid), where="post", color=colour[label], linewidth=1.4,
+                    label=f"{label} ({len(scores)} runs)")
+        ax.set_title(panel, fontsize=9)
+        ax.set_xlabel("threshold (return)")
+        ax.set_ylim(-0.03, 1.03)
+        ax.grid(alpha=0.3)
+    axes[0][0].set_ylabel("fraction of runs above the threshold")
+    axes[0][-1].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.suptitle(title, fontsize=10)
     _save(fig, path)
+    return path
 
 
 def average_return_bars(cells, path):
@@ -116,10 +173,11 @@ def average_return_bars(cells, path):
         means = {label: [c.mean for c in here if c.label == label] for label in labels}
         pairs = [("PPO", lbl) for lbl in labels if lbl != "PPO" and "PPO" in labels]
         pairs += [(original_of(lbl), lbl) for lbl in labels if original_of(lbl) in labels and original_of(lbl) != "PPO"]
-        _bars_with_brackets(ax, labels, means, pairs)
+        note = _bars_with_brackets(ax, labels, means, pairs, "tasks")
         tasks = sorted({c.task for c in here})
-        ax.set_title(f"{variant} ({len(tasks)} task{'s' if len(tasks) > 1 else ''})", fontsize=9)
-    axes[0][0].set_ylabel("average return over tasks (95% CI)")
+        ax.set_title(f"{variant} ({len(tasks)} task{'s' if len(tasks) > 1 else ''})" + (f"\n{note}" if note else ""),
+                     fontsize=9 if not note else 7)
+    axes[0][0].set_ylabel(f"average return over tasks\n(95% CI from {MIN_INTERVAL_VALUES} tasks on)")
     _save(fig, path)
     return path
 
@@ -140,25 +198,34 @@ def multistep_bars(cells, path):
         pomdps = [(c.task, c.variant) for c in cells if c.label == vanilla and is_pomdp(c.variant)]
         index = {(c.task, c.variant, c.label): c for c in cells}
         means = {lbl: [index[p + (lbl,)].mean for p in pomdps if p + (lbl,) in index] for lbl in labels}
-        _bars_with_brackets(ax, labels, means, [(vanilla, lbl) for lbl in labels[1:]])
-        ax.set_title(f"{vanilla} family over {len(pomdps)} POMDPs", fontsize=9)
-    axes[0][0].set_ylabel("average return over POMDPs (95% CI)")
+        note = _bars_with_brackets(ax, labels, means, [(vanilla, lbl) for lbl in labels[1:]], "POMDPs")
+        ax.set_title(f"{vanilla} family over {len(pomdps)} POMDPs" + (f"\n{note}" if note else ""),
+                     fontsize=9 if not note else 7)
+    axes[0][0].set_ylabel(f"average return over POMDPs\n(95% CI from {MIN_INTERVAL_VALUES} POMDPs on)")
     _save(fig, path)
     return path
 
 
-def _save(fig, path):
+def _save(fig, path, dpi=110):
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")  # "tight": legends right of a plot are kept whole
     plt.close(fig)
 
 
-def _bars_with_brackets(ax, labels, values, pairs):
+def _bars_with_brackets(ax, labels, values, pairs, what):
+    """Bars of the means with their 95% intervals, only where a bar has MIN_INTERVAL_VALUES values,
+    and the t-test brackets; returns the note for the panel's title that says which bars have no
+    interval and why, or "" when every bar has one."""
     x = np.arange(len(labels))
     stats_ = [mean_ci95(values[lbl]) for lbl in labels]
     heights = [m for m, _ in stats_]
     errors = [0.0 if math.isnan(h) else h for _, h in stats_]
-    ax.bar(x, heights, yerr=errors, capsize=3, color=[f"C{i}" for i in range(len(labels))])
+    ax.bar(x, heights, color=distinct_colours(len(labels)))
+    with_interval = [i for i, (_, h) in enumerate(stats_) if math.isfinite(h)]
+    if with_interval:
+        ax.errorbar(x[with_interval], [heights[i] for i in with_interval], yerr=[errors[i] for i in with_interval],
+                    fmt="none", ecolor="black", capsize=3)
+    without = sorted({len(values[lbl]) for lbl in labels if len(values[lbl]) < MIN_INTERVAL_VALUES})
     ax.set_xticks(x)
     ax.set_xticklabels(labels, rotation=45, ha="right", fontsize=7)
     top = max((m + e for m, e in zip(heights, errors) if math.isfinite(m)), default=1.0)
@@ -171,7 +238,11 @@ def _bars_with_brackets(ax, labels, values, pairs):
         ax.text((i + j) / 2, level, stars(test.p) if test.defined else "n/a", ha="center", va="bottom", fontsize=7)
         level += step
     ax.set_ylim(top=level + step)
+    if without:
+        return (f"no 95% interval over {' or '.join(map(str, without))} {what}: "
+                f"an interval needs {MIN_INTERVAL_VALUES}")
+    return ""
 
 
-def _file_part(variant):
+def file_part(variant):
     return re.sub(r"[^A-Za-z0-9.]+", "_", variant).strip("_").lower()

@@ -84,6 +84,11 @@ class Registry:
         return [o["name"] for o in self.data["options"] if o["flag"]]
 
     @property
+    def build(self):
+        """The tool's build id (provenance.yaml's build.id), or None for a tool that predates it."""
+        return (self.data.get("build") or {}).get("id")
+
+    @property
     def results_format_version(self):
         """The format_version of the config.yaml this tool writes."""
         return self.data["results_format_version"]

@@ -11,17 +11,27 @@ from . import baselines, plots
 from .cells import PPO_STATISTICS, build_cells, is_pomdp, label_rank, read_results
 from .errors import BAD_INPUT_EXIT_CODE, BadInput
 from .cell_claims import cell_claims, claims_table
+from .field_section import (CLAIM_CSV_COLUMNS, cell_iqm, claim_csv_fields, claim_statistics,
+                            claims_statistics_table, iqm_table, number, profile_panels, write_profiles_csv)
+from .field_stats import BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, POWER
+from .provenance import builds_section, cell_builds
+from .stats import MIN_INTERVAL_VALUES
 from .hypotheses import summaries, verdicts
 from .paper_table import PAPER_TABLE, load_paper_table
 from .results import FINAL_EVALUATIONS, steps_per_second
 from .return_table import build_table, latex, markdown
-from .registry import find_train, use
+from .registry import find_train, registry, use
 
 DESCRIPTION = """\
-Reads every run folder under RESULTS (a config.yaml; runs without COMPLETE are listed and left
-out) and writes to --out: report.md with the table of maximum average returns in the layout of
-the paper's Table 3 (Markdown, and LaTeX in table_max_avg_return.tex), the proportion summaries
-and the hypotheses, learning curves (curves/) and bar charts (bars/) as PNG, and cells.csv.
+Reads every run folder under RESULTS (a config.yaml; runs without COMPLETE, and complete runs
+whose progress.csv cannot be read or holds no evaluation, are listed and left out) and writes to
+--out: report.md with the table of maximum average returns in the layout of the paper's Table 3
+(Markdown, and LaTeX in table_max_avg_return.tex), the proportion summaries and the hypotheses,
+learning curves (curves/), bar charts (bars/) and performance profiles (profiles/) as PNG,
+cells.csv and claims.csv. Beside the paper's Student t-tests, the field's statistics: each
+cell's interquartile mean with a bootstrap interval, and per claim Welch's t-test, the
+probability of improvement and the seeds a side a study would need. The builds of the runs
+(their provenance.yaml) are listed, and cells whose runs mix builds are marked.
 Each figure of ours has the paper's beside it where the paper has one. The seeds of one cell
 must share every option but the seed; a results tree where they do not is refused (exit 2).
 
@@ -70,10 +80,14 @@ def main(argv=None):
 def write_report(results, out, sigma, paper_table_path, ppo_statistic="eval", rollout=None):
     if not results.is_dir():
         raise BadInput(f"results: {results} is not a folder")
-    runs, incomplete = read_results(results, exclude=[out])
+    runs, incomplete, unreadable = read_results(results, exclude=[out])
+    for _, why in unreadable:
+        print(f"note: left out, unreadable: {why}", file=sys.stderr)
     if not runs:
         raise BadInput(f"results: no complete run under {results}"
-                       + (f" ({len(incomplete)} without COMPLETE)" if incomplete else ""))
+                       + (f" ({len(incomplete)} without COMPLETE)" if incomplete else "")
+                       + (f" ({len(unreadable)} unreadable: {'; '.join(why for _, why in unreadable)})"
+                          if unreadable else ""))
     cells = build_cells(runs, ppo_statistic)
     for c in cells:
         c.values  # scores every run now: a statistic a run cannot give stops here, before any file
@@ -102,30 +116,51 @@ def write_report(results, out, sigma, paper_table_path, ppo_statistic="eval", ro
         other_md = markdown(*build_table(other_cells, paper))
         (out / f"table_max_avg_return_ppo_{other_statistic}.md").write_text(other_md)
     final = {(c.task, c.variant, c.label): c for c in final_cells}
-    write_cells_csv(cells, paper, out / "cells.csv", random, final)
+    iqms = {(e.cell.task, e.cell.variant, e.cell.label): e for e in map(cell_iqm, final_cells)}
+    write_cells_csv(cells, paper, out / "cells.csv", random, final, iqms)
 
     sections = summaries(cells, paper)
     verdict_list = verdicts(sections)
     scorings = [(ppo_statistic, cells), (other_statistic, other_cells), ("final", final_cells)]
     claims = claims_by_task(scorings, paper)
     pairs = [(name, cell_claims(group, paper)) for name, group in scorings if group is not None]
-    write_claims_csv(pairs, out / "claims.csv")
+    field = {name: [claim_statistics(c) for c in found] for name, found in pairs}
+    write_claims_csv(pairs, field, out / "claims.csv")
     if sigma is None:
         sigma = plots.default_smoothing(cells)
-    figures = {"bars": [], "curves": plots.learning_curves(cells, out / "curves", sigma)}
+    figures = {"bars": [], "curves": plots.learning_curves(cells, out / "curves", sigma),
+               "profiles": write_profiles(cells, final_cells, out / "profiles")}
     (out / "bars").mkdir(exist_ok=True)
     for path in (plots.average_return_bars(cells, out / "bars" / "average_return_over_tasks.png"),
                  plots.multistep_bars(cells, out / "bars" / "multistep_over_pomdps.png")):
         if path:
             figures["bars"].append(path)
 
-    text = report_text(results, out, cells, incomplete, table_md, sections, verdict_list, figures, sigma,
-                       ppo_statistic, (other_statistic, other_md, other_problem, other_cells, paper), random, claims,
-                       final_cells, pairs)
+    text = report_text(results, out, cells, (incomplete, unreadable), table_md, sections, verdict_list, figures,
+                       sigma, ppo_statistic, (other_statistic, other_md, other_problem, other_cells, paper), random,
+                       claims, final_cells, pairs)
+    text += "\n".join(field_statistics_section(out, ppo_statistic, iqms, field, figures["profiles"]))
+    text += "\n".join(builds_section(runs, cells))
     (out / "report.md").write_text(text)
     print(f"report: wrote {out / 'report.md'}, {len(figures['curves'])} learning curves, "
-          f"{len(figures['bars'])} bar charts", flush=True)
+          f"{len(figures['bars'])} bar charts, {len(figures['profiles'])} performance profiles", flush=True)
     return 0
+
+
+def write_profiles(cells, final_cells, folder):
+    """profiles/<task>_<variant>.png (by the maximum and by the final figure) and
+    profiles/performance_profiles.csv; returns the figures written."""
+    folder.mkdir(parents=True, exist_ok=True)
+    panels = profile_panels(cells, final_cells)
+    write_profiles_csv(panels, folder / "performance_profiles.csv")
+    written = []
+    for (task, variant), by_figure in panels.items():
+        titles = {"maximum": "by the maximum (each run's best evaluation)",
+                  "final": f"by the final figure (mean of each run's last {FINAL_EVALUATIONS} evaluations)"}
+        path = folder / f"{task}_{plots.file_part(variant)}.png"
+        written.append(plots.performance_profiles([(titles[f], lines) for f, lines in by_figure], path,
+                                                  f"{registry().task_title(task)} {variant}: performance profiles"))
+    return written
 
 
 def budget(cells):
@@ -141,22 +176,29 @@ def budget(cells):
             f"evaluation every {values('eval_every')} steps over {values('eval_episodes')} episodes")
 
 
-def write_cells_csv(cells, paper, path, random, final):
-    """cells.csv; final: the cells under the final figure, by (task, variant, label)."""
+def write_cells_csv(cells, paper, path, random, final, iqms):
+    """cells.csv; final: the cells under the final figure, iqms their CellIqm, both by (task,
+    variant, label). A figure that is not there (the std of one run) is an empty field."""
     with open(path, "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(["task", "variant", "label", "seeds", "mean", "std", "values", "paper", "steps", "runs",
-                         "random", "zero_action", "learned", "final", "learned_final"])
+                         "random", "zero_action", "learned", "final", "learned_final", "iqm_final",
+                         "iqm_final_low", "iqm_final_high", "iqm_final_note", "builds", "build_mark"])
         for c in cells:
-            values, final_mean = c.values, final[(c.task, c.variant, c.label)].mean
-            std = statistics.stdev(values) if len(values) > 1 else math.nan
-            writer.writerow([c.task, c.variant, c.label, " ".join(map(str, c.seeds)), f"{c.mean:.3f}",
-                             f"{std:.3f}", " ".join(f"{v:.3f}" for v in values),
+            key = (c.task, c.variant, c.label)
+            values, final_mean, iqm, builds = c.values, final[key].mean, iqms[key], cell_builds(c)
+            finite = [v for v in values if math.isfinite(v)]
+            std = statistics.stdev(finite) if len(finite) > 1 else None
+            writer.writerow([c.task, c.variant, c.label, " ".join(map(str, c.seeds)), number(c.mean),
+                             number(std), " ".join(number(v) for v in values),
                              paper.get((c.task, c.variant, c.label), ""),
                              c.runs[0].config.get("steps"), " ".join(r.name for r in c.runs),
                              f"{random[c.task]['random']:.3f}", f"{random[c.task]['zero']:.3f}",
-                             "yes" if baselines.learned(c.mean, random[c.task]) else "no", f"{final_mean:.3f}",
-                             "yes" if baselines.learned(final_mean, random[c.task]) else "no"])
+                             "yes" if baselines.learned(c.mean, random[c.task]) else "no", number(final_mean),
+                             "yes" if baselines.learned(final_mean, random[c.task]) else "no", number(iqm.value),
+                             number(iqm.interval.low) if iqm.interval else "",
+                             number(iqm.interval.high) if iqm.interval else "", iqm.note, builds.text(),
+                             builds.mark])
 
 
 def final_return_section(main, final_cells, random):
@@ -238,19 +280,21 @@ def claims_by_task(scorings, paper):
     return claims
 
 
-def write_claims_csv(pairs, path):
-    """claims.csv: every claim between two cells under every figure, with its test."""
+def write_claims_csv(pairs, field, path):
+    """claims.csv: every claim between two cells under every figure, with the paper's test and,
+    after it, the field's statistics (field: {figure: [ClaimStatistics]} in the order of pairs)."""
     with open(path, "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(["figure", "task", "kind", "claim", "better_mean", "worse_mean", "t", "df", "p", "verdict",
-                         "paper_better", "paper_worse"])
+                         "paper_better", "paper_worse"] + CLAIM_CSV_COLUMNS)
         for figure, claims in pairs:
-            for c in claims:
+            for c, s in zip(claims, field[figure]):
                 test = c.test
-                writer.writerow([figure, c.task, c.kind, c.claim, f"{c.better.mean:.3f}", f"{c.worse.mean:.3f}",
-                                 f"{test.t:.4f}", test.df, f"{test.p:.4g}", c.verdict,
+                writer.writerow([figure, c.task, c.kind, c.claim, number(c.better.mean), number(c.worse.mean),
+                                 number(test.t, 4) if test.defined else "", test.df,
+                                 f"{test.p:.4g}" if test.defined else "", c.verdict,
                                  "" if c.paper_better is None else c.paper_better,
-                                 "" if c.paper_worse is None else c.paper_worse])
+                                 "" if c.paper_worse is None else c.paper_worse] + claim_csv_fields(s))
 
 
 def one_condition_note(sections, verdict_list):
@@ -270,15 +314,21 @@ def one_condition_note(sections, verdict_list):
             "variants (the paper's rule is a majority of its 16 POMDPs)."]
 
 
-def report_text(results, out, cells, incomplete, table_md, sections, verdict_list, figures, sigma,
+def report_text(results, out, cells, left_out, table_md, sections, verdict_list, figures, sigma,
                 ppo_statistic, other, random, claims, final_cells, pairs):
     other_statistic, other_md, other_problem, other_cells, paper = other
+    incomplete, unreadable = left_out
     lines = [f"# Results of {results}", "",
              f"Budget: {budget(cells)}; {sum(len(c.runs) for c in cells)} complete runs in {len(cells)} cells. "
-             "The paper's figures (in parentheses and in the paper columns) are from 2.5M steps and 3 seeds, "
-             "so at a smaller budget ours are expected lower.", ""]
+             "The paper's figures (in parentheses and in the paper columns) are its maxima, from 2.5M steps and "
+             "3 seeds: a budget other than ours, whatever the statistic a table of ours gives.", ""]
     if incomplete:
         lines += [f"Left out, without COMPLETE ({len(incomplete)}): {', '.join(incomplete)}.", ""]
+    if unreadable:
+        lines += [f"Left out, unreadable ({len(unreadable)}): " + "; ".join(why for _, why in unreadable) + ".", ""]
+    mixed = [f"{c.task} {c.variant} {c.label}" for c in cells if cell_builds(c).mixed]
+    if mixed:
+        lines += [f"**Warning:** cells whose runs mix builds ({len(mixed)}): {', '.join(mixed)} (see Builds).", ""]
     lines += ["## Maximum average return", "",
               "Each cell: the mean over seeds of the maximum over evaluations of the average return of the "
               "evaluation episodes (progress.csv, eval_return_mean); the paper's figure in parentheses. "
@@ -381,13 +431,65 @@ def report_text(results, out, cells, incomplete, table_md, sections, verdict_lis
     lines += ["## Average return", ""]
     for path in figures["bars"]:
         lines += [f"![{path.stem}]({path.relative_to(out)})", ""]
-    lines += ["Error bars: 95% confidence intervals over the tasks (or POMDPs); brackets: two-sided Student "
-              "t-tests, ns p > 0.05, * p <= 0.05, ** <= 0.01, *** <= 0.001, **** <= 0.0001.", ""]
+    lines += [f"Error bars: 95% confidence intervals over the tasks (or POMDPs), drawn only where a bar has at "
+              f"least {MIN_INTERVAL_VALUES} of them: from two, the t interval's t(1) quantile is 12.7 standard "
+              "errors a side and says nothing, so such a panel has no error bars and says why. Brackets: "
+              "two-sided Student t-tests, ns p > 0.05, * p <= 0.05, ** <= 0.01, *** <= 0.001, **** <= 0.0001.",
+              ""]
     lines += ["## Learning curves", "",
-              "Points: each run's evaluations (the average evaluation return). Line: their mean over seeds, "
+              "Points: each run's evaluations (the average evaluation return), each seed with its own marker "
+              "(the legend says which) on a thin line of its own, in its cell's colour (no two cells of a figure "
+              "share one). Thick line: their mean over seeds, "
               f"smoothed by a 1-D Gaussian of sigma {plots.smoothing_text(sigma)} for every algorithm (the paper's "
               "20 of 625 evaluations is 3.2% of its budget); band: ±½ standard deviation over seeds, where a "
               "cell has more than one.", ""]
     for path in figures["curves"]:
         lines += [f"![{path.stem}]({path.relative_to(out)})", ""]
-    return "\n".join(lines)
+    return "\n".join(lines) + "\n"
+
+
+def field_statistics_section(out, ppo_statistic, iqms, field, profiles):
+    """report.md's section of the field's statistics: the IQM of each cell's final figure, the
+    claims with Welch's test, the probability of improvement and the seeds needed, by the maximum
+    and by the final figure, and the performance profiles."""
+    lines = ["## The field's statistics", "",
+             "Beside the paper's Student t-tests, the statistics the field has recommended since (Agarwal et al., "
+             "\"Deep RL at the edge of the statistical precipice\", NeurIPS 2021, and its library rliable; Colas "
+             "et al., \"How many random seeds?\", 2018), each from scipy. A 95% interval needs at least "
+             f"{MIN_INTERVAL_VALUES} runs a side; where a cell has fewer, its place says \"not computed\" and why. "
+             f"Bootstrap intervals: percentile, {BOOTSTRAP_RESAMPLES} resamples (scipy.stats.bootstrap, "
+             f"random_state {BOOTSTRAP_SEED}, so the same tree gives the same report). The bootstrap knows only "
+             "the runs there are: with 3 seeds an interval is as wide as what 3 seeds show, and where every run "
+             "of one cell is above every run of the other each resample says so too.", "",
+             "### Interquartile mean of the final figure", "",
+             f"Each cell: the IQM (scipy.stats.trim_mean(x, 0.25), the mean of the middle half of the runs' final "
+             f"figures, the mean of each run's last {FINAL_EVALUATIONS} evaluations; with fewer than 4 runs nothing "
+             "is trimmed and it is the mean) with its 95% stratified bootstrap interval: with one task a cell, "
+             "the bootstrap over the cell's runs. cells.csv: iqm_final, iqm_final_low, iqm_final_high.", "",
+             iqm_table(iqms.values()),
+             "### The claims, by the field's statistics", "",
+             "X: the cell claimed ahead, Y: the other. Student: the paper's test (as above). Welch: "
+             "scipy.stats.ttest_ind(equal_var=False), unequal variances, fractional df. P(X > Y): the "
+             "probability of improvement, that a run of X beats a run of Y (the Mann-Whitney U over n m, a tie "
+             "counting half; 0.5 no difference, 1 every run of X above every run of Y), with its 95% bootstrap "
+             "interval, each side's runs resampled on their own. Cohen's d: the difference of the means over the "
+             f"pooled standard deviation. Seeds a side for {POWER:.0%} power: the fewest seeds a side with which "
+             "a two-sided Student t-test at alpha 0.05 finds an effect of that d four times in five (the "
+             "noncentral t, scipy.special.nctdtr); where the runs reverse the claim (d < 0), the seeds to find "
+             "that reversal. d from 3 seeds is itself uncertain, and a large observed d from few seeds tends to "
+             "overstate the true one, so read it as an order of magnitude. "
+             "claims.csv: welch_t, welch_df, welch_p, p_improvement(_low, _high), cohens_d, seeds_80_power.", ""]
+    titles = {ppo_statistic: f"By the maximum, {PPO_STATISTICS[ppo_statistic]}",
+              "final": f"By the final figure (the mean of each run's last {FINAL_EVALUATIONS} evaluations)"}
+    for name, title in titles.items():
+        if name in field:
+            lines += [f"#### {title}", "", claims_statistics_table(field[name])]
+    lines += ["### Performance profiles", "",
+              "Per task and variant, the fraction of each algorithm's runs whose figure is above each threshold "
+              "(rliable's performance profile, on one task's returns): by the maximum and by the final figure. A "
+              "line further right is better at every threshold; lines that cross say the order depends on the "
+              "threshold. profiles/performance_profiles.csv: the fractions at every run's figure, where the "
+              "profile steps.", ""]
+    for path in profiles:
+        lines += [f"![{path.stem}]({path.relative_to(out)})", ""]
+    return lines + [""]

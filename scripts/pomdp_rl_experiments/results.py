@@ -1,6 +1,5 @@
 """Results folders of the train tool (docs/training.md): config.yaml, progress.csv, COMPLETE."""
 
-import csv
 import fcntl
 import math
 import os
@@ -26,18 +25,23 @@ def run_state(folder):
 
 
 def lock_holder(folder):
-    """The PID (text) of the process that holds a run folder's lock (the train tool's flock on
-    .lock while it writes there), or None when no process holds it."""
-    path = Path(folder) / ".lock"
+    """The PID (text) of the process that holds a run folder's lock (the train tool's flock on the
+    folder itself while it writes there; .lock holds its PID), or None when no process holds it."""
     try:
-        with open(path, "r+") as f:
+        fd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
+    except (FileNotFoundError, NotADirectoryError):
+        return None
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
             try:
-                fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
-                return f.read().strip() or "unknown"
-            fcntl.flock(f, fcntl.LOCK_UN)
-    except FileNotFoundError:
-        pass
+                return (Path(folder) / ".lock").read_text().strip() or "unknown"
+            except OSError:
+                return "unknown"
+        fcntl.flock(fd, fcntl.LOCK_UN)
+    finally:
+        os.close(fd)
     return None
 
 
@@ -58,13 +62,24 @@ class Evaluations:
     returns: list  # eval_return_mean: the mean return of that evaluation's episodes
 
 
+class Row(dict):
+    """One row of a results CSV, column: text, and where it is: `line`, its line number in the file
+    (the header is line 1), or None when only the file's tail was read."""
+
+    def __init__(self, fields, line):
+        super().__init__(fields)
+        self.line = line
+
+
 def whole_rows(path, tail_bytes=None):
-    """The rows of a CSV file the train tool writes (progress.csv, episodes.csv), as dicts, and
+    """The rows of a CSV file the train tool writes (progress.csv, episodes.csv), as Rows, and
     whether a last row cut off (by a write in progress, or a kill) was left out: a row without
     its newline, or with another number of fields than the header. With tail_bytes, only the rows
-    in the file's last tail_bytes bytes (a live file's recent rows, read cheaply). Raises OSError."""
+    in the file's last tail_bytes bytes (a live file's recent rows, read cheaply; their line
+    numbers are then unknown). Raises OSError."""
     with open(path, "rb") as f:
         header = f.readline().decode()
+        first_line = 2  # the line number of the first row of body
         if tail_bytes is None:
             body = f.read().decode()
         else:
@@ -74,30 +89,44 @@ def whole_rows(path, tail_bytes=None):
             body = f.read().decode(errors="replace")
             if start > len(header):
                 body = body.split("\n", 1)[1] if "\n" in body else ""  # a partial first line
+                first_line = None
     columns = header.rstrip("\n").split(",")
     lines = body.split("\n")
     cut = lines[-1] != ""  # the last line has no newline yet
     lines = lines[:-1]
     rows = []
-    for line in lines:
+    for i, line in enumerate(lines):
         fields = line.split(",")
         if len(fields) != len(columns):
             cut = True
             continue
-        rows.append(dict(zip(columns, fields)))
+        rows.append(Row(zip(columns, fields), None if first_line is None else first_line + i))
     return rows, cut
 
 
+def field(path, row, column, kind=float):
+    """The value of one column of a Row as kind (int or float); BadInput naming the file, the row's
+    line and the column when the row has no such column or its text is not a number of that kind."""
+    where = f"{path}, line {row.line}" if row.line is not None else f"{path}, a row near its end"
+    if column not in row:
+        raise BadInput(f"{where}: no column {column!r} (columns: {', '.join(row)})")
+    try:
+        return kind(row[column])
+    except ValueError:
+        what = "an integer" if kind is int else "a number"
+        raise BadInput(f"{where}: {column} is {row[column]!r}, not {what}") from None
+
+
 def read_evaluations(folder):
+    """The run's evaluations from its progress.csv (none when it has only its header); BadInput
+    naming the file and the line of a row whose step or return is not a number."""
     path = Path(folder) / "progress.csv"
-    steps, returns = [], []
     try:
         rows, cut = whole_rows(path)
-        for row in rows:
-            steps.append(int(row["step"]))
-            returns.append(float(row["eval_return_mean"]))
-    except (OSError, KeyError, ValueError) as e:
+    except OSError as e:
         raise BadInput(f"{path}: cannot read the evaluations ({e})")
+    steps = [field(path, row, "step", int) for row in rows]
+    returns = [field(path, row, "eval_return_mean") for row in rows]
     if cut:
         print(f"note: {path}: a row cut off mid-line (a run writing, or killed while it wrote) is left out",
               file=sys.stderr)
@@ -137,11 +166,11 @@ def max_training_window_return(folder, window):
     path = Path(folder) / "episodes.csv"
     spans = {}
     try:
-        with open(path, newline="") as f:
-            for row in csv.DictReader(f):
-                spans.setdefault((int(row["end_step"]) - 1) // window, []).append(float(row["return"]))
-    except (OSError, KeyError, ValueError) as e:
+        rows, _ = whole_rows(path)
+    except OSError as e:
         raise BadInput(f"{path}: cannot read the training episodes ({e})")
+    for row in rows:
+        spans.setdefault((field(path, row, "end_step", int) - 1) // window, []).append(field(path, row, "return"))
     last = last_step(folder)
     for k in range(last // window):
         if k not in spans:
@@ -160,12 +189,12 @@ def steps_per_second(folder):
     path = Path(folder) / "progress.csv"
     try:
         rows, _ = whole_rows(path)
-        if not rows:
-            return math.nan
-        wall = float(rows[-1]["wall_time_s"])
-        return int(rows[-1]["step"]) / wall if wall > 0 else math.nan
-    except (OSError, KeyError, ValueError) as e:
+    except OSError as e:
         raise BadInput(f"{path}: cannot read the run's wall time ({e})")
+    if not rows:
+        return math.nan
+    wall = field(path, rows[-1], "wall_time_s")
+    return field(path, rows[-1], "step", int) / wall if wall > 0 else math.nan
 
 
 def last_step(folder):

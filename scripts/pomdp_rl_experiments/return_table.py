@@ -11,6 +11,7 @@ Markers as in the paper: bold for the row's best, ✓/✗ for better/worse than 
 on the POMDP than on the MDP; a t-test with p < 0.05 is bold (green in LaTeX).
 """
 
+import math
 from dataclasses import dataclass
 
 from .cells import is_pomdp, label_rank
@@ -49,8 +50,8 @@ def build_table(cells, paper, value_row="Return"):
     for task, variant in dict.fromkeys((c.task, c.variant) for c in main):
         row = {label: index.get((task, variant, label)) for label in columns}
         ppo, mdp_row = row.get("PPO"), {label: index.get((task, "MDP", label)) for label in columns}
-        present = [c for c in row.values() if c is not None]
-        best = max(c.mean for c in present)
+        present = [c for c in row.values() if c is not None and math.isfinite(c.mean)]
+        best = max((c.mean for c in present), default=None)
         entries = {name: [] for name in (value_row,) + TEST_ROWS}
         for label in columns:
             cell = row[label]
@@ -67,7 +68,7 @@ def build_table(cells, paper, value_row="Return"):
 
 
 def _return_entry(cell, ppo, mdp, best, paper, task, variant, original):
-    if cell is None:
+    if cell is None or not math.isfinite(cell.mean):  # no cell, or none of its runs has a finite figure
         return Entry("–")
     marks = ""
     if ppo is not None and cell is not ppo:

@@ -58,15 +58,20 @@ def _pooled_variance(a, b):
     return (squares(a) + squares(b)) / (len(a) + len(b) - 2)
 
 
+# The fewest values an interval is computed from: from two, the 95% t interval uses t(1)'s
+# quantile, 12.7 standard errors each side, and says nothing.
+MIN_INTERVAL_VALUES = 3
+
+
 def mean_ci95(values):
     """(mean, half width of the 95% confidence interval from the t distribution); the half width
-    is nan for fewer than two values."""
+    is nan for fewer than MIN_INTERVAL_VALUES values."""
     values = [float(v) for v in values]
     n = len(values)
     if n == 0:
         return math.nan, math.nan
     mean = sum(values) / n
-    if n < 2:
+    if n < MIN_INTERVAL_VALUES:
         return mean, math.nan
     sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
     return mean, float(stats.t.ppf(0.975, n - 1)) * sd / math.sqrt(n)

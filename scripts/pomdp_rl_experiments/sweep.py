@@ -10,8 +10,9 @@ from .errors import BadInput, exit_code_of
 from .experiment import load_experiment
 from .local_executor import Job
 from .cells import check_cell_settings
+from .provenance import tree_builds
 from .results import DONE, NEW, PARTIAL, lock_holder, read_config, run_state
-from .registry import find_train, use
+from .registry import find_train, registry, use
 from .train_tool import check_options, check_resumable, config_differences, expected_config, train_command
 
 DESCRIPTION = """\
@@ -48,6 +49,9 @@ def parse_arguments(argv):
                         help="slurm: an extra #SBATCH line, e.g. --sbatch-arg=--partition=long (repeatable)")
     parser.add_argument("--status-every", type=float, default=60.0, metavar="SECONDS",
                         help="seconds between status lines while runs train (default 60)")
+    parser.add_argument("--allow-other-build", action="store_true",
+                        help="train into a results tree that holds runs of another build (a study is one build: "
+                             "refused without this; each new run's provenance.yaml records the override)")
     args = parser.parse_args(argv)
     if args.jobs is not None and args.jobs < 1:
         parser.error("--jobs: must be >= 1")
@@ -71,15 +75,17 @@ def sweep(args):
     experiment = load_experiment(args.experiment)
     out = Path(args.out) if args.out else Path("runs") / experiment.name
     return run_experiment(experiment, out, train, jobs=args.jobs, executor=args.executor, dry_run=args.dry_run,
-                          wait=args.wait, sbatch_args=args.sbatch_arg, status_every=args.status_every)
+                          wait=args.wait, sbatch_args=args.sbatch_arg, status_every=args.status_every,
+                          allow_other_build=args.allow_other_build)
 
 
 def run_experiment(experiment, out, train, jobs=None, executor="local", dry_run=False, wait=False,
-                   sbatch_args=(), status_every=60.0):
+                   sbatch_args=(), status_every=60.0, allow_other_build=False):
     """Checks the experiment's runs against the train tool and the results tree, then trains the
     unfinished ones; returns the exit code. Raises BadInput before anything runs."""
     runs = experiment.runs
     states = {run.name: run_state(out / run.name) for run in runs}
+    note = check_one_build(out, train, allow_other_build)
     try:
         check_cell_settings([(run.name, expected_config(run)) for run in runs])
     except BadInput as e:
@@ -114,7 +120,7 @@ def run_experiment(experiment, out, train, jobs=None, executor="local", dry_run=
         raise BadInput(f"the train tool {train} would not resume " + _list_problems(
             [f"{name}: {message}" for name, message in unresumable.items()])
             + "; resume them with the build that wrote them (--train), or move them away and start again")
-    to_run = [Job(run.name, train_command(train, run, out / run.name, resume=states[run.name] == PARTIAL),
+    to_run = [Job(run.name, train_command(train, run, out / run.name, resume=states[run.name] == PARTIAL, note=note),
                   out / run.name, run.options["steps"], resume=states[run.name] == PARTIAL)
               for run in runs if states[run.name] != DONE and not locked.get(run.name)]
     if dry_run:
@@ -131,6 +137,26 @@ def run_experiment(experiment, out, train, jobs=None, executor="local", dry_run=
     if executor == "slurm":
         return run_on_slurm(experiment, to_run, train, out, jobs, wait, sbatch_args, status_every)
     return run_locally(to_run, jobs, status_every)
+
+
+def check_one_build(out, train, allow_other_build):
+    """A study is one build: refuses a results tree holding runs of another build than the train
+    tool's (each run folder's provenance.yaml names its build), or runs whose build is unknown,
+    naming both builds. With allow_other_build, returns the note each new run's provenance.yaml
+    gets; otherwise None."""
+    tool_build = registry().build or "unknown (a train tool that predates provenance)"
+    builds = tree_builds(out)
+    other = {build: names for build, names in builds.items() if build != tool_build}
+    if not other:
+        return None
+    described = "; ".join(f"build {build}: {_names(sorted(names))}" for build, names in sorted(other.items()))
+    if not allow_other_build:
+        raise BadInput(f"{out} holds runs of another build than the train tool {train} (build {tool_build}): "
+                       f"{described}. A study is one build: train with the study's build (--train), use another "
+                       "--out, or pass --allow-other-build (recorded in each new run's provenance.yaml)")
+    say(f"warning: {out} holds runs of other builds ({described}); --allow-other-build: the new runs of build "
+        f"{tool_build} record it")
+    return f"added by sweep --allow-other-build to a tree holding runs of builds {', '.join(sorted(other))}"
 
 
 def check_existing_folders(runs, states, out, train):
@@ -158,10 +184,14 @@ def check_existing_folders(runs, states, out, train):
 
 def run_locally(jobs, parallel, status_every):
     codes = local_executor.run_jobs(jobs, parallel=parallel or 1, say=say, status_every=status_every)
-    failed = sorted(name for name, code in codes.items() if code != 0)
+    failed = sorted(name for name, code in codes.items() if code not in (0, local_executor.SKIPPED))
+    skipped = sorted(name for name, code in codes.items() if code == local_executor.SKIPPED)
     if failed:
         say(f"{len(failed)} of {len(jobs)} runs failed: {', '.join(failed)}")
         return 1
+    if skipped:
+        say(f"{len(jobs) - len(skipped)} runs complete; {', '.join(skipped)} are being written by other processes")
+        return 0
     say(f"all {len(jobs)} runs complete")
     return 0
 

@@ -17,9 +17,11 @@ from .errors import BAD_INPUT_EXIT_CODE
 from .registry import find_tool, find_train, registry  # noqa: F401 (find_tool, find_train: where tools are)
 from .train_options import train_arguments
 
-def train_command(train, run, run_folder, resume):
-    """The command that trains a run into its folder, or continues it there."""
-    return [train] + train_arguments(run.options) + ["--out", str(run_folder)] + (["--resume"] if resume else [])
+def train_command(train, run, run_folder, resume, note=None):
+    """The command that trains a run into its folder, or continues it there; `note` goes into a
+    new run's provenance.yaml."""
+    return ([train] + train_arguments(run.options) + ["--out", str(run_folder)] + (["--resume"] if resume else [])
+            + (["--note", note] if note and not resume else []))
 
 
 def check_options(train, runs, jobs=1, progress=None):

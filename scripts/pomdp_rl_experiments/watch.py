@@ -14,11 +14,13 @@ import os
 import re
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 from pathlib import Path
 
 from .errors import BadInput, exit_code_of
-from .results import DONE, find_run_folders, read_config, whole_rows
+from .colours import distinct_colours
+from .results import DONE, field, find_run_folders, read_config, whole_rows
 
 # The train tool's progress line, as train.log holds it (docs/training.md).
 PROGRESS_LINE = re.compile(r"^step (\d+)/(\d+) \(([\d.]+)%\)\s+(\d+) steps/s\s+ETA (\S+)")
@@ -28,7 +30,7 @@ RECENT_EPISODES = 10  # the training return shown: the mean of the last this man
 @dataclass
 class RunStatus:
     name: str
-    state: str  # done, running, stopped (started, no process writes it), new
+    state: str  # done, running, stopped (started, no process writes it), new, unreadable (see problem)
     algo: str = ""
     step: int = 0
     steps: int = 0
@@ -39,8 +41,9 @@ class RunStatus:
     best_step: int = 0
     train_return: float = math.nan
     updated_s: float = math.nan  # seconds since the run last wrote a file
-    eval_steps: list = field(default_factory=list)
-    eval_returns: list = field(default_factory=list)
+    eval_steps: list = dataclass_field(default_factory=list)
+    eval_returns: list = dataclass_field(default_factory=list)
+    problem: str = ""  # why an unreadable run cannot be read: the file, the line and the field
 
 
 def writer_alive(folder):
@@ -71,13 +74,26 @@ def last_progress_line(folder):
 
 
 def recent_train_return(folder):
-    rows, _ = whole_rows(Path(folder) / "episodes.csv", tail_bytes=16384)
-    returns = [float(r["return"]) for r in rows[-RECENT_EPISODES:]]
+    """The mean return of the last RECENT_EPISODES training episodes; nan before the first (a run
+    that has just started has no episodes.csv yet)."""
+    path = Path(folder) / "episodes.csv"
+    if not path.is_file():
+        return math.nan
+    rows, _ = whole_rows(path, tail_bytes=16384)
+    returns = [field(path, r, "return") for r in rows[-RECENT_EPISODES:]]
     return sum(returns) / len(returns) if returns else math.nan
 
 
 def run_status(folder, name):
-    folder = Path(folder)
+    """The RunStatus of one run; a run whose files cannot be read is "unreadable", with the
+    message that names the file and the line, and the other runs are watched on."""
+    try:
+        return _read_status(Path(folder), name)
+    except BadInput as e:
+        return RunStatus(name, "unreadable", problem=str(e))
+
+
+def _read_status(folder, name):
     config = read_config(folder)
     status = RunStatus(name, "new", algo=str(config.get("algo", "")), steps=int(config.get("steps", 0)))
     if (folder / "COMPLETE").is_file():
@@ -86,17 +102,18 @@ def run_status(folder, name):
         status.state = "running"
     elif (folder / "progress.csv").is_file():
         status.state = "stopped"
-    rows, _ = whole_rows(folder / "progress.csv") if (folder / "progress.csv").is_file() else ([], False)
+    progress = folder / "progress.csv"
+    rows, _ = whole_rows(progress) if progress.is_file() else ([], False)
     for row in rows:
-        status.eval_steps.append(int(row["step"]))
-        status.eval_returns.append(float(row["eval_return_mean"]))
+        status.eval_steps.append(field(progress, row, "step", int))
+        status.eval_returns.append(field(progress, row, "eval_return_mean"))
     finite = [(r, s) for r, s in zip(status.eval_returns, status.eval_steps) if math.isfinite(r)]
     if finite:
         status.best_eval, status.best_step = max(finite, key=lambda p: p[0])
         status.last_eval = status.eval_returns[-1]
         status.step = status.eval_steps[-1]
         # The whole run's rate so far: steps over the wall-clock seconds of training (resumes summed).
-        wall = float(rows[-1].get("wall_time_s", "nan"))
+        wall = field(progress, rows[-1], "wall_time_s") if "wall_time_s" in rows[-1] else math.nan
         status.steps_per_s = status.step / wall if wall > 0 else math.nan
     line = last_progress_line(folder)
     if line and status.state == "running":
@@ -154,6 +171,7 @@ def table(root, statuses):
     lines = [f"{root}: {len(statuses)} runs ({summary}), {time.strftime('%H:%M:%S')}",
              "  ".join(c.ljust(w) for c, w in zip(COLUMNS, widths))]
     lines += ["  ".join(v.ljust(w) for v, w in zip(r, widths)) for r in rows]
+    lines += [f"unreadable: {s.name}: {s.problem}" for s in statuses if s.problem]
     return "\n".join(lines)
 
 
@@ -167,7 +185,7 @@ def plot(statuses, path, title, figure=None):
     fig = figure or plt.figure(figsize=(10, 6))
     fig.clf()
     ax = fig.add_subplot(1, 1, 1)
-    ax.set_prop_cycle(color=[plt.cm.tab20(i % 20) for i in range(max(1, len(statuses)))])  # 20 before a repeat
+    ax.set_prop_cycle(color=distinct_colours(max(1, len(statuses))))  # no two runs alike
     for s in statuses:
         if s.eval_steps:
             ax.plot(s.eval_steps, s.eval_returns, marker="o", markersize=2.5, linewidth=0.8,

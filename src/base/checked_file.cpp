@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <cstdio>
 #include <filesystem>
 
 namespace pomdp_rl {
@@ -58,8 +59,13 @@ void write_file(const std::string& path, const std::string& bytes) {
 
 void replace_file(const std::string& path, const std::string& bytes) {
   const std::string partial = path + ".partial";
-  write_file(partial, bytes);
-  rename_file(partial, path);
+  try {
+    write_file(partial, bytes);
+    rename_file(partial, path);
+  } catch (...) {  // a failed write leaves nothing behind: the old file, or none, as before
+    std::remove(partial.c_str());
+    throw;
+  }
 }
 
 void rename_file(const std::string& from, const std::string& to) {

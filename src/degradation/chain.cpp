@@ -1,5 +1,8 @@
 #include "pomdp_rl/degradation/chain.h"
 
+#include "pomdp_rl/base/strict_number.h"
+#include "pomdp_rl/base/yaml_file.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -17,17 +20,9 @@ bool ends_with(const std::string& text, const std::string& suffix) {
 }
 
 double parse_number(const std::string& field, const std::string& text) {
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || !std::isfinite(value))
-    throw std::invalid_argument("variant: " + field + " must be a finite number, got '" + text +
-                                "'");
-  return value;
+  // As every number the tools read (base/strict_number.h): no hex, padding, inf or nan.
+  if (const auto value = strict_real(text)) return *value;
+  throw std::invalid_argument("variant: " + field + " must be a finite decimal number, got '" + text + "'");
 }
 
 // The pieces of `text` between separators, empty ones included ("a+" gives "a" and "").
@@ -79,16 +74,17 @@ std::vector<StageSpec> parse_variant(const std::string& spec) {
   if (ends_with(spec, ".yaml") || ends_with(spec, ".yml")) {
     if (std::filesystem::is_directory(spec))
       throw std::invalid_argument("variant: '" + spec + "' is a folder, not a YAML file");
-    YAML::Node root;
-    try {
-      root = YAML::LoadFile(spec);
-    } catch (const YAML::Exception& e) {
-      throw std::invalid_argument("variant: cannot read YAML file '" + spec + "': " + e.what());
-    }
+    const YAML::Node root = load_yaml_file(spec, "variant");
     if (!root.IsMap())
       throw std::invalid_argument("variant: YAML file '" + spec +
                                   "' must be a map with a 'variant' string or a 'stages' list, not a " +
                                   (root.IsScalar() ? "scalar" : root.IsSequence() ? "list" : "null document"));
+    for (const auto& kv : root) {  // a misspelt key would otherwise leave a stage at its default
+      const std::string key = kv.first.Scalar();
+      if (key != "variant" && key != "stages")
+        throw std::invalid_argument("variant: YAML file '" + spec + "': unknown key '" + key +
+                                    "' (allowed: variant, stages)");
+    }
     if (root["variant"] && root["stages"])
       throw std::invalid_argument("variant: YAML file '" + spec +
                                   "' has both 'variant' and 'stages'; give one of them");
@@ -124,6 +120,12 @@ std::vector<StageSpec> parse_variant_yaml(const YAML::Node& node) {
     stages.push_back(check_stage_spec(stage));
   }
   return stages;
+}
+
+std::string resolved_variant(const std::string& spec) {
+  std::string text;
+  for (const auto& stage : parse_variant(spec)) text += (text.empty() ? "" : "+") + make_stage(stage)->spec();
+  return text.empty() ? "mdp" : text;
 }
 
 DegradationChain::DegradationChain(const std::vector<StageSpec>& stages,

@@ -1,5 +1,7 @@
 #include "pomdp_rl/degradation/stages.h"
 
+#include "pomdp_rl/base/strict_number.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,12 +14,8 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-std::string format_number(double value) {
-  std::ostringstream out;
-  out.precision(12);
-  out << value;
-  return out.str();
-}
+// A parameter as a canonical spec says it: exactly (base::shortest_text).
+std::string format_number(double value) { return shortest_text(value); }
 
 // "in [0, 1]", ">= 0", "an integer >= 0"
 std::string range_text(const StageParameter& p) {

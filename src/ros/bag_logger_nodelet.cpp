@@ -227,9 +227,24 @@ class BagLoggerNodelet : public nodelet::Nodelet {
   void write(const std::string& name, const ros::Time& stamp, const M& m) {
     // A bag's times are strictly positive; a message without a time takes the latest one.
     if (stamp > latest_) latest_ = stamp;
-    bag_.write(name, stamp.isZero() ? std::max(latest_, ros::Time(0, 1)) : stamp, m);
+    bag_.write(name, stamp.isZero() ? std::max(latest_, ros::Time(0, 1)) : stamp, m,
+               name == "/tf_static" ? latched_connection(m) : nullptr);
     ++counts_[name];
     if (name == summary_topics_[0] || name == summary_topics_[1]) count_summary();
+  }
+
+  // The connection header of a latched topic, as `rosbag record` keeps it: `rosbag play` then
+  // latches the topic's last message, so a replay delivers /tf_static to nodes (rviz, tf
+  // listeners) that subscribe after it was played.
+  template <class M>
+  boost::shared_ptr<ros::M_string> latched_connection(const M& m) {
+    auto header = boost::make_shared<ros::M_string>();
+    (*header)["type"] = ros::message_traits::datatype(m);
+    (*header)["md5sum"] = ros::message_traits::md5sum(m);
+    (*header)["message_definition"] = ros::message_traits::definition(m);
+    (*header)["callerid"] = ros::this_node::getName();
+    (*header)["latching"] = "1";
+    return header;
   }
 
   void count_summary() {

@@ -53,6 +53,8 @@ class PolicyNodelet : public nodelet::Nodelet {
     pnh.param("timeout", timeout_, 0.5);
     int actuators = 0;
     pnh.param("actuators", actuators, 0);
+    std::string robot_task;  // the robot's task, when the launch knows it: another task's policy is refused
+    pnh.param<std::string>("task", robot_task, "");
     std::unique_lock<std::mutex> setting_up(mutex_);  // no input is answered before the publishers exist
     try {
       if (path.empty()) throw std::invalid_argument("policy: required (a file written by `rosrun pomdp_rl export`)");
@@ -65,6 +67,9 @@ class PolicyNodelet : public nodelet::Nodelet {
       set_layout(policy_->file().observation_layout, layout);
       expected_names_ = layout.entry_names;
       expected_kinds_ = layout.entry_kinds;
+      if (!robot_task.empty() && robot_task != policy_->file().task)
+        throw std::invalid_argument("task: the robot is " + robot_task + "; this policy (" + path + ") was trained on " +
+                                    policy_->file().task + ": export a policy of a " + robot_task + " run");
       if (actuators < 0) throw std::invalid_argument("actuators: " + std::to_string(actuators) + "; allowed: the robot's "
                                                      "actuator count, or 0 (unknown: the policy's own)");
       if (actuators > 0 && static_cast<std::size_t>(actuators) != policy_->action_size())

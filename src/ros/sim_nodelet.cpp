@@ -139,7 +139,11 @@ class SimNodelet : public nodelet::Nodelet {
     action_sub_ = set_up_topic([&] {
       return inbox_nh.subscribe("agent/action", 1000, &SimNodelet::on_action, this, ros::TransportHints().tcpNoDelay());
     });
-    command_publisher_ = std::make_unique<SinglePublisher>(nh.resolveName(command_topic));
+    // Commands: in lockstep each one answers an observation, so the topic has one publisher (in a
+    // run with an agent, the agent alone steps the simulator: any /command is an intruder's); in
+    // real time any number of nodes may command it and the latest command holds, as with an
+    // effort controller (rostopic pub, then rqt, then a teleop node).
+    if (lockstep_) command_publisher_ = std::make_unique<SinglePublisher>(nh.resolveName(command_topic), agent_node_);
     command_sub_ = set_up_topic([&] {
       return inbox_nh.subscribe(command_topic, 1000, &SimNodelet::on_command, this, ros::TransportHints().tcpNoDelay());
     });
@@ -156,8 +160,11 @@ class SimNodelet : public nodelet::Nodelet {
         watchdog_ = nh.createWallTimer(ros::WallDuration(std::min(1.0, action_timeout_ / 4)), &SimNodelet::on_watchdog, this);
     } else {
       latest_action_.assign(spec.action_size(), 0.0);
+      // Self-driven or with an agent: from the first reset, once the graph is connected (an
+      // observation published before the chain listens would be dropped); alone (commands from
+      // outside): at once.
       real_time_timer_ = nh.createWallTimer(ros::WallDuration(spec.dt / real_time_factor_), &SimNodelet::on_real_time_tick, this,
-                                            false, episodes_ == 0);  // self-driven: from the first reset
+                                            false, episodes_ == 0 && agent_node_.empty());
     }
   }
 
@@ -198,7 +205,10 @@ class SimNodelet : public nodelet::Nodelet {
     instance.env->reset();
     sim_time_ += instance.env->task_spec().dt;  // a reset takes a tick, so no two stamps repeat
     response.episode = instance.env->last().episode;
-    if (!lockstep_) active_ = request.evaluation;
+    if (!lockstep_) {
+      active_ = request.evaluation;
+      if (!real_time_timer_.hasStarted()) real_time_timer_.start();
+    }
     publish(instance);
     return true;
   }
@@ -225,7 +235,8 @@ class SimNodelet : public nodelet::Nodelet {
   }
 
   void reject(const std::string& why) {
-    NODELET_ERROR("sim: action rejected, the simulation does not advance: %s", why.c_str());
+    NODELET_ERROR("sim: action rejected, %s: %s",
+                  lockstep_ ? "the simulation does not advance" : "the previous command is held", why.c_str());
     std_msgs::String message;
     message.data = why;
     rejected_pub_.publish(message);
@@ -244,8 +255,11 @@ class SimNodelet : public nodelet::Nodelet {
       reject(refused);
       return;
     }
-    if (!lockstep_) {  // real time: the latest action is held until the next one
+    if (!lockstep_) {  // real time: the latest action is held until the next one, on the instance it is for
       latest_action_ = action->torques;
+      // The agent acts on the episode it is in: back on the training instance after an evaluation,
+      // which goes on from where it was (the trainer resumes its training episode without a reset).
+      active_ = action->evaluation;
       return;
     }
     if (!instance.awaiting_action) {
@@ -273,7 +287,7 @@ class SimNodelet : public nodelet::Nodelet {
   }
 
   void on_command(const ros::MessageEvent<std_msgs::Float64MultiArray const>& event) {
-    if (!command_publisher_->accept(event.getPublisherName())) return;
+    if (command_publisher_ && !command_publisher_->accept(event.getPublisherName())) return;
     const std::vector<double>& torques = event.getMessage()->data;
     std::lock_guard<std::mutex> lock(mutex_);
     if (!instances_[0].env) return;

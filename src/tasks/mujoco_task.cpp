@@ -153,6 +153,23 @@ ModelPtr load_model(const std::string& path, const std::string& field) {
   ModelPtr model(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
   if (!model)
     throw std::invalid_argument(field + ": cannot load MJCF file '" + path + "': " + error);
+  // MuJoCo takes non-finite options ("nan" parses as a number) and would simulate garbage.
+  const mjOption& o = model->opt;
+  if (!std::isfinite(o.timestep) || o.timestep <= 0)
+    throw std::invalid_argument(field + ": '" + path + "': option timestep must be a finite number > 0, got " +
+                                std::to_string(o.timestep));
+  const std::pair<const char*, std::vector<mjtNum>> options[] = {
+      {"gravity", {o.gravity[0], o.gravity[1], o.gravity[2]}},
+      {"wind", {o.wind[0], o.wind[1], o.wind[2]}},
+      {"magnetic", {o.magnetic[0], o.magnetic[1], o.magnetic[2]}},
+      {"density", {o.density}},
+      {"viscosity", {o.viscosity}},
+      {"impratio", {o.impratio}},
+      {"tolerance", {o.tolerance}}};
+  for (const auto& [name, values] : options)
+    for (mjtNum v : values)
+      if (!std::isfinite(v))
+        throw std::invalid_argument(field + ": '" + path + "': option " + name + " must be finite");
   return model;
 }
 

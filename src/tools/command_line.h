@@ -15,6 +15,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "pomdp_rl/base/strict_number.h"
+
 namespace pomdp_rl {
 namespace tools {
 
@@ -40,14 +42,9 @@ inline CLI::Validator at_least(long minimum) {
   const std::string allowed = "an integer >= " + std::to_string(minimum);
   return CLI::Validator(
       [minimum, allowed](std::string& text) -> std::string {
-        std::size_t used = 0;
-        long value = 0;
-        try {
-          value = std::stol(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != text.size() || value < minimum) return "must be " + allowed + ", got '" + text + "'";
+        // As every number the tools read: " 5", "5 ", "0x10" and "1e3" are refused alike.
+        const auto value = base::strict_integer(text);
+        if (!value || *value < minimum) return "must be " + allowed + ", got '" + text + "'";
         return "";
       },
       allowed);

@@ -18,9 +18,11 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <set>
 
 #include "command_line.h"
 #include "pomdp_rl/base/checked_file.h"
+#include "pomdp_rl/base/yaml_file.h"
 #include "pomdp_rl/degradation/stages.h"
 #include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/describe.h"
@@ -55,7 +57,7 @@ std::vector<std::string> algorithm_names() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string config_file, out, task, variant, algo, reward;
+  std::string config_file, out, task, variant, algo, reward, note;
   std::vector<std::string> sets;
   int n = 0;
   long steps = 0;
@@ -74,12 +76,14 @@ int main(int argc, char** argv) {
                  "Partial-observability variant: mdp, or stages joined by '+' (" + degradation::allowed_stage_names() +
                      "), e.g. rv+flk:p=0.2");
   app.add_option("--algo", algo, "Algorithm: " + join(algorithm_names()));
-  app.add_option("--n", n, "n of the n-step targets (mtd3, msac default 5) or of PPO(R(n), R(n))");
+  app.add_option("--n", n, "n of the n-step targets (mtd3, msac default 5) or of PPO(R(n), R(n))")
+      ->check(pomdp_rl::tools::at_least(1));
   app.add_option("--steps", steps, "Environment steps of training")->check(pomdp_rl::tools::at_least(1));
   app.add_option("--seed", seed, "Run seed; every random stream derives from it")->check(pomdp_rl::tools::seed_value());
   app.add_option("--reward", reward, "Learning reward: " + join(environment::reward_forms()));
   app.add_option("--set", sets, "Any other option as name=value, e.g. --set act_noise=0.01 (repeatable)");
   app.add_flag("--resume", resume, "Continue the run in --out from its last checkpoint");
+  app.add_option("--note", note, "A line for a new run's provenance.yaml (what a sweep records of an override)");
   app.add_option("--checkpoint-every", checkpoint_every,
                  "Checkpoint at the evaluations every N steps (a multiple of eval_every) instead of at every one; "
                  "results are the same, a kill recomputes more")
@@ -117,10 +121,20 @@ int main(int argc, char** argv) {
     if (app.count("--n")) settings["n"] = n;
     if (app.count("--steps")) settings["steps"] = steps;
     if (app.count("--seed")) settings["seed"] = seed;
+    // Each option once on the command line: a --set of an option its own flag (or another --set)
+    // also gives is refused, not decided by order.
+    std::set<std::string> given;
+    for (const char* flag : {"task", "variant", "algo", "reward", "n", "steps", "seed"})
+      if (app.count(std::string("--") + flag)) given.insert(flag);
     for (const auto& s : sets) {
       const auto eq = s.find('=');
-      if (eq == std::string::npos) throw std::invalid_argument("--set: expected name=value, got '" + s + "'");
-      settings[s.substr(0, eq)] = YAML::Load(s.substr(eq + 1));
+      if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set: expected name=value, got '" + s + "'");
+      const std::string name = s.substr(0, eq);
+      if (!given.insert(name).second)
+        throw std::invalid_argument("--set " + name + ": " + name + " is given twice on the command line (" +
+                                    (app.get_option_no_throw("--" + name) && app.count("--" + name) ? "--" + name + " and " : "") +
+                                    "--set " + name + "=...); give it once");
+      settings[name] = pomdp_rl::base::load_yaml_text(s.substr(eq + 1), "--set " + name);
     }
     const training::TrainConfig config = training::make_train_config(settings);
     training::check_checkpoint_every(checkpoint_every, config);
@@ -134,7 +148,7 @@ int main(int argc, char** argv) {
       if (resume) std::cout << "resumable: " << out << " from step " << resume_step << std::endl;
       return 0;
     }
-    training::Trainer trainer(config, out, resume);
+    training::Trainer trainer(config, out, resume, training::make_in_process_environment, note);
     trainer.set_checkpoint_every(checkpoint_every);
     for (int signal : {SIGTERM, SIGUSR1, SIGINT}) std::signal(signal, request_stop);
     trainer.set_stop_flag(&stop_requested);

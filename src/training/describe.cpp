@@ -7,6 +7,7 @@
 #include <functional>
 #include <sstream>
 
+#include "pomdp_rl/base/build_info.h"
 #include "pomdp_rl/environment/reward_accumulator.h"
 #include "pomdp_rl/degradation/stages.h"
 #include "pomdp_rl/tasks/tasks.h"
@@ -136,6 +137,12 @@ void write_description(std::ostream& out, const std::vector<std::string>& flags)
   const std::vector<OptionInfo> options = option_infos();
   out << "{\n  " << quote("format_version") << ": 1,\n";
   out << "  " << quote("results_format_version") << ": " << Trainer::kFormatVersion << ",\n";
+  // The build, as each run's provenance.yaml records it: a sweep keeps a study to one build.
+  out << "  " << quote("build") << ": "
+      << object({{"commit", quote(base::build_commit())},
+                 {"modified", base::build_modified() ? "true" : "false"},
+                 {"id", quote(base::build_id())}})
+      << ",\n";
   out << "  " << quote("tasks") << ": " << array(task_types(), task_json) << ",\n";
   out << "  " << quote("fully_observed_variant") << ": " << quote("mdp") << ",\n";
   out << "  " << quote("stages") << ": " << array(stage_types(), stage_json) << ",\n";

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -17,42 +18,104 @@
 
 #include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/base/state_io.h"
+#include "pomdp_rl/base/strict_number.h"
+#include "pomdp_rl/base/yaml_file.h"
+#include "pomdp_rl/training/provenance.h"
 
 namespace pomdp_rl {
 namespace training {
 namespace fs = std::filesystem;
 
-FolderLock::FolderLock(const std::string& folder) {
-  const std::string path = folder + "/.lock";
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::invalid_argument("out: cannot write in " + folder + ": " + std::strerror(errno));
+FolderLock::FolderLock(const std::string& folder) : folder_(folder) {
+  fd_ = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd_ < 0) throw std::invalid_argument("out: cannot open " + folder + ": " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    char holder[32] = "";
-    const ssize_t n = ::pread(fd_, holder, sizeof(holder) - 1, 0);
-    holder[std::max<ssize_t>(n, 0)] = '\0';
     ::close(fd_);
     fd_ = -1;
-    std::string pid(holder);
-    pid.erase(pid.find_last_not_of(" \n") + 1);
+    std::ifstream in(folder + "/.lock");
+    std::string pid;
+    std::getline(in, pid);
     throw std::invalid_argument("out: " + folder + " is being written by another run (process " +
                                 (pid.empty() ? std::string("unknown") : pid) +
                                 " holds its lock); wait for it to end or use another folder");
   }
-  const std::string pid = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size()))
-    throw std::invalid_argument("out: cannot write in " + folder + ": " + std::strerror(errno));
 }
 
 FolderLock::~FolderLock() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void CsvTable::open(bool resume) {
-  file_.open(path_, !resume);
-  if (resume) return;
+void FolderLock::announce() {
+  // The PID for messages only: the lock is the flock on the folder.
+  replace_file(folder_ + "/.lock", std::to_string(::getpid()) + "\n");
+}
+
+void FolderLock::check_in_place() const {
+  struct stat locked {}, named {};
+  if (::fstat(fd_, &locked) != 0 || ::stat(folder_.c_str(), &named) != 0 || locked.st_dev != named.st_dev ||
+      locked.st_ino != named.st_ino || locked.st_nlink == 0)
+    throw std::runtime_error("out: " + folder_ + " was deleted or moved while the run was writing it; the run stops "
+                             "(what it wrote is in the folder it was moved to, if any)");
+}
+
+namespace {
+
+std::uint32_t crc32_of(const std::string& bytes, std::uint32_t crc = 0) {
+  return static_cast<std::uint32_t>(
+      crc32(crc, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size())));
+}
+
+std::string hex(std::uint32_t value) {
+  char text[9];
+  std::snprintf(text, sizeof(text), "%08x", value);
+  return text;
+}
+
+// The table's bytes that `extent` vouches for; std::invalid_argument naming the table otherwise.
+std::string vouched_bytes(const std::string& path, const CsvTable::Extent& extent) {
+  const std::string name = fs::path(path).filename().string();
+  const std::string left = "; the folder is left as it was (restore the table, or start the run again in a new folder)";
+  if (!fs::is_regular_file(path))
+    throw std::invalid_argument(name + ": " + path + " is missing; the checkpoint vouches for its first " +
+                                std::to_string(extent.bytes) + " bytes" + left);
+  const std::string text = load_text(path);
+  if (text.size() < extent.bytes)
+    throw std::invalid_argument(name + ": " + path + " holds " + std::to_string(text.size()) +
+                                " bytes, fewer than the " + std::to_string(extent.bytes) +
+                                " the checkpoint vouches for (rows deleted)" + left);
+  const std::string vouched = text.substr(0, extent.bytes);
+  if (crc32_of(vouched) != extent.crc32)
+    throw std::invalid_argument(name + ": " + path + " differs from what the checkpoint vouches for in its first " +
+                                std::to_string(extent.bytes) + " bytes (CRC-32 " + hex(crc32_of(vouched)) +
+                                ", the checkpoint's " + hex(extent.crc32) + "): rows edited, or another run's" + left);
+  return vouched;
+}
+
+}  // namespace
+
+void CsvTable::write(const std::string& bytes) {
+  file_.append(bytes);
+  extent_.bytes += bytes.size();
+  extent_.crc32 = crc32_of(bytes, extent_.crc32);
+}
+
+void CsvTable::open_new() {
+  file_.open(path_, true);
+  extent_ = {};
   std::string header;
   for (const auto& c : columns_) header += (header.empty() ? "" : ",") + c;
-  file_.append(header + "\n");
+  write(header + "\n");
+}
+
+void CsvTable::verify(const std::string& path, const Extent& extent) { vouched_bytes(path, extent); }
+
+void CsvTable::open_resumed(const Extent& extent) {
+  const std::string vouched = vouched_bytes(path_, extent);
+  // The rows after the checkpoint (and a row cut off by a kill) go; a kill while cutting loses
+  // nothing (base::replace_file).
+  if (fs::file_size(path_) != vouched.size()) replace_file(path_, vouched);
+  file_.open(path_, false);
+  extent_ = extent;
 }
 
 void CsvTable::append(const std::vector<std::string>& fields) {
@@ -61,29 +124,10 @@ void CsvTable::append(const std::vector<std::string>& fields) {
                            std::to_string(columns_.size()) + " columns");
   std::string row;
   for (const auto& f : fields) row += (row.empty() ? "" : ",") + f;
-  file_.append(row + "\n");
+  write(row + "\n");
 }
 
 void CsvTable::flush() { file_.sync(); }
-
-void CsvTable::truncate(long step) {
-  file_.close();
-  const std::string text = load_text(path_);
-  std::string kept;
-  long columns = -1;
-  for (std::size_t begin = 0, end; (end = text.find('\n', begin)) != std::string::npos; begin = end + 1) {
-    const std::string line = text.substr(begin, end - begin);
-    const long fields = std::count(line.begin(), line.end(), ',') + 1;
-    if (columns < 0) {
-      columns = fields;
-      kept += line + "\n";
-      continue;
-    }
-    if (fields == columns && std::stol(line.substr(0, line.find(','))) <= step) kept += line + "\n";
-  }
-  if (kept != text) replace_file(path_, kept);
-  file_.open(path_, false);
-}
 
 namespace {
 
@@ -108,11 +152,6 @@ std::uint32_t text_crc32(const std::string& text) {
       crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(text.data()), static_cast<uInt>(text.size())));
 }
 
-std::string hex(std::uint32_t value) {
-  char text[9];
-  std::snprintf(text, sizeof(text), "%08x", value);
-  return text;
-}
 
 constexpr const char* kManifestCrcKey = "manifest_crc32: ";
 
@@ -214,52 +253,129 @@ std::vector<std::string> RunFolder::episode_columns() {
   return {"end_step", "episode", "length", "return", "learning_return", "terminated", "truncated", "unstable"};
 }
 
+namespace {
+
+// Two option values alike: as text, or as numbers where both are numbers (a hand-written 0.3
+// reads back as the double 0.3, which yaml-cpp writes 0.29999999999999999).
+bool same_value(const YAML::Node& a, const YAML::Node& b) {
+  if (a.IsScalar() && b.IsScalar()) {
+    const auto x = strict_real(a.Scalar()), y = strict_real(b.Scalar());
+    if (x && y) return *x == *y;
+  }
+  return YAML::Dump(a) == YAML::Dump(b);
+}
+
+// Refuses a folder a new run must not write in: a filesystem root, a folder holding a run or a
+// stray COMPLETE, or a folder holding anything a run does not write (a user's files would be
+// overwritten or deleted).
+void check_new_run_folder(const std::string& path) {
+  std::error_code error;
+  const fs::path absolute = fs::weakly_canonical(fs::absolute(path), error);
+  if (error) throw std::invalid_argument("out: " + path + ": " + error.message());
+  if (absolute == absolute.root_path())
+    throw std::invalid_argument("out: " + path + " is the filesystem root; give a folder of its own for the run");
+  if (!fs::exists(path, error)) return;
+  if (!fs::is_directory(path, error)) throw std::invalid_argument("out: " + path + " is a file, not a results folder");
+  if (fs::exists(path + "/config.yaml"))
+    throw std::invalid_argument("out: " + path + " already holds a run; use --resume or another folder");
+  if (fs::exists(path + "/COMPLETE"))
+    throw std::invalid_argument("out: " + path + " holds a COMPLETE but no run (no config.yaml); remove it, or use "
+                                "another folder");
+  std::vector<std::string> foreign;
+  for (const auto& entry : fs::directory_iterator(path, error)) {
+    const std::string name = entry.path().filename().string();
+    // A sweep's log, and the bag the ROS graph's logger opens beside the run before it starts.
+    if (name != "train.log" && name != "run.bag" && name != "run.bag.active") foreign.push_back(name);
+  }
+  if (error) throw std::invalid_argument("out: cannot list " + path + ": " + error.message());
+  if (!foreign.empty()) {
+    std::sort(foreign.begin(), foreign.end());
+    std::string names;
+    for (std::size_t i = 0; i < foreign.size() && i < 5; ++i) names += (i ? ", " : "") + foreign[i];
+    if (foreign.size() > 5) names += ", ...";
+    throw std::invalid_argument("out: " + path + " is not empty (" + names +
+                                "); a new run takes a new or empty folder, so that nothing there is overwritten");
+  }
+}
+
+}  // namespace
+
 RunFolder::RunFolder(const std::string& path, const YAML::Node& config, const YAML::Node& defaults, bool resume,
                      const std::vector<std::string>& metric_names, long record_every,
-                     const std::vector<std::string>& record_columns)
+                     const std::vector<std::string>& record_columns, const YAML::Node& provenance)
     : path_(path),
       progress_(path + "/progress.csv", progress_columns(metric_names)),
       episodes_(path + "/episodes.csv", episode_columns()) {
   if (path.empty()) throw std::invalid_argument("out: a results folder is required");
-  if (fs::exists(path) && !fs::is_directory(path))
+  std::error_code error;
+  if (fs::exists(path, error) && !fs::is_directory(path, error))
     throw std::invalid_argument("out: " + path + " is a file, not a results folder");
   const std::string config_path = path + "/config.yaml";
   if (resume) {
     if (!fs::exists(config_path)) throw std::invalid_argument("out: no run to resume in " + path);
     lock_ = std::make_unique<FolderLock>(path);
-    const YAML::Node existing = YAML::LoadFile(config_path);
+    const YAML::Node existing = load_yaml_file(config_path, "config");
     for (const auto& kv : config) {
       const std::string key = kv.first.as<std::string>();
       // An option the folder's config.yaml lacks, here at its default: the run was written before
       // the option existed, and ran as its default runs.
       if (!existing[key] && defaults[key] && YAML::Dump(defaults[key]) == YAML::Dump(kv.second)) continue;
-      if (!existing[key] || YAML::Dump(existing[key]) != YAML::Dump(kv.second))
+      if (!existing[key] || !same_value(existing[key], kv.second))
         throw std::invalid_argument(key + ": the run in " + path + " has " +
                                     (existing[key] ? YAML::Dump(existing[key]) : std::string("no value")) +
                                     ", this config " + YAML::Dump(kv.second) +
                                     " (a checkpoint resumes only its own config and version)");
     }
-  } else {
-    const auto holds_a_run = [&] {
-      if (fs::exists(config_path))
-        throw std::invalid_argument("out: " + path + " already holds a run; use --resume or another folder");
-    };
-    holds_a_run();
-    std::error_code error;
-    fs::create_directories(path, error);
-    if (error) throw std::invalid_argument("out: cannot create " + path + ": " + error.message());
-    lock_ = std::make_unique<FolderLock>(path);
-    holds_a_run();  // a run that started here while this one was being set up
-    write_file(config_path, YAML::Dump(config));
+    // The run id; a folder without provenance.yaml (killed before it was written, or written
+    // before provenance existed) has none: resume_at() refuses it when a checkpoint is there.
+    const std::string provenance_path = path + "/" + kProvenanceFile;
+    if (fs::exists(provenance_path)) {
+      const YAML::Node existing_provenance = load_yaml_file(provenance_path, kProvenanceFile);
+      if (!existing_provenance["run_id"] || !existing_provenance["run_id"].IsScalar())
+        throw std::invalid_argument(std::string(kProvenanceFile) + ": " + provenance_path + " has no run_id");
+      run_id_ = existing_provenance["run_id"].Scalar();
+    }
+    new_provenance_ = provenance;
+    if (record_every > 0) record_ = std::make_unique<TrainingRecord>(path, record_every, record_columns);
+    return;  // the tables open in resume_at(), once the checkpoint vouching for them is known
   }
-  if (record_every > 0) record_ = std::make_unique<TrainingRecord>(path, record_every, record_columns);
-  progress_.open(resume);
-  episodes_.open(resume);
+  check_new_run_folder(path);
+  const bool created = !fs::exists(path, error);
+  fs::create_directories(path, error);
+  if (error) throw std::invalid_argument("out: cannot create " + path + ": " + error.message());
+  std::vector<std::string> written;  // what this constructor wrote, to remove if a write fails
+  try {
+    lock_ = std::make_unique<FolderLock>(path);
+    check_new_run_folder(path);  // a run that started here while this one was being set up
+    run_id_ = provenance["run_id"].Scalar();
+    written.push_back(config_path);
+    replace_file(config_path, YAML::Dump(config));
+    written.push_back(path + "/" + kProvenanceFile);
+    replace_file(written.back(), YAML::Dump(provenance) + "\n");
+    if (record_every > 0) {
+      written.push_back(path + "/record.f32.gz");
+      record_ = std::make_unique<TrainingRecord>(path, record_every, record_columns);
+    }
+    written.push_back(progress_.path());
+    progress_.open_new();
+    written.push_back(episodes_.path());
+    episodes_.open_new();
+    lock_->announce();
+  } catch (...) {
+    // Refused, or a write failed (a full disk): the folder is left as it was, so that a retry
+    // starts cleanly. (The lock is held: no other run wrote these files.)
+    record_.reset();
+    for (const auto& file : written) fs::remove(file, error);
+    lock_.reset();
+    if (created) fs::remove(path, error);
+    throw;
+  }
 }
 
 bool RunFolder::complete() const { return fs::exists(path_ + "/COMPLETE"); }
 
 std::string RunFolder::begin_checkpoint() {
+  check_in_place();  // a folder deleted or moved under the run: stop, never a checkpoint elsewhere
   progress_.flush();
   episodes_.flush();
   const std::string next = path_ + "/checkpoint.new";
@@ -313,14 +429,64 @@ std::string RunFolder::checkpoint_to_resume() {
   return dir;
 }
 
-void RunFolder::resume_at(long step, std::uint64_t record_bytes) {
-  if (record_) record_->resume(record_bytes);
-  progress_.truncate(step);
-  episodes_.truncate(step);
+void RunFolder::write_extents(YAML::Node& state) const {
+  for (const CsvTable* table : {&progress_, &episodes_}) {
+    YAML::Node extent;
+    extent["bytes"] = table->extent().bytes;
+    extent["crc32"] = hex(table->extent().crc32);
+    state[table == &progress_ ? "progress_csv" : "episodes_csv"] = extent;
+  }
+}
+
+CsvTable::Extent RunFolder::extent_of(const YAML::Node& state, const std::string& table, const std::string& dir) {
+  const YAML::Node node = state[table + "_csv"];
+  if (!node || !node["bytes"] || !node["crc32"])
+    throw std::invalid_argument("checkpoint: " + dir + " records no extent of " + table +
+                                ".csv (written by an older build); resume it with the build that wrote it");
+  CsvTable::Extent extent;
+  extent.bytes = node["bytes"].as<std::uint64_t>();
+  extent.crc32 = static_cast<std::uint32_t>(std::stoul(node["crc32"].as<std::string>(), nullptr, 16));
+  return extent;
+}
+
+void RunFolder::verify_tables(const std::string& path, const YAML::Node& state, const std::string& dir) {
+  CsvTable::verify(path + "/progress.csv", extent_of(state, "progress", dir));
+  CsvTable::verify(path + "/episodes.csv", extent_of(state, "episodes", dir));
+}
+
+void RunFolder::resume_at(long step, const YAML::Node& state) {
+  if (!state) {  // killed before the first checkpoint: nothing is vouched for; start over
+    if (record_) record_->resume(0);
+    progress_.open_new();
+    episodes_.open_new();
+  } else {
+    const std::string dir = last_checkpoint_;
+    const CsvTable::Extent progress = extent_of(state, "progress", dir), episodes = extent_of(state, "episodes", dir);
+    CsvTable::verify(progress_.path(), progress);  // both checked before either is cut
+    CsvTable::verify(episodes_.path(), episodes);
+    if (record_) record_->resume(state["record_bytes"].as<std::uint64_t>());
+    progress_.open_resumed(progress);
+    episodes_.open_resumed(episodes);
+  }
   fs::remove(path_ + "/COMPLETE");
+  const std::string provenance_path = path_ + "/" + kProvenanceFile;
+  if (run_id_.empty()) {  // killed before provenance.yaml was written: the run starts over, as new
+    run_id_ = new_provenance_["run_id"].Scalar();
+    replace_file(provenance_path, YAML::Dump(new_provenance_) + "\n");
+  }
+  YAML::Node provenance = load_yaml_file(provenance_path, kProvenanceFile);
+  provenance["resumes"].push_back(resume_entry(step));
+  replace_file(provenance_path, YAML::Dump(provenance) + "\n");
+  lock_->announce();
+}
+
+void RunFolder::abandon_checkpoint() {
+  std::error_code error;
+  fs::remove_all(path_ + "/checkpoint.new", error);
 }
 
 void RunFolder::mark_complete(long step) {
+  check_in_place();
   progress_.close();
   episodes_.close();
   write_file(path_ + "/COMPLETE", "step: " + std::to_string(step) + "\n");

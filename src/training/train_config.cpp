@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <set>
 #include <stdexcept>
 
 #include "pomdp_rl/agents/lstm_td3.h"
+#include "pomdp_rl/base/strict_number.h"
 #include "pomdp_rl/agents/ppo.h"
 #include "pomdp_rl/agents/sac.h"
 #include "pomdp_rl/agents/td3.h"
@@ -49,12 +51,46 @@ struct Option {
   std::function<YAML::Node(const TrainConfig&)> get;
 };
 
+// One number as the tools write it (base/strict_number.h): " 5", "0x10" and ".inf" are refused
+// here as on the command line, and an integer that does not fit T is refused, not wrapped.
+template <typename T>
+T number(const YAML::Node& node, const std::string& name) {
+  if (!node.IsScalar()) throw std::invalid_argument(name + ": expected a number, got " + YAML::Dump(node));
+  const std::string& text = node.Scalar();
+  if constexpr (std::is_floating_point_v<T>) {
+    return static_cast<T>(parse_real(name, text));
+  } else if constexpr (std::is_unsigned_v<T>) {
+    const std::uint64_t value = parse_unsigned(name, text);
+    if (value > std::numeric_limits<T>::max())
+      throw std::invalid_argument(name + ": " + text + " is too large (at most " +
+                                  std::to_string(std::numeric_limits<T>::max()) + ")");
+    return static_cast<T>(value);
+  } else {
+    const long long value = parse_integer(name, text);
+    if (value < std::numeric_limits<T>::min() || value > std::numeric_limits<T>::max())
+      throw std::invalid_argument(name + ": " + text + " is out of range [" + std::to_string(std::numeric_limits<T>::min()) +
+                                  ", " + std::to_string(std::numeric_limits<T>::max()) + "]");
+    return static_cast<T>(value);
+  }
+}
+
 template <typename T>
 T as(const YAML::Node& node, const std::string& name) {
-  try {
-    return node.as<T>();
-  } catch (const YAML::Exception&) {
-    throw std::invalid_argument(name + ": cannot read '" + YAML::Dump(node) + "' as the expected type");
+  if constexpr (std::is_same_v<T, std::string>) {
+    if (!node.IsScalar()) throw std::invalid_argument(name + ": expected a string, got " + YAML::Dump(node));
+    return node.Scalar();
+  } else if constexpr (std::is_same_v<T, bool>) {
+    if (node.IsScalar() && (node.Scalar() == "true" || node.Scalar() == "false")) return node.Scalar() == "true";
+    throw std::invalid_argument(name + ": must be true or false, got " + YAML::Dump(node));
+  } else if constexpr (std::is_arithmetic_v<T>) {
+    return number<T>(node, name);
+  } else {  // an integer list
+    if (!node.IsSequence()) throw std::invalid_argument(name + ": expected a list of integers such as [256, 256], got " +
+                                                        YAML::Dump(node));
+    T values;
+    for (std::size_t i = 0; i < node.size(); ++i)
+      values.push_back(number<typename T::value_type>(node[i], name + "[" + std::to_string(i) + "]"));
+    return values;
   }
 }
 
@@ -268,6 +304,12 @@ TrainConfig make_train_config(const YAML::Node& settings) {
   }
 
   task_type(config.task);  // names the allowed ones
+  // A variant file is kept by content: config.yaml holds the stages it gave, so that editing or
+  // deleting the file later changes nothing of the run (resume, play, export).
+  const auto is_file = [](const std::string& v) {
+    return v.size() > 5 && (v.compare(v.size() - 5, 5, ".yaml") == 0 || v.compare(v.size() - 4, 4, ".yml") == 0);
+  };
+  if (is_file(config.variant)) config.variant = resolved_variant(config.variant);
   if (config.steps < 1) throw std::invalid_argument("steps: must be >= 1");
   if (config.eval_every < 1) throw std::invalid_argument("eval_every: must be >= 1");
   if (config.eval_episodes < 1) throw std::invalid_argument("eval_episodes: must be >= 1");
@@ -288,16 +330,49 @@ YAML::Node to_yaml(const TrainConfig& config) {
 
 namespace {
 
-// Refuses a replay this machine cannot hold, before allocating it.
-void check_replay_fits(const TrainConfig& config, const AgentShape& shape) {
-  if (!algorithm_type(config.algo).loop) return;
-  const double bytes_per_transition = 4.0 * (2 * shape.obs_dim + shape.act_dim + 1) + 2 + 8;
-  const double needed = bytes_per_transition * static_cast<double>(loop_of(config).replay_size);
+// Parameters of a fully connected network from `in` through `hidden` to `out`.
+double mlp_parameters(int in, const std::vector<int>& hidden, int out) {
+  double parameters = 0, width = in;
+  for (int h : hidden) {
+    parameters += (width + 1) * h;
+    width = h;
+  }
+  return parameters + (width + 1) * out;
+}
+
+// Refuses a replay or networks this machine cannot hold, before libtorch allocates them (a
+// layer of 1e8 units would otherwise end in an allocation failure deep inside libtorch).
+void check_fits_memory(const TrainConfig& config, const AgentShape& shape) {
   const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
-  if (memory > 0 && needed > memory) {
+  if (memory <= 0) return;
+  double replay = 0, networks = 0;
+  std::string field = "hidden";
+  if (const auto& loop_of_type = algorithm_type(config.algo).loop) {
+    const OffPolicyConfig* loop = loop_of_type(const_cast<TrainConfig&>(config));
+    const double bytes_per_transition = 4.0 * (2 * shape.obs_dim + shape.act_dim + 1) + 2 + 8;
+    replay = bytes_per_transition * static_cast<double>(loop->replay_size);
+    if (in_group(config.algo, "mlp")) {
+      // The actor, two critics, their targets, the gradients and Adam's two moments: about 5 copies
+      // of each network's float32 parameters.
+      networks = 4.0 * 5 *
+                 (mlp_parameters(shape.obs_dim, loop->hidden, shape.act_dim) +
+                  2 * mlp_parameters(shape.obs_dim + shape.act_dim, loop->hidden, 1));
+    }
+  } else if (in_group(config.algo, "ppo")) {
+    const PpoConfig& s = config.settings<PpoConfig>();
+    networks = 4.0 * 4 * (mlp_parameters(shape.obs_dim, s.hidden, shape.act_dim) + mlp_parameters(shape.obs_dim, s.hidden, 1));
+  }
+  if (replay > memory) {
     char text[256];
     std::snprintf(text, sizeof(text), "replay_size: %zu transitions need %.1f GiB, more than this machine's %.1f GiB",
-                  loop_of(config).replay_size, needed / (1 << 30), memory / (1 << 30));
+                  loop_of(config).replay_size, replay / (1 << 30), memory / (1 << 30));
+    throw std::invalid_argument(text);
+  }
+  if (replay + networks > memory) {
+    char text[256];
+    std::snprintf(text, sizeof(text), "%s: networks of these layer sizes need about %.1f GiB (with the replay, %.1f GiB), "
+                  "more than this machine's %.1f GiB", field.c_str(), networks / (1 << 30),
+                  (replay + networks) / (1 << 30), memory / (1 << 30));
     throw std::invalid_argument(text);
   }
 }
@@ -310,7 +385,7 @@ const OffPolicyConfig* off_policy_loop(const TrainConfig& config) {
 }
 
 std::unique_ptr<Agent> make_agent(const TrainConfig& config, const AgentShape& shape) {
-  check_replay_fits(config, shape);
+  check_fits_memory(config, shape);
   return algorithm_type(config.algo).make(config, shape);
 }
 

@@ -10,6 +10,9 @@
 
 #include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/base/state_io.h"
+#include "pomdp_rl/base/strict_number.h"
+#include "pomdp_rl/base/yaml_file.h"
+#include "pomdp_rl/training/provenance.h"
 
 namespace pomdp_rl {
 namespace training {
@@ -91,7 +94,7 @@ std::unique_ptr<EnvironmentInterface> make_in_process_environment(const TrainCon
 }
 
 Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume,
-                 const EnvironmentFactory& environments)
+                 const EnvironmentFactory& environments, const std::string& note)
     : config_(config),
       env_(environments(config, "train")),
       eval_env_(environments(config, "eval")),
@@ -102,8 +105,10 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume,
       TrainingRecord::columns(env_->task_spec(), env_->observation_layout());
   if (!resume) check_record_fits(config, out, record_columns.size());
   const YAML::Node defaults = to_yaml(make_train_config(YAML::Load("{algo: " + config.algo + "}")));
+  settings_ = resolved_settings(config);
   folder_ = std::make_unique<RunFolder>(out, config_file_node(config), defaults, resume, agent_->metric_names(),
-                                        config.record_every, record_columns);
+                                        config.record_every, record_columns,
+                                        new_provenance(config, new_run_id(), note));
   if (resume) resume_from_checkpoint();
   else start_episode();
 }
@@ -253,13 +258,7 @@ EpisodeScore run_deterministic_episode(Agent& agent, EnvironmentInterface& env) 
 }
 
 YAML::Node read_settings_file(const std::string& path) {
-  if (fs::is_directory(path)) throw std::invalid_argument("config: " + path + " is a folder, not a YAML file");
-  YAML::Node settings;
-  try {
-    settings = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument("config: cannot read " + path + ": " + e.what());
-  }
+  YAML::Node settings = load_yaml_file(path, "config");  // a repeated key is refused, naming its lines
   // A results folder's config.yaml reruns the run, if this build writes its format.
   if (settings.IsMap() && settings["format_version"]) {
     const std::string version = YAML::Dump(settings["format_version"]);
@@ -274,7 +273,7 @@ YAML::Node read_settings_file(const std::string& path) {
 YAML::Node read_run_settings(const std::string& folder) {
   const std::string path = folder + "/config.yaml";
   if (!fs::exists(path)) throw std::invalid_argument(path + ": not found (not a results folder of the train tool?)");
-  YAML::Node settings = YAML::LoadFile(path);
+  YAML::Node settings = load_yaml_file(path, "config");
   settings.remove("format_version");
   return settings;
 }
@@ -321,25 +320,34 @@ void Trainer::set_checkpoint_every(long steps) {
 void Trainer::write_checkpoint() {
   const auto start = std::chrono::steady_clock::now();
   const std::string next = folder_->begin_checkpoint();
-  agent_->save(next, last_checkpoint_);
-  YAML::Node state;
-  state["format_version"] = kFormatVersion;
-  state["checkpoint_version"] = kCheckpointVersion;
-  state["step"] = step_;
-  state["episodes"] = episodes_;
-  state["train_return_sum"] = train_return_sum_;
-  state["train_episodes"] = train_episodes_;
-  state["wall_time_s"] = wall_time();
-  state["random_actions"] = random_action_stream_.save_state();
-  if (folder_->record()) state["record_bytes"] = folder_->record()->flush();  // the rows up to this step
-  write_file(next + "/train_env.state", env_->save_state());
-  write_file(next + "/eval_env.state", eval_env_->save_state());
-  write_file(next + "/episode.state", episode_state());
-  write_file(next + "/" + kStateFile, YAML::Dump(state));
-  // What this checkpoint wrote: its files but those linked from the last one.
-  for (const auto& entry : fs::directory_iterator(next))
-    if (entry.is_regular_file() && entry.hard_link_count() == 1) checkpoints_.bytes += entry.file_size();
-  last_checkpoint_ = folder_->commit_checkpoint();
+  try {
+    agent_->save(next, last_checkpoint_);
+    YAML::Node state;
+    state["format_version"] = kFormatVersion;
+    state["checkpoint_version"] = kCheckpointVersion;
+    // Whose it is: the run (provenance.yaml's id) and its settings by content, checked on resume.
+    state["run_id"] = folder_->run_id();
+    state["settings"] = settings_;
+    state["step"] = step_;
+    state["episodes"] = episodes_;
+    state["train_return_sum"] = train_return_sum_;
+    state["train_episodes"] = train_episodes_;
+    state["wall_time_s"] = wall_time();
+    state["random_actions"] = random_action_stream_.save_state();
+    if (folder_->record()) state["record_bytes"] = folder_->record()->flush();  // the rows up to this step
+    folder_->write_extents(state);  // the tables' rows up to this step (flushed by begin_checkpoint)
+    write_file(next + "/train_env.state", env_->save_state());
+    write_file(next + "/eval_env.state", eval_env_->save_state());
+    write_file(next + "/episode.state", episode_state());
+    write_file(next + "/" + kStateFile, YAML::Dump(state));
+    // What this checkpoint wrote: its files but those linked from the last one.
+    for (const auto& entry : fs::directory_iterator(next))
+      if (entry.is_regular_file() && entry.hard_link_count() == 1) checkpoints_.bytes += entry.file_size();
+    last_checkpoint_ = folder_->commit_checkpoint();
+  } catch (...) {
+    folder_->abandon_checkpoint();  // the last complete checkpoint stays, and nothing beside it
+    throw;
+  }
   checkpointed_step_ = step_;
   ++checkpoints_.count;
   checkpoints_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -365,24 +373,67 @@ YAML::Node checkpoint_state(const std::string& dir, bool recorded) {
   return state;
 }
 
+// Refuses a checkpoint that is not this run's: another run's (its run id is not the one of the
+// folder's provenance.yaml) or one written with other settings (config.yaml edited since, a
+// variant or model file changed), naming the first field that differs.
+void check_checkpoint_is_the_runs(const YAML::Node& state, const std::string& dir, const std::string& run_id,
+                                  const YAML::Node& settings) {
+  const std::string left = "; the folder is left as it was";
+  if (run_id.empty())
+    throw std::invalid_argument(std::string(kProvenanceFile) + ": " + fs::path(dir).parent_path().string() + "/" +
+                                kProvenanceFile + " is missing (the record of the run's build and id, which its "
+                                "checkpoints carry)" + left);
+  const std::string owner = state["run_id"] ? state["run_id"].as<std::string>() : std::string("none");
+  if (owner != run_id)
+    throw std::invalid_argument("checkpoint: " + dir + " belongs to run " + owner + ", the run of this folder is " +
+                                run_id + " (" + kProvenanceFile + "): a checkpoint of another run is not resumed" + left);
+  const YAML::Node saved = state["settings"];
+  const auto text = [](const YAML::Node& node) { return node ? YAML::Dump(node) : std::string("nothing"); };
+  const auto shown = [&](const YAML::Node& node) {  // a number as it was written: 0.1, not 0.10000000000000001
+    const auto number = node && node.IsScalar() ? strict_real(node.Scalar()) : std::nullopt;
+    return number ? shortest_text(*number) : text(node);
+  };
+  for (const YAML::Node* side : {&settings, &saved})
+    for (const auto& kv : *side) {
+      const std::string key = kv.first.as<std::string>();
+      if (text(settings[key]) != text(saved[key]))
+        throw std::invalid_argument(key + ": the run's checkpoint (" + dir + ") was written with " + shown(saved[key]) +
+                                    ", the run's settings now give " + shown(settings[key]) +
+                                    " (config.yaml, a variant or a model file changed since the run started)" + left);
+    }
+}
+
+// The run id in a run folder's provenance.yaml ("" without one).
+std::string run_id_of(const std::string& out) {
+  const std::string path = out + "/" + kProvenanceFile;
+  if (!fs::exists(path)) return "";
+  const YAML::Node provenance = load_yaml_file(path, kProvenanceFile);
+  if (!provenance["run_id"]) throw std::invalid_argument(std::string(kProvenanceFile) + ": " + path + " has no run_id");
+  return provenance["run_id"].as<std::string>();
+}
+
 }  // namespace
 
 long check_resumable(const std::string& out, const TrainConfig& config) {
   if (!fs::exists(out + "/config.yaml")) throw std::invalid_argument("out: no run to resume in " + out);
   const std::string dir = RunFolder::verified_checkpoint(out);
   if (dir.empty()) return 0;
-  return checkpoint_state(dir, config.record_every > 0)["step"].as<long>();
+  const YAML::Node state = checkpoint_state(dir, config.record_every > 0);
+  check_checkpoint_is_the_runs(state, dir, run_id_of(out), resolved_settings(config));
+  RunFolder::verify_tables(out, state, dir);
+  return state["step"].as<long>();
 }
 
 void Trainer::resume_from_checkpoint() {
   const std::string dir = folder_->checkpoint_to_resume();
   if (dir.empty()) {
     // Killed before the first evaluation: nothing to keep but the config; start over.
-    folder_->resume_at(0, 0);
+    folder_->resume_at(0, YAML::Node());
     start_episode();
     return;
   }
   const YAML::Node state = checkpoint_state(dir, folder_->record() != nullptr);
+  check_checkpoint_is_the_runs(state, dir, folder_->run_id(), settings_);
   last_checkpoint_ = dir;
   checkpointed_step_ = state["step"].as<long>();
   agent_->load(dir);
@@ -399,7 +450,7 @@ void Trainer::resume_from_checkpoint() {
   env_->load_state(load_text(dir + "/train_env.state"));
   eval_env_->load_state(load_text(dir + "/eval_env.state"));
   load_episode_state(load_text(dir + "/episode.state"), dir + "/episode.state");
-  folder_->resume_at(step_, folder_->record() ? state["record_bytes"].as<std::uint64_t>() : 0);
+  folder_->resume_at(step_, state);
   evaluations_ = read_evaluations(folder_->progress().path());
 }
 

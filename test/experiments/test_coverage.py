@@ -1,7 +1,10 @@
 """The coverage tool and its TriMap: the embedding keeps well-separated clusters apart and is the
 same for the same seed, its gradient is the loss's, and the tool makes the paper's two figures
-from real training records, refusing what it cannot compare (exit 2, naming the run and field)."""
+from real training records, refusing what it cannot compare (exit 2, naming the run and field).
+Its control (--control) gives the known shares on synthetic records: about half for runs drawn
+alike, as for a run's own halves, and 0 for runs drawn apart, which its test then separates."""
 
+import gzip
 import json
 import shutil
 import subprocess
@@ -10,9 +13,11 @@ import unittest
 from pathlib import Path
 
 import numpy as np
+import yaml
 from sklearn.neighbors import NearestNeighbors
 
 import common
+from pomdp_rl_experiments.coverage_control import neighbour_shares, separation_p
 from pomdp_rl_experiments.trimap import _loss_and_gradient, trimap
 
 
@@ -117,6 +122,117 @@ class CoverageTool(unittest.TestCase):
         result = self.coverage(self.work / "td3", other, "--out", self.work / "bad_task")
         self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
         self.assertIn("task: the runs are of different tasks (td3: inverted_pendulum, hopper: hopper)", result.stderr)
+
+
+def write_record(folder, algo, n, seed, observations, start_steps=0, every=10):
+    """A run folder holding only what the coverage tool reads: config.yaml and a training record
+    whose seen (and true) observations are the given rows (rows x dim), one row per `every` steps."""
+    folder.mkdir(parents=True)
+    folder.joinpath("config.yaml").write_text(yaml.safe_dump(
+        {"task": "synthetic", "variant": "rn", "algo": algo, "n": n, "seed": seed, "start_steps": start_steps}))
+    dim = observations.shape[1]
+    columns = (["step", "episode_step"] + [f"true/x{i}" for i in range(dim)] + [f"seen/x{i}" for i in range(dim)] +
+               ["action/0", "reward"])
+    steps = np.arange(len(observations)) * every
+    rows = np.column_stack([steps, steps, observations, observations, np.zeros((len(observations), 2))])
+    folder.joinpath("record.yaml").write_text(yaml.safe_dump(
+        {"every": every, "dtype": "float32 little-endian", "data": "record.f32.gz", "columns": columns}))
+    with gzip.open(folder / "record.f32.gz", "wb") as f:
+        f.write(rows.astype("<f4").tobytes())
+    return folder
+
+
+class CoverageControl(unittest.TestCase):
+    """Six synthetic runs, three seeds of each of two algorithms, 200 rows per window of 2,000
+    steps, two windows: drawn alike (every run from one Gaussian) and apart (the second algorithm's
+    runs from a Gaussian 10 standard deviations away)."""
+
+    ROWS = 400  # two windows of 200 rows
+
+    @classmethod
+    def setUpClass(cls):
+        cls.work = Path(tempfile.mkdtemp(prefix="coverage_control_test_"))
+        rng = np.random.default_rng(0)
+        for case, offset in (("alike", 0.0), ("apart", 10.0)):
+            for seed in range(3):
+                write_record(cls.work / case / f"td3_s{seed}", "td3", 1, seed, rng.normal(size=(cls.ROWS, 4)))
+                write_record(cls.work / case / f"mtd3_s{seed}", "mtd3", 5, seed,
+                             rng.normal(size=(cls.ROWS, 4)) + offset)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.work, ignore_errors=True)
+
+    def control(self, case, *runs):
+        out = self.work / f"{case}_out"
+        runs = runs or [f"td3_s{s}" for s in range(3)] + [f"mtd3_s{s}" for s in range(3)]
+        result = common.tool("coverage", "--control", "--window", "2000",
+                             *[self.work / case / r for r in runs], "--out", out)
+        self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+        return json.loads((out / "control.json").read_text()), out
+
+    def shares(self, summary, kind):
+        return np.array([p["share"] for p in summary["pairs"] if p["kind"] == kind])  # (pairs x windows)
+
+    def test_runs_drawn_alike_share_about_half_like_a_runs_own_halves(self):
+        summary, out = self.control("alike")
+        self.assertEqual(summary["windows"], [1, 2])
+        self.assertGreater((out / "control.png").stat().st_size, 10000)
+        kinds = [p["kind"] for p in summary["pairs"]]
+        self.assertEqual([kinds.count(k) for k in ("self split", "within", "between, same seed",
+                                                   "between, other seed")], [6, 6, 3, 6])
+        reference = self.shares(summary, "self split").mean()
+        self.assertAlmostEqual(reference, 0.5, delta=0.05)
+        for kind in ("within", "between, same seed", "between, other seed"):
+            np.testing.assert_allclose(self.shares(summary, kind), reference, atol=0.15, err_msg=kind)
+        self.assertGreater(summary["tests"]["between, same seed"]["overall"]["p"], 0.05)
+
+    def test_runs_drawn_apart_share_none_and_the_test_separates_them(self):
+        summary, _ = self.control("apart")
+        np.testing.assert_array_less(self.shares(summary, "between, same seed"), 0.01)
+        np.testing.assert_array_less(self.shares(summary, "between, other seed"), 0.01)
+        np.testing.assert_allclose(self.shares(summary, "within"), 0.5, atol=0.15)
+        same_seed = summary["tests"]["between, same seed"]
+        # All 3 between pairs below all 6 within pairs: the least the test can say, 1 in C(9, 3).
+        np.testing.assert_allclose(same_seed["p_per_window"], [1 / 84, 1 / 84])
+        self.assertAlmostEqual(same_seed["overall"]["p"], 1 / 84)
+        self.assertAlmostEqual(summary["tests"]["between, other seed"]["overall"]["p"], 1 / 924)
+
+    def test_the_measure_on_sets_with_known_answers(self):
+        rng = np.random.default_rng(1)
+        a = rng.normal(size=(300, 3))
+        # A set against its own copy: each point's twin (distance 0) is its nearest other point.
+        self.assertEqual(neighbour_shares(a, a.copy()), (1.0, 1.0))
+        self.assertEqual(neighbour_shares(a, a + 100.0), (0.0, 0.0))
+        # Standardised together: an entry in large units (alike in both sets) does not drown the
+        # one that sets them apart (10 standard deviations); unscaled, the shares would be near half.
+        first = np.column_stack([rng.normal(0, 0.1, 300), rng.normal(0, 1000, 300)])
+        second = np.column_stack([rng.normal(1, 0.1, 300), rng.normal(0, 1000, 300)])
+        self.assertEqual(neighbour_shares(first, second), (0.0, 0.0))
+        self.assertAlmostEqual(separation_p([0.1, 0.2, 0.3], [0.4, 0.5, 0.6, 0.7, 0.8, 0.9]), 1 / 84)
+        self.assertAlmostEqual(separation_p([0.7, 0.8, 0.9], [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]), 1.0)
+
+    def test_the_random_phase_is_left_out_of_the_overall_test(self):
+        rng = np.random.default_rng(2)
+        for seed in range(2):
+            write_record(self.work / "phase" / f"td3_s{seed}", "td3", 1, seed, rng.normal(size=(self.ROWS, 4)),
+                         start_steps=2000)
+            write_record(self.work / "phase" / f"mtd3_s{seed}", "mtd3", 5, seed, rng.normal(size=(self.ROWS, 4)),
+                         start_steps=2000)
+        summary, _ = self.control("phase", "td3_s0", "td3_s1", "mtd3_s0", "mtd3_s1")
+        self.assertEqual(summary["learning_windows"], [2])
+        self.assertEqual(summary["tests"]["between, same seed"]["overall"]["windows"], [2])
+
+    def test_runs_it_cannot_compare_are_refused(self):
+        for runs, message in ((["td3_s0", "td3_s1"], "control: give runs of exactly two algorithms to compare "
+                                                     "(TD3: 2 runs)"),
+                              (["td3_s0", "mtd3_s0"], "control: give two or more runs of at least one algorithm")):
+            out = self.work / "refused"
+            result = common.tool("coverage", "--control", "--window", "2000",
+                                 *[self.work / "alike" / r for r in runs], "--out", out)
+            self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+            self.assertIn(message, result.stderr)
+            self.assertFalse(out.exists())
 
 
 if __name__ == "__main__":

@@ -33,7 +33,7 @@ class ExperimentFiles(unittest.TestCase):
         self.assertEqual(files, sorted(["paper.yaml", "reduced.yaml", "multistep.yaml", "accumulated_reward.yaml",
                                         "ppo_nstep.yaml", "exploration_td3.yaml", "exploration_sac.yaml",
                                         "exploration_ppo.yaml", "smoke.yaml", "matrix.yaml", "sensor_faults.yaml",
-                                        "headline.yaml", "hypotheses_small.yaml"]))
+                                        "headline.yaml", "headline_seeds.yaml", "hypotheses_small.yaml"]))
 
     def test_paper_design(self):
         runs = load_experiment(EXPERIMENTS / "paper.yaml").runs
@@ -71,6 +71,19 @@ class ExperimentFiles(unittest.TestCase):
             expected = dict(paper[run.name], steps=500000)
             if run.name in recorded:
                 expected["record_every"] = 10
+            self.assertEqual(run.options, expected, run.name)
+
+    def test_headline_seeds_are_the_headline_cells_settings(self):
+        # Seeds 3-9 of the four cells where the claims split, each with the headline's settings
+        # of its cell (a cell's seeds share every other setting), under the headline's run names.
+        runs = load_experiment(EXPERIMENTS / "headline_seeds.yaml").runs
+        cells = ["hopper_rn_td3", "hopper_rn_mtd3_5", "walker2d_rn_ppo", "walker2d_rn_td3"]
+        self.assertEqual([r.name for r in runs], [f"{c}_s{s}" for c in cells for s in range(3, 10)])
+        headline = {r.name: r.options for r in load_experiment(EXPERIMENTS / "headline.yaml").runs}
+        for run in runs:
+            cell = run.name.rsplit("_s", 1)[0]
+            expected = dict(headline[f"{cell}_s0"], seed=run.options["seed"])
+            expected.pop("record_every", None)  # the coverage records are the first three seeds'
             self.assertEqual(run.options, expected, run.name)
 
     def test_hypotheses_small_study(self):

@@ -2,7 +2,10 @@
 rule, Student t-tests checked against the textbook formulas (t from the pooled variance, p from
 the closed form of the t distribution with 2 and 4 degrees of freedom), the table's layout and
 markers, the proportion counts (also on the paper's own table, where the paper states them),
-the smoothing, the files, and the refusal of a tree whose seeds of one cell disagree."""
+the smoothing, the files, and the refusal of a tree whose seeds of one cell disagree; the field's
+statistics beside the paper's (IQM and bootstrap intervals, probability of improvement, Welch,
+seeds needed) on known data, "not computed" where too few runs are, unreadable run files, and the
+builds of the runs from their provenance.yaml."""
 
 import csv
 import math
@@ -12,6 +15,7 @@ import subprocess
 import tempfile
 import unittest
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -19,13 +23,18 @@ import yaml
 from scipy.ndimage import gaussian_filter1d
 
 import common
-from pomdp_rl_experiments.cell_claims import cell_claims
-from pomdp_rl_experiments.cells import Cell, RunResult
+from pomdp_rl_experiments import field_stats
+from pomdp_rl_experiments.cell_claims import CellClaim, cell_claims, claims_table
+from pomdp_rl_experiments.cells import Cell, RunResult, read_results
+from pomdp_rl_experiments.colours import distinct_colours
+from pomdp_rl_experiments.field_section import (CLAIM_CSV_COLUMNS, cell_iqm, claim_csv_fields, claim_statistics,
+                                                claims_statistics_table, iqm_table)
 from pomdp_rl_experiments.hypotheses import compare, summaries, verdicts
 from pomdp_rl_experiments.paper_table import load_paper_table
-from pomdp_rl_experiments.plots import cell_curve, default_smoothing
+from pomdp_rl_experiments.plots import cell_curve, default_smoothing, seed_markers
+from pomdp_rl_experiments.provenance import Provenance, builds_section, cell_builds, read_provenance
 from pomdp_rl_experiments.report import one_condition_note, robustness_ratios
-from pomdp_rl_experiments.stats import student_t_test
+from pomdp_rl_experiments.stats import mean_ci95, student_t_test
 
 # The maximum average return of each seed (0, 1, 2) of each cell.
 BEST = {
@@ -191,6 +200,43 @@ class ReportOnKnownResults(unittest.TestCase):
         for png in list((self.out / "curves").glob("*.png")) + [self.out / "bars" / "average_return_over_tasks.png"]:
             self.assertEqual(png.read_bytes()[:8], b"\x89PNG\r\n\x1a\n", png)
             self.assertIn(f"]({png.relative_to(self.out)})", self.report)
+
+    def test_the_fields_statistics(self):
+        from scipy import stats
+        with open(self.out / "cells.csv") as f:
+            cells = {(r["task"], r["variant"], r["label"]): r for r in csv.DictReader(f)}
+        with open(self.out / "claims.csv") as f:
+            claims = [r for r in csv.DictReader(f) if r["figure"] == "eval"]
+        # Final figure of series(best): the mean of its 4 evaluations, 0.775 best; 3 runs: the IQM is the mean.
+        ppo = cells[("hopper", "MDP", "PPO")]
+        self.assertAlmostEqual(float(ppo["iqm_final"]), 0.775 * 40, places=3)
+        self.assertLess(float(ppo["iqm_final_low"]), float(ppo["iqm_final"]))
+        self.assertEqual(ppo["iqm_final_note"], "")
+        self.assertEqual(ppo["build_mark"], "unknown build (3 runs without a build id)")
+        values = {key: [float(v) for v in row["values"].split()] for key, row in cells.items()}
+        checked = 0
+        for c in claims:  # those between two algorithms on one variant: "PPO > TD3 on P-RN", "TD3 > PPO on MDP"
+            found = re.fullmatch(r"(\S+) > (\S+) on (\S+)", c["claim"])
+            if not found:
+                continue
+            a, b = values[(c["task"], found.group(3), found.group(1))], values[(c["task"], found.group(3), found.group(2))]
+            self.assertEqual(float(c["welch_p"]), float(f"{stats.ttest_ind(a, b, equal_var=False).pvalue:.4g}"))
+            checked += 1
+        self.assertGreaterEqual(checked, 6)
+        inversion = next(c for c in claims if c["task"] == "walker2d" and c["claim"] == "PPO > TD3 on P-RN")
+        self.assertEqual((inversion["p_improvement"], inversion["p_improvement_low"], inversion["p_improvement_high"]),
+                         ("1.0000", "1.0000", "1.0000"))  # 150, 170, 160 against 60, 50, 55
+        self.assertIn("## The field's statistics", self.report)
+        self.assertIn("| walker2d | PPO > TD3 on P-RN | 3 vs 3 |", self.report)
+        for name in ("hopper_mdp", "hopper_p_rn", "walker2d_mdp", "walker2d_p_rn"):
+            self.assertIn(f"](profiles/{name}.png)", self.report)
+            self.assertEqual((self.out / "profiles" / f"{name}.png").read_bytes()[:8], b"\x89PNG\r\n\x1a\n")
+        with open(self.out / "profiles" / "performance_profiles.csv") as f:
+            rows = [r for r in csv.DictReader(f) if (r["task"], r["variant"], r["figure"], r["algorithm"]) ==
+                    ("hopper", "MDP", "maximum", "PPO")]
+        profile = [(float(r["threshold"]), float(r["fraction_above"])) for r in rows]
+        np.testing.assert_allclose(profile[:4], [(30, 2 / 3), (40, 1 / 3), (50, 0), (90, 0)], atol=1e-4)
+        self.assertEqual(len(profile), 9)  # every run's figure of the panel: PPO's, TD3's and MTD3(5)'s
 
 
 class ReportRefusesMismatchedSeeds(unittest.TestCase):
@@ -539,6 +585,301 @@ class Smoothing(unittest.TestCase):
             raw = np.array(cell.runs[0].returns)
             np.testing.assert_allclose(cell_curve(cell, sigma_steps=16000)[1],
                                        gaussian_filter1d(raw, 4.0, mode="nearest"), rtol=1e-12)
+
+
+def known_cell(variant, label, values, task="hopper"):
+    """A cell of one run per value, seeds 0, 1, ..., with the value as its one evaluation."""
+    runs = [RunResult(Path(), f"{task}_{variant}_{label}_s{i}", {"seed": i}, [1], [v]) for i, v in enumerate(values)]
+    return Cell(task, variant, label, label, True, runs)
+
+
+class FieldStatisticsOnKnownData(unittest.TestCase):
+    """The field's statistics (field_stats) on values whose answers are worked out by hand."""
+
+    def test_interquartile_mean(self):
+        self.assertEqual(field_stats.iqm([1, 2, 3, 100]), 2.5)  # a quarter of 4 cut a side: the mean of 2 and 3
+        self.assertEqual(field_stats.iqm([8, 1, 7, 2, 6, 3, 5, 4]), 4.5)  # the mean of 3, 4, 5, 6
+        self.assertEqual(field_stats.iqm([1, 2, 30]), 11.0)  # int(0.75) = 0 cut: the mean of 3 runs
+
+    def test_bootstrap_interval_of_the_iqm(self):
+        # Of the 27 equally likely resamples of [1, 2, 3], one is all 1 and one all 3 (3.7% each, more
+        # than the 2.5% a side the 95% interval leaves out): the interval is [1, 3].
+        self.assertEqual(field_stats.iqm_interval([1, 2, 3]), field_stats.Interval(2.0, 1.0, 3.0))
+        self.assertEqual(field_stats.iqm_interval([5, 5, 5]), field_stats.Interval(5.0, 5.0, 5.0))
+        values = [10, 400, 30, 55, 1000, 70, 80, 90, 20, 60]
+        first, again = field_stats.iqm_interval(values), field_stats.iqm_interval(values)
+        self.assertEqual(first, again)  # a fixed random_state: the same report from the same tree
+        self.assertEqual(first.value, float(np.mean([30, 55, 60, 70, 80, 90])))
+        self.assertLess(first.low, first.value)
+        self.assertGreater(first.high, first.value)
+        self.assertLess(first.high, 400)  # the IQM's interval is not pulled up to the outliers
+
+    def test_probability_of_improvement(self):
+        poi = field_stats.probability_of_improvement
+        self.assertEqual(poi([1, 2, 3], [0, 0, 0]), 1.0)
+        self.assertEqual(poi([0, 0, 0], [1, 2, 3]), 0.0)
+        self.assertEqual(poi([1, 1], [1, 1]), 0.5)  # ties count half
+        self.assertEqual(poi([1, 2, 3], [2, 2, 2]), 0.5)  # (0 + 1/2 + 1) * 3 of 9 pairs
+        self.assertAlmostEqual(poi([3, 4, 5], [1, 2, 6]), 6 / 9)
+        self.assertEqual(field_stats.improvement_interval([1, 2, 3], [0, 0, 0]),
+                         field_stats.Interval(1.0, 1.0, 1.0))
+        i = field_stats.improvement_interval([3, 4, 5], [1, 2, 6])
+        self.assertLessEqual(i.low, 6 / 9)
+        self.assertGreaterEqual(i.high, 6 / 9)
+
+    def test_welch_is_scipys(self):
+        from scipy import stats
+        for a, b in (([1, 2, 3], [2, 5, 9]), ([100, 120, 110], [30, 40, 50, 45]), ([1, 1.5], [4, 4.1])):
+            welch = field_stats.welch_t_test(a, b)
+            expected = stats.ttest_ind(a, b, equal_var=False)
+            self.assertEqual(welch.p, expected.pvalue)
+            self.assertEqual(welch.t, expected.statistic)
+        # Welch-Satterthwaite by hand: variances 1 and 37/3 over 3 values each.
+        vx, vy = 1 / 3, 37 / 9
+        self.assertAlmostEqual(field_stats.welch_t_test([1, 2, 3], [2, 5, 9]).df,
+                               (vx + vy) ** 2 / (vx ** 2 / 2 + vy ** 2 / 2), places=12)
+
+    def test_cohens_d_and_seeds_needed(self):
+        self.assertEqual(field_stats.cohens_d([1, 2, 3], [4, 5, 6]), -3.0)  # pooled sd 1
+        # The textbook's figures for 80% power, two-sided alpha 0.05: d = 0.8, 0.5, 0.2 need 26, 64, 394 a side.
+        self.assertEqual([field_stats.seeds_needed(d) for d in (0.8, 0.5, 0.2)], [26, 64, 394])
+        effects = [0.05, 0.1, 0.3, 0.5, 0.8, 1.2, 2, 3, 5, 10, 100, 1e9]
+        needed = [field_stats.seeds_needed(d) for d in effects]
+        self.assertEqual(needed, sorted(needed, reverse=True))  # more seeds for a smaller effect
+        self.assertEqual(needed[-1], 2)
+        for d, n in zip(effects, needed):
+            self.assertGreaterEqual(field_stats.power(d, n), 0.8)
+            if n > 2:
+                self.assertLess(field_stats.power(d, n - 1), 0.8)
+        self.assertEqual(field_stats.seeds_needed(-0.5), 64)  # the size of the effect, whichever way
+        self.assertEqual(field_stats.seeds_needed(0.0), math.inf)
+        self.assertEqual(field_stats.power(field_stats.LARGE_EFFECT, 2), 1.0)  # why a larger d is computed as it
+
+    def test_no_interval_from_fewer_than_three_values(self):
+        for values in ([1.0], [1.0, 2.0]):
+            with self.assertRaises(field_stats.TooFew):
+                field_stats.iqm_interval(values)
+            with self.assertRaises(field_stats.TooFew):
+                field_stats.improvement_interval(values, [1.0, 2.0, 3.0])
+            self.assertTrue(math.isnan(mean_ci95(values)[1]))  # the bar charts' t interval too
+        self.assertTrue(math.isfinite(mean_ci95([1.0, 2.0, 4.0])[1]))
+
+    def test_performance_profile(self):
+        self.assertEqual(field_stats.fraction_above([1, 2, 3, 4], [0, 1, 2.5, 4]), [1.0, 0.75, 0.5, 0.0])
+
+    def test_colours_and_seed_markers_are_distinct(self):
+        for n in (1, 5, 10, 11, 20, 21, 60, 61, 100):
+            colours = distinct_colours(n)
+            self.assertEqual(len(colours), n)
+            self.assertEqual(len(set(colours)), n, n)
+        markers = seed_markers(range(15))
+        self.assertEqual(len(set(markers.values())), 15)
+        self.assertEqual(seed_markers([2, 0, 1]), {0: "o", 1: "s", 2: "^"})
+
+
+class FieldStatisticsOfCellsAndClaims(unittest.TestCase):
+    """What the report writes of a cell or a claim where a statistic cannot be computed: a message
+    that names the cell, never a number from nothing."""
+
+    def test_cell_of_one_run(self):
+        e = cell_iqm(known_cell("P-RN", "TD3", [42.0]))
+        self.assertEqual(e.value, 42.0)
+        self.assertIsNone(e.interval)
+        self.assertEqual(e.note, "not computed: cell hopper P-RN TD3 has 1 run (an interval needs 3)")
+        table = iqm_table([e, cell_iqm(known_cell("P-RN", "PPO", [1.0, 2.0, 3.0]))])
+        self.assertIn("| hopper | P-RN | TD3 | 1 | 42.0 | 42.0 | not computed: cell hopper P-RN TD3 has 1 run", table)
+        self.assertIn("| hopper | P-RN | PPO | 3 | 2.0 | 2.0 | [1.0, 3.0] |", table)
+        self.assertIn("has 2 runs (an interval needs 3)", cell_iqm(known_cell("MDP", "TD3", [1.0, 2.0])).note)
+
+    def test_claim_with_a_cell_without_runs(self):
+        empty = Cell("hopper", "P-RN", "TD3", "TD3", True, [])
+        claim = CellClaim("hopper", "PPO > TD3 on P-RN", "inversion", known_cell("P-RN", "PPO", [1, 2, 3]), empty)
+        s = claim_statistics(claim)
+        self.assertIsNone(s.welch)
+        self.assertIsNone(s.improvement)
+        self.assertIn("not computed: cell hopper P-RN TD3 has no runs", s.improvement_text())
+        self.assertEqual(claim.verdict, "not computed: cell hopper P-RN TD3 has no runs")
+        text = claims_statistics_table([s]) + claims_table([claim])
+        self.assertIn("not computed: cell hopper P-RN TD3 has no runs", text)
+        self.assertNotIn("nan", text.lower())
+        self.assertNotIn("nan", ",".join(claim_csv_fields(s)).lower())
+
+    def test_claims_with_too_few_runs_for_each_statistic(self):
+        one = CellClaim("hopper", "PPO > TD3 on P-RN", "inversion", known_cell("P-RN", "PPO", [5.0]),
+                        known_cell("P-RN", "TD3", [1.0, 2.0, 3.0]))
+        s = claim_statistics(one)
+        self.assertEqual(s.improvement, 1.0)  # the point estimate needs one run a side
+        self.assertEqual(s.improvement_text(), "1.00 (interval not computed: cell hopper P-RN PPO has 1 run (an "
+                                               "interval needs 3 a side))")
+        self.assertEqual(s.welch_text(), "not computed: cell hopper P-RN PPO has 1 run (Welch's test needs 2 a side)")
+        self.assertIn("not computed: cell hopper P-RN PPO has 1 run", s.seeds_text())
+        equal = CellClaim("hopper", "PPO > TD3 on P-RN", "inversion", known_cell("P-RN", "PPO", [2.0, 2.0]),
+                          known_cell("P-RN", "TD3", [2.0, 2.0]))
+        s = claim_statistics(equal)
+        self.assertEqual(s.improvement, 0.5)
+        self.assertIn("not computed: every run of each side has the same figure", s.welch_text())
+        self.assertIn("not computed", s.seeds_text())
+        apart = CellClaim("hopper", "PPO > TD3 on P-RN", "inversion", known_cell("P-RN", "PPO", [3.0, 3.0, 3.0]),
+                          known_cell("P-RN", "TD3", [1.0, 1.0, 1.0]))
+        s = claim_statistics(apart)
+        self.assertEqual((s.seeds_text(), s.improvement_text()), ("2", "1.00 [1.00, 1.00]"))
+        self.assertEqual(claim_csv_fields(s)[CLAIM_CSV_COLUMNS.index("cohens_d")], "inf")
+
+    def test_claim_statistics_on_known_runs(self):
+        claim = CellClaim("hopper", "MTD3(5) > TD3 on P-RN", "multi-step gain", known_cell("P-RN", "MTD3(5)", [4, 5, 6]),
+                          known_cell("P-RN", "TD3", [1, 2, 3]))
+        s = claim_statistics(claim)
+        self.assertEqual((s.d, s.seeds, s.improvement), (3.0, field_stats.seeds_needed(3.0), 1.0))
+        row = claims_statistics_table([s]).splitlines()[2]
+        self.assertIn("| hopper | MTD3(5) > TD3 on P-RN | 3 vs 3 | t(4)=3.67; p=2.1e-02 | t(4.0)=3.67; p=2.1e-02 | "
+                      "1.00 [1.00, 1.00] | 3.00 |", row)
+
+
+def write_provenance(folder, build=None, **fields):
+    """A provenance.yaml in the train tool's format; build None: one without a build (as a file
+    added afterwards may be)."""
+    data = {"run_id": "9f3c1a7e5b2d4c60", "results_format": 2, "checkpoint_format": 5}
+    if build is not None:
+        data["build"] = {"commit": build.split("+")[0] + "0" * 28, "modified": "+" in build, "id": build}
+    data.update(fields)
+    (Path(folder) / "provenance.yaml").write_text(yaml.safe_dump(data))
+
+
+class Builds(unittest.TestCase):
+    """The builds of a tree from the runs' provenance.yaml: each build's runs, the runs of unknown
+    build, and the cells whose runs mix builds."""
+
+    def runs(self, work):
+        runs = Path(work) / "runs"
+        builds = {"s0": "aaaaaaaaaaaa", "s1": "bbbbbbbbbbbb", "s2": None}
+        for seed, (suffix, build) in enumerate(builds.items()):
+            make_run(runs, f"hopper_rn_td3_{suffix}", config("hopper", "rn", "td3", seed), series(10 + seed))
+            if build:
+                write_provenance(runs / f"hopper_rn_td3_{suffix}", build)
+        for seed in range(2):
+            folder = runs / f"hopper_rn_ppo_s{seed}"
+            make_run(runs, folder.name, config("hopper", "rn", "ppo", seed), series(20 + seed))
+        write_provenance(runs / "hopper_rn_ppo_s0", "aaaaaaaaaaaa",
+                         resumes=[{"build": "cccccccccccc+0badf00d", "step": 4000, "utc": "2026-12-19T01:00:00Z"}])
+        write_provenance(runs / "hopper_rn_ppo_s1", "aaaaaaaaaaaa", added_afterwards="results/README.md, trained by aaaa")
+        return runs
+
+    def test_cells_of_mixed_and_unknown_builds(self):
+        with tempfile.TemporaryDirectory() as work:
+            runs, _, _ = read_results(self.runs(work))
+        by_name = {r.name: r for r in runs}
+        td3 = Cell("hopper", "P-RN", "TD3", "TD3", True, [by_name[f"hopper_rn_td3_s{i}"] for i in range(3)])
+        ppo = Cell("hopper", "P-RN", "PPO", "PPO", True, [by_name[f"hopper_rn_ppo_s{i}"] for i in range(2)])
+        b = cell_builds(td3)
+        self.assertTrue(b.mixed)
+        self.assertEqual(b.all_builds, ("aaaaaaaaaaaa", "bbbbbbbbbbbb"))
+        self.assertEqual(b.unknown, ("hopper_rn_td3_s2",))
+        self.assertEqual(b.mark, "mixed builds, unknown build (1 run without a build id)")
+        p = cell_builds(ppo)  # one build id for both runs, but one run resumed by another build
+        self.assertEqual(p.runs, {"aaaaaaaaaaaa": 2})
+        self.assertTrue(p.mixed)
+        self.assertEqual(p.resumed, ("hopper_rn_ppo_s0",))
+        text = "\n".join(builds_section(runs, [td3, ppo]))
+        self.assertIn("| aaaaaaaaaaaa | aaaaaaaaaaaa" + "0" * 28 + " | no | 3 |", text)
+        self.assertIn("| bbbbbbbbbbbb |", text)
+        self.assertIn("| unknown | – | – | 1 |", text)
+        self.assertIn("Build unknown (no provenance.yaml) (1): hopper_rn_td3_s2.", text)
+        self.assertIn('Provenance added afterwards (1; its note: "results/README.md, trained by aaaa"): '
+                      'hopper_rn_ppo_s1.', text)
+        self.assertIn("Resumed by another build (1): hopper_rn_ppo_s0 (built by aaaaaaaaaaaa, resumed by "
+                      "cccccccccccc+0badf00d).", text)
+        self.assertIn("**Warning:** cell hopper P-RN TD3 mixes builds aaaaaaaaaaaa, bbbbbbbbbbbb", text)
+        self.assertIn("**Warning:** cell hopper P-RN PPO mixes builds aaaaaaaaaaaa, cccccccccccc+0badf00d", text)
+
+    def test_one_build(self):
+        cell = known_cell("P-RN", "TD3", [1, 2])
+        cell.runs = [replace(r, provenance=Provenance("aaaaaaaaaaaa", problem=None)) for r in cell.runs]
+        self.assertEqual((cell_builds(cell).mixed, cell_builds(cell).mark), (False, "one build"))
+
+    def test_provenance_that_cannot_be_used(self):
+        with tempfile.TemporaryDirectory() as work:
+            (Path(work) / "provenance.yaml").write_text("build: [unclosed\n")
+            self.assertIsNone(read_provenance(work).build)
+            self.assertIn("provenance.yaml unreadable", read_provenance(work).problem)
+            write_provenance(work, None, added_afterwards="later")
+            p = read_provenance(work)
+            self.assertEqual((p.build, p.added_afterwards), (None, "later"))
+            self.assertEqual(p.problem, "build unknown (provenance.yaml gives no build.id)")
+        self.assertEqual(read_provenance("/nonexistent").problem, "build unknown (no provenance.yaml)")
+
+    def test_in_the_report(self):
+        with tempfile.TemporaryDirectory() as work:
+            runs = self.runs(work)
+            result = common.tool("report", runs, "--out", Path(work) / "report")
+            self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+            report = (Path(work) / "report" / "report.md").read_text()
+            with open(Path(work) / "report" / "cells.csv") as f:
+                cells = {r["label"]: r for r in csv.DictReader(f)}
+        self.assertIn("**Warning:** cells whose runs mix builds (2): hopper P-RN PPO, hopper P-RN TD3", report)
+        self.assertIn("Build unknown (no provenance.yaml) (1): hopper_rn_td3_s2.", report)
+        self.assertEqual(cells["TD3"]["build_mark"], "mixed builds, unknown build (1 run without a build id)")
+        self.assertEqual(cells["TD3"]["builds"], "aaaaaaaaaaaa (1 run), bbbbbbbbbbbb (1 run)")
+
+
+class BadRunFiles(unittest.TestCase):
+    """Complete runs whose progress.csv holds only its header, or a step that is no number: each is
+    left out with a message naming the file and the line, and the report is made of the others."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.work = Path(tempfile.mkdtemp(prefix="report_bad_rows_"))
+        cls.runs = cls.work / "runs"
+        for seed, best in enumerate([100, 120, 110]):
+            make_run(cls.runs, f"hopper_rn_td3_s{seed}", config("hopper", "rn", "td3", seed), series(best))
+        make_run(cls.runs, "hopper_rn_ppo_s0", config("hopper", "rn", "ppo", 0), series(300))  # one run: no interval
+        make_run(cls.runs, "hopper_rn_ppo_s1", config("hopper", "rn", "ppo", 1), [])  # the header only
+        make_run(cls.runs, "hopper_rn_ppo_s2", config("hopper", "rn", "ppo", 2), series(200))
+        progress = cls.runs / "hopper_rn_ppo_s2" / "progress.csv"
+        lines = progress.read_text().splitlines(keepends=True)
+        lines[2] = "foo" + lines[2][lines[2].index(","):]  # the second evaluation's step, on line 3
+        progress.write_text("".join(lines))
+        cls.result = common.tool("report", cls.runs, "--out", cls.work / "report")
+        cls.report = (cls.work / "report" / "report.md").read_text() if cls.result.returncode == 0 else ""
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.work, ignore_errors=True)
+
+    def test_read_results_names_file_and_line(self):
+        runs, incomplete, unreadable = read_results(self.runs)
+        self.assertEqual(len(runs), 4)
+        why = dict(unreadable)
+        self.assertEqual(why["hopper_rn_ppo_s1"],
+                         f"{self.runs / 'hopper_rn_ppo_s1' / 'progress.csv'}: no evaluation (only its header)")
+        self.assertEqual(why["hopper_rn_ppo_s2"],
+                         f"{self.runs / 'hopper_rn_ppo_s2' / 'progress.csv'}, line 3: step is 'foo', not an integer")
+
+    def test_the_report_lists_them_and_is_made_of_the_others(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stdout + self.result.stderr)
+        self.assertNotIn("Traceback", self.result.stderr)
+        self.assertIn("Left out, unreadable (2): ", self.report)
+        self.assertIn("hopper_rn_ppo_s2/progress.csv, line 3: step is 'foo', not an integer", self.report)
+        self.assertIn("hopper_rn_ppo_s1/progress.csv: no evaluation (only its header)", self.report)
+        self.assertIn("4 complete runs in 2 cells", self.result.stdout)
+
+    def test_too_few_runs_say_so_and_no_nan_is_printed(self):
+        self.assertIn("not computed: cell hopper P-RN PPO has 1 run (an interval needs 3)", self.report)
+        self.assertIn("(interval not computed: cell hopper P-RN PPO has 1 run (an interval needs 3 a side))",
+                      self.report)
+        self.assertIn("not computed: cell hopper P-RN PPO has 1 run (Welch's test needs 2 a side)", self.report)
+        self.assertIsNone(re.search(r"\bnan\b", self.report, re.IGNORECASE))
+        for name in ("cells.csv", "claims.csv"):
+            self.assertIsNone(re.search(r"\bnan\b", (self.work / "report" / name).read_text(), re.IGNORECASE), name)
+
+    def test_every_run_unreadable_is_refused(self):
+        with tempfile.TemporaryDirectory() as work:
+            runs = Path(work) / "runs"
+            make_run(runs, "hopper_rn_ppo_s1", config("hopper", "rn", "ppo", 1), [])
+            result = common.tool("report", runs, "--out", Path(work) / "report")
+        self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+        self.assertIn("no complete run under", result.stderr)
+        self.assertIn("hopper_rn_ppo_s1/progress.csv: no evaluation (only its header)", result.stderr)
+        self.assertNotIn("Traceback", result.stderr)
 
 
 if __name__ == "__main__":

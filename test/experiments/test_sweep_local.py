@@ -122,6 +122,48 @@ class SweepRunsAndSkips(unittest.TestCase):
         self.assertFalse((self.work / "mixed_runs").exists())
 
 
+class SweepKeepsAStudyToOneBuild(unittest.TestCase):
+    """A run of another build in the results tree (its provenance.yaml names another build id)
+    stops the sweep before anything runs, naming both builds; --allow-other-build trains, and the
+    new run's provenance.yaml records the override."""
+
+    def setUp(self):
+        self.work = Path(tempfile.mkdtemp(prefix="sweep_builds_"))
+        self.addCleanup(shutil.rmtree, self.work, True)
+        self.experiment = common.write_experiment(self.work / "tiny.yaml", common.tiny_experiment(algos=("td3",)))
+        self.out = self.work / "runs"
+        first = common.tool("sweep", self.experiment, "--out", self.out)
+        self.assertEqual(first.returncode, 0, first.stdout + first.stderr)
+        self.build = registry.registry().build
+        provenance = (self.out / RUNS[0] / "provenance.yaml").read_text()
+        self.assertIn(f"id: {self.build}", provenance)
+        # The same run as if another build had trained it, and a second seed to train now.
+        (self.out / RUNS[0] / "provenance.yaml").write_text(provenance.replace(f"id: {self.build}", "id: 0123456789ab"))
+        common.write_experiment(self.experiment, common.tiny_experiment(algos=("td3",), seeds=(0, 1)))
+
+    def test_a_tree_of_another_build_is_refused_naming_both(self):
+        result = common.tool("sweep", self.experiment, "--out", self.out)
+        self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+        self.assertIn(f"(build {self.build})", result.stderr)
+        self.assertIn(f"build 0123456789ab: run {RUNS[0]}", result.stderr)
+        self.assertIn("A study is one build", result.stderr)
+        self.assertFalse((self.out / "inverted_pendulum_mdp_td3_s1").exists())
+
+    def test_a_run_without_provenance_is_named(self):
+        (self.out / RUNS[0] / "provenance.yaml").unlink()
+        result = common.tool("sweep", self.experiment, "--out", self.out, "--dry-run")
+        self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+        self.assertIn(f"build unknown (no provenance.yaml): run {RUNS[0]}", result.stderr)
+
+    def test_the_override_is_recorded_in_the_new_run(self):
+        result = common.tool("sweep", self.experiment, "--out", self.out, "--allow-other-build")
+        self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+        self.assertIn("--allow-other-build", result.stdout)
+        provenance = (self.out / "inverted_pendulum_mdp_td3_s1" / "provenance.yaml").read_text()
+        self.assertIn("note: added by sweep --allow-other-build to a tree holding runs of builds 0123456789ab",
+                      provenance)
+
+
 class SweepResumes(unittest.TestCase):
     def test_an_interrupted_sweep_resumes_its_run(self):
         with tempfile.TemporaryDirectory(prefix="sweep_resume_") as work:

@@ -115,5 +115,34 @@ class Watch(unittest.TestCase):
         self.assertIn("--interval: must be > 0", r.stderr)
 
 
+class WatchUnreadableRows(unittest.TestCase):
+    """A progress.csv row whose step is no number: the run is listed as unreadable with the file and
+    the line, the other runs are watched on, and no traceback."""
+
+    def test_a_step_that_is_no_number(self):
+        with tempfile.TemporaryDirectory(prefix="pomdp_rl_watch_bad_") as work:
+            for name, step in (("good", "2000"), ("bad", "foo")):
+                folder = Path(work) / name
+                folder.mkdir()
+                (folder / "config.yaml").write_text("algo: td3\nsteps: 4000\n")
+                (folder / "progress.csv").write_text("step,eval_return_mean,wall_time_s\n1000,5.5,1.0\n"
+                                                     f"{step},7.5,2.0\n")
+            r = tool("watch", work, "--once")
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertNotIn("Traceback", r.stderr)
+            self.assertEqual(tool("watch", Path(work) / "bad", "--once").returncode, 0)
+        self.assertEqual(self_row(r.stdout, "bad")[1], "unreadable")
+        self.assertEqual(self_row(r.stdout, "good")[7], "7.5")  # its best evaluation
+        self.assertIn(f"unreadable: bad: {Path(work) / 'bad' / 'progress.csv'}, line 3: step is 'foo', not an integer",
+                      r.stdout)
+
+
+def self_row(output, name):
+    """The table row of run `name`, split at spaces."""
+    rows = [line.split() for line in output.splitlines() if line.startswith(name + " ")]
+    assert len(rows) == 1, output
+    return rows[0]
+
+
 if __name__ == "__main__":
     common.main()

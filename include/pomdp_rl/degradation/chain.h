@@ -27,6 +27,9 @@ namespace degradation {
 std::vector<StageSpec> parse_variant(const std::string& spec);
 // Parses a YAML node: a spec string, or a list of {stage: name, key: value...} maps.
 std::vector<StageSpec> parse_variant_yaml(const YAML::Node& node);
+// The variant by content: its stages in canonical form with every parameter, defaults included
+// ("rn" gives "rn:sigma=0.1"; a YAML file gives the stages it holds); "mdp" for none.
+std::string resolved_variant(const std::string& spec);
 
 class DegradationChain {
  public:

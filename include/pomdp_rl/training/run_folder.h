@@ -22,9 +22,10 @@
 namespace pomdp_rl {
 namespace training {
 
-// An exclusive lock on a results folder (flock on its .lock file, which holds the writer's PID),
-// held while a run writes there: a second writer is refused, naming the holder. The kernel
-// releases it when the process ends, however it ends.
+// An exclusive lock on a results folder, held while a run writes there: flock on the folder
+// itself (an open descriptor, so deleting or replacing .lock admits no second writer), with the
+// writer's PID in .lock for the message a second writer gets. The kernel releases it when the
+// process ends, however it ends.
 class FolderLock {
  public:
   // Throws std::invalid_argument naming "out" and the holder's PID when another process holds it.
@@ -32,19 +33,38 @@ class FolderLock {
   ~FolderLock();
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
+  // Writes this process's PID into .lock: called once the run is accepted, so that a refused
+  // command leaves .lock as it was.
+  void announce();
+  // Throws std::runtime_error naming the folder when `folder` no longer names the locked folder
+  // (deleted, moved or replaced since the lock was taken).
+  void check_in_place() const;
 
  private:
-  int fd_ = -1;
+  std::string folder_;
+  int fd_ = -1;  // the folder, open
 };
 
 // A CSV file whose header and rows come from one column list: a row of another width is a bug.
 // Each row reaches the file when it is appended (one checked write), so that a reader such as
-// `watch` sees it at once; flush() makes the rows durable.
+// `watch` sees it at once; flush() makes the rows durable. The table keeps its size and the CRC-32
+// of its bytes, which a checkpoint records: a resume verifies the table against them.
 class CsvTable {
  public:
+  // What a checkpoint knows of a table: its first `bytes` bytes, whose CRC-32 is `crc32`.
+  struct Extent {
+    std::uint64_t bytes = 0;
+    std::uint32_t crc32 = 0;
+  };
   CsvTable(std::string path, std::vector<std::string> columns) : path_(std::move(path)), columns_(std::move(columns)) {}
-  // A new file with the header only, or (resume) the existing one opened for appending.
-  void open(bool resume);
+  // A new file with the header only.
+  void open_new();
+  // The existing file, cut back to `extent` (what the checkpoint resumed from vouches for) and
+  // opened for appending; std::invalid_argument naming the table when it is missing, shorter
+  // than `extent` or differs from it within `extent` (edited or replaced): never recreated.
+  void open_resumed(const Extent& extent);
+  // Checks the file at `path` against `extent` without changing it (train --check --resume).
+  static void verify(const std::string& path, const Extent& extent);
   // A value as the row shows it: as an ostream writes it (a double with 6 significant digits,
   // nan; a bool as 0 or 1).
   template <typename T>
@@ -57,16 +77,15 @@ class CsvTable {
   void append(const std::vector<std::string>& fields);
   void flush();
   void close() { file_.close(); }  // checked: the last rows on disk, or a WriteError
-  // Keeps the header and the whole rows whose first column (a step) is at most `step`; a row
-  // cut off by a kill (no newline, or fewer columns than the header) goes too. The kept rows
-  // replace the file at once (base::replace_file): a kill while cutting loses nothing.
-  void truncate(long step);
   const std::string& path() const { return path_; }
+  const Extent& extent() const { return extent_; }
 
  private:
+  void write(const std::string& bytes);
   std::string path_;
   std::vector<std::string> columns_;
   base::AppendFile file_;
+  Extent extent_;
 };
 
 // What a checkpoint holds: each file's size and CRC-32, written into the checkpoint last (its
@@ -106,15 +125,20 @@ class RunFolder {
   static std::vector<std::string> progress_columns(const std::vector<std::string>& metric_names);
   static std::vector<std::string> episode_columns();
 
-  // A new run: `path` must not hold one; creates it, takes its lock and writes config.yaml (the
-  // run's options, `config`) and the tables' headers. Resuming: `path` must hold a run of the
-  // same config (every key compared; a key its config.yaml lacks passes when `config` has it at
-  // its value in `defaults`: an option added since the run was written); takes its lock. Throws
-  // std::invalid_argument naming "out" or the option that differs. `record_columns` is empty for
-  // a run without a training record.
+  // A new run: `path` must be a new or empty folder (a sweep's train.log, or the ROS logger's
+  // run.bag, may be there already),
+  // never a filesystem root, a folder holding another run, a stray COMPLETE or a user's files;
+  // creates it, takes its lock and writes config.yaml (the run's options, `config`),
+  // provenance.yaml (`provenance`) and the tables' headers; a failure removes what it wrote.
+  // Resuming: `path` must hold a run of the same config (every key compared; a key its
+  // config.yaml lacks passes when `config` has it at its value in `defaults`: an option added
+  // since the run was written); takes its lock; the tables are opened by resume_at(), which
+  // writes `provenance` for a run killed before its own was written. Throws
+  // std::invalid_argument naming "out" or the option that differs.
+  // `record_columns` is empty for a run without a training record.
   RunFolder(const std::string& path, const YAML::Node& config, const YAML::Node& defaults, bool resume,
             const std::vector<std::string>& metric_names, long record_every,
-            const std::vector<std::string>& record_columns);
+            const std::vector<std::string>& record_columns, const YAML::Node& provenance);
 
   const std::string& path() const { return path_; }
   bool complete() const;
@@ -138,8 +162,22 @@ class RunFolder {
   // The same choice and verification for the run folder at `path`, without its lock and
   // writing nothing (train --check --resume); `manifest`, when given, receives the manifest.
   static std::string verified_checkpoint(const std::string& path, CheckpointManifest* manifest = nullptr);
-  // After a resume from the checkpoint of `step`: the rows after it go, and COMPLETE.
-  void resume_at(long step, std::uint64_t record_bytes);
+  // The run id of provenance.yaml, which the run's checkpoints carry ("" when the folder has none).
+  const std::string& run_id() const { return run_id_; }
+  // After a resume from the checkpoint of `step` whose state is `state` (its trainer_state.yaml):
+  // the tables verified against the extents it records and cut back to them, the record to its
+  // size, COMPLETE removed, the resume listed in provenance.yaml. Without a checkpoint (`state`
+  // null: killed before the first one) the tables restart from their headers.
+  void resume_at(long step, const YAML::Node& state);
+  // The tables' extents into a checkpoint's state, and back.
+  void write_extents(YAML::Node& state) const;
+  static CsvTable::Extent extent_of(const YAML::Node& state, const std::string& table, const std::string& dir);
+  // What resume_at() checks, without changing anything (train --check --resume).
+  static void verify_tables(const std::string& path, const YAML::Node& state, const std::string& dir);
+  // Throws std::runtime_error naming the folder when it was deleted or moved under the run.
+  void check_in_place() const { lock_->check_in_place(); }
+  // Removes the checkpoint.new of a checkpoint that failed, so that nothing is left behind.
+  void abandon_checkpoint();
 
   void mark_complete(long step);
 
@@ -150,6 +188,8 @@ class RunFolder {
   std::unique_ptr<TrainingRecord> record_;
   std::string last_checkpoint_;  // the checkpoint the next one links its unchanged files from
   CheckpointManifest last_manifest_;
+  std::string run_id_;  // provenance.yaml's; empty for a folder without one
+  YAML::Node new_provenance_;  // for a resumed folder without one, restarted from step 0
 };
 
 }  // namespace training

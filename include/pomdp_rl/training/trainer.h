@@ -96,8 +96,10 @@ class Trainer {
   // Creates `out` (it must not hold a run yet) or, with resume, continues the run there from
   // its checkpoint, and holds the folder's lock until destroyed. Throws std::invalid_argument
   // when `out` is a file, cannot be written, holds another config or version, or is locked.
+  // `note`, when given, goes into a new run's provenance.yaml (a sweep records there that it was
+  // told to add the run to a tree of another build).
   Trainer(const TrainConfig& config, const std::string& out, bool resume = false,
-          const EnvironmentFactory& environments = make_in_process_environment);
+          const EnvironmentFactory& environments = make_in_process_environment, const std::string& note = "");
 
   void set_listener(const TrainerListener& listener) { listener_ = listener; }
 
@@ -136,8 +138,10 @@ class Trainer {
   // The checkpoint's own format, in its trainer_state.yaml. 3: every piece stored by name
   // (the optimisers' state, PPO's epoch in progress, the agents' random streams and counters);
   // a checkpoint of an older format is refused, naming both formats. 4: a manifest of every
-  // file's size and CRC-32 (CheckpointManifest), verified before a resume.
-  static constexpr int kCheckpointVersion = 4;
+  // file's size and CRC-32 (CheckpointManifest), verified before a resume. 5: the run it belongs
+  // to (run id and settings by content) and the tables' extents (bytes and CRC-32), refused on
+  // resume when they are not the folder's.
+  static constexpr int kCheckpointVersion = 5;
   // The checkpoint's counters and random streams (its manifest is written after it).
   static constexpr const char* kStateFile = "trainer_state.yaml";
 
@@ -166,6 +170,7 @@ class Trainer {
   double wall_time() const;  // seconds of training, resumed runs included
 
   TrainConfig config_;
+  YAML::Node settings_;  // resolved_settings(config_): what the checkpoints bind the run to
   std::unique_ptr<RunFolder> folder_;  // the only writer of the results folder
   std::string last_checkpoint_;  // the folder of the checkpoint written or loaded last ("" before any)
   long checkpointed_step_ = -1;  // the step of that checkpoint
