@@ -1,0 +1,10 @@
+# Added after the run: its train tool predates provenance.yaml. The build is the study's
+# record of it (added_afterwards); what was not recorded is left out.
+run_id: 0bc626cfa9b5c17c
+build:
+  commit: unknown
+  modified: null
+  id: unknown
+added_afterwards: results/reduced/README.md names no build; its runs were committed
+  in dbe53af and abfdc65, trained by a build of main of those days
+results_format: 1
