@@ -7,6 +7,7 @@ seed: 0
 steps: 100000
 eval_every: 4000
 eval_episodes: 5
+record_every: 0
 steps_per_epoch: 4000
 pi_iters: 80
 vf_iters: 80

@@ -7,6 +7,7 @@ seed: 0
 steps: 100000
 eval_every: 4000
 eval_episodes: 5
+record_every: 0
 start_steps: 10000
 update_after: 1000
 update_every: 50

@@ -1,0 +1,10 @@
+# Added after the run: its train tool predates provenance.yaml. The build is the study's
+# record of it (added_afterwards); what was not recorded is left out.
+run_id: 4bee698f2f5aaa34
+build:
+  commit: abdd8bf4714af17f776fa4d34807b40faad2b047
+  modified: false
+  id: abdd8bf4714a
+added_afterwards: 'results/hypotheses_small/README.md: every run trained by the worktree
+  build of commit abdd8bf'
+results_format: 2
