@@ -65,7 +65,7 @@ add_dependencies(pomdp_rl_base pomdp_rl_build_info)
 file(GLOB task_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tasks/*.cpp)
 pomdp_rl_layer(tasks
   SOURCES ${task_sources}
-  LINKS pomdp_rl_base mujoco::mujoco)
+  LINKS pomdp_rl_base mujoco::mujoco ${CMAKE_DL_LIBS})  # dladdr: the installed models beside the library
 target_compile_definitions(pomdp_rl_tasks PRIVATE POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 pomdp_rl_layer(degradation
   SOURCES src/degradation/stages.cpp src/degradation/chain.cpp src/degradation/joint_states.cpp
@@ -175,15 +175,21 @@ target_link_libraries(bench_checkpoint pomdp_rl_training CLI11::CLI11)
 set_target_properties(bench_checkpoint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS pomdp_rl_base pomdp_rl_tasks pomdp_rl_degradation pomdp_rl_environment pomdp_rl_robot
-  pomdp_rl_learning pomdp_rl_agents pomdp_rl_training pomdp_rl_nodelets pomdp_rl_agent_nodelet rollout play train export_tool bench_task_step
-  bench_update_speed bench_checkpoint bench_policy
+  pomdp_rl_learning pomdp_rl_agents pomdp_rl_training pomdp_rl_nodelets pomdp_rl_agent_nodelet
+  rollout play train export_tool urdf bench_task_step bench_update_speed bench_checkpoint bench_policy
   ${POMDP_RL_ROS_EXECUTABLES}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-install(DIRECTORY models config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY models config launch data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The user's scripts and their Python package, laid out in the share folder as in the source tree
+# (rosrun finds them there, and they find launch/, data/ and the programs from where they are);
+# the source tree's own workflow (setup, build, test, demo, bench) stays out.
+install(DIRECTORY scripts/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts USE_SOURCE_PERMISSIONS
+  PATTERN __pycache__ EXCLUDE
+  PATTERN setup EXCLUDE PATTERN build EXCLUDE PATTERN test EXCLUDE PATTERN demo EXCLUDE PATTERN bench EXCLUDE)
 
 # ---- tests (registered with CTest; run `ctest` in the build folder) ----
 if(CATKIN_ENABLE_TESTING)
@@ -228,6 +234,8 @@ if(CATKIN_ENABLE_TESTING)
   # the wrappers and launch files as a user runs them, from a folder of their own, on a roscore of the test's own
   add_test(NAME test_ros_day_one COMMAND ${PROJECT_SOURCE_DIR}/test/ros/day_one_test.sh ${CATKIN_DEVEL_PREFIX}/setup.bash)
   set_tests_properties(test_ros_day_one PROPERTIES TIMEOUT 900)
+  # the install space (catkin_make install), moved, run from its setup.bash alone
+  add_test(NAME test_install_space COMMAND ${PROJECT_SOURCE_DIR}/test/ros/install_space_test.sh ${CMAKE_BINARY_DIR})
   add_rostest_gtest(topic_setup_test test/ros/topic_setup.test test/ros/topic_setup_test.cpp)
   target_link_libraries(topic_setup_test pomdp_rl_nodelets)
   # sweeps, reports and the diagnostic (Python)

@@ -14,11 +14,15 @@
   <arg name="evaluation" default="false" doc="with episodes:=N, run them on the evaluation instance (the episodes play gives)"/>
   <arg name="agent_node" default="anyone" doc="the run's agent node (or its nodelet manager): the only caller of sim/reset and publisher of agent/action; anyone: every node, the first publisher"/>
   <arg name="manager" default="none" doc="a nodelet manager to load into; none: its own process"/>
+  <arg name="use_sim_time" default="true" doc="set /use_sim_time: the nodes beside the simulator (robot_state_publisher, tf tools, rviz) take /clock, the simulation's time, as now; false: leave /use_sim_time as it is"/>
   <arg name="publish_tf" default="true" doc="publish /tf and /tf_static (the URDF's tree); false for a robot_state_publisher of your own on sim/joint_states"/>
   <!-- Paths as the caller gave them: roslaunch starts its nodes in $ROS_HOME, so a relative path
        is resolved here against the folder roslaunch was started in ($PWD), ~ against $HOME. -->
   <arg name="model_file" value="$(eval str(arg('model_path')) if str(arg('model_path')).startswith('/') or str(arg('model_path')) in ('', 'default') else (env('HOME') + str(arg('model_path'))[1:] if str(arg('model_path')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('model_path'))))"/>
 
+
+  <!-- The simulator stamps everything with simulation time and publishes it on /clock -->
+  <param name="/use_sim_time" value="true" if="$(arg use_sim_time)"/>
 
   <!-- The robot's URDF, made from the same model (rviz's RobotModel, robot_state_publisher) -->
   <param name="robot_description"

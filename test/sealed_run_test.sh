@@ -27,23 +27,10 @@ source "$source_dir/test/results_files.sh"
 run=(--task hopper --algo td3 --steps 600 --set eval_every=200 --set eval_episodes=1 --set start_steps=100
      --set update_after=100 --quiet)
 
-refused() {  # refused PATTERN ARGS...: exit 2 and PATTERN in the message
-  cases=$((cases + 1))
-  local pattern=$1
-  shift
-  local output status
-  output=$("$train" "$@" 2>&1)
-  status=$?
-  if [ "$status" -ne 2 ] || ! grep -qE -- "$pattern" <<<"$output"; then
-    fail "train $* -> exit $status, output: $output (expected exit 2 and: $pattern)"
-  else
-    echo "ok: refused: $(tail -n 1 <<<"$output" | cut -c1-150)"
-  fi
-}
 resume_refused() {  # resume_refused FOLDER PATTERN WHAT: --check --resume and --resume refused, folder unchanged
   cp -a "$1" before
-  refused "$2" --out "$1" --resume --check
-  refused "$2" --out "$1" --resume --quiet
+  expect_refused "$2" --out "$1" --resume --check
+  expect_refused "$2" --out "$1" --resume --quiet
   diff -r before "$1" >/dev/null || fail "$3: the refused resume changed the folder (.lock included)"
   rm -rf before
 }
@@ -57,10 +44,13 @@ mk() { rm -rf "$1"; cp -a whole "$1"; rm "$1/COMPLETE"; }
 
 # --- provenance: the build this tool was built from ---
 cases=$((cases + 1))
-commit=$(git -C "$source_dir" rev-parse HEAD 2>/dev/null || echo unknown)
 recorded=$(sed -n '/^build:/,/^[a-z]/s/^  commit: //p' whole/provenance.yaml)
-if [ "$recorded" != "$commit" ]; then
-  fail "provenance.yaml records commit '$recorded', the source tree is at '$commit' (a build from before the last commit? rebuild)"
+described=$("$train" --describe | python3 -c 'import json, sys; print(json.load(sys.stdin)["build"]["commit"])')
+# The build's commit: the tool's own, and one of the source tree's history (HEAD or before it: a
+# commit of results only, made after the build, moves HEAD on without changing the build).
+if [ "$recorded" != "$described" ] || ! git -C "$source_dir" merge-base --is-ancestor "$recorded" HEAD 2>/dev/null; then
+  fail "provenance.yaml records commit '$recorded'; the tool says '$described', the source tree is at" \
+    "$(git -C "$source_dir" rev-parse HEAD 2>/dev/null)"
 else
   echo "ok: provenance.yaml records the build's commit $recorded"
 fi
@@ -107,53 +97,55 @@ cases=$((cases + 1))
 "$train" --out vf --resume --quiet && grep -q '^variant: rn:sigma=0.05$' vf/config.yaml &&
   echo "ok: the variant file edited after the start: the run resumes with its own stages" ||
   fail "a resume after the variant file was edited"
-refused "variant: the run in vf has rn:sigma=0.05, this config rn:sigma=0.5" "${run[@]}" --variant v.yaml --seed 3 --out vf --resume
+expect_refused "variant: the run in vf has rn:sigma=0.05, this config rn:sigma=0.5" "${run[@]}" --variant v.yaml --seed 3 --out vf --resume
 rm v.yaml
 cases=$((cases + 1))
 "$play" vf --episodes 1 >/dev/null 2>&1 && echo "ok: play with the variant file deleted" || fail "play after the variant file was deleted"
 printf 'variant: rn\nsgima: 0.5\n' > typo.yaml
-refused "variant: YAML file 'typo.yaml': unknown key 'sgima'" "${run[@]}" --variant typo.yaml --out t1
+expect_refused "variant: YAML file 'typo.yaml': unknown key 'sgima'" "${run[@]}" --variant typo.yaml --out t1
 
 # --- duplicate keys and settings given twice ---
 printf 'steps: 600\nsteps: 999999\n' > dup.yaml
-refused "config: dup.yaml: key 'steps' is given twice \(lines 1 and 2\)" --config dup.yaml --steps 600 --out t2
+expect_refused "config: dup.yaml: key 'steps' is given twice \(lines 1 and 2\)" --config dup.yaml --steps 600 --out t2
 printf 'algo: td3\nalgo: sac\n' > dup.yaml
-refused "key 'algo' is given twice" --config dup.yaml --out t3
+expect_refused "key 'algo' is given twice" --config dup.yaml --out t3
 printf 'stages:\n  - {stage: rn, sigma: 0.1, sigma: 0.5}\n' > dup.yaml
-refused "variant: dup.yaml: key 'sigma' is given twice" "${run[@]}" --variant dup.yaml --out t4
-refused "--set hidden: key 'a' is given twice" "${run[@]}" --variant rn --set 'hidden={a: 1, a: 2}' --out t5
+expect_refused "variant: dup.yaml: key 'sigma' is given twice" "${run[@]}" --variant dup.yaml --out t4
+expect_refused "--set hidden: key 'a' is given twice" "${run[@]}" --variant rn --set 'hidden={a: 1, a: 2}' --out t5
 mk e; printf '\nseed: 21\n' >> e/config.yaml
 resume_refused e "config: e/config.yaml: key 'seed' is given twice" "a key added twice to config.yaml"
-refused "--set task: task is given twice on the command line \(--task and --set task=...\)" "${run[@]}" --variant rn --set task=walker2d --out t6
-refused "--set act_noise: act_noise is given twice" "${run[@]}" --variant rn --set act_noise=0.1 --set act_noise=0.2 --out t7
-refused "--set hidden: not valid YAML" "${run[@]}" --variant rn --set 'hidden=[256, 256' --out t8
+expect_refused "--set task: task is given twice on the command line \(--task and --set task=...\)" "${run[@]}" --variant rn --set task=walker2d --out t6
+expect_refused "--set act_noise: act_noise is given twice" "${run[@]}" --variant rn --set act_noise=0.1 --set act_noise=0.2 --out t7
+expect_refused "--set hidden: not valid YAML" "${run[@]}" --variant rn --set 'hidden=[256, 256' --out t8
 
 # --- numbers as the tools write them, wherever they come from ---
 printf 'act_noise: .inf\n' > inf.yaml
-refused "act_noise: must be a finite decimal number.*'.inf'" --config inf.yaml --task hopper --out t9
-refused "act_noise: must be a finite decimal number" "${run[@]}" --variant rn --set act_noise=nan --out t10
-refused "variant: dly:k must be a finite decimal number, got '0x10'" "${run[@]}" --variant 'dly:k=0x10' --out t11
-refused "policy_delay: must be a decimal integer" "${run[@]}" --variant rn --set 'policy_delay=0x10' --out t12
-refused "--steps: must be an integer >= 1, got ' 5'" "${run[@]}" --variant rn --steps ' 5' --out t13
-refused "--steps: must be an integer >= 1, got '5 '" "${run[@]}" --variant rn --steps '5 ' --out t14
-refused "--n: must be an integer >= 1, got '1e3'" "${run[@]}" --variant rn --n 1e3 --out t15
-refused "hidden\[0\]: must be a decimal integer.*'1e8'" "${run[@]}" --variant rn --set 'hidden=[1e8, 1e8]' --out t16
-refused "hidden: networks of these layer sizes need about .* GiB.*more than this machine's" "${run[@]}" --variant rn --set 'hidden=[100000000, 100000000]' --out t17
+expect_refused "act_noise: must be a finite decimal number.*'.inf'" --config inf.yaml --task hopper --out t9
+expect_refused "act_noise: must be a finite decimal number" "${run[@]}" --variant rn --set act_noise=nan --out t10
+expect_refused "variant: dly:k must be a finite decimal number, got '0x10'" "${run[@]}" --variant 'dly:k=0x10' --out t11
+expect_refused "policy_delay: must be a decimal integer" "${run[@]}" --variant rn --set 'policy_delay=0x10' --out t12
+expect_refused "--steps: must be an integer >= 1, got ' 5'" "${run[@]}" --variant rn --steps ' 5' --out t13
+expect_refused "--steps: must be an integer >= 1, got '5 '" "${run[@]}" --variant rn --steps '5 ' --out t14
+expect_refused "--set act_noise: ' 0.2' has spaces around it; write act_noise=0.2 without them" "${run[@]}" --variant rn --set 'act_noise= 0.2' --out t14a
+expect_refused "--set seed: '5 ' has spaces around it" "${run[@]}" --variant rn --set 'seed=5 ' --out t14b
+expect_refused "--n: must be an integer >= 1, got '1e3'" "${run[@]}" --variant rn --n 1e3 --out t15
+expect_refused "hidden\[0\]: must be a decimal integer.*'1e8'" "${run[@]}" --variant rn --set 'hidden=[1e8, 1e8]' --out t16
+expect_refused "hidden: networks of these layer sizes need about .* GiB.*more than this machine's" "${run[@]}" --variant rn --set 'hidden=[100000000, 100000000]' --out t17
 sed 's/<option /<option timestep="nan" /; s/timestep="[0-9.]*"//' "$source_dir/models/hopper.xml" > nan.xml
 grep -q 'timestep="nan"' nan.xml || sed -i 's|<mujoco model="\([^"]*\)">|<mujoco model="\1"><option timestep="nan"/>|' nan.xml
-refused "model_path: 'nan.xml': option timestep must be a finite number > 0" "${run[@]}" --variant rn --set model_path=nan.xml --out t18
+expect_refused "model_path: 'nan.xml': option timestep must be a finite number > 0" "${run[@]}" --variant rn --set model_path=nan.xml --out t18
 for t in t1 t2 t3 t4 t5 t6 t7 t8 t9 t10 t11 t12 t13 t14 t15 t16 t17 t18; do
   [ -e "$t" ] && fail "a refused command left $t behind"
 done
 
 # --- only its own folder ---
-refused "out: / is the filesystem root" "${run[@]}" --variant rn --out /
+expect_refused "out: / is the filesystem root" "${run[@]}" --variant rn --out /
 mkdir -p user/checkpoint && echo "my notes" > user/progress.csv && echo "mine" > user/checkpoint/mine.txt
 cp -a user user.before
-refused "out: user is not empty \(checkpoint, progress.csv\)" "${run[@]}" --variant rn --out user
+expect_refused "out: user is not empty \(checkpoint, progress.csv\)" "${run[@]}" --variant rn --out user
 diff -r user.before user >/dev/null || fail "a refused run changed a folder of user files"
 mkdir stray && touch stray/COMPLETE
-refused "out: stray holds a COMPLETE but no run" "${run[@]}" --variant rn --out stray
+expect_refused "out: stray holds a COMPLETE but no run" "${run[@]}" --variant rn --out stray
 [ "$(ls -A stray)" = COMPLETE ] || fail "a refused run wrote into the folder with a stray COMPLETE: $(ls -A stray)"
 
 long=(--task hopper --variant rn --algo td3 --steps 100000 --set eval_every=100 --set eval_episodes=1

@@ -9,19 +9,8 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/results_files.sh"
 
-expect_error() {  # expect_error PATTERN ARGS...: exit code 2 and a message matching PATTERN
-  local pattern=$1
-  shift
-  local output status
-  output=$("$train" "$@" 2>&1)
-  status=$?
-  if [ "$status" -ne 2 ] || ! grep -qE -- "$pattern" <<<"$output"; then
-    fail "train $* -> exit $status, output: $output (expected exit 2 and: $pattern)"
-  else
-    echo "ok: train $*"
-  fi
-}
 
 "$train" --help | grep -q -- "--resume" || fail "--help does not explain --resume"
 
@@ -44,60 +33,60 @@ for a in d["algorithms"]:
 assert {o["type"] for o in d["options"]} <= {"string", "integer", "real", "boolean", "integer list"}
 assert d["algorithms"][[a["name"] for a in d["algorithms"]].index("mtd3")]["defaults"]["n"] == 5
 PY
-expect_error "--out: required" --task hopper
+expect_refused "--out: required" --task hopper
 # --check: the options checked as a run would check them; nothing written, exit 0 or 2.
 (cd "$work" && "$train" --task walker2d --variant rn --algo mtd3 --set record_every=10 --check >/dev/null) ||
   fail "--check refused good options"
 [ -z "$(ls -A "$work" | grep -v describe.json)" ] || fail "--check wrote into the working directory: $(ls "$work")"
-expect_error "act_noise: does not apply to algorithm 'ppo'" --algo ppo --set act_noise=0.1 --check
-expect_error "record_every: must be >= 0" --set record_every=-1 --check
-expect_error "variant: unknown stage 'xyz'" --variant "rv+xyz" --check
-expect_error "pi_lr: must be a finite decimal number \(such as 0.1 or 1e-4\), got '.inf'" --set pi_lr=.inf --check
+expect_refused "act_noise: does not apply to algorithm 'ppo'" --algo ppo --set act_noise=0.1 --check
+expect_refused "record_every: must be >= 0" --set record_every=-1 --check
+expect_refused "variant: unknown stage 'xyz'" --variant "rv+xyz" --check
+expect_refused "pi_lr: must be a finite decimal number \(such as 0.1 or 1e-4\), got '.inf'" --set pi_lr=.inf --check
 # A bad --checkpoint-every is refused before the results folder is written.
-expect_error "checkpoint-every: must be 0 \(every evaluation\) or a multiple of eval_every \(4000\), got 3" \
+expect_refused "checkpoint-every: must be 0 \(every evaluation\) or a multiple of eval_every \(4000\), got 3" \
   --checkpoint-every 3 --out "$work/checkpoint_every"
 [ ! -e "$work/checkpoint_every" ] || fail "--checkpoint-every 3 left $work/checkpoint_every behind"
-expect_error "algo: unknown algorithm 'ddpg' \(allowed: $algorithms\)" --algo ddpg --out "$work/x"
-expect_error "variant: unknown stage 'xyz' \(allowed: $stages\)" --variant "rv+xyz" --out "$work/x"
-expect_error "reward: bad window in 'avg\(5\)'" --reward "avg(5)" --out "$work/x"
-expect_error "n: must be an integer >= 1, got '0'" --algo mtd3 --n 0 --out "$work/x"
-expect_error "n: must be >= 1, got 0" --algo mtd3 --set n=0 --out "$work/x"
-expect_error "history: must be >= 1" --algo lstm_td3 --set history=0 --out "$work/x"
-expect_error "act_noise: does not apply to algorithm 'sac'" --algo sac --set act_noise=0.1 --out "$work/x"
-expect_error "task: unknown task" --task swimmer --out "$work/x"
-expect_error "out: no run to resume" --out "$work/nothing" --resume
-expect_error "task: unknown task 'swimmer' \(allowed: $tasks\)" --task swimmer --out "$work/x"
-expect_error "variant: 'rv\+' has an empty stage \(allowed: $stages, joined" --variant "rv+" --out "$work/x"
-expect_error "variant: 'rv\+\+rn' has an empty stage" --variant "rv++rn" --out "$work/x"
-expect_error "variant: empty \(allowed: mdp" --variant "" --out "$work/x"
-expect_error "variant: expected key=value after ':' in 'rn:'" --variant "rn:" --out "$work/x"
+expect_refused "algo: unknown algorithm 'ddpg' \(allowed: $algorithms\)" --algo ddpg --out "$work/x"
+expect_refused "variant: unknown stage 'xyz' \(allowed: $stages\)" --variant "rv+xyz" --out "$work/x"
+expect_refused "reward: bad window in 'avg\(5\)'" --reward "avg(5)" --out "$work/x"
+expect_refused "n: must be an integer >= 1, got '0'" --algo mtd3 --n 0 --out "$work/x"
+expect_refused "n: must be >= 1, got 0" --algo mtd3 --set n=0 --out "$work/x"
+expect_refused "history: must be >= 1" --algo lstm_td3 --set history=0 --out "$work/x"
+expect_refused "act_noise: does not apply to algorithm 'sac'" --algo sac --set act_noise=0.1 --out "$work/x"
+expect_refused "task: unknown task" --task swimmer --out "$work/x"
+expect_refused "out: no run to resume" --out "$work/nothing" --resume
+expect_refused "task: unknown task 'swimmer' \(allowed: $tasks\)" --task swimmer --out "$work/x"
+expect_refused "variant: 'rv\+' has an empty stage \(allowed: $stages, joined" --variant "rv+" --out "$work/x"
+expect_refused "variant: 'rv\+\+rn' has an empty stage" --variant "rv++rn" --out "$work/x"
+expect_refused "variant: empty \(allowed: mdp" --variant "" --out "$work/x"
+expect_refused "variant: expected key=value after ':' in 'rn:'" --variant "rn:" --out "$work/x"
 printf 'variant: rn\nstages: [{stage: rv}]\n' > "$work/both.yaml"
-expect_error "variant: YAML file .* has both 'variant' and 'stages'" --variant "$work/both.yaml" --out "$work/x"
-expect_error "seed: must be an integer in \[0, 2\^64 - 1 = 18446744073709551615\], got '-1'" --seed=-1 --out "$work/x"
-expect_error "seed: must be an integer in \[0, 2\^64 - 1 = 18446744073709551615\], got '18446744073709551616'" \
+expect_refused "variant: YAML file .* has both 'variant' and 'stages'" --variant "$work/both.yaml" --out "$work/x"
+expect_refused "seed: must be an integer in \[0, 2\^64 - 1 = 18446744073709551615\], got '-1'" --seed=-1 --out "$work/x"
+expect_refused "seed: must be an integer in \[0, 2\^64 - 1 = 18446744073709551615\], got '18446744073709551616'" \
   --seed 18446744073709551616 --out "$work/x"
-expect_error "variant: rn:sigma is given twice in 'rn:sigma=0.1,sigma=0.2'" --variant "rn:sigma=0.1,sigma=0.2" --out "$work/x"
-expect_error "dly:k must be an integer in \[0, 1000\], got 1000000000" --variant "dly:k=1000000000" --out "$work/x"
-expect_error "reward: bad window in 'avg:2000000000' .*N an integer in \[1, 1000\]" --reward avg:2000000000 --out "$work/x"
+expect_refused "variant: rn:sigma is given twice in 'rn:sigma=0.1,sigma=0.2'" --variant "rn:sigma=0.1,sigma=0.2" --out "$work/x"
+expect_refused "dly:k must be an integer in \[0, 1000\], got 1000000000" --variant "dly:k=1000000000" --out "$work/x"
+expect_refused "reward: bad window in 'avg:2000000000' .*N an integer in \[1, 1000\]" --reward avg:2000000000 --out "$work/x"
 echo 'rn' > "$work/scalar.yaml"
-expect_error "variant: YAML file .*scalar.yaml' must be a map .*, not a scalar" --variant "$work/scalar.yaml" --out "$work/x"
+expect_refused "variant: YAML file .*scalar.yaml' must be a map .*, not a scalar" --variant "$work/scalar.yaml" --out "$work/x"
 printf 'stages: [{stage: rn, sigma: [1, 2]}]\n' > "$work/list_value.yaml"
-expect_error "variant: rn:sigma must be a number, got \[1, 2\]" --variant "$work/list_value.yaml" --out "$work/x"
+expect_refused "variant: rn:sigma must be a number, got \[1, 2\]" --variant "$work/list_value.yaml" --out "$work/x"
 printf 'stages: [{stage: [rn]}]\n' > "$work/list_stage.yaml"
-expect_error "variant: a stage's 'stage' must be a name such as rn, got \[rn\]" --variant "$work/list_stage.yaml" --out "$work/x"
+expect_refused "variant: a stage's 'stage' must be a name such as rn, got \[rn\]" --variant "$work/list_stage.yaml" --out "$work/x"
 mkdir "$work/folder.yaml"
-expect_error "variant: '.*folder.yaml' is a folder, not a YAML file" --variant "$work/folder.yaml" --out "$work/x"
-expect_error "config: .*folder.yaml is a folder, not a YAML file" --config "$work/folder.yaml" --out "$work/x"
-expect_error "steps: must be an integer >= 1, got '0'" --steps 0 --out "$work/x"
-expect_error "hidden: every layer needs at least 1 unit, got \[0\]" --set "hidden=[0]" --out "$work/x"
-expect_error "pi_lr: must be > 0, got -1" --set pi_lr=-1 --out "$work/x"
-expect_error "lr: must be > 0, got 0" --algo sac --set lr=0 --out "$work/x"
-expect_error "replay_size: 100000000000 transitions need [0-9.]+ GiB, more than this machine's" \
+expect_refused "variant: '.*folder.yaml' is a folder, not a YAML file" --variant "$work/folder.yaml" --out "$work/x"
+expect_refused "config: .*folder.yaml is a folder, not a YAML file" --config "$work/folder.yaml" --out "$work/x"
+expect_refused "steps: must be an integer >= 1, got '0'" --steps 0 --out "$work/x"
+expect_refused "hidden: every layer needs at least 1 unit, got \[0\]" --set "hidden=[0]" --out "$work/x"
+expect_refused "pi_lr: must be > 0, got -1" --set pi_lr=-1 --out "$work/x"
+expect_refused "lr: must be > 0, got 0" --algo sac --set lr=0 --out "$work/x"
+expect_refused "replay_size: 100000000000 transitions need [0-9.]+ GiB, more than this machine's" \
   --set replay_size=100000000000 --out "$work/x"
 [ -e "$work/x" ] && fail "a results folder was created for bad input"
 touch "$work/a_file"
-expect_error "out: .*/a_file is a file, not a results folder" --task inverted_pendulum --steps 10 --out "$work/a_file"
-expect_error "out: cannot create /proc/pomdp_rl_nowhere/run" --task inverted_pendulum --steps 10 \
+expect_refused "out: .*/a_file is a file, not a results folder" --task inverted_pendulum --steps 10 --out "$work/a_file"
+expect_refused "out: cannot create /proc/pomdp_rl_nowhere/run" --task inverted_pendulum --steps 10 \
   --out /proc/pomdp_rl_nowhere/run
 
 # Options from a YAML file under config/, flags overriding it.
@@ -109,13 +98,12 @@ grep -q "^start_steps: 1000$" "$work/yaml/config.yaml" || fail "the YAML file's 
 common=(--task inverted_pendulum --algo td3 --steps 3000 --seed 3 --set start_steps=500 --set eval_every=500 --quiet)
 "$train" "${common[@]}" --out "$work/a" || fail "run a failed"
 "$train" "${common[@]}" --out "$work/b" || fail "run b failed"
-source "$(dirname "$0")/results_files.sh"
 for f in progress.csv episodes.csv; do
   cmp -s <(strip_wall "$work/a/$f") <(strip_wall "$work/b/$f") || fail "$f differs between two runs of one seed"
 done
 [ "$(wc -l < "$work/a/progress.csv")" -eq 7 ] || fail "expected 6 evaluations in progress.csv"
 [ -f "$work/a/COMPLETE" ] || fail "a finished run is not marked COMPLETE"
-expect_error "out: .* already holds a run" "${common[@]}" --out "$work/a"
+expect_refused "out: .* already holds a run" "${common[@]}" --out "$work/a"
 
 # A results folder's config.yaml reruns its run, for every algorithm: the same files again.
 for algo in ${algorithms//,/}; do
@@ -133,14 +121,14 @@ for algo in ${algorithms//,/}; do
   done
 done
 sed 's/^format_version: .*/format_version: 1/' "$work/rerun_td3/config.yaml" > "$work/old_config.yaml"
-expect_error "format_version: .*old_config.yaml has version 1, this build reads" --config "$work/old_config.yaml" \
+expect_refused "format_version: .*old_config.yaml has version 1, this build reads" --config "$work/old_config.yaml" \
   --out "$work/x"
 
 # A second writer on a results folder is refused while the first runs, naming its process.
 "$train" --task inverted_pendulum --algo td3 --steps 100000 --quiet --out "$work/busy" &
 busy=$!
 for _ in $(seq 200); do [ -s "$work/busy/.lock" ] && break; sleep 0.05; done
-expect_error "out: .*/busy is being written by another run \(process $busy holds its lock\)" --out "$work/busy" --resume
+expect_refused "out: .*/busy is being written by another run \(process $busy holds its lock\)" --out "$work/busy" --resume
 kill -9 "$busy" 2>/dev/null
 wait "$busy" 2>/dev/null
 
@@ -163,7 +151,7 @@ wait_for_checkpoint "$work/c"
 kill -9 "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 [ -f "$work/c/COMPLETE" ] && fail "a killed run looks complete"
-expect_error "seed: the run in" --out "$work/c" --resume --seed 4
+expect_refused "seed: the run in" --out "$work/c" --resume --seed 4
 printf '1' >> "$work/c/episodes.csv"  # the first digits of a row the kill cut off
 "$train" --out "$work/c" --resume --quiet || fail "resume failed"
 [ -f "$work/c/COMPLETE" ] || fail "the resumed run is not marked COMPLETE"
@@ -188,7 +176,7 @@ kill -9 "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 rm "$work/lost_state/checkpoint/trainer_state.yaml"
 cp "$work/lost_state/progress.csv" "$work/lost_state.progress.csv"
-expect_error "checkpoint: .*/lost_state/checkpoint/trainer_state.yaml is missing \(its manifest lists it, [0-9]+ bytes\); the folder is left as it was" \
+expect_refused "checkpoint: .*/lost_state/checkpoint/trainer_state.yaml is missing \(its manifest lists it, [0-9]+ bytes\); the folder is left as it was" \
   --out "$work/lost_state" --resume
 cmp -s "$work/lost_state/progress.csv" "$work/lost_state.progress.csv" || fail "a refused resume changed progress.csv"
 
@@ -213,7 +201,7 @@ done
 # autograd's, bit for bit, so the rerun writes the very files the old build's uninterrupted run wrote.
 for algo in td3 sac; do
   cp -r "$data/format2_checkpoint/$algo" "$work/format2_$algo"
-  expect_error "checkpoint: .*/format2_$algo/checkpoint has no manifest.yaml .*written by a build before checkpoint manifests; the folder is left as it was" \
+  expect_refused "checkpoint: .*/format2_$algo/checkpoint has no manifest.yaml .*written by a build before checkpoint manifests; the folder is left as it was" \
     --out "$work/format2_$algo" --resume
   diff -r --exclude=.lock "$data/format2_checkpoint/$algo" "$work/format2_$algo" > /dev/null ||
     fail "$algo: a refused checkpoint's folder was changed"

@@ -55,7 +55,7 @@ def parse_arguments(argv):
                         help="a train option for every algorithm that has it, e.g. --set start_steps=1000")
     parser.add_argument("--recommend-only", action="store_true", help="recommend Stage 2, do not run it")
     parser.add_argument("--force-stage2", action="store_true", help="Stage 2 even without an inversion")
-    parser.add_argument("--train", help="the train tool (default: <package>/devel/lib/pomdp_rl/train)")
+    parser.add_argument("--train", help="the train tool (default: the package's own)")
     parser.add_argument("--status-every", type=float, default=60.0, metavar="SECONDS",
                         help="seconds between status lines while runs train (default 60)")
     return parser.parse_args(argv)

@@ -12,14 +12,23 @@ from pathlib import Path
 
 from .errors import BadInput
 
+# The package's folder: the source tree, or <prefix>/share/pomdp_rl of an install space (where the
+# scripts and this package are installed under scripts/, as in the source tree).
 PACKAGE_ROOT = Path(__file__).resolve().parents[2]
+# Where the package's programs are: the source tree's devel space, or the install space's
+# <prefix>/lib/pomdp_rl (catkin's layout).
+TOOL_FOLDERS = [PACKAGE_ROOT / "devel" / "lib" / "pomdp_rl", PACKAGE_ROOT.parents[1] / "lib" / "pomdp_rl"]
 
 _train_path = None  # set by use(); None: the package's train tool
 
 
 def find_tool(name, path=None):
-    """A tool of the package: --NAME PATH, else the one built into the package's devel space."""
-    tool = Path(path) if path else PACKAGE_ROOT / "devel" / "lib" / "pomdp_rl" / name
+    """A tool of the package: --NAME PATH, else the package's own (its devel or install space)."""
+    if path:
+        tool = Path(path)
+    else:
+        found = [folder / name for folder in TOOL_FOLDERS if os.access(folder / name, os.X_OK)]
+        tool = found[0] if found else TOOL_FOLDERS[0] / name
     if not (tool.is_file() and os.access(tool, os.X_OK)):
         how = "" if path else f" (build it with scripts/build, or name it with --{name} PATH)"
         raise BadInput(f"{name}: no {name} tool at {tool}{how}")
@@ -27,7 +36,7 @@ def find_tool(name, path=None):
 
 
 def find_train(path=None):
-    """The train tool: --train PATH, else the one built into the package's devel space."""
+    """The train tool: --train PATH, else the package's own."""
     return find_tool("train", path)
 
 

@@ -58,9 +58,9 @@ def parse_arguments(argv):
                         help="how PPO runs are scored in the main table: eval (default, the paper's protocol) "
                              "or train (the authors' code: mean training return per 4000-step epoch)")
     parser.add_argument("--rollout", help="the rollout tool, for the random policy's returns "
-                                          "(default: <package>/devel/lib/pomdp_rl/rollout)")
+                                          "(default: the package's own)")
     parser.add_argument("--train", help="the train tool whose registries name the tasks and algorithms "
-                                        "(default: <package>/devel/lib/pomdp_rl/train)")
+                                        "(default: the package's own)")
     parser.add_argument("--paper-table", default=str(PAPER_TABLE),
                         help="the paper's table of returns (default: data/paper_table3_max_avg_return.csv)")
     return parser.parse_args(argv)

@@ -43,7 +43,7 @@ def parse_arguments(argv):
     parser.add_argument("--executor", choices=("local", "slurm"), default="local",
                         help="local processes, or a Slurm job array submitted with sbatch (default local)")
     parser.add_argument("--dry-run", action="store_true", help="check everything and list the runs; train nothing")
-    parser.add_argument("--train", help="the train tool (default: <package>/devel/lib/pomdp_rl/train)")
+    parser.add_argument("--train", help="the train tool (default: the package's own)")
     parser.add_argument("--wait", action="store_true", help="slurm: wait until the job array has finished")
     parser.add_argument("--sbatch-arg", action="append", default=[], metavar="ARG",
                         help="slurm: an extra #SBATCH line, e.g. --sbatch-arg=--partition=long (repeatable)")

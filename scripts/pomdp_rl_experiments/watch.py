@@ -118,6 +118,10 @@ def _read_status(folder, name):
     line = last_progress_line(folder)
     if line and status.state == "running":
         status.step, status.steps_per_s, status.eta = int(line.group(1)), float(line.group(4)), line.group(5)
+    elif status.state == "running" and status.steps_per_s > 0:
+        # A run started by hand writes its progress lines to its terminal, not to train.log: the
+        # time left at its rate so far, in the train tool's format.
+        status.eta = eta_text((status.steps - status.step) / status.steps_per_s)
     if status.state == DONE:
         status.step = status.steps
     status.train_return = recent_train_return(folder)
@@ -139,6 +143,12 @@ def watched_runs(root):
         raise BadInput(f"{root}: not a run (no config.yaml) and no run under it; watch a train tool's results "
                        "folder (--out) or a sweep's")
     return [(f, str(f.relative_to(root))) for f in folders]
+
+
+def eta_text(seconds):
+    """Seconds as the train tool writes its ETA: 0h10m53s."""
+    seconds = max(0, int(round(seconds)))
+    return f"{seconds // 3600}h{seconds % 3600 // 60:02d}m{seconds % 60:02d}s"
 
 
 def _number(value, digits=1):
@@ -212,7 +222,8 @@ def main(argv=None):
         "reads only, never writes into a run.")
     parser.add_argument("folder", help="a run's results folder (train --out) or a folder of runs")
     parser.add_argument("--interval", type=float, default=10.0, help="seconds between refreshes (default 10)")
-    parser.add_argument("--once", action="store_true", help="print one table (and plot once), then exit")
+    parser.add_argument("--once", action="store_true", help="print one table (and plot once), then exit "
+                        "(without it, watch exits once every run it follows is complete)")
     parser.add_argument("--plot", nargs="?", const="", default=None, metavar="PNG",
                         help="also plot the evaluations: into PNG, refreshed, or without PNG in a matplotlib window")
     args = parser.parse_args(argv)
@@ -224,6 +235,7 @@ def main(argv=None):
             raise BadInput("--plot: no display for a window (DISPLAY is not set); give a PNG file: --plot curves.png")
         runs = watched_runs(args.folder)
         figure = None
+        complete_before = False
         while True:
             statuses = [run_status(folder, name) for folder, name in runs]
             text = table(args.folder, statuses)
@@ -234,6 +246,13 @@ def main(argv=None):
                 figure = plot(statuses, args.plot or None, args.folder, figure)
             if args.once:
                 return 0
+            # Complete at two refreshes in a row: a sweep between two runs has finished one and
+            # not yet made the next one's folder.
+            complete = bool(statuses) and all(st.state == DONE for st in statuses)
+            if complete and complete_before:
+                print(f"watch: every run of {args.folder} is complete", flush=True)
+                return 0
+            complete_before = complete
             time.sleep(args.interval)
             runs = watched_runs(args.folder)  # a sweep adds folders as it starts runs
 

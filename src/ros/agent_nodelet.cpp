@@ -84,6 +84,7 @@ class LogLines : public std::streambuf {
 class AgentNodelet : public nodelet::Nodelet {
  public:
   ~AgentNodelet() override {
+    stop_if_unloaded_from_outside(getName());
     stopping_ = true;
     if (worker_.joinable()) worker_.join();
   }

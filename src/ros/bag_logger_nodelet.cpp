@@ -110,7 +110,10 @@ std::vector<std::string> record_list(const std::string& text, bool ghost) {
 
 class BagLoggerNodelet : public nodelet::Nodelet {
  public:
-  ~BagLoggerNodelet() override { close(); }
+  ~BagLoggerNodelet() override {
+    stop_if_unloaded_from_outside(getName());
+    close();
+  }
 
  private:
   void onInit() override {

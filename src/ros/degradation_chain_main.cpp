@@ -6,7 +6,7 @@
 // sensor_msgs/JointState (its ~arrays) instead of Observation.
 //
 // With ~manager (default pomdp_rl_manager) the stages are loaded into that nodelet manager and
-// this node exits; with ~manager:="" each stage runs as its own process (nodelet standalone),
+// this node stays until it is stopped (SIGINT, as roslaunch stops it); with ~manager:="" each stage runs as its own process (nodelet standalone),
 // which this node watches and stops with itself. A stage process also dies with this node when
 // this node is killed (SIGKILL included): it is never left behind to publish into a later run.
 #include <nodelet/NodeletLoad.h>
@@ -151,7 +151,12 @@ int main(int argc, char** argv) {
     }
     ROS_INFO("degradation_chain: loaded %s (%s) into %s", node.c_str(), type.c_str(), manager.c_str());
   }
-  if (children.empty()) return pomdp_rl::ros_graph::kGraphOk;
+  if (children.empty()) {
+    // In a manager: stay until stopped, as a nodelet's loader does, so that roslaunch's list of
+    // processes (and roswtf, which reads it) shows the chain alive while its stages run.
+    ros::spin();
+    return pomdp_rl::ros_graph::kGraphOk;
+  }
 
   // Separate processes: stay with them; a stage that dies ends the chain.
   signal(SIGINT, on_signal);

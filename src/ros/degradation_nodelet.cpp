@@ -153,7 +153,10 @@ class StageReconfigure {
 
 class DegradationNodelet : public nodelet::Nodelet {
  public:
-  ~DegradationNodelet() override { inbox_.stop(); }
+  ~DegradationNodelet() override {
+    stop_if_unloaded_from_outside(getName());
+    inbox_.stop();
+  }
 
  private:
   void onInit() override {

@@ -60,7 +60,10 @@ namespace ros_graph {
 
 class SimNodelet : public nodelet::Nodelet {
  public:
-  ~SimNodelet() override { inbox_.stop(); }
+  ~SimNodelet() override {
+    stop_if_unloaded_from_outside(getName());
+    inbox_.stop();
+  }
 
  private:
   // One task instance and where its episode stands.
@@ -68,6 +71,7 @@ class SimNodelet : public nodelet::Nodelet {
     std::unique_ptr<environment::Environment> env;
     bool evaluation = false;
     bool awaiting_action = false;  // its last observation has not been answered yet
+    bool started = false;          // it has been reset at least once
     double episode_return = 0;     // original reward so far in its episode
   };
 
@@ -296,17 +300,32 @@ class SimNodelet : public nodelet::Nodelet {
       reject(refused);
       return;
     }
+    warn_if_clipped(torques);
     if (!lockstep_) {
       latest_action_ = torques;
       return;
     }
     Instance& instance = instances_[last_role_];  // the observation published last awaits this answer
     if (!instance.awaiting_action) {
-      reject("command: no observation awaits an answer (the " + role_of(last_role_) + " episode " +
-             std::to_string(instance.env->last().episode) + " has ended; call sim/reset to start one)");
+      reject(instance.started ? "command: no observation awaits an answer (the " + role_of(last_role_) + " episode " +
+                                    std::to_string(instance.env->last().episode) +
+                                    " has ended; call sim/reset to start one)"
+                              : "command: no episode has started yet; call sim/reset to start one");
       return;
     }
     advance(instance, torques);
+  }
+
+  // A command is an effort a person or a controller chose: one outside an actuator's control
+  // range is clamped to it (as MuJoCo clamps ctrl), and said, at most every 5 s.
+  void warn_if_clipped(const std::vector<double>& torques) const {
+    const auto& spec = instances_[0].env->task_spec();
+    for (std::size_t i = 0; i < torques.size(); ++i)
+      if (torques[i] < spec.action_low[i] || torques[i] > spec.action_high[i]) {
+        NODELET_WARN_THROTTLE(5.0, "sim: command data[%zu] = %g is outside its control range [%g, %g]: clipped to it",
+                              i, torques[i], spec.action_low[i], spec.action_high[i]);
+        return;
+      }
   }
 
   void advance(Instance& instance, const std::vector<double>& torques) {
@@ -369,6 +388,7 @@ class SimNodelet : public nodelet::Nodelet {
     const environment::Transition& t = instance.env->last();
     if (t.step == 0) {
       instance.awaiting_action = true;
+      instance.started = true;
       instance.episode_return = 0;
     }
     const ros::Time stamp(sim_time_);

@@ -1,9 +1,12 @@
 #include "pomdp_rl/tasks/tasks.h"
 
+#include <dlfcn.h>
+
+#include <filesystem>
 #include <stdexcept>
 
 #ifndef POMDP_RL_MODEL_DIR
-#error "POMDP_RL_MODEL_DIR must name the folder of the package's MJCF models"
+#error "POMDP_RL_MODEL_DIR must name the folder of the package's MJCF models in the source tree"
 #endif
 
 namespace pomdp_rl {
@@ -46,9 +49,27 @@ const TaskType& task_type(const std::string& name) {
   throw std::invalid_argument("task: unknown task '" + name + "' (allowed: " + allowed + ")");
 }
 
-std::string default_model_path(const std::string& task_name) {
-  return std::string(POMDP_RL_MODEL_DIR) + "/" + task_name + ".xml";
+const std::string& model_folder() {
+  // An installed library lives in <prefix>/lib and the models in <prefix>/share/pomdp_rl/models
+  // (catkin's install layout), wherever the prefix was copied to; a library of a build tree has no
+  // share folder beside it and reads the source tree's models, as the devel space does.
+  static const std::string folder = [] {
+    Dl_info info{};
+    if (dladdr(reinterpret_cast<const void*>(&model_folder), &info) != 0 && info.dli_fname != nullptr) {
+      namespace fs = std::filesystem;
+      std::error_code error;
+      const fs::path library = fs::canonical(info.dli_fname, error);
+      if (!error) {
+        const fs::path installed = library.parent_path().parent_path() / "share" / "pomdp_rl" / "models";
+        if (fs::is_directory(installed, error)) return installed.string();
+      }
+    }
+    return std::string(POMDP_RL_MODEL_DIR);
+  }();
+  return folder;
 }
+
+std::string default_model_path(const std::string& task_name) { return model_folder() + "/" + task_name + ".xml"; }
 
 std::unique_ptr<MujocoTask> make_task(const TaskConfig& config) {
   const TaskType& type = task_type(config.name);

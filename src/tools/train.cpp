@@ -134,7 +134,14 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("--set " + name + ": " + name + " is given twice on the command line (" +
                                     (app.get_option_no_throw("--" + name) && app.count("--" + name) ? "--" + name + " and " : "") +
                                     "--set " + name + "=...); give it once");
-      settings[name] = pomdp_rl::base::load_yaml_text(s.substr(eq + 1), "--set " + name);
+      const std::string value = s.substr(eq + 1);
+      // A value as the tools write it: YAML would drop the spaces around it, which a number given
+      // on the command line (--steps ' 5') may not have either.
+      const auto first = value.find_first_not_of(" \t\r\n"), last = value.find_last_not_of(" \t\r\n");
+      if (first != std::string::npos && (first != 0 || last != value.size() - 1))
+        throw std::invalid_argument("--set " + name + ": '" + value + "' has spaces around it; write " + name + "=" +
+                                    value.substr(first, last - first + 1) + " without them");
+      settings[name] = pomdp_rl::base::load_yaml_text(value, "--set " + name);
     }
     const training::TrainConfig config = training::make_train_config(settings);
     training::check_checkpoint_every(checkpoint_every, config);

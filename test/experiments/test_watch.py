@@ -80,11 +80,18 @@ class Watch(unittest.TestCase):
             row = self.row_of(r.stdout, out.name)
             self.assertEqual(row[1], "running")
             self.assertTrue(row[2].endswith("/200000"), row)
+            # Started by hand, the run has no train.log: its time left comes from its rate so far.
+            self.assertRegex(row[5], r"^\d+h\d\dm\d\ds$", row)
         finally:
             process.terminate()  # the train tool checkpoints and stops on SIGTERM
             process.wait(timeout=120)
         r = tool("watch", out, "--once")
         self.assertEqual(self.row_of(r.stdout, out.name)[1], "stopped")
+
+    def test_watching_runs_that_are_all_complete_ends(self):
+        r = tool("watch", self.sweep, "--interval", "0.2", timeout=60)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn(f"watch: every run of {self.sweep} is complete", r.stdout)
 
     def test_a_row_cut_off_mid_line_is_left_out(self):
         cut = self.tmp / "cut"

@@ -7,6 +7,9 @@
 # - lockstep:=flase and rviz:=maybe refused with exit 2, nothing written;
 # - a real-time experiment completes with its evaluations, without dropped observations;
 # - two publishers command a real-time simulator one after the other, and it goes on;
+# - sim.launch sets /use_sim_time, and a robot_state_publisher beside it warns of no delay; the
+#   experiment wrapper puts it back, and a successful experiment shows no "died" banner;
+# - a lockstep simulator refuses a command before any reset as such, and says when it clips one;
 # - drive.launch refuses a policy of another robot at start, and ends;
 # - an outside /command during a lockstep training run is refused, naming the intruder (exit 1).
 # Usage: day_one_test.sh DEVEL_SETUP (the devel space's setup.bash)
@@ -34,6 +37,10 @@ status=$?
 [ "$status" -eq 0 ] && [ -f runs/rel/COMPLETE ] && [ -f runs/rel/run.bag ] && [ ! -e "$ROS_HOME/runs" ] &&
   ok "experiment out:=runs/rel: the run is in $(pwd)/runs/rel" ||
   fail "experiment out:=runs/rel: exit $status, $(ls runs/rel 2>&1 | tr '\n' ' '), $(tail -n 3 exp.log)"
+cases=$((cases + 1))
+! grep -q "REQUIRED process" exp.log && ! grep -q "has died" exp.log && ! rosparam get /use_sim_time >/dev/null 2>&1 &&
+  ok "the experiment ends without roslaunch's died banner, /use_sim_time put back (unset)" ||
+  fail "the end of a successful experiment: $(grep -E -m 3 'REQUIRED|died|WARN' exp.log), /use_sim_time $(rosparam get /use_sim_time 2>&1)"
 
 cases=$((cases + 1))
 timeout 120 rosrun pomdp_rl experiment mode:=play checkpoint:=runs/rel episodes:=1 bag:=false >play.log 2>&1 &&
@@ -69,30 +76,80 @@ for bad in lockstep:=flase rviz:=maybe bag:=nope; do
     ok "$bad refused with exit 2, nothing written" || fail "$bad: exit $status, $(head -n 2 bad.log)"
 done
 
-# --- real time ---
+# --- real time (and roswtf on its healthy graph) ---
 cases=$((cases + 1))
 timeout 300 rosrun pomdp_rl experiment steps:=1500 lockstep:=false out:=runs/rt bag:=false \
-  "options:={start_steps: 500, update_after: 500, eval_every: 500, eval_episodes: 2}" >rt.log 2>&1
+  "options:={start_steps: 500, update_after: 500, eval_every: 500, eval_episodes: 2}" >rt.log 2>&1 &
+rt=$!
+for _ in $(seq 150); do grep -q "sim: train episode" rt.log && break; sleep 0.2; done
+timeout 60 roswtf >wtf.log 2>&1
+wait $rt
 status=$?
 rows=$(($(wc -l <runs/rt/progress.csv 2>/dev/null || echo 1) - 1))
 [ "$status" -eq 0 ] && [ "$rows" -eq 3 ] && ! grep -q "dropped" rt.log &&
   ok "a real-time experiment completes with its 3 evaluations, nothing dropped" ||
   fail "real time: exit $status, $rows evaluations, $(grep -c dropped rt.log) dropped, $(grep ERROR rt.log | head -n 2)"
+cases=$((cases + 1))
+grep -q "Online checks" wtf.log && ! grep -q "These nodes have died" wtf.log &&
+  ok "roswtf on a running experiment's graph reports no died node" ||
+  fail "roswtf: $(grep -A3 'died' wtf.log | head -n 4) $(tail -n 2 wtf.log)"
 
 cases=$((cases + 1))
-timeout 60 roslaunch pomdp_rl sim.launch lockstep:=false >sim_rt.log 2>&1 &
+timeout 60 roslaunch pomdp_rl sim.launch lockstep:=false publish_tf:=false >sim_rt.log 2>&1 &
 sim=$!
 for _ in $(seq 100); do rostopic list 2>/dev/null | grep -q /sim/observation && break; sleep 0.2; done
+# ROS's own robot_state_publisher beside it, on its joint states: in simulation time, no delay
+timeout 30 rosrun robot_state_publisher robot_state_publisher joint_states:=sim/joint_states >rsp.log 2>&1 &
+rsp=$!
 sleep 1
 for publisher in 1 2; do
   timeout 10 rostopic pub -1 /command std_msgs/Float64MultiArray "data: [0.1, 0.1, 0.1]" >/dev/null 2>&1
 done
 sleep 0.5
 alive=$(timeout 10 rostopic echo -n1 /sim/observation/step 2>/dev/null | head -n 1)
-kill -INT $sim
+transforms=$(timeout 10 rostopic echo -n1 /tf 2>/dev/null | grep -c child_frame_id)
+sim_time=$(rosparam get /use_sim_time 2>&1)
+kill -INT $rsp $sim
+wait $rsp
 wait $sim
 [ -n "$alive" ] && ! grep -q "second publisher" sim_rt.log && ok "two publishers command a real-time simulator, which goes on" ||
   fail "two publishers in real time: observation '$alive', $(grep ERROR sim_rt.log | head -n 2)"
+cases=$((cases + 1))
+[ "$sim_time" = "true" ] && [ "$transforms" -gt 0 ] && ! grep -q "seconds old" rsp.log &&
+  ok "sim.launch sets /use_sim_time: a robot_state_publisher beside it publishes /tf, no delay warning" ||
+  fail "/use_sim_time '$sim_time', $transforms transforms, robot_state_publisher: $(grep -m 2 WARN rsp.log)"
+rosparam delete /use_sim_time 2>/dev/null
+
+# --- a lockstep simulator's words for a command before any reset, and for one out of range ---
+cases=$((cases + 1))
+ROS_NAMESPACE=fresh timeout 60 rosrun pomdp_rl sim_node __name:=sim _task:=hopper _action_timeout:=0 >fresh.log 2>&1 &
+fresh=$!
+said=$(timeout 40 python3 - <<'PY' 2>&1
+import time
+import rospy
+from std_msgs.msg import Float64MultiArray, String
+from pomdp_rl.srv import Reset
+rospy.init_node("commander")
+rospy.wait_for_service("/fresh/sim/reset", 20)
+rejected = []
+rospy.Subscriber("/fresh/sim/rejected", String, lambda m: rejected.append(m.data))
+commands = rospy.Publisher("/fresh/command", Float64MultiArray, queue_size=10)
+while commands.get_num_connections() == 0:
+    time.sleep(0.05)
+time.sleep(0.5)
+commands.publish(Float64MultiArray(data=[0.1, 0.2, 0.3]))
+time.sleep(1.0)
+rospy.ServiceProxy("/fresh/sim/reset", Reset)(False)
+commands.publish(Float64MultiArray(data=[3.0, 0.0, 0.0]))
+time.sleep(1.0)
+print(rejected)
+PY
+)
+kill -INT $fresh
+wait $fresh
+grep -q "no episode has started yet" <<<"$said" && grep -q "command data\[0\] = 3 is outside its control range \[-1, 1\]: clipped to it" fresh.log &&
+  ok "a command before any reset is refused as such; one out of range is clipped, and said" ||
+  fail "command before a reset / out of range: rejected $said; $(grep -E 'WARN|ERROR' fresh.log | head -n 3)"
 
 # --- drive.launch: a relative policy, a policy of another robot ---
 rosrun pomdp_rl export runs/rel --out hopper.policy >/dev/null || fail "export of runs/rel"

@@ -35,7 +35,10 @@ const TaskType& task_type(const std::string& name);
 // The registry's names, in its order.
 const std::vector<std::string>& task_names();
 
-// The package's own MJCF file for a task name.
+// The folder of the package's MJCF models: <prefix>/share/pomdp_rl/models beside an installed
+// library, else the source tree's models/ (a build tree, the devel space).
+const std::string& model_folder();
+// The package's own MJCF file for a task name (in model_folder()).
 std::string default_model_path(const std::string& task_name);
 
 // Builds a task; throws std::invalid_argument naming the field ("task" or "model_path").
