@@ -182,13 +182,19 @@ class AgentNodelet : public nodelet::Nodelet {
     }
   }
 
+  // Until the logger reports ready (logger/ready). Its summaries count (logger/summaries) is
+  // subscribed here too, at the start, while the master is surely up: at the run's end a roscore
+  // gone mid-run would hold a new subscription forever.
   void wait_for_logger() {
     ros::NodeHandle nh = getNodeHandle();
-    ros::CallbackQueue queue;
-    nh.setCallbackQueue(&queue);
+    nh.setCallbackQueue(&logger_queue_);
     bool ready = false;
     ros::Subscriber sub = set_up_topic([&] {
       return nh.subscribe<std_msgs::Bool>("logger/ready", 1, [&](const std_msgs::Bool::ConstPtr& m) { ready = m->data; });
+    });
+    summaries_sub_ = set_up_topic([&] {
+      return nh.subscribe<std_msgs::UInt64>("logger/summaries", 1,
+                                            [this](const std_msgs::UInt64::ConstPtr& m) { summaries_recorded_ = m->data; });
     });
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_);
     while (!ready) {
@@ -196,31 +202,23 @@ class AgentNodelet : public nodelet::Nodelet {
       if (ros::WallTime::now() > deadline)
         throw std::runtime_error("the logger did not report ready on logger/ready within " + seconds_text(timeout_) +
                                  " (wait_for_logger is set): is bag_logger running?");
-      queue.callAvailable(ros::WallDuration(0.05));
+      logger_queue_.callAvailable(ros::WallDuration(0.05));
     }
   }
 
   // Until the logger reports every summary published here in the bag (logger/summaries): the
   // run's end stops the graph, and in separate processes the last summary may still be on its way.
   void wait_for_summaries() {
-    ros::NodeHandle nh = getNodeHandle();
-    ros::CallbackQueue queue;
-    nh.setCallbackQueue(&queue);
-    std::uint64_t recorded = 0;
-    ros::Subscriber sub = set_up_topic([&] {
-      return nh.subscribe<std_msgs::UInt64>("logger/summaries", 1,
-                                            [&](const std_msgs::UInt64::ConstPtr& m) { recorded = m->data; });
-    });
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_);
-    while (recorded < summaries_published_) {
+    while (summaries_recorded_ < summaries_published_) {
       if (stopping_ || !ros::ok()) throw GraphStopped("the graph stopped");
       if (ros::WallTime::now() > deadline) {
         NODELET_WARN("agent: the logger reports %lu of the %lu summaries in the bag after %s",
-                     static_cast<unsigned long>(recorded), static_cast<unsigned long>(summaries_published_),
+                     static_cast<unsigned long>(summaries_recorded_), static_cast<unsigned long>(summaries_published_),
                      seconds_text(timeout_).c_str());
         return;
       }
-      queue.callAvailable(ros::WallDuration(0.05));
+      logger_queue_.callAvailable(ros::WallDuration(0.05));
     }
   }
 
@@ -318,6 +316,9 @@ class AgentNodelet : public nodelet::Nodelet {
   double timeout_ = 60;
   bool wait_for_logger_ = false;
   std::uint64_t summaries_published_ = 0;  // on agent/episode and agent/evaluation
+  std::uint64_t summaries_recorded_ = 0;   // in the bag, as the logger last reported
+  ros::CallbackQueue logger_queue_;        // logger/ready and logger/summaries, served by the agent's thread
+  ros::Subscriber summaries_sub_;
   int cpu_ = -1;  // the CPU the agent's thread runs on; -1: any
   int spin_us_ = kDefaultSpinMicroseconds;
   training::TrainConfig config_;

@@ -38,7 +38,9 @@ int main(int argc, char** argv) {
   ros::AsyncSpinner spinner(1);
   spinner.start();
   while (ros::ok() && !graph_ended) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  if (graph_ended && ros::ok()) {
+  // Not without a master (a roscore gone mid-run): the service lookup would wait for it forever.
+  ros::master::setRetryTimeout(ros::WallDuration(2.0));
+  if (graph_ended && ros::ok() && ros::master::check()) {
     // Through the manager's own unload service, which breaks each nodelet's bond (Loader::clear
     // leaves the bonds standing). Their loaders poll their bonds every 0.1 s: a moment for them to
     // go first (roslaunch then stops this process with SIGINT, or it goes on its own).

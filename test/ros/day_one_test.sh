@@ -11,7 +11,10 @@
 #   experiment wrapper puts it back, and a successful experiment shows no "died" banner;
 # - a lockstep simulator refuses a command before any reset as such, and says when it clips one;
 # - drive.launch refuses a policy of another robot at start, and ends;
-# - an outside /command during a lockstep training run is refused, naming the intruder (exit 1).
+# - an outside /command during a lockstep training run is refused, naming the intruder (exit 1);
+# - a run's nodelet unloaded from outside is named, and the graph stops (exit 1);
+# - a logger killed mid-run: the wrapper names the unclosed bag and how to reindex it;
+# - a roscore gone mid-run: the run completes, exit 0, without a hang, its bag whole.
 # Usage: day_one_test.sh DEVEL_SETUP (the devel space's setup.bash)
 export PATH=/usr/bin:$PATH
 source "$1"
@@ -174,6 +177,51 @@ status=$?
 [ "$status" -eq 1 ] && grep -q "/command: a second publisher, /rostopic_" intruded.log && [ ! -f runs/intruded/COMPLETE ] &&
   ok "an outside /command during lockstep training: refused, intruder named, exit 1" ||
   fail "an outside /command during training: exit $status, $(grep ERROR intruded.log | head -n 2)"
+
+# --- a run's nodelet unloaded from outside: named, the graph stops ---
+cases=$((cases + 1))
+timeout 120 rosrun pomdp_rl experiment steps:=100000 out:=runs/unloaded bag:=false >unloaded.log 2>&1 &
+run=$!
+for _ in $(seq 150); do grep -q "sim: train episode" unloaded.log && break; sleep 0.2; done
+timeout 20 rosrun nodelet nodelet unload /sim /pomdp_rl_manager >/dev/null 2>&1
+wait $run
+status=$?
+[ "$status" -eq 1 ] && grep -q "/sim: unloaded from outside the run (nodelet unload)" unloaded.log &&
+  ok "an outside nodelet unload of the simulator: named as such, exit 1" ||
+  fail "an outside unload: exit $status, $(grep ERROR unloaded.log | head -n 2)"
+
+# --- the logger killed (SIGKILL) in separate processes: the wrapper says how to read the bag ---
+cases=$((cases + 1))
+timeout 120 rosrun pomdp_rl experiment steps:=100000 out:=runs/killed separate_processes:=true >killed.log 2>&1 &
+run=$!
+for _ in $(seq 150); do grep -q "sim: train episode 5:" killed.log && break; sleep 0.2; done
+pkill -KILL -f "__name:=logger"
+wait $run
+status=$?
+[ "$status" -eq 1 ] && grep -q "runs/killed/run.bag was not closed .* \`rosbag reindex runs/killed/run.bag\` makes it readable" killed.log &&
+  ok "a logger killed mid-run: exit 1, and how to reindex its bag" ||
+  fail "a killed logger: exit $status, $(grep -E 'experiment:' killed.log | head -n 3)"
+
+# --- a roscore gone mid-run: the run completes, and the verdict is its folder's ---
+cases=$((cases + 1))
+gone_port=$((port + 1))
+ROS_MASTER_URI=http://localhost:$gone_port roscore -p $gone_port >gone_core.log 2>&1 &
+gone=$!
+for _ in $(seq 100); do ROS_MASTER_URI=http://localhost:$gone_port rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
+started=$(date +%s)
+ROS_MASTER_URI=http://localhost:$gone_port timeout 120 rosrun pomdp_rl experiment steps:=3000 out:=runs/gone \
+  "options:={start_steps: 500, update_after: 500, eval_every: 1000, eval_episodes: 1}" >gone.log 2>&1 &
+run=$!
+for _ in $(seq 150); do grep -q "sim: train episode 5:" gone.log && break; sleep 0.2; done
+kill -INT $gone
+wait $gone
+wait $run
+status=$?
+took=$(($(date +%s) - started))
+messages=$(python3 -c 'import rosbag, sys; print(rosbag.Bag(sys.argv[1]).get_message_count())' runs/gone/run.bag 2>&1)
+[ "$status" -eq 0 ] && [ -f runs/gone/COMPLETE ] && [ "$took" -lt 55 ] && [ "$messages" -gt 0 ] 2>/dev/null &&
+  ok "a roscore gone mid-run: the run completes, exit 0 in $took s, its bag whole ($messages messages)" ||
+  fail "a roscore gone mid-run: exit $status after $took s, $(ls runs/gone | tr '\n' ' '), bag: $messages"
 
 echo "$cases cases, $failures failure(s)"
 [ "$failures" -eq 0 ]
