@@ -121,6 +121,8 @@ expect_refused "--set hidden: not valid YAML" "${run[@]}" --variant rn --set 'hi
 # --- numbers as the tools write them, wherever they come from ---
 printf 'act_noise: .inf\n' > inf.yaml
 expect_refused "act_noise: must be a finite decimal number.*'.inf'" --config inf.yaml --task hopper --out t9
+printf 'steps: nan\n' > overridden.yaml
+expect_refused "steps: must be a decimal integer .*got 'nan' \(in overridden.yaml, where the command line overrides it\)" --config overridden.yaml --task hopper --steps 600 --out t9b
 expect_refused "act_noise: must be a finite decimal number" "${run[@]}" --variant rn --set act_noise=nan --out t10
 expect_refused "variant: dly:k must be a finite decimal number, got '0x10'" "${run[@]}" --variant 'dly:k=0x10' --out t11
 expect_refused "policy_delay: must be a decimal integer" "${run[@]}" --variant rn --set 'policy_delay=0x10' --out t12

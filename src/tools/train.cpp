@@ -113,6 +113,7 @@ int main(int argc, char** argv) {
     } else if (!config_file.empty()) {
       settings = training::read_settings_file(config_file);
     }
+    const YAML::Node file_settings = YAML::Clone(settings);  // before the command line overrides them
     // A flag given is used as given, even empty (an empty variant is then refused by name).
     if (app.count("--task")) settings["task"] = task;
     if (app.count("--variant")) settings["variant"] = variant;
@@ -144,6 +145,24 @@ int main(int argc, char** argv) {
       settings[name] = pomdp_rl::base::load_yaml_text(value, "--set " + name);
     }
     const training::TrainConfig config = training::make_train_config(settings);
+    // A file's value that the command line overrides is still a value of the file: a bad one is
+    // refused, not hidden by the override.
+    if (!config_file.empty())
+      for (const auto& entry : file_settings) {
+        const std::string key = entry.first.as<std::string>();
+        if (YAML::Dump(settings[key]) == YAML::Dump(entry.second)) continue;
+        YAML::Node with_the_files = YAML::Clone(settings);
+        with_the_files[key] = entry.second;
+        try {
+          training::make_train_config(with_the_files);
+        } catch (const std::invalid_argument& e) {
+          // Only the value's own fault (the message names its key), not how it combines with the
+          // command line's other settings (the file's algo beside the command line's alpha).
+          if (std::string(e.what()).rfind(key + ":", 0) == 0)
+            throw std::invalid_argument(std::string(e.what()) + " (in " + config_file +
+                                        ", where the command line overrides it)");
+        }
+      }
     training::check_checkpoint_every(checkpoint_every, config);
     if (check) {  // what a run builds before it writes anything: the task, the variant's chain, the agent
       const auto env = training::make_in_process_environment(config, "train");
