@@ -86,6 +86,18 @@ mk e; echo "999,1,2,3,4,5,6,7" >> e/episodes.csv
 for f in progress.csv episodes.csv; do
   cmp -s <(strip_wall whole/$f) <(strip_wall e/$f) || fail "resumed with extra rows: $f differs from the whole run's"
 done
+# Killed before its first checkpoint (rows written, none vouched for): the resume starts over and
+# gives the whole run.
+cases=$((cases + 1))
+mk e; rm -rf e/checkpoint; head -n 3 whole/episodes.csv > e/episodes.csv; head -n 1 whole/progress.csv > e/progress.csv
+if "$train" --out e --resume --quiet; then
+  for f in progress.csv episodes.csv; do
+    cmp -s <(strip_wall whole/$f) <(strip_wall e/$f) || fail "resumed from no checkpoint: $f differs from the whole run's"
+  done
+  echo "ok: a run killed before its first checkpoint resumes from the start to the whole run"
+else
+  fail "a run killed before its first checkpoint does not resume"
+fi
 
 # --- settings by content: a variant file ---
 printf 'stages:\n  - {stage: rn, sigma: 0.05}\n' > v.yaml

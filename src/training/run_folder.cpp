@@ -455,7 +455,7 @@ void RunFolder::verify_tables(const std::string& path, const YAML::Node& state, 
 }
 
 void RunFolder::resume_at(long step, const YAML::Node& state) {
-  if (!state) {  // killed before the first checkpoint: nothing is vouched for; start over
+  if (!state || state.IsNull()) {  // killed before the first checkpoint: nothing is vouched for; start over
     if (record_) record_->resume(0);
     progress_.open_new();
     episodes_.open_new();
