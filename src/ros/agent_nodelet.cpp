@@ -193,8 +193,8 @@ class AgentNodelet : public nodelet::Nodelet {
       return nh.subscribe<std_msgs::Bool>("logger/ready", 1, [&](const std_msgs::Bool::ConstPtr& m) { ready = m->data; });
     });
     summaries_sub_ = set_up_topic([&] {
-      return nh.subscribe<std_msgs::UInt64>("logger/summaries", 1,
-                                            [this](const std_msgs::UInt64::ConstPtr& m) { summaries_recorded_ = m->data; });
+      return nh.subscribe<std_msgs::UInt64>(
+          "logger/summaries", 1, [this](const std_msgs::UInt64::ConstPtr& m) { summaries_recorded_ = m->data; });
     });
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_);
     while (!ready) {

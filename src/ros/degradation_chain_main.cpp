@@ -6,9 +6,10 @@
 // sensor_msgs/JointState (its ~arrays) instead of Observation.
 //
 // With ~manager (default pomdp_rl_manager) the stages are loaded into that nodelet manager and
-// this node stays until it is stopped (SIGINT, as roslaunch stops it); with ~manager:="" each stage runs as its own process (nodelet standalone),
-// which this node watches and stops with itself. A stage process also dies with this node when
-// this node is killed (SIGKILL included): it is never left behind to publish into a later run.
+// this node stays until it is stopped (SIGINT, as roslaunch stops it); with ~manager:="" each
+// stage runs as its own process (nodelet standalone), which this node watches and stops with
+// itself. A stage process also dies with this node when this node is killed (SIGKILL included):
+// it is never left behind to publish into a later run.
 #include <nodelet/NodeletLoad.h>
 #include <ros/ros.h>
 #include <signal.h>
