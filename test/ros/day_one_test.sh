@@ -31,6 +31,8 @@ failures=0
 cases=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 ok() { echo "ok: $*"; }
+# wait_for_line LOG TEXT: until LOG holds TEXT (a run's progress), 30 s at most
+wait_for_line() { for _ in $(seq 150); do grep -q "$2" "$1" && break; sleep 0.2; done; }
 quick='options:={start_steps: 100, update_after: 100, eval_every: 300, eval_episodes: 1}'
 
 # --- experiment, play, replay with relative paths ---
@@ -84,7 +86,7 @@ cases=$((cases + 1))
 timeout 300 rosrun pomdp_rl experiment steps:=1500 lockstep:=false out:=runs/rt bag:=false \
   "options:={start_steps: 500, update_after: 500, eval_every: 500, eval_episodes: 2}" >rt.log 2>&1 &
 rt=$!
-for _ in $(seq 150); do grep -q "sim: train episode" rt.log && break; sleep 0.2; done
+wait_for_line rt.log "sim: train episode"
 timeout 60 roswtf >wtf.log 2>&1
 wait $rt
 status=$?
@@ -170,7 +172,7 @@ status=$?
 cases=$((cases + 1))
 timeout 120 rosrun pomdp_rl experiment steps:=100000 out:=runs/intruded bag:=false >intruded.log 2>&1 &
 run=$!
-for _ in $(seq 150); do grep -q "sim: train episode" intruded.log && break; sleep 0.2; done
+wait_for_line intruded.log "sim: train episode"
 timeout 10 rostopic pub -1 /command std_msgs/Float64MultiArray "data: [0.1, 0.1, 0.1]" >/dev/null 2>&1
 wait $run
 status=$?
@@ -182,7 +184,7 @@ status=$?
 cases=$((cases + 1))
 timeout 120 rosrun pomdp_rl experiment steps:=100000 out:=runs/unloaded bag:=false >unloaded.log 2>&1 &
 run=$!
-for _ in $(seq 150); do grep -q "sim: train episode" unloaded.log && break; sleep 0.2; done
+wait_for_line unloaded.log "sim: train episode"
 timeout 20 rosrun nodelet nodelet unload /sim /pomdp_rl_manager >/dev/null 2>&1
 wait $run
 status=$?
@@ -194,7 +196,7 @@ status=$?
 cases=$((cases + 1))
 timeout 120 rosrun pomdp_rl experiment steps:=100000 out:=runs/killed separate_processes:=true >killed.log 2>&1 &
 run=$!
-for _ in $(seq 150); do grep -q "sim: train episode 5:" killed.log && break; sleep 0.2; done
+wait_for_line killed.log "sim: train episode 5:"
 pkill -KILL -f "__name:=logger"
 wait $run
 status=$?
@@ -212,7 +214,7 @@ started=$(date +%s)
 ROS_MASTER_URI=http://localhost:$gone_port timeout 120 rosrun pomdp_rl experiment steps:=3000 out:=runs/gone \
   "options:={start_steps: 500, update_after: 500, eval_every: 1000, eval_episodes: 1}" >gone.log 2>&1 &
 run=$!
-for _ in $(seq 150); do grep -q "sim: train episode 5:" gone.log && break; sleep 0.2; done
+wait_for_line gone.log "sim: train episode 5:"
 kill -INT $gone
 wait $gone
 wait $run
