@@ -58,7 +58,7 @@ add_custom_target(pomdp_rl_build_info COMMAND ${POMDP_RL_BUILD_INFO_COMMAND} BYP
   COMMENT "Checking the build's commit")
 pomdp_rl_layer(base
   SOURCES src/base/random.cpp src/base/state_io.cpp src/base/checked_file.cpp src/base/observation_layout.cpp
-          src/base/strict_number.cpp src/base/yaml_file.cpp ${POMDP_RL_BUILD_INFO}
+          src/base/strict_number.cpp src/base/text.cpp src/base/yaml_file.cpp ${POMDP_RL_BUILD_INFO}
   LINKS yaml-cpp)
 add_dependencies(pomdp_rl_base pomdp_rl_build_info)
 # Every source of src/tasks/: a new task's file is picked up without an edit here.
@@ -239,5 +239,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(topic_setup_test test/ros/topic_setup.test test/ros/topic_setup_test.cpp)
   target_link_libraries(topic_setup_test pomdp_rl_nodelets)
   # sweeps, reports and the diagnostic (Python)
-  include(test/experiments/tests.cmake OPTIONAL)
+  include(test/experiments/tests.cmake)
 endif()

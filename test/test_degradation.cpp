@@ -37,19 +37,29 @@ std::string error_of(const std::string& spec) {
   return "";
 }
 
+// The indices RV keeps, by task: the paper's for its four robots (protocol.md: HalfCheetah keeps
+// 0-7), and for Humanoid its 22 positions and the body blocks other than cvel (cinert,
+// qfrc_actuator and cfrc_ext), which are no velocities. A registered task without a row fails.
 TEST(RemoveVelocity, KeepsExactlyThePaperIndices) {
+  std::vector<int> humanoid = range(0, 21);
+  for (int i : range(45, 184)) humanoid.push_back(i);
+  for (int i : range(269, 375)) humanoid.push_back(i);
   const std::map<std::string, std::vector<int>> expected = {
       {"ant", range(0, 12)}, {"half_cheetah", range(0, 7)}, {"hopper", range(0, 4)},
-      {"walker2d", range(0, 7)}, {"inverted_pendulum", range(0, 1)}};
-  for (const auto& e : expected) {
-    auto task = tasks::make_task({e.first, ""});
+      {"walker2d", range(0, 7)}, {"humanoid", humanoid}, {"inverted_pendulum", range(0, 1)}};
+  for (const auto& name : tasks::task_names()) {
+    ASSERT_EQ(expected.count(name), 1u) << name << " has no expected RV indices here";
+    auto task = tasks::make_task({name, ""});
     auto rv = degradation::make_stage({"rv", {}});
-    const auto out = rv->configure(task->spec().observation_layout);
+    const auto& layout = task->spec().observation_layout;
+    const auto out = rv->configure(layout);
     std::vector<double> indices, kept;
-    for (std::size_t i = 0; i < task->spec().observation_layout.size(); ++i) indices.push_back(i);
+    for (std::size_t i = 0; i < layout.size(); ++i) indices.push_back(i);
     rv->apply(indices, kept);
-    EXPECT_EQ(kept, std::vector<double>(e.second.begin(), e.second.end())) << e.first;
-    for (const auto& entry : out) EXPECT_EQ(entry.kind, base::EntryKind::kPosition) << e.first;
+    EXPECT_EQ(kept, std::vector<double>(expected.at(name).begin(), expected.at(name).end())) << name;
+    for (std::size_t i = 0; i < out.size(); ++i)
+      EXPECT_EQ(out[i].kind, layout[static_cast<std::size_t>(kept[i])].kind) << name;
+    for (const auto& entry : out) EXPECT_NE(entry.kind, base::EntryKind::kVelocity) << name;
   }
 }
 
@@ -193,7 +203,10 @@ TEST(Parse, ShortSpecsWithDefaults) {
 }
 
 TEST(Parse, BadSpecsNameTheFieldAndTheAllowedValues) {
-  EXPECT_EQ(error_of("xyz"), "variant: unknown stage 'xyz' (allowed: mdp, rv, flk, rn, rsm, dly, qnt, bias)");
+  std::string allowed = "mdp";  // and every registered stage, in the registry's order
+  for (const auto& type : degradation::stage_types()) allowed += ", " + type.name;
+  EXPECT_EQ(error_of("xyz"), "variant: unknown stage 'xyz' (allowed: " + allowed + ")");
+  EXPECT_EQ(degradation::allowed_stage_names(), allowed);
   EXPECT_EQ(error_of("flk:q=0.1"), "variant: stage 'flk' has no parameter 'q' (allowed: p)");
   EXPECT_NE(error_of("flk:p=abc").find("flk:p must be a finite decimal number"), std::string::npos);
   EXPECT_EQ(error_of("dly:k=0x10"), "variant: dly:k must be a finite decimal number, got '0x10'");

@@ -13,7 +13,10 @@
 #include <functional>
 #include <sstream>
 
+#include "pomdp_rl/base/text.h"
+#include "pomdp_rl/degradation/stages.h"
 #include "pomdp_rl/robot/eigen_policy.h"
+#include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/policy_export.h"
 #include "pomdp_rl/training/trainer.h"
 #include "pomdp_rl/training/process.h"
@@ -87,31 +90,35 @@ const char* const kOffPolicy = "start_steps: 200, update_after: 200, update_ever
                                "eval_episodes: 1";
 const char* const kPpo = "steps_per_epoch: 300, pi_iters: 5, vf_iters: 5, steps: 600, eval_every: 600, eval_episodes: 1";
 
-const std::vector<Case> kExportCases = {
-    Case{"td3", std::string("{task: hopper, algo: td3, ") + kOffPolicy + "}"},
-    Case{"mtd3", std::string("{task: walker2d, variant: rv, algo: mtd3, ") + kOffPolicy + "}"},
-    Case{"sac", std::string("{task: half_cheetah, variant: rn, algo: sac, ") + kOffPolicy + "}"},
-    Case{"msac", std::string("{task: ant, algo: msac, ") + kOffPolicy + "}"},
-    Case{"ppo", std::string("{task: inverted_pendulum, algo: ppo, ") + kPpo + "}"},
-    Case{"ppo_nstep_linear", std::string("{task: hopper, algo: ppo_nstep, pi_output: linear, ") + kPpo + "}"}};
-
-INSTANTIATE_TEST_SUITE_P(EveryExportableAlgorithm, ExportedPolicy, ::testing::ValuesIn(kExportCases),
-                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
-
-// The registry decides what can be exported: every row with an export has its case above, and
-// the list of exportable algorithms that export's refusal gives is exactly those rows.
-TEST(ExportedPolicy, CasesCoverEveryExportableRowOfTheRegistry) {
-  std::string exportable;
+// One case per exportable row of the registry, each on another task (Humanoid included) and
+// every other one through a stage, and PPO's linear mean besides: a new row is covered as added.
+std::vector<Case> export_cases() {
+  const auto& task_names = pomdp_rl::tasks::task_names();
+  const auto& stages = pomdp_rl::degradation::stage_types();
+  std::vector<Case> cases;
   for (const auto& type : training::algorithm_types()) {
     if (!type.export_actor) continue;
-    exportable += (exportable.empty() ? "" : ", ") + type.name;
-    const bool covered = std::any_of(kExportCases.begin(), kExportCases.end(), [&](const Case& c) {
-      return training::make_train_config(YAML::Load(c.settings)).algo == type.name;
-    });
-    EXPECT_TRUE(covered) << type.name << " can be exported but has no export case";
+    const std::size_t i = cases.size();
+    const std::string variant = i % 2 ? stages[i % stages.size()].name : "mdp";
+    const std::string settings = "{task: " + task_names[i % task_names.size()] + ", variant: " + variant +
+                                 ", algo: " + type.name + ", " + (type.loop ? kOffPolicy : kPpo);
+    cases.push_back({type.name, settings + "}"});
+    if (type.name == "ppo") cases.push_back({"ppo_linear", settings + ", pi_output: linear}"});
   }
-  EXPECT_EQ(training::exportable_algorithms(), exportable);
-  EXPECT_EQ(exportable, "ppo, td3, sac, mtd3, msac, ppo_nstep");
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryExportableAlgorithm, ExportedPolicy, ::testing::ValuesIn(export_cases()),
+                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+
+// The registry decides what can be exported: the list of exportable algorithms that export's
+// refusal gives is exactly the rows with an export.
+TEST(ExportedPolicy, RefusalListsEveryExportableRowOfTheRegistry) {
+  std::vector<std::string> exportable;
+  for (const auto& type : training::algorithm_types())
+    if (type.export_actor) exportable.push_back(type.name);
+  EXPECT_EQ(training::exportable_algorithms(), base::joined(exportable));
+  EXPECT_FALSE(exportable.empty());
 }
 
 // A small valid policy, written to a file, for the refusals.

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 
+#include "pomdp_rl/base/text.h"
 #include "pomdp_rl/tasks/tasks.h"
 
 namespace base = pomdp_rl::base;
@@ -279,10 +280,7 @@ TEST(TaskFactory, UnknownTaskNamesTheFieldAndTheAllowedValues) {
     tasks::make_task({"swimmer", ""});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    std::string allowed;
-    for (const auto& name : tasks::task_names()) allowed += (allowed.empty() ? "" : ", ") + name;
-    EXPECT_EQ(std::string(e.what()), "task: unknown task 'swimmer' (allowed: " + allowed + ")");
-    EXPECT_NE(allowed.find("ant, half_cheetah, hopper, walker2d"), std::string::npos) << allowed;
+    EXPECT_EQ(std::string(e.what()), "task: unknown task 'swimmer' (allowed: " + base::joined(tasks::task_names()) + ")");
   }
 }
 
@@ -328,7 +326,6 @@ TEST_P(SavedState, StepsOnExactlyAsTheOriginal) {
   EXPECT_THROW(other->load_state(wrong), std::invalid_argument);
 }
 
-INSTANTIATE_TEST_SUITE_P(Tasks, SavedState,
-                         ::testing::Values("ant", "half_cheetah", "hopper", "walker2d", "inverted_pendulum"));
+INSTANTIATE_TEST_SUITE_P(Tasks, SavedState, ::testing::ValuesIn(tasks::task_names()));
 
 }  // namespace

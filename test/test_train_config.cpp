@@ -9,9 +9,13 @@
 #include "pomdp_rl/agents/ppo.h"
 #include "pomdp_rl/agents/sac.h"
 #include "pomdp_rl/agents/td3.h"
+#include "pomdp_rl/base/text.h"
+#include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/trainer.h"
 
 namespace agents = pomdp_rl::agents;
+namespace base = pomdp_rl::base;
+namespace tasks = pomdp_rl::tasks;
 namespace training = pomdp_rl::training;
 
 namespace {
@@ -45,7 +49,9 @@ TEST(TrainConfig, DefaultsAreThePapers) {
 }
 
 TEST(TrainConfig, BadInputNamesTheOption) {
-  EXPECT_EQ(error_of("{algo: ddpg}").rfind("algo: unknown algorithm 'ddpg' (allowed: ppo, td3, sac, mtd3, msac, lstm_td3, ppo_nstep)", 0), 0u);
+  std::vector<std::string> algorithms;
+  for (const auto& type : training::algorithm_types()) algorithms.push_back(type.name);
+  EXPECT_EQ(error_of("{algo: ddpg}"), "algo: unknown algorithm 'ddpg' (allowed: " + base::joined(algorithms) + ")");
   EXPECT_EQ(error_of("{algo: mtd3, n: 0}"), "n: must be >= 1, got 0");
   EXPECT_EQ(error_of("{algo: ppo_nstep, n: -2}"), "n: must be >= 1, got -2");
   EXPECT_EQ(error_of("{algo: lstm_td3, history: 0}"), "history: must be >= 1, got 0");
@@ -55,7 +61,7 @@ TEST(TrainConfig, BadInputNamesTheOption) {
   EXPECT_EQ(error_of("{algo: ppo, n: 3}").rfind("n: does not apply to algorithm 'ppo'", 0), 0u);
   EXPECT_EQ(error_of("{algo: td3, history: 5}").rfind("history: does not apply", 0), 0u);
   EXPECT_EQ(error_of("{speed: 11}"), "speed: unknown option");
-  EXPECT_EQ(error_of("{task: swimmer}").rfind("task: unknown task 'swimmer' (allowed: ant, half_cheetah, hopper", 0), 0u);
+  EXPECT_EQ(error_of("{task: swimmer}"), "task: unknown task 'swimmer' (allowed: " + base::joined(tasks::task_names()) + ")");
   EXPECT_EQ(error_of("{hidden: [256, 0]}"), "hidden: every layer needs at least 1 unit, got [256, 0]");
   EXPECT_EQ(error_of("{algo: td3, pi_lr: -1}"), "pi_lr: must be > 0, got -1");
   // Numbers as the tools write them: not finite, hex or padded is refused as such, naming the option.
@@ -136,7 +142,7 @@ class TrainingEpisodes : public ::testing::TestWithParam<std::string> {};
 TEST_P(TrainingEpisodes, DoNotDependOnEvalEpisodes) {
   const std::string algo = GetParam();
   std::string common = "{task: inverted_pendulum, algo: " + algo + ", steps: 2000, eval_every: 400, hidden: [16, 16]";
-  common += algo == "ppo" ? ", steps_per_epoch: 400" : ", start_steps: 200, update_after: 200, update_every: 50";
+  common += training::algorithm_type(algo).loop ? ", start_steps: 200, update_after: 200, update_every: 50" : ", steps_per_epoch: 400";
   std::vector<std::string> episodes;
   for (int eval_episodes : {1, 3}) {
     const std::string out = ::testing::TempDir() + "eval_independence_" + algo + std::to_string(eval_episodes);
@@ -152,6 +158,17 @@ TEST_P(TrainingEpisodes, DoNotDependOnEvalEpisodes) {
   EXPECT_EQ(episodes[0], episodes[1]);
 }
 
-INSTANTIATE_TEST_SUITE_P(Algorithms, TrainingEpisodes, ::testing::Values("td3", "sac", "ppo"));
+// One algorithm of each family but LSTM-TD3 (TD3's loop with other networks): its first row.
+std::vector<std::string> first_of_each_family() {
+  std::vector<std::string> names, families;
+  for (const auto& type : training::algorithm_types()) {
+    if (type.family == "lstm_td3" || std::count(families.begin(), families.end(), type.family)) continue;
+    families.push_back(type.family);
+    names.push_back(type.name);
+  }
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Algorithms, TrainingEpisodes, ::testing::ValuesIn(first_of_each_family()));
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "pomdp_rl/degradation/joint_states.h"
+#include "pomdp_rl/base/text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -18,12 +19,6 @@ const std::vector<double>& array_of(const JointArrays& j, int a) {
   return a == 0 ? j.position : a == 1 ? j.velocity : j.effort;
 }
 std::vector<double>& array_of(JointArrays& j, int a) { return a == 0 ? j.position : a == 1 ? j.velocity : j.effort; }
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
-  return text;
-}
 
 }  // namespace
 

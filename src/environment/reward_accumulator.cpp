@@ -1,9 +1,11 @@
 #include "pomdp_rl/environment/reward_accumulator.h"
 
-#include <cctype>
-
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
+
+#include "pomdp_rl/base/strict_number.h"
+#include "pomdp_rl/base/text.h"
 
 namespace pomdp_rl {
 namespace environment {
@@ -14,9 +16,8 @@ const std::vector<std::string>& reward_forms() {
 }
 
 RewardShaping parse_reward_shaping(const std::string& text) {
-  std::string allowed;
-  for (const auto& form : reward_forms()) allowed += (allowed.empty() ? " (allowed: " : ", ") + form;
-  allowed += " with N an integer in [1, " + std::to_string(kMaxRewardWindow) + "])";
+  const std::string allowed = " (allowed: " + joined(reward_forms()) + " with N an integer in [1, " +
+                              std::to_string(kMaxRewardWindow) + "])";
   if (text == "original") return {};
   RewardShaping shaping;
   const std::string kind = text.substr(0, 3);
@@ -24,17 +25,10 @@ RewardShaping parse_reward_shaping(const std::string& text) {
   else if (kind == "sum") shaping.mode = RewardMode::kSum;
   else throw std::invalid_argument("reward: unknown reward '" + text + "'" + allowed);
   // Exactly "avg:N" or "sum:N": one grammar, the one the docs and --describe give.
-  const std::string digits = text.size() > 4 && text[3] == ':' ? text.substr(4) : "";
-  std::size_t used = 0;
-  int n = 0;
-  try {
-    n = std::stoi(digits, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != digits.size() || n < 1 || n > kMaxRewardWindow ||
-      !std::isdigit(static_cast<unsigned char>(digits[0])))
+  const auto window = strict_unsigned(text.size() > 4 && text[3] == ':' ? text.substr(4) : "");
+  if (!window || *window < 1 || *window > static_cast<std::uint64_t>(kMaxRewardWindow))
     throw std::invalid_argument("reward: bad window in '" + text + "'" + allowed);
+  const int n = static_cast<int>(*window);
   shaping.n = n;
   return shaping;
 }

@@ -1,4 +1,5 @@
 #include "pomdp_rl/robot/joint_state_observer.h"
+#include "pomdp_rl/base/text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,12 +9,6 @@
 namespace pomdp_rl {
 namespace robot {
 namespace {
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
-  return text;
-}
 
 }  // namespace
 

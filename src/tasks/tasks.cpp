@@ -1,4 +1,5 @@
 #include "pomdp_rl/tasks/tasks.h"
+#include "pomdp_rl/base/text.h"
 
 #include <dlfcn.h>
 
@@ -44,9 +45,7 @@ const std::vector<std::string>& task_names() {
 const TaskType& task_type(const std::string& name) {
   for (const auto& type : task_types())
     if (type.name == name) return type;
-  std::string allowed;
-  for (const auto& n : task_names()) allowed += (allowed.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("task: unknown task '" + name + "' (allowed: " + allowed + ")");
+  throw std::invalid_argument("task: unknown task '" + name + "' (allowed: " + joined(task_names()) + ")");
 }
 
 const std::string& model_folder() {

@@ -53,12 +53,9 @@ inline CLI::Validator at_least(long minimum) {
 inline CLI::Validator seed_value() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        const std::string bad = "must be an integer in [0, 2^64 - 1 = 18446744073709551615], got '" + text + "'";
-        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) return bad;
-        // Beyond 2^64 - 1 the conversion would cap it silently: compared as digits instead.
-        const std::string digits = text.substr(std::min(text.find_first_not_of('0'), text.size() - 1));
-        const std::string largest = "18446744073709551615";
-        if (digits.size() > largest.size() || (digits.size() == largest.size() && digits > largest)) return bad;
+        // As every number the tools read; beyond 2^64 - 1 refused, not capped.
+        if (!base::strict_unsigned(text))
+          return "must be an integer in [0, 2^64 - 1 = 18446744073709551615], got '" + text + "'";
         return "";
       },
       "SEED >= 0");

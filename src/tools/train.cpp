@@ -22,6 +22,7 @@
 
 #include "command_line.h"
 #include "pomdp_rl/base/checked_file.h"
+#include "pomdp_rl/base/text.h"
 #include "pomdp_rl/base/yaml_file.h"
 #include "pomdp_rl/degradation/stages.h"
 #include "pomdp_rl/tasks/tasks.h"
@@ -30,6 +31,7 @@
 #include "pomdp_rl/training/trainer.h"
 #include "pomdp_rl/training/process.h"
 
+namespace base = pomdp_rl::base;
 namespace tasks = pomdp_rl::tasks;
 namespace degradation = pomdp_rl::degradation;
 namespace environment = pomdp_rl::environment;
@@ -41,12 +43,6 @@ constexpr int kStoppedBySignal = 75;  // EX_TEMPFAIL: try again (with --resume)
 volatile std::sig_atomic_t stop_requested = 0;
 
 void request_stop(int) { stop_requested = 1; }
-
-std::string join(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
-  return text;
-}
 
 std::vector<std::string> algorithm_names() {
   std::vector<std::string> names;
@@ -71,16 +67,16 @@ int main(int argc, char** argv) {
                "Exit codes: 0 done, 2 bad input, 3 non-finite loss, 75 stopped by a signal, 1 other failure."};
   app.add_option("--config", config_file, "YAML file of options (option: value); flags below override it");
   app.add_option("--out", out, "Results folder (required, but with --describe)");
-  app.add_option("--task", task, "Task: " + join(tasks::task_names()));
+  app.add_option("--task", task, "Task: " + base::joined(tasks::task_names()));
   app.add_option("--variant", variant,
                  "Partial-observability variant: mdp, or stages joined by '+' (" + degradation::allowed_stage_names() +
                      "), e.g. rv+flk:p=0.2");
-  app.add_option("--algo", algo, "Algorithm: " + join(algorithm_names()));
+  app.add_option("--algo", algo, "Algorithm: " + base::joined(algorithm_names()));
   app.add_option("--n", n, "n of the n-step targets (mtd3, msac default 5) or of PPO(R(n), R(n))")
       ->check(pomdp_rl::tools::at_least(1));
   app.add_option("--steps", steps, "Environment steps of training")->check(pomdp_rl::tools::at_least(1));
   app.add_option("--seed", seed, "Run seed; every random stream derives from it")->check(pomdp_rl::tools::seed_value());
-  app.add_option("--reward", reward, "Learning reward: " + join(environment::reward_forms()));
+  app.add_option("--reward", reward, "Learning reward: " + base::joined(environment::reward_forms()));
   app.add_option("--set", sets, "Any other option as name=value, e.g. --set act_noise=0.01 (repeatable)");
   app.add_flag("--resume", resume, "Continue the run in --out from its last checkpoint");
   app.add_option("--note", note, "A line for a new run's provenance.yaml (what a sweep records of an override)");

@@ -14,18 +14,18 @@
 
 #include "command_line.h"
 #include "pomdp_rl/base/checked_file.h"
+#include "pomdp_rl/base/text.h"
 #include "pomdp_rl/robot/urdf.h"
 #include "pomdp_rl/tasks/tasks.h"
 
 namespace robot = pomdp_rl::robot;
+namespace base = pomdp_rl::base;
 namespace tasks = pomdp_rl::tasks;
 
 int main(int argc, char** argv) {
   std::string task = "hopper", model, out;
   CLI::App app{"Writes the URDF of a task's MuJoCo model (robot_description for robot_state_publisher and rviz)."};
-  std::string names;
-  for (const auto& name : tasks::task_names()) names += (names.empty() ? "" : ", ") + name;
-  app.add_option("--task", task, "A registered task: " + names)
+  app.add_option("--task", task, "A registered task: " + base::joined(tasks::task_names()))
       ->capture_default_str();
   app.add_option("--model", model, "Your own MJCF file of the same robot (default: the package's model)");
   app.add_option("--out", out, "The file to write (default: standard output)");

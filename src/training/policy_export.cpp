@@ -1,4 +1,5 @@
 #include "pomdp_rl/training/policy_export.h"
+#include "pomdp_rl/base/text.h"
 
 #include <filesystem>
 #include <stdexcept>
@@ -17,10 +18,10 @@ LayerActivation policy_activation(const std::optional<Activation>& activation) {
 }  // namespace
 
 std::string exportable_algorithms() {
-  std::string names;
+  std::vector<std::string> names;
   for (const auto& type : algorithm_types())
-    if (type.export_actor) names += (names.empty() ? "" : ", ") + type.name;
-  return names;
+    if (type.export_actor) names.push_back(type.name);
+  return joined(names);
 }
 
 PolicyFile export_policy(const std::string& run_folder) {

@@ -1,4 +1,5 @@
 #include "pomdp_rl/training/run_folder.h"
+#include "pomdp_rl/base/text.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -102,9 +103,7 @@ void CsvTable::write(const std::string& bytes) {
 void CsvTable::open_new() {
   file_.open(path_, true);
   extent_ = {};
-  std::string header;
-  for (const auto& c : columns_) header += (header.empty() ? "" : ",") + c;
-  write(header + "\n");
+  write(joined(columns_, ",") + "\n");
 }
 
 void CsvTable::verify(const std::string& path, const Extent& extent) { vouched_bytes(path, extent); }
@@ -122,9 +121,7 @@ void CsvTable::append(const std::vector<std::string>& fields) {
   if (fields.size() != columns_.size())
     throw std::logic_error(path_ + ": a row of " + std::to_string(fields.size()) + " fields under " +
                            std::to_string(columns_.size()) + " columns");
-  std::string row;
-  for (const auto& f : fields) row += (row.empty() ? "" : ",") + f;
-  write(row + "\n");
+  write(joined(fields, ",") + "\n");
 }
 
 void CsvTable::flush() { file_.sync(); }

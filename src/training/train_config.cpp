@@ -1,4 +1,5 @@
 #include "pomdp_rl/training/train_config.h"
+#include "pomdp_rl/base/text.h"
 
 #include <unistd.h>
 
@@ -179,12 +180,6 @@ const std::vector<Option>& options() {
 
 #undef FIELD
 
-std::string join(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
-  return text;
-}
-
 // The parts of a registry row that follow from the family's settings type and agent class.
 // A preset: the settings at their defaults, then what the algorithm changes (`own`).
 template <typename Settings>
@@ -258,7 +253,7 @@ const AlgorithmType& algorithm_type(const std::string& name) {
     if (type.name == name) return type;
     names.push_back(type.name);
   }
-  throw std::invalid_argument("algo: unknown algorithm '" + name + "' (allowed: " + join(names) + ")");
+  throw std::invalid_argument("algo: unknown algorithm '" + name + "' (allowed: " + joined(names) + ")");
 }
 
 std::vector<OptionInfo> option_infos() {
@@ -300,7 +295,7 @@ TrainConfig make_train_config(const YAML::Node& settings) {
     if (!known) throw std::invalid_argument(name + ": unknown option");
     if (!applied)
       throw std::invalid_argument(name + ": does not apply to algorithm '" + config.algo + "' (its options: " +
-                                  join(option_names(config.algo)) + ")");
+                                  joined(option_names(config.algo)) + ")");
   }
 
   task_type(config.task);  // names the allowed ones

@@ -8,6 +8,8 @@ import unittest
 from pathlib import Path
 
 import common
+from pomdp_rl_experiments import registry
+from pomdp_rl_experiments.diagnose import STAGE1
 from test_report import student, two_sided_p
 
 TASK = "inverted_pendulum"
@@ -50,19 +52,21 @@ class Diagnose(unittest.TestCase):
     def tearDownClass(cls):
         shutil.rmtree(cls.work, ignore_errors=True)
 
-    def test_1_stage1_verdict_follows_from_the_runs(self):
+    def test_stage1_verdict_follows_from_the_runs(self):
         self.assertEqual(self.first.returncode, 0, self.first.stdout + self.first.stderr)
         for name in ("stage1.yaml", "stage2.yaml", "diagnosis.md"):
             self.assertTrue((self.out / name).is_file(), name)
-        for algo in ("ppo", "td3", "sac"):
+        stage1 = [registry.registry().algorithm_labelled(label) for label in STAGE1]
+        for algo in stage1:
             for seed in (0, 1):
                 self.assertTrue((self.out / f"{TASK}_rn_{algo}_s{seed}" / "COMPLETE").is_file())
-        ppo, td3, sac = bests(self.out, "ppo"), bests(self.out, "td3"), bests(self.out, "sac")
+        returns = {label: bests(self.out, algo) for label, algo in zip(STAGE1, stage1)}
+        ppo_best, td3_best, sac_best = (returns[label] for label in STAGE1)
         text = (self.out / "diagnosis.md").read_text()
-        self.assertIn(f"| TD3 | {sum(td3) / 2:.1f} ± ", text)
-        self.assertIn(t_text(ppo, td3), text)
-        self.assertIn(t_text(ppo, sac), text)
-        inversion = all(sum(ppo) > sum(other) and two_sided_p(*student(ppo, other)) < 0.05 for other in (td3, sac))
+        self.assertIn(f"| TD3 | {sum(td3_best) / 2:.1f} ± ", text)
+        self.assertIn(t_text(ppo_best, td3_best), text)
+        self.assertIn(t_text(ppo_best, sac_best), text)
+        inversion = all(sum(ppo_best) > sum(other) and two_sided_p(*student(ppo_best, other)) < 0.05 for other in (td3_best, sac_best))
         if inversion:
             self.assertIn("Performance inversion: PPO beats TD3 significantly", text)
             self.assertIn("(recommended, not run)", text)
@@ -72,25 +76,29 @@ class Diagnose(unittest.TestCase):
         self.assertFalse(list(self.out.glob("*_mtd3_*")), "--recommend-only ran Stage 2")
         self.assertIn(text, self.first.stdout)
 
-    def test_2_an_inversion_recommends_stage2_then_runs_it(self):
-        values = {"ppo": (100.0, 110.0), "td3": (10.0, 14.0), "sac": (20.0, 22.0)}
-        for algo, (v0, v1) in values.items():
-            rewrite_returns(self.out / f"{TASK}_rn_{algo}_s0", v0)
-            rewrite_returns(self.out / f"{TASK}_rn_{algo}_s1", v1)
-        recommended = common.tool("diagnose", *ARGS, "--out", self.out, "--recommend-only")
+    def test_an_inversion_recommends_stage2_then_runs_it(self):
+        # On a copy of Stage 1's runs, whose returns are made to show an inversion.
+        out = self.work / "inversion"
+        shutil.copytree(self.out, out)
+        algo = {label: registry.registry().algorithm_labelled(label) for label in STAGE1}
+        values = {algo["PPO"]: (100.0, 110.0), algo["TD3"]: (10.0, 14.0), algo["SAC"]: (20.0, 22.0)}
+        for name, (v0, v1) in values.items():
+            rewrite_returns(out / f"{TASK}_rn_{name}_s0", v0)
+            rewrite_returns(out / f"{TASK}_rn_{name}_s1", v1)
+        recommended = common.tool("diagnose", *ARGS, "--out", out, "--recommend-only")
         self.assertEqual(recommended.returncode, 0, recommended.stdout + recommended.stderr)
         self.assertIn("6 done, 0 to resume, 0 to start", recommended.stdout)
-        text = (self.out / "diagnosis.md").read_text()
+        text = (out / "diagnosis.md").read_text()
         self.assertIn(f"Performance inversion: PPO beats TD3 significantly ({t_text([100, 110], [10, 14])}); "
                       f"PPO beats SAC significantly ({t_text([100, 110], [20, 22])}). Partial observability is "
                       "suspected.", text)
-        self.assertIn(f"rosrun pomdp_rl sweep {self.out / 'stage2.yaml'} --out {self.out} --jobs 2", text)
-        self.assertFalse(list(self.out.glob("*_mtd3_*")))
+        self.assertIn(f"rosrun pomdp_rl sweep {out / 'stage2.yaml'} --out {out} --jobs 2", text)
+        self.assertFalse(list(out.glob("*_mtd3_*")))
 
-        ran = common.tool("diagnose", *ARGS, "--out", self.out)
+        ran = common.tool("diagnose", *ARGS, "--out", out)
         self.assertEqual(ran.returncode, 0, ran.stdout + ran.stderr)
-        text = (self.out / "diagnosis.md").read_text()
-        stage2 = {"MTD3(2)": bests(self.out, "mtd3_2"), "MSAC(2)": bests(self.out, "msac_2")}
+        text = (out / "diagnosis.md").read_text()
+        stage2 = {"MTD3(2)": bests(out, "mtd3_2"), "MSAC(2)": bests(out, "msac_2")}
         vanilla = {"MTD3(2)": [10.0, 14.0], "MSAC(2)": [20.0, 22.0]}
         for label, got in stage2.items():
             gap = 105.0 - sum(vanilla[label]) / 2

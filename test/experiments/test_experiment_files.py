@@ -8,12 +8,21 @@ from pathlib import Path
 import common
 from pomdp_rl_experiments import registry
 from pomdp_rl_experiments.errors import BadInput
+from pomdp_rl_experiments.paper_table import load_paper_table
 from pomdp_rl_experiments.experiment import Run, experiment_from_data, load_experiment
 from pomdp_rl_experiments.train_tool import check_options
 
 EXPERIMENTS = common.REPO / "config" / "experiments"
-TASKS = ["ant", "half_cheetah", "hopper", "walker2d"]
-POMDPS = ["rv", "flk", "rn", "rsm"]
+
+
+def paper_design():
+    """The paper's robots and POMDP stages, read from its table (data/), in the registry's order,
+    which the design files follow: (["ant", ...], ["rv", ...])."""
+    cells = load_paper_table()
+    known = registry.registry()
+    tasks = [task for task in known.tasks if any(cell[0] == task for cell in cells)]
+    versions = {cell[1] for cell in cells}
+    return tasks, [stage for stage in known.stages if "P-" + stage.upper() in versions]
 
 
 def names(file_name):
@@ -28,6 +37,10 @@ def product(*parts):
 
 
 class ExperimentFiles(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tasks, cls.pomdps = paper_design()
+
     def test_every_file_is_tested_here(self):
         files = sorted(p.name for p in EXPERIMENTS.glob("*.yaml"))
         self.assertEqual(files, sorted(["paper.yaml", "reduced.yaml", "multistep.yaml", "accumulated_reward.yaml",
@@ -40,7 +53,12 @@ class ExperimentFiles(unittest.TestCase):
         self.assertEqual(len(runs), 4 * 5 * 6 * 3)
         algos = ["ppo", "td3", "sac", "mtd3_5", "msac_5", "lstm_td3_5"]
         self.assertEqual([r.name for r in runs],
-                         product(TASKS, ["mdp"] + POMDPS, algos, ["s0", "s1", "s2"]))
+                         product(self.tasks, ["mdp"] + self.pomdps, algos, ["s0", "s1", "s2"]))
+        # every cell of the paper's table, by its task, version and column
+        known = registry.registry()
+        cells = {(r.options["task"], "MDP" if r.options["variant"] == known.fully_observed
+                  else "P-" + r.options["variant"].upper(), known.label(r.options)) for r in runs}
+        self.assertEqual(cells, set(load_paper_table()))
         by_name = {r.name: r.options for r in runs}
         self.assertEqual(by_name["hopper_rn_mtd3_5_s0"],
                          {"steps": 2500000, "task": "hopper", "variant": "rn", "algo": "mtd3", "n": 5, "seed": 0})
@@ -51,7 +69,7 @@ class ExperimentFiles(unittest.TestCase):
     def test_matrix_is_every_cell_of_the_papers_table_at_a_reduced_budget(self):
         runs = load_experiment(EXPERIMENTS / "matrix.yaml").runs
         algos = ["ppo", "td3", "sac", "mtd3_5", "msac_5", "lstm_td3_5"]
-        self.assertEqual([r.name for r in runs], product(TASKS, ["mdp"] + POMDPS, algos, ["s0"]))
+        self.assertEqual([r.name for r in runs], product(self.tasks, ["mdp"] + self.pomdps, algos, ["s0"]))
         paper = {r.name.removesuffix("_s0"): r.options for r in load_experiment(EXPERIMENTS / "paper.yaml").runs
                  if r.name.endswith("_s0")}
         for run in runs:  # the paper's cells, but for the budget
@@ -113,13 +131,13 @@ class ExperimentFiles(unittest.TestCase):
 
     def test_multistep_sweep(self):
         algos = ["td3", "mtd3_2", "mtd3_3", "mtd3_4", "mtd3_5", "sac", "msac_2", "msac_3", "msac_4", "msac_5"]
-        self.assertEqual(names("multistep.yaml"), product(TASKS, POMDPS, algos, ["s0", "s1", "s2"]))
+        self.assertEqual(names("multistep.yaml"), product(self.tasks, self.pomdps, algos, ["s0", "s1", "s2"]))
         runs = {r.name: r.options for r in load_experiment(EXPERIMENTS / "multistep.yaml").runs}
         self.assertEqual((runs["hopper_rn_msac_3_s0"]["algo"], runs["hopper_rn_msac_3_s0"]["n"]), ("msac", 3))
 
     def test_accumulated_reward(self):
         got = names("accumulated_reward.yaml")
-        self.assertEqual(got, product(TASKS, POMDPS, ["td3", "sac", "mtd3_5", "msac_5"], ["avg5", "sum5"],
+        self.assertEqual(got, product(self.tasks, self.pomdps, ["td3", "sac", "mtd3_5", "msac_5"], ["avg5", "sum5"],
                                       ["s0", "s1", "s2"]))
         runs = {r.name: r.options for r in load_experiment(EXPERIMENTS / "accumulated_reward.yaml").runs}
         self.assertEqual(runs["ant_flk_sac_sum5_s0"]["reward"], "sum:5")
@@ -132,18 +150,18 @@ class ExperimentFiles(unittest.TestCase):
         for file_name, (algos, studied, values) in cases.items():
             got = names(file_name)
             self.assertEqual(len(got), 4 * 5 * 2 * values * 3, file_name)
-            default_runs = product(TASKS, ["mdp"] + POMDPS, algos, ["s0", "s1", "s2"])
+            default_runs = product(self.tasks, ["mdp"] + self.pomdps, algos, ["s0", "s1", "s2"])
             self.assertTrue(set(default_runs) <= set(got), file_name)
             self.assertTrue(set(default_runs) <= paper, file_name)
             self.assertEqual(set(got) - set(default_runs),
-                             set(product(TASKS, ["mdp"] + POMDPS, algos, studied, ["s0", "s1", "s2"])))
+                             set(product(self.tasks, ["mdp"] + self.pomdps, algos, studied, ["s0", "s1", "s2"])))
         runs = {r.name: r.options for r in load_experiment(EXPERIMENTS / "exploration_td3.yaml").runs}
         self.assertEqual(runs["hopper_rn_td3_noise0.001_s0"]["act_noise"], 0.001)
         self.assertEqual(runs["hopper_rn_td3_s0"]["act_noise"], 0.1)
 
     def test_ppo_nstep(self):
         self.assertEqual(names("ppo_nstep.yaml"),
-                         product(TASKS, ["mdp"] + POMDPS, ["ppo", "ppo_nstep_1", "ppo_nstep_5"], ["s0", "s1", "s2"]))
+                         product(self.tasks, ["mdp"] + self.pomdps, ["ppo", "ppo_nstep_1", "ppo_nstep_5"], ["s0", "s1", "s2"]))
 
     def test_smoke(self):
         self.assertEqual(names("smoke.yaml"),

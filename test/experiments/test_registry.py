@@ -8,6 +8,7 @@ import unittest
 
 import common
 from pomdp_rl_experiments import registry
+from pomdp_rl_experiments.paper_table import load_paper_table
 
 TOOLS = sorted((common.SCRIPTS / "pomdp_rl_experiments").glob("*.py")) + \
     [common.SCRIPTS / name for name in ("sweep", "report", "diagnose")]
@@ -32,13 +33,57 @@ class PythonToolsHoldNoNames(unittest.TestCase):
 
     def test_the_registry_is_the_tools(self):
         known = registry.registry()
-        self.assertEqual(known.tasks[:4], ["ant", "half_cheetah", "hopper", "walker2d"])  # the paper's order
+        paper = list(dict.fromkeys(task for task, _, _ in load_paper_table()))  # the table's rows, in order
+        self.assertEqual(known.tasks[:len(paper)], paper)  # the paper's robots first, in its order
         self.assertEqual(known.label({"algo": "td3", "n": 3}), "MTD3(3)")
         self.assertEqual(known.label({"algo": "mtd3"}), "MTD3(5)")
         self.assertEqual(known.label({"algo": "lstm_td3"}), "LSTM-TD3(5)")
         self.assertEqual(known.algorithm_labelled("SAC"), "sac")
         self.assertEqual(known.multi_step_form("sac"), "msac")
         self.assertEqual(known.family("msac"), known.family("sac"))
+
+
+# The tests that may name several registered names in a row: the experiment files' tests name the
+# runs each study's design holds, which is the study's, not the registry's.
+DESIGN_TESTS = {"test_experiment_files.py"}
+
+
+def name_lists(text, names):
+    """(line, text) of each run of three or more registered names of one kind written in a row,
+    apart only by commas, quotes, brackets and spaces, as a hand-written list of them is."""
+    alternatives = "|".join(sorted(map(re.escape, names), key=len, reverse=True))
+    name = rf"(?<![\w.+:-])(?:{alternatives})(?![\w+:-])"
+    found = []
+    for match in re.finditer(rf"{name}(?:[\s,\"'\[\](){{}}]+{name}){{2,}}", text):
+        if len(set(re.findall(r"[\w]+", match.group(0))) & set(names)) >= 3:
+            found.append((text.count("\n", 0, match.start()) + 1, match.group(0)))
+    return found
+
+
+class TestsHoldNoNames(unittest.TestCase):
+    """A test builds its lists of tasks, stages and algorithms from the registries (task_names(),
+    stage_types(), algorithm_types(), train --describe), so that a new one is covered as added."""
+
+    def files(self):
+        return [p for p in sorted((common.REPO / "test").rglob("*"))
+                if p.suffix in (".cpp", ".h", ".py", ".sh") and p.name not in DESIGN_TESTS]
+
+    def test_no_test_lists_registered_names(self):
+        known = registry.registry()
+        kinds = {"task": known.tasks, "algorithm": known.algorithms, "stage": known.stages + [known.fully_observed]}
+        found = [f"{path.relative_to(common.REPO)}:{line}: {kind}s {text!r}"
+                 for path in self.files() for kind, names in kinds.items()
+                 for line, text in name_lists(path.read_text(), names)]
+        self.assertEqual(found, [], "lists that belong to the registries")
+
+    def test_the_scan_finds_a_list(self):
+        a, b, c, d = registry.registry().tasks[:4]
+        names = [a, b, c, d]
+        self.assertEqual(len(name_lists(f'TASKS = ["{a}", "{b}",\n "{c}"]', names)), 1)
+        self.assertEqual(len(name_lists(f"(allowed: {a}, {b}, {c}, {d})", names)), 1)
+        self.assertEqual(name_lists(f'make_task({{"{a}", ""}}); other = "{b}";', names), [])
+        self.assertEqual(name_lists(f"{a}+{b}:p=0.3+{c}", names), [])  # joined by '+': a variant's form
+        self.assertEqual(name_lists(f"{a}_{b}_{c}", names), [])  # a run's name
 
 
 class DocsAgreeWithTheRegistry(unittest.TestCase):

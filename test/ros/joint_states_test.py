@@ -9,12 +9,12 @@ import math
 import threading
 import unittest
 
+import registered
 import rospy
 import rostest
 from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import JointState
 
-STAGES = ["pass", "rv", "rn", "rn_velocity", "flk", "rsm", "dly"]
 NAMES = ["hip", "knee", "ankle"]
 COUNT = 10000
 
@@ -22,10 +22,12 @@ COUNT = 10000
 class Graph:
     def __init__(self):
         self.pub = rospy.Publisher("/js/in", JointState, queue_size=COUNT)
-        self.received = {s: [] for s in STAGES}
+        # The stages' outputs that the launch file gives, e.g. /js/rv.
+        self.stages = registered.outputs_of_launched_stages("/js/")
+        self.received = {s: [] for s in self.stages}
         self.errors = []
         self.cond = threading.Condition()
-        self.subs = [rospy.Subscriber("/js/" + s, JointState, self.on_message, s, queue_size=COUNT) for s in STAGES]
+        self.subs = [rospy.Subscriber("/js/" + s, JointState, self.on_message, s, queue_size=COUNT) for s in self.stages]
         rospy.Subscriber("/rosout", Log, self.on_log, queue_size=1000)
         deadline = rospy.Time.now() + rospy.Duration(30)
         while any(s.get_num_connections() == 0 for s in self.subs):
@@ -47,10 +49,10 @@ class Graph:
     def wait(self, count, timeout=60.0):
         deadline = rospy.get_time() + timeout
         with self.cond:
-            while any(len(self.received[s]) < count for s in STAGES):
+            while any(len(self.received[s]) < count for s in self.stages):
                 left = deadline - rospy.get_time()
                 if left <= 0:
-                    raise AssertionError("outputs: %s of %d" % ({s: len(self.received[s]) for s in STAGES}, count))
+                    raise AssertionError("outputs: %s of %d" % ({s: len(self.received[s]) for s in self.stages}, count))
                 self.cond.wait(left)
 
 
@@ -89,7 +91,7 @@ class JointStatesTest(unittest.TestCase):
         return self.graph.received[stage][:COUNT]
 
     def test_header_names_and_order_are_kept(self):
-        for stage in STAGES:
+        for stage in self.graph.stages:
             outs = self.outputs(stage)
             self.assertEqual(len(outs), COUNT, stage)
             for m, o in zip(self.inputs, outs):
@@ -139,17 +141,19 @@ class JointStatesTest(unittest.TestCase):
             self.assertEqual(arrays(o), arrays(self.inputs[max(i - 2, 0)]))
             self.assertEqual(o.header.stamp, self.inputs[i].header.stamp)  # the header is the message's own
 
-    def test_z_a_joint_state_whose_arrays_disagree_with_its_names_is_dropped(self):
+    def test_a_joint_state_whose_arrays_disagree_with_its_names_is_dropped(self):
+        # After the episode setUpClass sent (the other tests read its first COUNT outputs only).
         graph = self.graph
+        before = {s: len(graph.received[s]) for s in graph.stages}
         bad = make(COUNT)
         bad.velocity = bad.velocity[:2]
         graph.pub.publish(bad)
         graph.pub.publish(make(COUNT + 1))
-        graph.wait(COUNT + 1)
-        for stage in STAGES:
+        graph.wait(max(before.values()) + 1)
+        for stage in self.graph.stages:
             if stage == "pass":
                 continue  # the pass-through forwards what it gets
-            self.assertEqual(graph.received[stage][COUNT].header.stamp, make(COUNT + 1).header.stamp, stage)
+            self.assertEqual(graph.received[stage][before[stage]].header.stamp, make(COUNT + 1).header.stamp, stage)
         deadline = rospy.get_time() + 10
         with graph.cond:
             while not any("velocity has 2 values but name has 3 joints" in e for e in graph.errors):

@@ -7,11 +7,11 @@ import threading
 import unittest
 
 import dynamic_reconfigure.client
+import registered
 import rospy
 import rostest
 from pomdp_rl.msg import Observation
 
-STAGES = ["pass", "rv", "rn", "flk", "rsm", "dly"]
 POSITION, VELOCITY, OTHER = Observation.POSITION, Observation.VELOCITY, Observation.OTHER
 
 
@@ -27,9 +27,11 @@ class Graph:
 
     def __init__(self):
         self.pub = rospy.Publisher("/test/in", Observation, queue_size=10000)
-        self.received = {s: [] for s in STAGES}
+        # The stages' outputs that the launch file gives, e.g. /test/rv.
+        self.stages = registered.outputs_of_launched_stages("/test/")
+        self.received = {s: [] for s in self.stages}
         self.cond = threading.Condition()
-        self.subs = [rospy.Subscriber("/test/" + s, Observation, self.on_message, s, queue_size=10000) for s in STAGES]
+        self.subs = [rospy.Subscriber("/test/" + s, Observation, self.on_message, s, queue_size=10000) for s in self.stages]
         deadline = rospy.Time.now() + rospy.Duration(30)
         # Each stage offers its output once its input is connected, so this covers both ends.
         while any(s.get_num_connections() == 0 for s in self.subs):
@@ -54,7 +56,8 @@ class Graph:
         m.terminated, m.truncated, m.unstable = False, step == 999, False
         self.pub.publish(m)
 
-    def wait(self, count, stages=STAGES, timeout=30.0):
+    def wait(self, count, stages=None, timeout=30.0):
+        stages = stages or self.stages
         """Waits until each of `stages` has delivered `count` messages in all."""
         deadline = rospy.get_time() + timeout
         with self.cond:
@@ -88,7 +91,7 @@ class NodeletsTest(unittest.TestCase):
         return self.graph.received[stage][:3000]
 
     def test_every_field_but_the_vector_and_layout_passes_through_in_order(self):
-        for stage in STAGES:
+        for stage in self.graph.stages:
             for step, m in enumerate(self.outputs(stage)):
                 self.assertEqual((m.episode, m.step, m.evaluation), (0, step, False), stage)
                 self.assertEqual((m.reward, m.original_reward, m.truncated), (0.5 * step, 0.25 * step, step == 999))
@@ -129,16 +132,17 @@ class NodeletsTest(unittest.TestCase):
         for step, m in enumerate(self.outputs("dly")):
             self.assertEqual(list(m.observation), self.inputs[max(step - 2, 0)])
 
-    def test_a_sigma_change_takes_effect_from_the_next_message(self):
+    def test_sigma_change_takes_effect_from_the_next_message(self):
         graph = self.graph
         # The evaluation role: its own stage instance, so it may take another layout. One message
         # holds 2000 draws: its standard deviation tells sigma.
         names, kinds = make_layout(2000)
         values = [0.0] * 2000
+        client = dynamic_reconfigure.client.Client("/noise", timeout=10)
+        client.update_configuration({"sigma": 0.1})  # the launch file's value, whatever ran before
         before = len(graph.received["rn"])
         graph.send(values, names, kinds, 0, evaluation=True)
         graph.wait(before + 1, ["rn"])
-        client = dynamic_reconfigure.client.Client("/noise", timeout=10)
         client.update_configuration({"sigma": 2.0})  # returns once the nodelet applied it
         graph.send(values, names, kinds, 1, evaluation=True)
         graph.wait(before + 2, ["rn"])
@@ -148,9 +152,9 @@ class NodeletsTest(unittest.TestCase):
         self.assertAlmostEqual(s_after, 2.0, delta=2.0 * 0.1)
         self.assertEqual(rospy.get_param("/noise/sigma"), 2.0)
 
-    def test_b_run_time_values_are_the_cores_refused_not_clamped(self):
-        # Runs after test_a (sigma 2): sigma 20, which the core accepts, runs at 20; -1 and NaN,
-        # which the core refuses, are refused and leave sigma at 20.
+    def test_run_time_values_are_the_cores_refused_not_clamped(self):
+        # Sigma 20, which the core accepts, runs at 20; -1 and NaN, which the core refuses, are
+        # refused and leave sigma at 20.
         graph = self.graph
         names, kinds = make_layout(2000)
         values = [0.0] * 2000

@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
-"""The simulator's tf tree is the URDF's, as robot_state_publisher computes it: for hopper,
-walker2d, half_cheetah and ant, every transform robot_state_publisher publishes from the generated
-URDF and sim/joint_states equals the simulator's own for the same stamp (to 1e-6), the fixed ones
-on /tf_static included; Ant's root (world -> torso, which a URDF leaves to the odometry) equals
-sim/odometry's pose; sim/joint_states carries the applied torques as effort (a held command)."""
+"""The simulator's tf tree is the URDF's, as robot_state_publisher computes it: for every
+registered task, every transform robot_state_publisher publishes from the generated URDF and
+sim/joint_states equals the simulator's own for the same stamp (to 1e-6), the fixed ones on
+/tf_static included; a floating root (world -> its root body, which a URDF leaves to the
+odometry: Ant's and Humanoid's) equals sim/odometry's pose; sim/joint_states carries the applied torques as effort (a held command)."""
 import math
+import subprocess
 import threading
 import unittest
 
+import registered
 import rospy
 import rostest
 from nav_msgs.msg import Odometry
@@ -15,7 +17,6 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from tf2_msgs.msg import TFMessage
 
-TASKS = ["hopper", "walker2d", "half_cheetah", "ant"]
 STEPS = 200  # stamps compared per task
 TOLERANCE = 1e-6
 
@@ -45,8 +46,20 @@ class UrdfTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("urdf_test")
+        cls.tasks = list(registered.tasks())
+        cls.nodes = registered.Nodes()
+        for task in cls.tasks:
+            urdf = subprocess.run(["rosrun", "pomdp_rl", "urdf", "--task", task], capture_output=True, text=True,
+                                  check=True).stdout
+            rospy.set_param(f"/{task}/robot_description", urdf)
+            cls.nodes.start("pomdp_rl", "sim_node", "sim", f"/{task}", params={"task": task, "lockstep": False},
+                            remaps=[("/tf", f"/{task}/tf"), ("/tf_static", f"/{task}/tf_static"),
+                                    ("/clock", f"/{task}/clock")])
+            cls.nodes.start("robot_state_publisher", "robot_state_publisher", "robot_state_publisher", f"/{task}",
+                            remaps=[("joint_states", "sim/joint_states"), ("/tf", f"/{task}/rsp/tf"),
+                                    ("/tf_static", f"/{task}/rsp/tf_static")])
         cls.sim, cls.rsp = {}, {}
-        for task in TASKS:
+        for task in cls.tasks:
             sim, rsp = Recorder(), Recorder()
             rospy.Subscriber(f"/{task}/tf", TFMessage, sim.on_tf(sim.transforms), queue_size=10000)
             rospy.Subscriber(f"/{task}/tf_static", TFMessage, sim.on_tf(sim.static), queue_size=100)
@@ -57,8 +70,12 @@ class UrdfTest(unittest.TestCase):
             cls.sim[task], cls.rsp[task] = sim, rsp
         deadline = rospy.get_time() + 60
         while rospy.get_time() < deadline and not all(
-                len({k[0] for k in cls.rsp[t].transforms}) >= STEPS for t in TASKS):
+                len({k[0] for k in cls.rsp[t].transforms}) >= STEPS for t in cls.tasks):
             rospy.sleep(0.2)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.nodes.stop()
 
     def compare(self, task, sim, rsp):
         common = sorted(set(sim) & set(rsp))
@@ -66,7 +83,7 @@ class UrdfTest(unittest.TestCase):
         return common, largest
 
     def test_robot_state_publisher_gives_the_simulators_transforms(self):
-        for task in TASKS:
+        for task in self.tasks:
             sim, rsp = self.sim[task], self.rsp[task]
             with sim.lock, rsp.lock:
                 common, largest = self.compare(task, sim.transforms, rsp.transforms)
@@ -80,7 +97,7 @@ class UrdfTest(unittest.TestCase):
             print(f"{task}: {len(common)} transforms at {len(stamps)} stamps, largest difference {largest:.2g}")
 
     def test_the_fixed_transforms_are_published_alike(self):
-        for task in TASKS:
+        for task in self.tasks:
             sim, rsp = self.sim[task], self.rsp[task]
             with sim.lock, rsp.lock:
                 sim_static = {k[1:]: v for k, v in sim.static.items()}
@@ -90,18 +107,30 @@ class UrdfTest(unittest.TestCase):
                 for a, b in zip(value, rsp_static[key]):
                     self.assertAlmostEqual(a, b, delta=TOLERANCE, msg=(task, key))
 
-    def test_ants_root_is_its_odometry(self):
-        sim = self.sim["ant"]
-        with sim.lock:
-            roots = {k[0]: v for k, v in sim.transforms.items() if k[1:] == ("world", "torso")}
-            odometry = dict(sim.odometry)
-        common = sorted(set(roots) & set(odometry))
-        self.assertGreater(len(common), STEPS // 2)
-        for stamp in common:
-            p, q = odometry[stamp].pose.pose.position, odometry[stamp].pose.pose.orientation
-            sign = 1.0 if q.w >= 0 else -1.0
-            for a, b in zip(roots[stamp], [p.x, p.y, p.z, sign * q.w, sign * q.x, sign * q.y, sign * q.z]):
-                self.assertAlmostEqual(a, b, delta=1e-12)
+    def test_a_floating_root_is_its_odometry(self):
+        # A floating root is the transform from world that the simulator publishes and
+        # robot_state_publisher, which has no joint for it, does not.
+        floating = 0
+        for task in self.tasks:
+            sim, rsp = self.sim[task], self.rsp[task]
+            with sim.lock, rsp.lock:
+                roots = {k[1:] for k in sim.transforms if k[1] == "world"} - {k[1:] for k in rsp.transforms}
+                if not roots:
+                    continue
+                self.assertEqual(len(roots), 1, (task, roots))
+                root = roots.pop()
+                poses = {k[0]: v for k, v in sim.transforms.items() if k[1:] == root}
+                odometry = dict(sim.odometry)
+            floating += 1
+            common = sorted(set(poses) & set(odometry))
+            self.assertGreater(len(common), STEPS // 2, task)
+            for stamp in common:
+                p, q = odometry[stamp].pose.pose.position, odometry[stamp].pose.pose.orientation
+                sign = 1.0 if q.w >= 0 else -1.0
+                for a, b in zip(poses[stamp], [p.x, p.y, p.z, sign * q.w, sign * q.x, sign * q.y, sign * q.z]):
+                    self.assertAlmostEqual(a, b, delta=1e-12, msg=task)
+            print(f"{task}: root {root[1]} is its odometry at {len(common)} stamps")
+        self.assertGreater(floating, 0, "no task with a floating root was compared")
 
     def test_joint_states_carry_the_applied_torques(self):
         # Hopper's motors have gear 200: a held command of (0.5, -0.5, 0.25) applies 100, -100 and

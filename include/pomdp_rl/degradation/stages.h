@@ -30,7 +30,7 @@ class DegradationStage {
  public:
   virtual ~DegradationStage() = default;
 
-  // The registry's name: "rv", "flk", "rn", "rsm", "dly", "qnt", "bias".
+  // Its row's name in stage_types().
   virtual std::string name() const = 0;
   // Its parameters' current values, by name (the registry's).
   virtual std::map<std::string, double> parameters() const { return {}; }
