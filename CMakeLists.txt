@@ -22,17 +22,28 @@ find_package(mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(Torch REQUIRED)
+# A robot's computer needs no learning stack: ON builds the torch-free layers (base to robot),
+# the robot-side nodelets and the tools on them, without looking for libtorch
+# (scripts/build --robot-only).
+option(POMDP_RL_ROBOT_ONLY "Build only what a robot runs: no libtorch, no learning" OFF)
+if(NOT POMDP_RL_ROBOT_ONLY)
+  find_package(Torch REQUIRED)
+endif()
 find_package(ZLIB REQUIRED)  # the training record (record.f32.gz)
 
 add_message_files(FILES Observation.msg Action.msg EpisodeSummary.msg EvaluationSummary.msg)
 add_service_files(FILES Reset.srv Describe.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
+set(POMDP_RL_ROBOT_LIBRARIES pomdp_rl_base pomdp_rl_tasks pomdp_rl_degradation pomdp_rl_environment pomdp_rl_robot
+    pomdp_rl_nodelets)
+set(POMDP_RL_LEARNING_LIBRARIES pomdp_rl_learning pomdp_rl_agents pomdp_rl_training pomdp_rl_agent_nodelet)
+if(POMDP_RL_ROBOT_ONLY)
+  set(POMDP_RL_LEARNING_LIBRARIES)
+endif()
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES pomdp_rl_base pomdp_rl_tasks pomdp_rl_degradation pomdp_rl_environment pomdp_rl_robot
-            pomdp_rl_learning pomdp_rl_agents pomdp_rl_training pomdp_rl_nodelets pomdp_rl_agent_nodelet
+  LIBRARIES ${POMDP_RL_ROBOT_LIBRARIES} ${POMDP_RL_LEARNING_LIBRARIES}
   # what the exported headers (include/pomdp_rl/ros/) include
   CATKIN_DEPENDS message_runtime roscpp nodelet rosbag std_msgs sensor_msgs nav_msgs tf2_msgs visualization_msgs
                  rosgraph_msgs dynamic_reconfigure
@@ -77,6 +88,7 @@ pomdp_rl_layer(robot
   SOURCES src/robot/eigen_policy.cpp src/robot/ghost.cpp src/robot/joint_state_observer.cpp src/robot/urdf.cpp
   LINKS pomdp_rl_environment Eigen3::Eigen)
 # libtorch: learning
+if(NOT POMDP_RL_ROBOT_ONLY)
 pomdp_rl_layer(learning
   SOURCES src/learning/networks.cpp src/learning/flat_adam.cpp src/learning/lstm_sequence.cpp
           src/learning/replay_buffer.cpp src/learning/named_state.cpp src/learning/policy_input.cpp
@@ -92,6 +104,7 @@ pomdp_rl_layer(training
           src/training/run_folder.cpp src/training/policy_export.cpp src/training/describe.cpp
           src/training/process.cpp src/training/provenance.cpp
   LINKS pomdp_rl_agents pomdp_rl_robot ZLIB::ZLIB)
+endif()
 
 # ---- the ROS graph: thin adapters around the layers, as nodelets (and one process each). The
 # robot side (simulator, stages, logger, JointState adapter, policy, ghost) does not link
@@ -104,24 +117,30 @@ add_library(pomdp_rl_nodelets SHARED
   src/ros/topic_setup.cpp
   src/ros/sim_nodelet.cpp
   src/ros/degradation_nodelet.cpp
+  src/ros/stage_reconfigure.cpp
   src/ros/bag_logger_nodelet.cpp
   src/ros/joint_state_input.cpp
   src/ros/joint_state_adapter_nodelet.cpp
   src/ros/policy_nodelet.cpp
   src/ros/markers.cpp
+  src/ros/robot_state_publishing.cpp
   src/ros/ghost_nodelet.cpp
 )
 target_include_directories(pomdp_rl_nodelets PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(pomdp_rl_nodelets PUBLIC pomdp_rl_robot ${catkin_LIBRARIES})
 add_dependencies(pomdp_rl_nodelets ${PROJECT_NAME}_generate_messages_cpp)
-add_library(pomdp_rl_agent_nodelet SHARED src/ros/agent_nodelet.cpp src/ros/ros_environment.cpp)
-target_link_libraries(pomdp_rl_agent_nodelet PUBLIC pomdp_rl_nodelets pomdp_rl_training)
-add_dependencies(pomdp_rl_agent_nodelet ${PROJECT_NAME}_generate_messages_cpp)
-set_target_properties(pomdp_rl_nodelets pomdp_rl_agent_nodelet PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib)
+set_target_properties(pomdp_rl_nodelets PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib)
+set(POMDP_RL_NODES sim_node:pomdp_rl/Sim bag_logger:pomdp_rl/BagLogger policy_node:pomdp_rl/Policy
+    joint_state_adapter:pomdp_rl/JointStateAdapter ghost_node:pomdp_rl/Ghost)
+if(NOT POMDP_RL_ROBOT_ONLY)
+  add_library(pomdp_rl_agent_nodelet SHARED src/ros/agent_nodelet.cpp src/ros/ros_environment.cpp)
+  target_link_libraries(pomdp_rl_agent_nodelet PUBLIC pomdp_rl_nodelets pomdp_rl_training)
+  add_dependencies(pomdp_rl_agent_nodelet ${PROJECT_NAME}_generate_messages_cpp)
+  set_target_properties(pomdp_rl_agent_nodelet PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib)
+  list(APPEND POMDP_RL_NODES agent_node:pomdp_rl/Agent)
+endif()
 
-foreach(node sim_node:pomdp_rl/Sim agent_node:pomdp_rl/Agent bag_logger:pomdp_rl/BagLogger policy_node:pomdp_rl/Policy
-             joint_state_adapter:pomdp_rl/JointStateAdapter
-             ghost_node:pomdp_rl/Ghost)
+foreach(node ${POMDP_RL_NODES})
   string(REPLACE ":" ";" parts ${node})
   list(GET parts 0 name)
   list(GET parts 1 type)
@@ -142,6 +161,19 @@ set_target_properties(${POMDP_RL_ROS_EXECUTABLES} PROPERTIES
 add_executable(rollout src/tools/rollout.cpp)
 target_link_libraries(rollout pomdp_rl_environment CLI11::CLI11)
 set_target_properties(rollout PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+set(POMDP_RL_TOOLS rollout urdf bench_task_step bench_policy)
+add_executable(urdf src/tools/urdf.cpp)
+target_link_libraries(urdf pomdp_rl_robot CLI11::CLI11)
+set_target_properties(urdf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+add_executable(bench_task_step bench/task_step.cpp)
+target_link_libraries(bench_task_step pomdp_rl_environment CLI11::CLI11)
+set_target_properties(bench_task_step PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+add_executable(bench_policy bench/policy.cpp)
+target_link_libraries(bench_policy pomdp_rl_robot CLI11::CLI11)
+set_target_properties(bench_policy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+# the tools and benchmarks of the learning layers
+if(NOT POMDP_RL_ROBOT_ONLY)
+list(APPEND POMDP_RL_TOOLS play train export_tool bench_update_speed bench_checkpoint)
 add_executable(play src/tools/play.cpp)
 target_link_libraries(play pomdp_rl_training CLI11::CLI11)
 set_target_properties(play PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -149,34 +181,21 @@ set_target_properties(play PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PR
 add_executable(export_tool src/tools/export.cpp)
 target_link_libraries(export_tool pomdp_rl_training CLI11::CLI11)
 set_target_properties(export_tool PROPERTIES OUTPUT_NAME export RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-add_executable(urdf src/tools/urdf.cpp)
-target_link_libraries(urdf pomdp_rl_robot CLI11::CLI11)
-set_target_properties(urdf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 add_executable(train src/tools/train.cpp)
 target_link_libraries(train pomdp_rl_training CLI11::CLI11)
 set_target_properties(train PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-
-# ---- benchmarks ----
-add_executable(bench_task_step bench/task_step.cpp)
-target_link_libraries(bench_task_step pomdp_rl_environment CLI11::CLI11)
-set_target_properties(bench_task_step PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 add_executable(bench_update_speed bench/update_speed.cpp)
 target_link_libraries(bench_update_speed pomdp_rl_training CLI11::CLI11)
 target_compile_definitions(bench_update_speed PRIVATE POMDP_RL_BENCH_DIR="${PROJECT_SOURCE_DIR}/bench")
 set_target_properties(bench_update_speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-add_executable(bench_policy bench/policy.cpp)
-target_link_libraries(bench_policy pomdp_rl_robot CLI11::CLI11)
-set_target_properties(bench_policy PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-
 add_executable(bench_checkpoint bench/checkpoint.cpp)
 target_link_libraries(bench_checkpoint pomdp_rl_training CLI11::CLI11)
 set_target_properties(bench_checkpoint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
 
-install(TARGETS pomdp_rl_base pomdp_rl_tasks pomdp_rl_degradation pomdp_rl_environment pomdp_rl_robot
-  pomdp_rl_learning pomdp_rl_agents pomdp_rl_training pomdp_rl_nodelets pomdp_rl_agent_nodelet
-  rollout play train export_tool urdf bench_task_step bench_update_speed bench_checkpoint bench_policy
+install(TARGETS ${POMDP_RL_ROBOT_LIBRARIES} ${POMDP_RL_LEARNING_LIBRARIES} ${POMDP_RL_TOOLS}
   ${POMDP_RL_ROS_EXECUTABLES}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -202,6 +221,22 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${name} PRIVATE
       POMDP_RL_TEST_DATA="${POMDP_RL_TEST_DATA}" POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
   endforeach()
+  # every include against the layer order, and the check's own proof that it can fail
+  add_test(NAME test_layers COMMAND python3 ${PROJECT_SOURCE_DIR}/test/check_layers.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME test_layers_self_test COMMAND python3 ${PROJECT_SOURCE_DIR}/test/check_layers.py --self-test)
+  # the robot side needs no libtorch: no NEEDED entry of its libraries and nodes names it
+  set(POMDP_RL_ROBOT_FILES)
+  foreach(target ${POMDP_RL_ROBOT_LIBRARIES} sim_node bag_logger policy_node joint_state_adapter ghost_node manager
+                 degradation_chain rollout urdf bench_policy)
+    list(APPEND POMDP_RL_ROBOT_FILES $<TARGET_FILE:${target}>)
+  endforeach()
+  add_test(NAME test_robot_side_needs_no_libtorch
+    COMMAND ${PROJECT_SOURCE_DIR}/test/robot_side_test.sh needed ${POMDP_RL_ROBOT_FILES})
+  if(NOT POMDP_RL_ROBOT_ONLY)
+  # the robot-only build (scripts/build --robot-only) from this source tree, CMake told not to find
+  # libtorch, and its own tests
+  add_test(NAME test_robot_only_build COMMAND ${PROJECT_SOURCE_DIR}/test/robot_side_test.sh build ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_robot_only_build PROPERTIES TIMEOUT 1500)
   foreach(name test_replay test_agents test_train_config test_resume test_learning test_eigen_policy
                test_training_record)
     catkin_add_gtest(${name} test/${name}.cpp)
@@ -222,9 +257,6 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${PROJECT_SOURCE_DIR}/test/sealed_run_test.sh $<TARGET_FILE:train> $<TARGET_FILE:play> ${PROJECT_SOURCE_DIR})
   add_test(NAME test_rollout_cli
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
-  # every include against the layer order, and the check's own proof that it can fail
-  add_test(NAME test_layers COMMAND python3 ${PROJECT_SOURCE_DIR}/test/check_layers.py ${PROJECT_SOURCE_DIR})
-  add_test(NAME test_layers_self_test COMMAND python3 ${PROJECT_SOURCE_DIR}/test/check_layers.py --self-test)
   # the ROS graph on a real roscore (rostest)
   find_package(rostest REQUIRED)
   foreach(name nodelets stages sim graph joint_states joint_state_adapter policy ghost replay drive urdf)
@@ -240,4 +272,5 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(topic_setup_test pomdp_rl_nodelets)
   # sweeps, reports and the diagnostic (Python)
   include(test/experiments/tests.cmake)
+  endif()
 endif()

@@ -185,6 +185,28 @@ std::function<std::unique_ptr<DegradationStage>(const StageSpec&)> factory() {
   return [](const StageSpec& spec) { return std::make_unique<Stage>(spec); };
 }
 
+// The registry's parameters, field by field: a real one may change while the stage runs (the
+// nodelets' dynamic_reconfigure), an integer one sizes the stage and is fixed at its start; each
+// reads (name, description, default, min, max).
+StageParameter real_parameter(std::string name, std::string description, double default_value, double min,
+                              double max) {
+  StageParameter p;
+  p.name = std::move(name);
+  p.description = std::move(description);
+  p.default_value = default_value;
+  p.min = min;
+  p.max = max;
+  p.run_time = true;
+  return p;
+}
+StageParameter integer_parameter(std::string name, std::string description, double default_value, double min,
+                                 double max) {
+  StageParameter p = real_parameter(std::move(name), std::move(description), default_value, min, max);
+  p.integer = true;
+  p.run_time = false;
+  return p;
+}
+
 }  // namespace
 
 const std::vector<StageType>& stage_types() {
@@ -192,22 +214,23 @@ const std::vector<StageType>& stage_types() {
       {"rv", "remove velocity: keep the non-velocity entries, selected by the layout's kinds", {},
        [](const StageSpec&) { return std::make_unique<RemoveVelocity>(); }},
       {"flk", "flicker: with probability p the whole vector becomes zeros",
-       {{"p", 0.2, 0.0, 1.0, false, true, "probability of blanking the whole observation"}}, factory<Flicker>()},
+       {real_parameter("p", "probability of blanking the whole observation", 0.2, 0.0, 1.0)},
+       factory<Flicker>()},
       {"rn", "random noise: add N(0, sigma^2) to every entry",
-       {{"sigma", 0.1, 0.0, kInfinity, false, true, "standard deviation of the noise added to every entry"}},
+       {real_parameter("sigma", "standard deviation of the noise added to every entry", 0.1, 0.0, kInfinity)},
        factory<GaussianNoise>()},
       {"rsm", "random sensor missing: each entry becomes 0 with probability p",
-       {{"p", 0.1, 0.0, 1.0, false, true, "probability of zeroing each entry"}}, factory<SensorMissing>()},
+       {real_parameter("p", "probability of zeroing each entry", 0.1, 0.0, 1.0)}, factory<SensorMissing>()},
       {"dly", "delay: the observation arrives k steps late (not in the paper)",
        // At most 1000 steps (an episode's length): the ring holds k + 1 observations, each copied
        // at every episode's start.
-       {{"k", 1, 0.0, 1000.0, true, false, "steps of delay"}}, factory<Delay>()},
+       {integer_parameter("k", "steps of delay", 1, 0.0, 1000.0)}, factory<Delay>()},
       {"qnt", "quantisation: each entry rounded to a multiple of step, as encoders report (not in the paper)",
-       {{"step", 0.01, 0.0, kInfinity, false, true, "quantum of every entry (0: none)"}}, factory<Quantize>()},
+       {real_parameter("step", "quantum of every entry (0: none)", 0.01, 0.0, kInfinity)}, factory<Quantize>()},
       {"bias", "drifting bias: an Ornstein-Uhlenbeck offset per entry, std sigma, correlation time tau steps "
                "(not in the paper)",
-       {{"sigma", 0.1, 0.0, kInfinity, false, true, "stationary standard deviation of each offset"},
-        {"tau", 100, 1.0, kInfinity, false, true, "correlation time of the offsets, in steps"}},
+       {real_parameter("sigma", "stationary standard deviation of each offset", 0.1, 0.0, kInfinity),
+        real_parameter("tau", "correlation time of the offsets, in steps", 100, 1.0, kInfinity)},
        factory<Bias>()},
   };
   return registry;

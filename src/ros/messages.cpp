@@ -45,6 +45,38 @@ base::ObservationLayout layout_of(const std::vector<std::string>& names, const s
   return layout;
 }
 
+void set_step_fields(const environment::Transition& from, Observation& to) {
+  to.episode = static_cast<std::uint32_t>(from.episode);
+  to.step = static_cast<std::uint32_t>(from.step);
+  to.reward = from.reward;
+  to.original_reward = from.original_reward;
+  to.terminated = from.terminated;
+  to.truncated = from.truncated;
+  to.unstable = from.unstable;
+}
+
+void take_step_fields(const Observation& from, environment::Transition& to) {
+  to.episode = static_cast<int>(from.episode);
+  to.step = static_cast<int>(from.step);
+  to.reward = from.reward;
+  to.original_reward = from.original_reward;
+  to.terminated = from.terminated;
+  to.truncated = from.truncated;
+  to.unstable = from.unstable;
+}
+
+void copy_all_but_the_vector(const Observation& from, Observation& to) {
+  to.header = from.header;
+  to.episode = from.episode;
+  to.step = from.step;
+  to.evaluation = from.evaluation;
+  to.reward = from.reward;
+  to.original_reward = from.original_reward;
+  to.terminated = from.terminated;
+  to.truncated = from.truncated;
+  to.unstable = from.unstable;
+}
+
 std::string seconds_text(double seconds) {
   char text[32];
   std::snprintf(text, sizeof(text), "%g s", seconds);

@@ -113,13 +113,7 @@ void RosEnvironment::take(const Observation& m) {
     throw std::invalid_argument("agent/observation: " + std::to_string(m.observation.size()) + " entries where the " +
                                 "variant gives " + std::to_string(layout_.size()) + " (a mismatched task or chain?)");
   last_.observation = m.observation;
-  last_.reward = m.reward;
-  last_.original_reward = m.original_reward;
-  last_.terminated = m.terminated;
-  last_.truncated = m.truncated;
-  last_.unstable = m.unstable;
-  last_.episode = static_cast<int>(m.episode);
-  last_.step = static_cast<int>(m.step);
+  take_step_fields(m, last_);
   stamp_ = m.header.stamp;
 }
 

@@ -17,26 +17,16 @@
 // ends, logs each episode's original return and length, and after N episodes stops the graph
 // with exit code 0. Every finished episode's return and length are logged in every mode.
 //
-// Also published: sim/joint_states (every hinge and slide joint), sim/odometry (a robot whose root
-// is a free joint, Ant: its pose and twist, nav_msgs' conventions, the twist in the body frame),
-// /tf and /tf_static (the robot's tree as its URDF has it, `rosrun pomdp_rl urdf`: each joint's
-// child frame in its parent's at the current qpos, as robot_state_publisher would publish it from
-// sim/joint_states; publish_tf:=false leaves that to a robot_state_publisher), sim/markers (the
-// geoms, posed by forward kinematics of the current qpos, so they show the state the observation
-// reports) and /clock (simulation time). sim/joint_states carries each joint's applied actuator
-// torque (or force) of the last step as its effort. These are built only while someone subscribes, so lockstep
-// runs pay nothing for them.
+// Also published, by RobotStatePublishing (robot_state_publishing.h): sim/joint_states (with the
+// applied torques as effort), sim/odometry for a free root, /tf and /tf_static as the robot's
+// URDF has them (publish_tf:=false leaves them to a robot_state_publisher), sim/markers and
+// /clock, each only while someone subscribes.
 #include <mujoco/mujoco.h>
-#include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
-#include <rosgraph_msgs/Clock.h>
-#include <sensor_msgs/JointState.h>
 #include <std_msgs/Float64MultiArray.h>
 #include <std_msgs/String.h>
-#include <tf2_msgs/TFMessage.h>
-#include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
 #include <memory>
@@ -48,8 +38,8 @@
 #include "pomdp_rl/Reset.h"
 #include "pomdp_rl/environment/environment.h"
 #include "pomdp_rl/ros/graph_exit.h"
-#include "pomdp_rl/ros/markers.h"
 #include "pomdp_rl/ros/messages.h"
+#include "pomdp_rl/ros/robot_state_publishing.h"
 #include "pomdp_rl/ros/served_queue.h"
 #include "pomdp_rl/ros/single_publisher.h"
 #include "pomdp_rl/ros/topic_setup.h"
@@ -87,9 +77,11 @@ class SimNodelet : public nodelet::Nodelet {
     pnh.param("lockstep", lockstep_, true);
     pnh.param("action_timeout", action_timeout_, 60.0);
     pnh.param("real_time_factor", real_time_factor_, 1.0);
-    pnh.param("marker_rate", marker_rate_, 30.0);
+    RobotStateOptions state_options;
+    pnh.param("marker_rate", state_options.marker_rate, 30.0);
     pnh.param<std::string>("frame_id", frame_id_, "world");
-    pnh.param("publish_tf", publish_tf_, true);
+    state_options.frame_id = frame_id_;
+    pnh.param("publish_tf", state_options.publish_tf, true);
     pnh.param<std::string>("agent_node", agent_node_, "");
     if (!agent_node_.empty()) agent_node_ = ros::names::resolve(nh.getNamespace(), agent_node_, false);
     std::string command_topic;
@@ -98,6 +90,7 @@ class SimNodelet : public nodelet::Nodelet {
     pnh.param("evaluation", driven_, false);
     int spin_us = 0;
     pnh.param("spin_us", spin_us, kDefaultSpinMicroseconds);
+    robot::UrdfRobot urdf;
     try {
       if (seed < 0) throw std::invalid_argument("seed: " + std::to_string(seed) + "; allowed: an integer >= 0");
       if (action_timeout_ < 0) throw std::invalid_argument("action_timeout: must be >= 0 seconds (0: wait forever)");
@@ -113,7 +106,7 @@ class SimNodelet : public nodelet::Nodelet {
         instances_[evaluation].env = std::make_unique<environment::Environment>(config);
         instances_[evaluation].evaluation = evaluation;
       }
-      urdf_ = robot::urdf_of(instances_[0].env->task().model(), config.task.name);  // names a joint URDF lacks
+      urdf = robot::urdf_of(instances_[0].env->task().model(), config.task.name);  // names a joint URDF lacks
     } catch (const std::exception& e) {
       NODELET_ERROR("sim: %s", e.what());
       exit_graph(kGraphBadInput);
@@ -126,16 +119,8 @@ class SimNodelet : public nodelet::Nodelet {
 
     observation_pub_ = set_up_topic([&] { return nh.advertise<Observation>("sim/observation", 1000); });
     rejected_pub_ = set_up_topic([&] { return nh.advertise<std_msgs::String>("sim/rejected", 100); });
-    joint_pub_ = set_up_topic([&] { return nh.advertise<sensor_msgs::JointState>("sim/joint_states", 1000); });
-    const mjModel* model = instances_[0].env->task().model();
-    for (int j = 0; j < model->njnt; ++j)
-      if (model->jnt_type[j] == mjJNT_FREE) free_joint_ = j;
-    if (free_joint_ >= 0)
-      odometry_pub_ = set_up_topic([&] { return nh.advertise<nav_msgs::Odometry>("sim/odometry", 1000); });
-    marker_pub_ = set_up_topic([&] { return nh.advertise<visualization_msgs::MarkerArray>("sim/markers", 10); });
-    tf_pub_ = set_up_topic([&] { return nh.advertise<tf2_msgs::TFMessage>("/tf", 1000); });
-    if (publish_tf_) publish_static_transforms(nh);
-    clock_pub_ = set_up_topic([&] { return nh.advertise<rosgraph_msgs::Clock>("/clock", 100); });
+    robot_state_ = std::make_unique<RobotStatePublishing>(nh, instances_[0].env->task().model(), std::move(urdf),
+                                                          state_options);
     // Actions and resets, the lockstep input, are served one at a time by the inbox's own thread.
     ros::NodeHandle inbox_nh = nh;
     inbox_nh.setCallbackQueue(inbox_.get());
@@ -395,132 +380,23 @@ class SimNodelet : public nodelet::Nodelet {
     Observation::Ptr message(new Observation);
     message->header.stamp = stamp;
     message->header.frame_id = frame_id_;
-    message->episode = t.episode;
-    message->step = t.step;
+    set_step_fields(t, *message);
     message->evaluation = instance.evaluation;
     message->observation = t.true_observation;
     if (layout_cache_.entry_names.empty()) set_layout(instance.env->task_spec().observation_layout, layout_cache_);
     message->entry_names = layout_cache_.entry_names;
     message->entry_kinds = layout_cache_.entry_kinds;
-    message->reward = t.reward;
-    message->original_reward = t.original_reward;
-    message->terminated = t.terminated;
-    message->truncated = t.truncated;
-    message->unstable = t.unstable;
     last_publish_ = ros::WallTime::now();
     last_role_ = instance.evaluation;
     observation_pub_.publish(message);
-    publish_state(instance, stamp);
-  }
-
-  // Joint states, body transforms, geom markers and the clock, for rviz and the bag.
-  void publish_state(Instance& instance, const ros::Time& stamp) {
-    const mjModel* m = instance.env->task().model();
-    const mjData* d = instance.env->task().data();
-    if (clock_pub_.getNumSubscribers() > 0) {
-      rosgraph_msgs::Clock clock;
-      clock.clock = stamp;
-      clock_pub_.publish(clock);
-    }
-    if (joint_pub_.getNumSubscribers() > 0) {
-      sensor_msgs::JointState::Ptr joints(new sensor_msgs::JointState);
-      joints->header.stamp = stamp;
-      for (int j = 0; j < m->njnt; ++j) {
-        if (m->jnt_type[j] != mjJNT_HINGE && m->jnt_type[j] != mjJNT_SLIDE) continue;  // one value each
-        joints->name.push_back(mj_id2name(m, mjOBJ_JOINT, j));
-        joints->position.push_back(d->qpos[m->jnt_qposadr[j]]);
-        joints->velocity.push_back(d->qvel[m->jnt_dofadr[j]]);
-        joints->effort.push_back(d->qfrc_actuator[m->jnt_dofadr[j]]);
-      }
-      joint_pub_.publish(joints);
-    }
-    if (free_joint_ >= 0 && odometry_pub_.getNumSubscribers() > 0) {
-      // The free joint's qpos is the root body's position and orientation in the world; its qvel
-      // is the linear velocity in the world frame and the angular one in the body frame.
-      const double* q = d->qpos + m->jnt_qposadr[free_joint_];
-      const double* v = d->qvel + m->jnt_dofadr[free_joint_];
-      double inverse[4], linear_body[3];
-      mju_negQuat(inverse, q + 3);
-      mju_rotVecQuat(linear_body, v, inverse);
-      nav_msgs::Odometry::Ptr odometry(new nav_msgs::Odometry);
-      odometry->header.stamp = stamp;
-      odometry->header.frame_id = frame_id_;
-      odometry->child_frame_id = mj_id2name(m, mjOBJ_BODY, m->jnt_bodyid[free_joint_]);
-      odometry->pose.pose.position.x = q[0];
-      odometry->pose.pose.position.y = q[1];
-      odometry->pose.pose.position.z = q[2];
-      odometry->pose.pose.orientation.w = q[3];
-      odometry->pose.pose.orientation.x = q[4];
-      odometry->pose.pose.orientation.y = q[5];
-      odometry->pose.pose.orientation.z = q[6];
-      odometry->twist.twist.linear.x = linear_body[0];
-      odometry->twist.twist.linear.y = linear_body[1];
-      odometry->twist.twist.linear.z = linear_body[2];
-      odometry->twist.twist.angular.x = v[3];
-      odometry->twist.twist.angular.y = v[4];
-      odometry->twist.twist.angular.z = v[5];
-      odometry_pub_.publish(odometry);
-    }
-    const bool want_markers = marker_pub_.getNumSubscribers() > 0 && marker_rate_ > 0 &&
-                              (last_markers_.isZero() || (stamp - last_markers_).toSec() >= 1.0 / marker_rate_ - 1e-9);
-    if (tf_pub_.getNumSubscribers() == 0 && !want_markers) return;
-    // The body and geom poses of the state as it is now: after mj_step, mjData's poses are those of
-    // the start of the last physics step. The task's own data is left alone (its poses are part of
-    // the state it steps on), so the kinematics run on a copy.
-    if (!view_) view_.reset(mj_makeData(m));
-    mju_copy(view_->qpos, d->qpos, m->nq);
-    mj_kinematics(m, view_.get());
-    d = view_.get();
-    if (publish_tf_ && tf_pub_.getNumSubscribers() > 0) {
-      tf2_msgs::TFMessage::Ptr transforms(new tf2_msgs::TFMessage);
-      const std::vector<robot::Pose> poses = robot::joint_poses(urdf_, d->qpos);
-      for (std::size_t i = 0; i < poses.size(); ++i)
-        if (urdf_.joints[i].type != "fixed") transforms->transforms.push_back(transform(urdf_.joints[i], poses[i], stamp));
-      tf_pub_.publish(transforms);
-    }
-    // Markers at marker_rate of simulated time, so that a replay at physical speed shows them at it.
-    if (want_markers) {
-      last_markers_ = stamp;
-      publish_markers(m, d, stamp);
-    }
-  }
-
-  geometry_msgs::TransformStamped transform(const robot::UrdfJoint& joint, const robot::Pose& pose,
-                                            const ros::Time& stamp) const {
-    geometry_msgs::TransformStamped tf;
-    tf.header.stamp = stamp;
-    tf.header.frame_id = joint.parent == "world" ? frame_id_ : joint.parent;
-    tf.child_frame_id = joint.child;
-    tf.transform.translation.x = pose.pos[0];
-    tf.transform.translation.y = pose.pos[1];
-    tf.transform.translation.z = pose.pos[2];
-    tf.transform.rotation.w = pose.quat[0];
-    tf.transform.rotation.x = pose.quat[1];
-    tf.transform.rotation.y = pose.quat[2];
-    tf.transform.rotation.z = pose.quat[3];
-    return tf;
-  }
-
-  // The fixed joints' transforms, once, latched (robot_state_publisher's /tf_static).
-  void publish_static_transforms(ros::NodeHandle& nh) {
-    tf_static_pub_ = set_up_topic([&] { return nh.advertise<tf2_msgs::TFMessage>("/tf_static", 1, true); });
-    tf2_msgs::TFMessage transforms;
-    for (const auto& joint : urdf_.joints)
-      if (joint.type == "fixed") transforms.transforms.push_back(transform(joint, joint.origin, ros::Time(0)));
-    tf_static_pub_.publish(transforms);
-  }
-
-  void publish_markers(const mjModel* m, const mjData* d, const ros::Time& stamp) {
-    MarkerStyle style;
-    style.frame_id = frame_id_;
-    marker_pub_.publish(geom_markers(m, d, stamp, style));
+    robot_state_->publish(instance.env->task().model(), instance.env->task().data(), stamp);
   }
 
   environment::EnvironmentConfig config_;
   Instance instances_[2];  // [0] train, [1] eval
   std::mutex mutex_;       // actions, resets and timers may arrive on several threads
   bool lockstep_ = true;
-  double action_timeout_ = 60, real_time_factor_ = 1, marker_rate_ = 30;
+  double action_timeout_ = 60, real_time_factor_ = 1;
   std::string frame_id_;
   double sim_time_ = 0;
   bool active_ = false;     // real time: the instance the timer steps
@@ -528,14 +404,9 @@ class SimNodelet : public nodelet::Nodelet {
   std::vector<double> latest_action_;
   Observation layout_cache_;
   ros::WallTime last_publish_;
-  ros::Time last_markers_;  // simulation time of the last markers
-  ros::Publisher observation_pub_, rejected_pub_, joint_pub_, odometry_pub_, marker_pub_, tf_pub_, tf_static_pub_,
-      clock_pub_;
-  robot::UrdfRobot urdf_;  // the robot's tree, for /tf and /tf_static
-  bool publish_tf_ = true;
+  ros::Publisher observation_pub_, rejected_pub_;
+  std::unique_ptr<RobotStatePublishing> robot_state_;  // joint states, odometry, tf, markers, clock
   std::string agent_node_;  // the run's agent: the only caller of sim/reset and publisher of agent/action; "": anyone
-  tasks::DataPtr view_;   // the poses of the current state, for tf and the markers
-  int free_joint_ = -1;  // the model's free joint (Ant's root), -1 for none
   ServedQueue inbox_;  // before the subscriptions on it, which must go first
   std::unique_ptr<SinglePublisher> action_publisher_, command_publisher_;  // used by the inbox's thread only
   ros::Subscriber action_sub_, command_sub_;

@@ -2,7 +2,7 @@
 //
 //   rosrun pomdp_rl train --task hopper --variant rn --algo mtd3 --n 5 --steps 300000 --seed 0
 //       --out runs/hopper_rn_mtd3_5_s0
-//   rosrun pomdp_rl train --config config/train/inverted_pendulum_td3.yaml --out runs/ip
+//   rosrun pomdp_rl train --config config/train/inverted_pendulum_smoke.yaml --out runs/ip
 //   rosrun pomdp_rl train --out runs/hopper_rn_mtd3_5_s0 --resume   # after a kill
 //   rosrun pomdp_rl train --describe   # the tasks, stages, algorithms and options, as JSON
 //   rosrun pomdp_rl train --task hopper --set act_noise=2 --check   # options checked, nothing run

@@ -1,5 +1,4 @@
 #include "pomdp_rl/training/train_config.h"
-#include "pomdp_rl/base/text.h"
 
 #include <unistd.h>
 
@@ -9,9 +8,11 @@
 #include <limits>
 #include <set>
 #include <stdexcept>
+#include <type_traits>
 
 #include "pomdp_rl/agents/lstm_td3.h"
 #include "pomdp_rl/base/strict_number.h"
+#include "pomdp_rl/base/text.h"
 #include "pomdp_rl/agents/ppo.h"
 #include "pomdp_rl/agents/sac.h"
 #include "pomdp_rl/agents/td3.h"
@@ -206,44 +207,83 @@ ExportedActor exported_actor(const TrainConfig& c, const AgentShape& shape, cons
   return AgentClass::exported_actor(c.settings<Settings>(), shape, checkpoint);
 }
 
+// A row whose functions all follow from its family's agent class and settings type: the preset
+// (the settings at their defaults, then what the algorithm changes, `own`), the check, the
+// off-policy loop (none for PPO's settings), the agent and its export. The caller names the rest.
+template <typename AgentClass, typename Settings>
+AlgorithmType family_row(std::string name, std::string family, std::function<void(Settings&)> own = nullptr) {
+  AlgorithmType row;
+  row.name = std::move(name);
+  row.family = std::move(family);
+  row.preset = preset<Settings>(own);
+  row.validate = validate<Settings>;
+  if constexpr (!std::is_same_v<Settings, PpoConfig>) row.loop = loop_settings<Settings>;
+  row.make = make<AgentClass, Settings>;
+  row.export_actor = exported_actor<AgentClass, Settings>;
+  return row;
+}
+
+std::vector<AlgorithmType> make_algorithm_types() {
+  AlgorithmType ppo = family_row<Ppo, PpoConfig>("ppo", "ppo");
+  ppo.description = "PPO-clip with GAE(lambda)";
+  ppo.label = "PPO";
+  ppo.option_groups = {"run", "ppo", "gae"};
+
+  AlgorithmType td3 = family_row<Td3, Td3Config>("td3", "td3");
+  td3.description = "TD3; n > 1 gives MTD3(n)";
+  td3.label = "TD3";
+  td3.multi_step_label = "MTD3({n})";
+  td3.option_groups = {"run", "off_policy", "mlp", "td3"};
+
+  AlgorithmType sac = family_row<Sac, SacConfig>("sac", "sac");
+  sac.description = "SAC, fixed alpha (automatic_alpha tunes it); n > 1 gives MSAC(n)";
+  sac.label = "SAC";
+  sac.multi_step_label = "MSAC({n})";
+  sac.option_groups = {"run", "off_policy", "mlp", "sac"};
+
+  // The multi-step forms: TD3's and SAC's rows with the paper's n = 5.
+  AlgorithmType mtd3 = family_row<Td3, Td3Config>("mtd3", "td3", [](Td3Config& s) { s.loop.n = 5; });
+  mtd3.description = "MTD3(n): TD3 with the paper's n-step target, n = 5";
+  mtd3.label = td3.label;
+  mtd3.multi_step_label = td3.multi_step_label;
+  mtd3.option_groups = td3.option_groups;
+
+  AlgorithmType msac = family_row<Sac, SacConfig>("msac", "sac", [](SacConfig& s) { s.loop.n = 5; });
+  msac.description = "MSAC(n): SAC with the n-step target, n = 5";
+  msac.label = sac.label;
+  msac.multi_step_label = sac.multi_step_label;
+  msac.option_groups = sac.option_groups;
+
+  // TD3's loop and settings with networks that read the history; no plain actor to export.
+  AlgorithmType lstm_td3 = family_row<Td3, Td3Config>("lstm_td3", "lstm_td3", [](Td3Config& s) { s.history = 5; });
+  lstm_td3.description = "LSTM-TD3: TD3 whose networks read the history previous (observation, action) pairs";
+  lstm_td3.label = "LSTM-TD3({history})";
+  lstm_td3.option_groups = {"run", "off_policy", "td3", "lstm"};
+  lstm_td3.validate = [](const TrainConfig& c) {
+    c.settings<Td3Config>().validate();
+    // LSTM-TD3 is TD3 with a history: its history must be at least one pair.
+    if (c.settings<Td3Config>().history < 1)
+      throw std::invalid_argument("history: must be >= 1, got " + std::to_string(c.settings<Td3Config>().history));
+  };
+  lstm_td3.make = [](const TrainConfig& c, const AgentShape& shape) -> std::unique_ptr<Agent> {
+    const Td3Config& settings = c.settings<Td3Config>();
+    return std::make_unique<Td3>(shape, settings, c.seed, lstm_td3_networks(shape, settings.width));
+  };
+  lstm_td3.export_actor = nullptr;
+
+  AlgorithmType ppo_nstep =
+      family_row<Ppo, PpoConfig>("ppo_nstep", "ppo_nstep", [](PpoConfig& s) { s.returns = PpoReturns::kNStep; });
+  ppo_nstep.description = "PPO(R(n), R(n)): the n-step return replaces the lambda-return and the value target";
+  ppo_nstep.label = "PPO(R({n}),R({n}))";
+  ppo_nstep.option_groups = {"run", "ppo", "nstep_returns"};
+  return {ppo, td3, sac, mtd3, msac, lstm_td3, ppo_nstep};
+}
+
 }  // namespace
 
+// Every algorithm, in the paper's column order, then the studies'.
 const std::vector<AlgorithmType>& algorithm_types() {
-  static const std::vector<AlgorithmType> registry = {
-      {"ppo", "ppo", "PPO-clip with GAE(lambda)", "PPO", "", {"run", "ppo", "gae"}, preset<PpoConfig>(),
-       validate<PpoConfig>, nullptr, make<Ppo, PpoConfig>, exported_actor<Ppo, PpoConfig>},
-      {"td3", "td3", "TD3; n > 1 gives MTD3(n)", "TD3", "MTD3({n})", {"run", "off_policy", "mlp", "td3"},
-       preset<Td3Config>(), validate<Td3Config>, loop_settings<Td3Config>, make<Td3, Td3Config>,
-       exported_actor<Td3, Td3Config>},
-      {"sac", "sac", "SAC, fixed alpha (automatic_alpha tunes it); n > 1 gives MSAC(n)", "SAC", "MSAC({n})",
-       {"run", "off_policy", "mlp", "sac"}, preset<SacConfig>(), validate<SacConfig>, loop_settings<SacConfig>,
-       make<Sac, SacConfig>, exported_actor<Sac, SacConfig>},
-      {"mtd3", "td3", "MTD3(n): TD3 with the paper's n-step target, n = 5", "TD3", "MTD3({n})",
-       {"run", "off_policy", "mlp", "td3"}, preset<Td3Config>([](Td3Config& s) { s.loop.n = 5; }),
-       validate<Td3Config>, loop_settings<Td3Config>, make<Td3, Td3Config>, exported_actor<Td3, Td3Config>},
-      {"msac", "sac", "MSAC(n): SAC with the n-step target, n = 5", "SAC", "MSAC({n})",
-       {"run", "off_policy", "mlp", "sac"}, preset<SacConfig>([](SacConfig& s) { s.loop.n = 5; }),
-       validate<SacConfig>, loop_settings<SacConfig>, make<Sac, SacConfig>, exported_actor<Sac, SacConfig>},
-      {"lstm_td3", "lstm_td3", "LSTM-TD3: TD3 whose networks read the history previous (observation, action) pairs",
-       "LSTM-TD3({history})", "", {"run", "off_policy", "td3", "lstm"},
-       preset<Td3Config>([](Td3Config& s) { s.history = 5; }),
-       [](const TrainConfig& c) {
-         c.settings<Td3Config>().validate();
-         // LSTM-TD3 is TD3 with a history: its history must be at least one pair.
-         if (c.settings<Td3Config>().history < 1)
-           throw std::invalid_argument("history: must be >= 1, got " + std::to_string(c.settings<Td3Config>().history));
-       },
-       loop_settings<Td3Config>,
-       [](const TrainConfig& c, const AgentShape& shape) -> std::unique_ptr<Agent> {
-         const Td3Config& settings = c.settings<Td3Config>();
-         return std::make_unique<Td3>(shape, settings, c.seed, lstm_td3_networks(shape, settings.width));
-       },
-       nullptr},
-      {"ppo_nstep", "ppo_nstep", "PPO(R(n), R(n)): the n-step return replaces the lambda-return and the value target",
-       "PPO(R({n}),R({n}))", "", {"run", "ppo", "nstep_returns"},
-       preset<PpoConfig>([](PpoConfig& s) { s.returns = PpoReturns::kNStep; }), validate<PpoConfig>, nullptr,
-       make<Ppo, PpoConfig>, exported_actor<Ppo, PpoConfig>},
-  };
+  static const std::vector<AlgorithmType> registry = make_algorithm_types();
   return registry;
 }
 

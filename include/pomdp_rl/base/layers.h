@@ -3,8 +3,6 @@
 // links, so that code in a layer names what lies below without a qualification.
 #pragma once
 
-#include "pomdp_rl/base/layers.h"
-
 namespace pomdp_rl {
 namespace base {}
 namespace tasks { using namespace base; }

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# The robot side without libtorch.
+#   robot_side_test.sh needed FILE...   no NEEDED entry of these libraries and programs names
+#                                       libtorch or its parts (libtorch*, libc10*)
+#   robot_side_test.sh build SOURCE     configures and builds SOURCE robot-only in a scratch folder
+#                                       (CMake never looks for Torch: its cache holds no Torch_DIR,
+#                                       although this machine has libtorch), checks that nothing of
+#                                       the learning layers was built, then runs that build's tests
+set -euo pipefail
+mode=$1
+shift
+case "$mode" in
+  needed)
+    bad=0
+    for file in "$@"; do
+      needed=$(readelf -d "$file" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p')
+      [ -n "$needed" ] || { echo "FAIL: $file has no NEEDED entries (not a dynamic ELF file?)"; exit 1; }
+      torch=$(echo "$needed" | grep -E '^lib(torch|c10)' || true)
+      if [ -n "$torch" ]; then
+        echo "FAIL: $(basename "$file") needs $(echo $torch)"
+        bad=1
+      else
+        echo "ok: $(basename "$file") ($(echo "$needed" | wc -l) NEEDED entries, none of libtorch)"
+      fi
+    done
+    exit $bad
+    ;;
+  build)
+    source=$1
+    scratch=$(mktemp -d /tmp/pomdp_rl_robot_only_XXXXXX)
+    trap 'rm -rf "$scratch"' EXIT
+    export PATH=/usr/bin:$PATH
+    "$source/scripts/build" --robot-only --build-dir "$scratch/build"
+    # nothing of the learning layers was configured or built
+    if ls "$scratch/build/devel/lib" | grep -E 'pomdp_rl_(learning|agents|training|agent_nodelet)'; then
+      echo "FAIL: the robot-only build built a learning layer"
+      exit 1
+    fi
+    [ ! -e "$scratch/build/devel/lib/pomdp_rl/train" ] || { echo "FAIL: the robot-only build built train"; exit 1; }
+    grep -q '^POMDP_RL_ROBOT_ONLY:BOOL=ON' "$scratch/build/CMakeCache.txt"
+    if grep -E '^(Torch|Caffe2)_DIR' "$scratch/build/CMakeCache.txt"; then
+      echo "FAIL: the robot-only build looked for libtorch"
+      exit 1
+    fi
+    set +u
+    source "$scratch/build/devel/setup.bash"
+    set -u
+    cd "$scratch/build"
+    ctest --output-on-failure
+    ;;
+  *)
+    echo "usage: robot_side_test.sh needed FILE... | build SOURCE" >&2
+    exit 2
+    ;;
+esac
