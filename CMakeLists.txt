@@ -237,10 +237,19 @@ if(CATKIN_ENABLE_TESTING)
   # libtorch, and its own tests
   add_test(NAME test_robot_only_build COMMAND ${PROJECT_SOURCE_DIR}/test/robot_side_test.sh build ${PROJECT_SOURCE_DIR})
   set_tests_properties(test_robot_only_build PROPERTIES TIMEOUT 1500)
-  foreach(name test_replay test_agents test_train_config test_resume test_learning test_eigen_policy
-               test_training_record)
+  foreach(name test_replay test_agents test_train_config test_eigen_policy test_training_record)
     catkin_add_gtest(${name} test/${name}.cpp)
     target_link_libraries(${name} pomdp_rl_training gtest_main)
+  endforeach()
+  # The learning checks and the exact resumes, minutes in all, as gtest shards (each runs every
+  # fourth case), so that `ctest -j` runs them side by side.
+  foreach(name test_learning test_resume)
+    catkin_add_executable_with_gtest(${name} test/${name}.cpp)
+    target_link_libraries(${name} pomdp_rl_training gtest_main)
+    foreach(shard 0 1 2 3)
+      add_test(NAME ${name}_${shard} COMMAND ${name})
+      set_tests_properties(${name}_${shard} PROPERTIES ENVIRONMENT "GTEST_TOTAL_SHARDS=4;GTEST_SHARD_INDEX=${shard}")
+    endforeach()
   endforeach()
   # the paper-width LSTM-TD3 learning case, minutes long: `scripts/test -L long` (the test command skips it)
   add_test(NAME test_learning_long COMMAND test_learning --gtest_filter=Long*)
@@ -250,8 +259,10 @@ if(CATKIN_ENABLE_TESTING)
   # checkpoints against their manifests, and a full disk at every file a run writes (an LD_PRELOAD shim)
   add_library(full_disk MODULE test/fault/full_disk.cpp)
   target_link_libraries(full_disk ${CMAKE_DL_LIBS})
-  add_test(NAME test_checkpoint_integrity
-    COMMAND ${PROJECT_SOURCE_DIR}/test/checkpoint_integrity_test.sh $<TARGET_FILE:train> $<TARGET_FILE:full_disk>)
+  foreach(algo td3 ppo)
+    add_test(NAME test_checkpoint_integrity_${algo}
+      COMMAND ${PROJECT_SOURCE_DIR}/test/checkpoint_integrity_test.sh $<TARGET_FILE:train> $<TARGET_FILE:full_disk> ${algo})
+  endforeach()
   # a run folder sealed against the edits, copies, deletions and bad numbers a user can throw at it
   add_test(NAME test_sealed_run
     COMMAND ${PROJECT_SOURCE_DIR}/test/sealed_run_test.sh $<TARGET_FILE:train> $<TARGET_FILE:play> ${PROJECT_SOURCE_DIR})

@@ -9,10 +9,14 @@
 #   record and at COMPLETE: exit 1 with a message naming the file and "No space left on device";
 #   the first checkpoint stays, nothing half-written is left beside it (no checkpoint.new, no
 #   .partial file), and a resume without the fault writes the uninterrupted run's files.
-# Usage: checkpoint_integrity_test.sh TRAIN FULL_DISK_SHIM
+# Usage: checkpoint_integrity_test.sh TRAIN FULL_DISK_SHIM [ALGO...]  (default: td3 ppo; ctest
+# runs one algorithm per test, so that the two run side by side)
 set -u
 train=$1
 shim=$2
+shift 2
+algos=("$@")
+[ ${#algos[@]} -gt 0 ] || algos=(td3 ppo)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failures=0
@@ -43,7 +47,7 @@ refused() {  # refused FOLDER PATTERN WHAT: --check --resume and --resume exit 2
   rm -rf "$work/before"
 }
 
-for algo in td3 ppo; do
+for algo in "${algos[@]}"; do
   case $algo in
     ppo) extra=(--set steps_per_epoch=100) ;;
     *) extra=(--set start_steps=50 --set update_after=50) ;;

@@ -2,6 +2,7 @@
 // moments, delay order, determinism for a seed, independence of the stages' streams, parsing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -37,9 +38,10 @@ std::string error_of(const std::string& spec) {
   return "";
 }
 
-// The indices RV keeps, by task: the paper's for its four robots (protocol.md: HalfCheetah keeps
-// 0-7), and for Humanoid its 22 positions and the body blocks other than cvel (cinert,
-// qfrc_actuator and cfrc_ext), which are no velocities. A registered task without a row fails.
+// The indices RV keeps: for every registered task, exactly its non-velocity entries; and where
+// the figures are known, the indices themselves: the paper's for its four robots (protocol.md:
+// HalfCheetah keeps 0-7), for Humanoid its 22 positions and the body blocks other than cvel
+// (cinert, qfrc_actuator and cfrc_ext).
 TEST(RemoveVelocity, KeepsExactlyThePaperIndices) {
   std::vector<int> humanoid = range(0, 21);
   for (int i : range(45, 184)) humanoid.push_back(i);
@@ -48,7 +50,6 @@ TEST(RemoveVelocity, KeepsExactlyThePaperIndices) {
       {"ant", range(0, 12)}, {"half_cheetah", range(0, 7)}, {"hopper", range(0, 4)},
       {"walker2d", range(0, 7)}, {"humanoid", humanoid}, {"inverted_pendulum", range(0, 1)}};
   for (const auto& name : tasks::task_names()) {
-    ASSERT_EQ(expected.count(name), 1u) << name << " has no expected RV indices here";
     auto task = tasks::make_task({name, ""});
     auto rv = degradation::make_stage({"rv", {}});
     const auto& layout = task->spec().observation_layout;
@@ -56,11 +57,18 @@ TEST(RemoveVelocity, KeepsExactlyThePaperIndices) {
     std::vector<double> indices, kept;
     for (std::size_t i = 0; i < layout.size(); ++i) indices.push_back(i);
     rv->apply(indices, kept);
-    EXPECT_EQ(kept, std::vector<double>(expected.at(name).begin(), expected.at(name).end())) << name;
+    std::vector<double> non_velocity;
+    for (std::size_t i = 0; i < layout.size(); ++i)
+      if (layout[i].kind != base::EntryKind::kVelocity) non_velocity.push_back(i);
+    EXPECT_EQ(kept, non_velocity) << name;
+    if (expected.count(name))
+      EXPECT_EQ(kept, std::vector<double>(expected.at(name).begin(), expected.at(name).end())) << name;
     for (std::size_t i = 0; i < out.size(); ++i)
       EXPECT_EQ(out[i].kind, layout[static_cast<std::size_t>(kept[i])].kind) << name;
     for (const auto& entry : out) EXPECT_NE(entry.kind, base::EntryKind::kVelocity) << name;
   }
+  const auto& names = tasks::task_names();
+  for (const auto& e : expected) EXPECT_NE(std::find(names.begin(), names.end(), e.first), names.end()) << e.first;
 }
 
 TEST(RemoveVelocity, SelectsByKindNotByPosition) {
