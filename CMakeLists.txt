@@ -283,5 +283,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(topic_setup_test pomdp_rl_nodelets)
   # sweeps, reports and the diagnostic (Python)
   include(test/experiments/tests.cmake)
+  # The longest tests first (their seconds on 2 cores): ctest -j starts the costliest first, and a
+  # fresh build has no timings of its own yet.
+  set_tests_properties(test_robot_only_build PROPERTIES COST 190)
+  set_tests_properties(_ctest_pomdp_rl_rostest_test_ros_graph.test PROPERTIES COST 165)
+  set_tests_properties(test_checkpoint_integrity_td3 test_checkpoint_integrity_ppo PROPERTIES COST 150)
+  set_tests_properties(test_ros_day_one PROPERTIES COST 120)
+  set_tests_properties(test_learning_0 test_learning_1 test_learning_2 test_learning_3 test_train_cli PROPERTIES COST 90)
   endif()
 endif()
