@@ -148,12 +148,16 @@ foreach(node ${POMDP_RL_NODES})
   target_compile_definitions(${name} PRIVATE POMDP_RL_NODE_NAME="${name}" POMDP_RL_NODELET="${type}")
   target_link_libraries(${name} pomdp_rl_nodelets)
   list(APPEND POMDP_RL_ROS_EXECUTABLES ${name})
+  if(NOT name STREQUAL "agent_node")
+    list(APPEND POMDP_RL_ROBOT_EXECUTABLES ${name})  # what test_robot_side_needs_no_libtorch reads
+  endif()
 endforeach()
 add_executable(manager src/ros/manager_main.cpp)
 target_link_libraries(manager pomdp_rl_nodelets)
 add_executable(degradation_chain src/ros/degradation_chain_main.cpp)
 target_link_libraries(degradation_chain pomdp_rl_nodelets)
 list(APPEND POMDP_RL_ROS_EXECUTABLES manager degradation_chain)
+list(APPEND POMDP_RL_ROBOT_EXECUTABLES manager degradation_chain)
 set_target_properties(${POMDP_RL_ROS_EXECUTABLES} PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -161,7 +165,8 @@ set_target_properties(${POMDP_RL_ROS_EXECUTABLES} PROPERTIES
 add_executable(rollout src/tools/rollout.cpp)
 target_link_libraries(rollout pomdp_rl_environment CLI11::CLI11)
 set_target_properties(rollout PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-set(POMDP_RL_TOOLS rollout urdf bench_task_step bench_policy)
+set(POMDP_RL_ROBOT_TOOLS rollout urdf bench_task_step bench_policy)
+set(POMDP_RL_TOOLS ${POMDP_RL_ROBOT_TOOLS})
 add_executable(urdf src/tools/urdf.cpp)
 target_link_libraries(urdf pomdp_rl_robot CLI11::CLI11)
 set_target_properties(urdf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -226,8 +231,7 @@ if(CATKIN_ENABLE_TESTING)
   add_test(NAME test_layers_self_test COMMAND python3 ${PROJECT_SOURCE_DIR}/test/check_layers.py --self-test)
   # the robot side needs no libtorch: no NEEDED entry of its libraries and nodes names it
   set(POMDP_RL_ROBOT_FILES)
-  foreach(target ${POMDP_RL_ROBOT_LIBRARIES} sim_node bag_logger policy_node joint_state_adapter ghost_node manager
-                 degradation_chain rollout urdf bench_policy)
+  foreach(target ${POMDP_RL_ROBOT_LIBRARIES} ${POMDP_RL_ROBOT_EXECUTABLES} ${POMDP_RL_ROBOT_TOOLS})
     list(APPEND POMDP_RL_ROBOT_FILES $<TARGET_FILE:${target}>)
   endforeach()
   add_test(NAME test_robot_side_needs_no_libtorch

@@ -33,6 +33,21 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 ok() { echo "ok: $*"; }
 # wait_for_line LOG TEXT: until LOG holds TEXT (a run's progress), 30 s at most
 wait_for_line() { for _ in $(seq 150); do grep -q "$2" "$1" && break; sleep 0.2; done; }
+# disturbed_run LOG LINE EXPERIMENT_ARGS... -- COMMAND...: a long training run (its output in LOG)
+# that COMMAND strikes once LINE is in LOG; `status` is the run's exit code.
+disturbed_run() {
+  local log=$1 line=$2
+  shift 2
+  local args=()
+  while [ "$1" != "--" ]; do args+=("$1"); shift; done
+  shift
+  timeout 120 rosrun pomdp_rl experiment steps:=100000 "${args[@]}" >"$log" 2>&1 &
+  local run=$!
+  wait_for_line "$log" "$line"
+  "$@" >/dev/null 2>&1
+  wait $run
+  status=$?
+}
 quick='options:={start_steps: 100, update_after: 100, eval_every: 300, eval_episodes: 1}'
 
 # --- experiment, play, replay with relative paths ---
@@ -170,36 +185,24 @@ status=$?
 
 # --- an outside /command during a lockstep training run ---
 cases=$((cases + 1))
-timeout 120 rosrun pomdp_rl experiment steps:=100000 out:=runs/intruded bag:=false >intruded.log 2>&1 &
-run=$!
-wait_for_line intruded.log "sim: train episode"
-timeout 10 rostopic pub -1 /command std_msgs/Float64MultiArray "data: [0.1, 0.1, 0.1]" >/dev/null 2>&1
-wait $run
-status=$?
+disturbed_run intruded.log "sim: train episode" out:=runs/intruded bag:=false -- \
+  timeout 10 rostopic pub -1 /command std_msgs/Float64MultiArray "data: [0.1, 0.1, 0.1]"
 [ "$status" -eq 1 ] && grep -q "/command: a second publisher, /rostopic_" intruded.log && [ ! -f runs/intruded/COMPLETE ] &&
   ok "an outside /command during lockstep training: refused, intruder named, exit 1" ||
   fail "an outside /command during training: exit $status, $(grep ERROR intruded.log | head -n 2)"
 
 # --- a run's nodelet unloaded from outside: named, the graph stops ---
 cases=$((cases + 1))
-timeout 120 rosrun pomdp_rl experiment steps:=100000 out:=runs/unloaded bag:=false >unloaded.log 2>&1 &
-run=$!
-wait_for_line unloaded.log "sim: train episode"
-timeout 20 rosrun nodelet nodelet unload /sim /pomdp_rl_manager >/dev/null 2>&1
-wait $run
-status=$?
+disturbed_run unloaded.log "sim: train episode" out:=runs/unloaded bag:=false -- \
+  timeout 20 rosrun nodelet nodelet unload /sim /pomdp_rl_manager
 [ "$status" -eq 1 ] && grep -q "/sim: unloaded from outside the run (nodelet unload)" unloaded.log &&
   ok "an outside nodelet unload of the simulator: named as such, exit 1" ||
   fail "an outside unload: exit $status, $(grep ERROR unloaded.log | head -n 2)"
 
 # --- the logger killed (SIGKILL) in separate processes: the wrapper says how to read the bag ---
 cases=$((cases + 1))
-timeout 120 rosrun pomdp_rl experiment steps:=100000 out:=runs/killed separate_processes:=true >killed.log 2>&1 &
-run=$!
-wait_for_line killed.log "sim: train episode 5:"
-pkill -KILL -f "__name:=logger"
-wait $run
-status=$?
+disturbed_run killed.log "sim: train episode 5:" out:=runs/killed separate_processes:=true -- \
+  pkill -KILL -f "__name:=logger"
 [ "$status" -eq 1 ] && grep -q "runs/killed/run.bag was not closed .* \`rosbag reindex runs/killed/run.bag\` makes it readable" killed.log &&
   ok "a logger killed mid-run: exit 1, and how to reindex its bag" ||
   fail "a killed logger: exit $status, $(grep -E 'experiment:' killed.log | head -n 3)"

@@ -9,7 +9,6 @@ covered without a change here):
   the values the core accepts (a refused value leaves the old one in force, nothing is clamped);
 - an unknown stage stops the nodelet and degradation_chain (exit 2), naming the registered ones."""
 import csv
-import json
 import math
 import os
 import shutil
@@ -18,16 +17,12 @@ import tempfile
 import unittest
 
 import dynamic_reconfigure.client
+import registered
 import rospy
 import rostest
 
 RUN = {"task": "hopper", "algo": "td3", "steps": "600", "seed": "5"}
 OPTIONS = {"start_steps": 200, "update_after": 200, "update_every": 50, "eval_every": 300, "eval_episodes": 2}
-
-
-def describe():
-    r = subprocess.run(["rosrun", "pomdp_rl", "train", "--describe"], capture_output=True, text=True, check=True)
-    return json.loads(r.stdout)
 
 
 def read_csv(path):
@@ -47,7 +42,7 @@ def accepted(parameter, value):
 class EveryStage(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.registry = describe()
+        cls.registry = registered.describe()
         cls.stages = cls.registry["stages"]
         cls.tmp = tempfile.mkdtemp(prefix="pomdp_rl_stages_")
 
