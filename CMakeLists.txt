@@ -274,7 +274,7 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
   # the ROS graph on a real roscore (rostest)
   find_package(rostest REQUIRED)
-  foreach(name nodelets stages sim graph joint_states joint_state_adapter policy ghost replay drive urdf)
+  foreach(name nodelets stages sim graph graph_hardening joint_states joint_state_adapter policy ghost replay drive urdf)
     add_rostest(test/ros/${name}.test DEPENDENCIES pomdp_rl_nodelets pomdp_rl_agent_nodelet manager sim_node agent_node degradation_chain train
                 policy_node joint_state_adapter ghost_node export_tool play urdf)
   endforeach()
@@ -290,7 +290,8 @@ if(CATKIN_ENABLE_TESTING)
   # The longest tests first (their seconds on 2 cores): ctest -j starts the costliest first, and a
   # fresh build has no timings of its own yet.
   set_tests_properties(test_robot_only_build PROPERTIES COST 190)
-  set_tests_properties(_ctest_pomdp_rl_rostest_test_ros_graph.test PROPERTIES COST 165)
+  set_tests_properties(_ctest_pomdp_rl_rostest_test_ros_graph_hardening.test PROPERTIES COST 130)
+  set_tests_properties(_ctest_pomdp_rl_rostest_test_ros_graph.test PROPERTIES COST 60)
   set_tests_properties(test_checkpoint_integrity_td3 test_checkpoint_integrity_ppo PROPERTIES COST 150)
   set_tests_properties(test_ros_day_one PROPERTIES COST 120)
   set_tests_properties(test_learning_0 test_learning_1 test_learning_2 test_learning_3 test_train_cli PROPERTIES COST 90)

@@ -201,8 +201,10 @@ disturbed_run unloaded.log "sim: train episode" out:=runs/unloaded bag:=false --
 
 # --- the logger killed (SIGKILL) in separate processes: the wrapper says how to read the bag ---
 cases=$((cases + 1))
-disturbed_run killed.log "sim: train episode 5:" out:=runs/killed separate_processes:=true -- \
-  pkill -KILL -f "__name:=logger"
+# The logger of this run, found through this test's roscore: a pattern on the command line would
+# also kill the logger of another test's run on the same machine.
+kill_logger() { kill -KILL "$(rosnode info /logger 2>/dev/null | sed -n 's/^Pid: //p')"; }
+disturbed_run killed.log "sim: train episode 5:" out:=runs/killed separate_processes:=true -- kill_logger
 [ "$status" -eq 1 ] && grep -q "runs/killed/run.bag was not closed .* \`rosbag reindex runs/killed/run.bag\` makes it readable" killed.log &&
   ok "a logger killed mid-run: exit 1, and how to reindex its bag" ||
   fail "a killed logger: exit $status, $(grep -E 'experiment:' killed.log | head -n 3)"

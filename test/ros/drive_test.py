@@ -6,12 +6,12 @@ returns to 1e-3 relative; in real time the launch runs the episodes it was asked
 second publisher on the command topic stops the run, named."""
 import re
 import shutil
-import subprocess
 import tempfile
 import threading
 import time
 import unittest
 
+import bounded
 import rospy
 import rostest
 from pomdp_rl.msg import Observation
@@ -24,12 +24,11 @@ EPISODE_LINE = re.compile(r"sim: (\w+) episode (\d+): return (\S+), length (\d+)
 
 
 def tool(name, *args, timeout=300):
-    return subprocess.run(["rosrun", "pomdp_rl", name] + list(args), capture_output=True, text=True, timeout=timeout)
+    return bounded.run(["rosrun", "pomdp_rl", name] + list(args), timeout=timeout)
 
 
 def drive(*args, timeout=240):
-    return subprocess.run(["roslaunch", "pomdp_rl", "drive.launch"] + list(args), capture_output=True, text=True,
-                          timeout=timeout)
+    return bounded.run(["roslaunch", "pomdp_rl", "drive.launch"] + list(args), timeout=timeout)
 
 
 class DriveTest(unittest.TestCase):

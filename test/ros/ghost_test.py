@@ -10,10 +10,10 @@ same stamps:
   steps it is the robot."""
 import math
 import shutil
-import subprocess
 import tempfile
 import unittest
 
+import bounded
 import rosbag
 import rospy
 import rostest
@@ -23,9 +23,8 @@ TORSO = 1  # marker id of the torso's cylinder (0 is the floor, which the ghost 
 
 def run(tmp, variant, steps):
     out = "%s/%s" % (tmp, variant.split(":")[0])
-    r = subprocess.run(["rosrun", "pomdp_rl", "experiment", "mode:=random", "task:=hopper", "variant:=" + variant,
-                        "steps:=%d" % steps, "seed:=4", "ghost:=true", "out:=" + out],
-                       capture_output=True, text=True, timeout=240)
+    r = bounded.run(["rosrun", "pomdp_rl", "experiment", "mode:=random", "task:=hopper", "variant:=" + variant,
+                     "steps:=%d" % steps, "seed:=4", "ghost:=true", "out:=" + out], timeout=240)
     frames = {"/sim/markers": {}, "/agent/ghost_markers": {}, "/agent/observation": {}, "/sim/joint_states": {}}
     with rosbag.Bag(out + "/run.bag") as bag:
         for topic, m, _ in bag.read_messages(topics=list(frames)):

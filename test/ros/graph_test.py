@@ -23,6 +23,7 @@ import threading
 import time
 import unittest
 
+import bounded
 import rosbag
 import rospy
 import rostest
@@ -54,11 +55,11 @@ class GraphTest(unittest.TestCase):
         options = "{" + ", ".join("%s: %s" % kv for kv in OPTIONS.items()) + "}"
         launch = ["rosrun", "pomdp_rl", "experiment", "out:=" + cls.ros_out, "options:=" + options]
         launch += ["%s:=%s" % kv for kv in RUN.items()]
-        cls.launch = subprocess.run(launch, capture_output=True, text=True, timeout=300)
+        cls.launch = bounded.run(launch, timeout=300)
         train = ["rosrun", "pomdp_rl", "train", "--out", cls.local_out, "--quiet"]
         train += ["--%s=%s" % kv for kv in RUN.items()]
         train += ["--set=%s=%s" % kv for kv in OPTIONS.items()]
-        cls.train = subprocess.run(train, capture_output=True, text=True, timeout=300)
+        cls.train = bounded.run(train, timeout=300)
         cls.bag = rosbag.Bag(cls.ros_out + "/run.bag")
         cls.messages = {t: [] for t in TOPICS}
         for topic, message, _ in cls.bag.read_messages():
@@ -108,8 +109,7 @@ class GraphTest(unittest.TestCase):
         self.assertEqual(len(self.messages["/clock"]), len(times))
         # Replayed with --clock at rate 1, two seconds of the bag take two seconds.
         start = time.monotonic()
-        subprocess.run(["rosbag", "play", "--clock", "--quiet", "-u", "2", self.ros_out + "/run.bag"],
-                       capture_output=True, timeout=60, check=True)
+        bounded.run(["rosbag", "play", "--clock", "--quiet", "-u", "2", self.ros_out + "/run.bag"], timeout=60, check=True)
         self.assertGreater(time.monotonic() - start, 1.9)
 
     def check_sequence(self, messages, first_step, what):
@@ -132,7 +132,7 @@ class GraphTest(unittest.TestCase):
         self.assertEqual(len([m for m in ends if not m.evaluation]), len(self.messages["/agent/episode"]))
 
     def play(self, command):
-        r = subprocess.run(command, capture_output=True, text=True, timeout=120)
+        r = bounded.run(command, timeout=120)
         self.assertEqual(r.returncode, 0, r.stdout[-3000:] + r.stderr[-3000:])
         returns = [float(x) for x in re.findall(r"episode \d+ return (-?[\d.]+), \d+ steps", r.stdout)]
         self.assertEqual(len(returns), 3, r.stdout[-3000:])
@@ -183,8 +183,7 @@ class GraphHardeningTest(unittest.TestCase):
         shutil.rmtree(cls.tmp)
 
     def experiment(self, *arguments, timeout=120):
-        return subprocess.run(["rosrun", "pomdp_rl", "experiment", "bag:=false"] + list(arguments),
-                              capture_output=True, text=True, timeout=timeout)
+        return bounded.run(["rosrun", "pomdp_rl", "experiment", "bag:=false"] + list(arguments), timeout=timeout)
 
     def test_a_refused_value_exits_2_naming_it_and_writes_nothing(self):
         # Checked by the train tool before roslaunch starts: no results folder, no empty bag.
@@ -336,10 +335,8 @@ class GraphHardeningTest(unittest.TestCase):
         self.assertEqual((second_config["n"], second_config["start_steps"]), (1, 10000))
 
     def test_a_stray_publisher_on_agent_action_stops_the_run_naming_it(self):
-        run = subprocess.Popen(["rosrun", "pomdp_rl", "experiment", "bag:=false", "steps:=200000",
-                                "out:=" + self.tmp + "/intruded"], stdout=subprocess.PIPE,
-                               stderr=subprocess.STDOUT, text=True)
-        try:
+        with bounded.Background(["rosrun", "pomdp_rl", "experiment", "bag:=false", "steps:=200000",
+                                 "out:=" + self.tmp + "/intruded"]) as run:
             stray = rospy.Publisher("/agent/action", Action, queue_size=10)
             deadline = time.monotonic() + 60
             while time.monotonic() < deadline and stray.get_num_connections() == 0:
@@ -351,11 +348,8 @@ class GraphHardeningTest(unittest.TestCase):
             while run.poll() is None and time.monotonic() < deadline + 60:
                 stray.publish(Action(evaluation=False, episode=0, step=0, torques=[0.0, 0.0, 0.0]))
                 time.sleep(0.01)
-            output, _ = run.communicate(timeout=60)
-        finally:
-            if run.poll() is None:
-                run.kill()
-        self.assertEqual(run.returncode, 1, output[-3000:])
+            returncode, output = run.finish(timeout=60)
+        self.assertEqual(returncode, 1, output[-3000:])
         self.assertIn("a second publisher, %s, besides" % rospy.get_name(), output)
         self.assertFalse(os.path.exists(self.tmp + "/intruded/COMPLETE"))
 
@@ -367,20 +361,22 @@ class GraphHardeningTest(unittest.TestCase):
         local = self.tmp + "/reset_local"
         train = ["rosrun", "pomdp_rl", "train", "--out", local, "--quiet"]
         train += ["--%s=%s" % kv for kv in run.items()] + ["--set=%s=%s" % kv for kv in OPTIONS.items()]
-        self.assertEqual(subprocess.run(train, capture_output=True, timeout=300).returncode, 0)
+        self.assertEqual(bounded.run(train, timeout=300).returncode, 0)
         out = self.tmp + "/reset_intruded"
         options = "{" + ", ".join("%s: %s" % kv for kv in OPTIONS.items()) + "}"
         launch = ["rosrun", "pomdp_rl", "experiment", "bag:=false", "out:=" + out, "options:=" + options]
         launch += ["%s:=%s" % kv for kv in run.items()]
-        process = subprocess.Popen(launch, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         refused = reconfigure_refused = 0
-        try:
+        # Its output goes to a file: the refusals it logs would fill a pipe no one reads until the
+        # run's end, and the run would stop there.
+        with bounded.Background(launch) as process:
             rospy.wait_for_service("/sim/reset", 60)
             reset = rospy.ServiceProxy("/sim/reset", Reset)
             rospy.wait_for_service("/degradation/stage_0_rn/set_parameters", 60)
             reconfigure = rospy.ServiceProxy("/degradation/stage_0_rn/set_parameters", Reconfigure)
             louder = Config(doubles=[DoubleParameter(name="sigma", value=0.5)])
-            while process.poll() is None:
+            deadline = time.monotonic() + 300
+            while process.poll() is None and time.monotonic() < deadline:
                 try:
                     reset(True)
                 except rospy.ServiceException:
@@ -394,11 +390,8 @@ class GraphHardeningTest(unittest.TestCase):
                 except rospy.ROSException:
                     break
                 time.sleep(0.05)
-            output, _ = process.communicate(timeout=120)
-        finally:
-            if process.poll() is None:
-                process.kill()
-        self.assertEqual(process.returncode, 0, output[-3000:])
+            returncode, output = process.finish(timeout=120)
+        self.assertEqual(returncode, 0, output[-3000:])
         self.assertGreater(refused, 0)
         self.assertGreater(reconfigure_refused, 0)
         self.assertIn("sim: sim/reset refused from %s: only /pomdp_rl_manager (the run's agent)" % rospy.get_name(),
@@ -441,7 +434,7 @@ class GraphHardeningTest(unittest.TestCase):
         chain = subprocess.Popen(["rosrun", "pomdp_rl", "degradation_chain", "_variant:=rn", "_manager:=",
                                   "__name:=orphan_test_chain", "__ns:=/orphan_test"],
                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        stage = "__name:=stage_0_rn"
+        stage = "__name:=stage_0_rn __ns:=/orphan_test"  # this chain's stage, not another test's
         deadline = time.monotonic() + 30
         while time.monotonic() < deadline and not self.processes(stage):
             time.sleep(0.1)
@@ -460,5 +453,9 @@ class GraphHardeningTest(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    rospy.init_node("graph_test")
-    rostest.rosrun("pomdp_rl", "graph", "__main__")  # both test classes
+    # graph.test runs GraphTest, graph_hardening.test (argument "hardening") GraphHardeningTest:
+    # two rostests, each with its own roscore and time limit, that ctest -j runs side by side.
+    hardening = "hardening" in sys.argv[1:]
+    rospy.init_node("graph_hardening_test" if hardening else "graph_test")
+    rostest.rosrun("pomdp_rl", "graph_hardening" if hardening else "graph",
+                   GraphHardeningTest if hardening else GraphTest)

@@ -16,6 +16,7 @@ import threading
 import time
 import unittest
 
+import bounded
 import rosgraph
 import rospy
 import rostest
@@ -31,7 +32,7 @@ OPTIONS = {"start_steps": 300, "update_after": 300, "update_every": 50, "eval_ev
 
 
 def tool(name, *args):
-    return subprocess.run(["rosrun", "pomdp_rl", name] + list(args), capture_output=True, text=True, timeout=300)
+    return bounded.run(["rosrun", "pomdp_rl", name] + list(args), timeout=300)
 
 
 def start_node(name, **params):
@@ -158,8 +159,8 @@ class PolicyTest(unittest.TestCase):
         self.wait_for_error("missing foot_joint; unexpected toe_joint")
 
     def test_a_policy_for_another_number_of_actuators_is_refused(self):
-        r = subprocess.run(["rosrun", "pomdp_rl", "policy_node", "__name:=six_motors", "_policy:=" + self.file,
-                            "_actuators:=6"], capture_output=True, text=True, timeout=60)
+        r = bounded.run(["rosrun", "pomdp_rl", "policy_node", "__name:=six_motors", "_policy:=" + self.file,
+                         "_actuators:=6"], timeout=60)
         self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
         self.assertIn("actuators: the robot has 6; this policy (hopper) drives 3", r.stdout + r.stderr)
 

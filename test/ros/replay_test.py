@@ -4,11 +4,11 @@ roslaunch's red "REQUIRED process has died"; /clock comes once per recorded /clo
 bag's own, not a second one from rosbag play --clock); /use_sim_time is as it was before; bad
 input exits 2."""
 import shutil
-import subprocess
 import tempfile
 import threading
 import unittest
 
+import bounded
 import rosbag
 import rospy
 import rostest
@@ -16,7 +16,7 @@ from rosgraph_msgs.msg import Clock
 
 
 def run(*args, timeout=180):
-    return subprocess.run(["rosrun", "pomdp_rl"] + list(args), capture_output=True, text=True, timeout=timeout)
+    return bounded.run(["rosrun", "pomdp_rl"] + list(args), timeout=timeout)
 
 
 class ReplayTest(unittest.TestCase):

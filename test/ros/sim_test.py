@@ -8,6 +8,7 @@ import subprocess
 import tempfile
 import unittest
 
+import bounded
 import rospy
 import rostest
 from pomdp_rl.msg import Action, Observation
@@ -130,14 +131,14 @@ class SimTest(unittest.TestCase):
                                (tool("sim_node") + ["__name:=bad_sim2", "_reward:=avg:0"], "reward:"),
                                (tool("degradation_chain") + ["__name:=bad_chain", "_variant:=rv+blur"], "variant:"),
                                (tool("degradation_chain") + ["__name:=bad_chain2", "_variant:=flk:p=1.5"], "flk:p must be in [0, 1]")):
-            r = subprocess.run(command, capture_output=True, text=True, timeout=60)
+            r = bounded.run(command, timeout=60)
             self.assertEqual(r.returncode, 2, (command, r.stdout, r.stderr))
             self.assertIn(field, r.stdout + r.stderr, command)
 
     def test_an_agent_of_another_task_is_refused(self):
         with tempfile.TemporaryDirectory() as out:
-            r = subprocess.run(tool("agent_node") + ["__name:=wrong_agent", "_task:=walker2d", "_out:=" + out + "/run",
-                                "_observation_timeout:=10"], capture_output=True, text=True, timeout=60)
+            r = bounded.run(tool("agent_node") + ["__name:=wrong_agent", "_task:=walker2d", "_out:=" + out + "/run",
+                             "_observation_timeout:=10"], timeout=60)
             self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
             self.assertIn("task: the simulator runs hopper", r.stdout + r.stderr)
             self.assertFalse(os.path.exists(out + "/run/config.yaml"))
@@ -152,8 +153,7 @@ class SimTest(unittest.TestCase):
         self.assertIn("no action on agent/action (nor command on /dead_agent/command) for the train observation of episode 0 step 0", output)
 
     def test_a_missing_simulator_stops_the_agent(self):
-        r = subprocess.run(tool("agent_node") + ["__ns:=/no_sim", "_out:=/tmp/pomdp_rl_no_sim", "_observation_timeout:=1"],
-                           capture_output=True, text=True, timeout=60)
+        r = bounded.run(tool("agent_node") + ["__ns:=/no_sim", "_out:=/tmp/pomdp_rl_no_sim", "_observation_timeout:=1"], timeout=60)
         self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
         self.assertIn("is sim_node running?", r.stdout + r.stderr)
         self.assertFalse(os.path.exists("/tmp/pomdp_rl_no_sim"))

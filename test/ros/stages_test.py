@@ -16,6 +16,7 @@ import subprocess
 import tempfile
 import unittest
 
+import bounded
 import dynamic_reconfigure.client
 import registered
 import rospy
@@ -57,11 +58,11 @@ class EveryStage(unittest.TestCase):
                 ros_out, local_out = [os.path.join(self.tmp, stage + "_" + how) for how in ("ros", "local")]
                 launch = ["rosrun", "pomdp_rl", "experiment", "bag:=false", "variant:=" + stage, "out:=" + ros_out,
                           "options:=" + options] + ["%s:=%s" % kv for kv in RUN.items()]
-                graph = subprocess.run(launch, capture_output=True, text=True, timeout=300)
+                graph = bounded.run(launch, timeout=300)
                 self.assertEqual(graph.returncode, 0, graph.stdout[-2000:] + graph.stderr[-2000:])
                 train = ["rosrun", "pomdp_rl", "train", "--quiet", "--variant", stage, "--out", local_out]
                 train += ["--%s=%s" % kv for kv in RUN.items()] + ["--set=%s=%s" % kv for kv in OPTIONS.items()]
-                local = subprocess.run(train, capture_output=True, text=True, timeout=300)
+                local = bounded.run(train, timeout=300)
                 self.assertEqual(local.returncode, 0, local.stderr)
                 for name in ("progress.csv", "episodes.csv"):
                     ros_rows, local_rows = (read_csv(os.path.join(d, name)) for d in (ros_out, local_out))
@@ -103,8 +104,8 @@ class EveryStage(unittest.TestCase):
 
     def test_an_unknown_stage_is_refused_naming_the_registered_ones(self):
         allowed = ", ".join(["mdp"] + [s["name"] for s in self.stages])
-        chain = subprocess.run(["rosrun", "pomdp_rl", "degradation_chain", "_variant:=rv+blur", "_manager:=",
-                                "__name:=unknown_stage_chain"], capture_output=True, text=True, timeout=60)
+        chain = bounded.run(["rosrun", "pomdp_rl", "degradation_chain", "_variant:=rv+blur", "_manager:=",
+                             "__name:=unknown_stage_chain"], timeout=60)
         self.assertEqual(chain.returncode, 2, chain.stdout + chain.stderr)
         self.assertIn("variant: unknown stage 'blur' (allowed: %s)" % allowed, chain.stdout + chain.stderr)
         manager = subprocess.Popen(["rosrun", "pomdp_rl", "manager", "__name:=unknown_stage_manager"],
