@@ -115,6 +115,7 @@ add_library(pomdp_rl_nodelets SHARED
   src/ros/served_queue.cpp
   src/ros/single_publisher.cpp
   src/ros/topic_setup.cpp
+  src/ros/simulator.cpp
   src/ros/sim_nodelet.cpp
   src/ros/degradation_nodelet.cpp
   src/ros/stage_reconfigure.cpp
@@ -226,6 +227,9 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${name} PRIVATE
       POMDP_RL_TEST_DATA="${POMDP_RL_TEST_DATA}" POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
   endforeach()
+  # the simulator node's rules, without a roscore
+  catkin_add_gtest(test_simulator test/test_simulator.cpp)
+  target_link_libraries(test_simulator pomdp_rl_nodelets gtest_main)
   # every include against the layer order, and the check's own proof that it can fail
   add_test(NAME test_layers COMMAND python3 ${PROJECT_SOURCE_DIR}/test/check_layers.py ${PROJECT_SOURCE_DIR})
   add_test(NAME test_layers_self_test COMMAND python3 ${PROJECT_SOURCE_DIR}/test/check_layers.py --self-test)

@@ -26,6 +26,9 @@ struct EnvironmentConfig {
   std::string role = "train";       // stream-name prefix: "train" or "eval" (separate instance)
 };
 
+// "train" or "eval": the stream-name prefix of a role, as the in-process trainer uses them.
+inline std::string role_of(bool evaluation) { return evaluation ? "eval" : "train"; }
+
 struct Transition {
   std::vector<double> observation;       // degraded, what the agent sees (chain output size)
   std::vector<double> true_observation;  // the task's observation (obs_dim)
@@ -76,6 +79,7 @@ class Environment : public EnvironmentInterface {
   void load_state(const std::string& state) override;
 
   MujocoTask& task() { return *task_; }
+  const MujocoTask& task() const { return *task_; }
   DegradationChain& chain() { return chain_; }
 
  private:

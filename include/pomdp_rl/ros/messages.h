@@ -30,8 +30,7 @@ void copy_all_but_the_vector(const Observation& from, Observation& to);
 // A duration in seconds for messages: "60 s", "0.5 s".
 std::string seconds_text(double seconds);
 
-// "train" or "eval": the stream-name prefix of a role, as the in-process trainer uses them.
-inline std::string role_of(bool evaluation) { return evaluation ? "eval" : "train"; }
+using environment::role_of;
 
 }  // namespace ros_graph
 }  // namespace pomdp_rl
