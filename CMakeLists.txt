@@ -79,10 +79,10 @@ pomdp_rl_layer(tasks
   LINKS pomdp_rl_base mujoco::mujoco ${CMAKE_DL_LIBS})  # dladdr: the installed models beside the library
 target_compile_definitions(pomdp_rl_tasks PRIVATE POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
 pomdp_rl_layer(degradation
-  SOURCES src/degradation/stages.cpp src/degradation/chain.cpp src/degradation/joint_states.cpp
+  SOURCES src/degradation/stages.cpp src/degradation/chain.cpp src/degradation/observers.cpp src/degradation/joint_states.cpp
   LINKS pomdp_rl_base yaml-cpp)
 pomdp_rl_layer(environment
-  SOURCES src/environment/environment.cpp src/environment/reward_accumulator.cpp
+  SOURCES src/environment/environment.cpp src/environment/observed_environment.cpp src/environment/reward_accumulator.cpp
   LINKS pomdp_rl_tasks pomdp_rl_degradation)
 pomdp_rl_layer(robot
   SOURCES src/robot/eigen_policy.cpp src/robot/ghost.cpp src/robot/joint_state_observer.cpp src/robot/urdf.cpp
@@ -220,8 +220,8 @@ install(DIRECTORY scripts/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scrip
 if(CATKIN_ENABLE_TESTING)
   enable_testing()
   set(POMDP_RL_TEST_DATA ${PROJECT_SOURCE_DIR}/test/data)
-  foreach(name test_models test_tasks test_degradation test_reward_accumulator test_environment test_joint_states
-               test_ghost test_urdf)
+  foreach(name test_models test_tasks test_degradation test_observers test_reward_accumulator test_environment
+               test_joint_states test_ghost test_urdf)
     catkin_add_gtest(${name} test/${name}.cpp)
     target_link_libraries(${name} pomdp_rl_robot gtest_main)
     target_compile_definitions(${name} PRIVATE

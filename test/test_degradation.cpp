@@ -220,7 +220,10 @@ TEST(Parse, BadSpecsNameTheFieldAndTheAllowedValues) {
   EXPECT_EQ(error_of("dly:k=0x10"), "variant: dly:k must be a finite decimal number, got '0x10'");
   EXPECT_EQ(error_of("rn:sigma=inf"), "variant: rn:sigma must be a finite decimal number, got 'inf'");
   EXPECT_EQ(error_of("rn:sigma= 0.1"), "variant: rn:sigma must be a finite decimal number, got ' 0.1'");
-  EXPECT_NE(error_of("flk:p").find("expected key=value"), std::string::npos);
+  // A value without a key is the parameter at its place: "flk:p" gives p the value 'p'.
+  EXPECT_EQ(error_of("flk:p"), "variant: flk:p must be a finite decimal number, got 'p'");
+  EXPECT_EQ(error_of("flk:0.1,0.2"), "variant: 'flk:0.1,0.2' gives 2 values, stage 'flk' has 1 parameter (expected key=value)");
+  EXPECT_EQ(error_of("rv:1"), "variant: 'rv:1' gives 1 value, stage 'rv' has 0 parameters (expected key=value)");
   EXPECT_THROW(degradation::make_stage(degradation::parse_variant("flk:p=1.5")[0]), std::invalid_argument);
   try {
     degradation::DegradationChain chain(degradation::parse_variant("rsm:p=-0.1"), layout_of(1));

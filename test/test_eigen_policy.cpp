@@ -1,7 +1,9 @@
 // The deployable policy: for each exportable algorithm, a quickly trained run's exported actor,
 // read back and run on Eigen, gives libtorch's deterministic actions (the agent's own act()) to
-// 1e-6 on 1000 observations of the run's task and variant; and a policy file of another format
-// version, a truncated or corrupt one, and an observation of another layout are refused by name.
+// 1e-6 on 1000 observations of the run's task and variant (with the run's observer, the policy
+// given what the agent was given and running the observer itself); and a policy file of another
+// format version, a truncated or corrupt one, an observation of another layout and an observer
+// that the file does not carry are refused by name.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +17,7 @@
 
 #include "pomdp_rl/base/text.h"
 #include "pomdp_rl/degradation/stages.h"
+#include "pomdp_rl/environment/observed_environment.h"
 #include "pomdp_rl/robot/eigen_policy.h"
 #include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/policy_export.h"
@@ -59,20 +62,25 @@ TEST_P(ExportedPolicy, GivesLibtorchsDeterministicActions) {
   robot::EigenPolicy policy = robot::EigenPolicy::load(path);
 
   const training::TrainConfig config = training::make_train_config(training::read_run_settings(run));
-  const auto env = training::make_in_process_environment(config, "eval");
+  const auto env = training::agent_environment(config, "eval");  // what the agent's networks read
   const auto agent = training::load_trained_agent(run, config, training::agent_shape(*env));
+  // What the robot gives the policy: the observation before the observer.
+  const auto* observed = dynamic_cast<const environment::ObservedEnvironment*>(env.get());
+  const environment::EnvironmentInterface& given = observed ? observed->inner() : *env;
   EXPECT_EQ(policy.file().task, config.task);
   EXPECT_EQ(policy.file().algorithm, config.algo);
-  policy.check_layout(env->observation_layout());  // the layout after the variant's stages
+  EXPECT_EQ(policy.file().observer, config.observer);
+  policy.check_layout(given.observation_layout());  // the layout after the variant's stages
 
   double largest = 0;
   int observations = 0;
   learning::EpisodeHistory no_history;
   while (observations < 1000) {
     std::vector<double> o = env->reset();
+    policy.begin_episode();
     for (;;) {
       const std::vector<double> expected = agent->act(o, no_history, true);
-      const std::vector<double>& got = policy.act(o);
+      const std::vector<double>& got = policy.act(given.last().observation);
       ASSERT_EQ(got.size(), expected.size());
       for (std::size_t i = 0; i < got.size(); ++i) largest = std::max(largest, std::abs(got[i] - expected[i]));
       if (++observations == 1000) break;
@@ -105,6 +113,12 @@ std::vector<Case> export_cases() {
     cases.push_back({type.name, settings + "}"});
     if (type.name == "ppo") cases.push_back({"ppo_linear", settings + ", pi_output: linear}"});
   }
+  // With observers: each family's actor behind a chain of them, on the noise it is for.
+  cases.push_back({"td3_observer", std::string("{task: hopper, variant: rv, observer: 'fd:dt=0.008+stack:2', algo: td3, ") +
+                                       kOffPolicy + "}"});
+  cases.push_back({"sac_observer", std::string("{task: walker2d, variant: rsm, observer: 'hold+ema:0.5', algo: sac, ") +
+                                       kOffPolicy + "}"});
+  cases.push_back({"ppo_observer", std::string("{task: hopper, variant: rn, observer: kf, algo: ppo, ") + kPpo + "}"});
   return cases;
 }
 
@@ -161,10 +175,17 @@ TEST(PolicyFile, RefusesOtherVersionsTruncatedAndCorruptFiles) {
   const std::string good = read_bytes(path);
 
   std::string other_version = good;
-  other_version.replace(0, std::string("pomdp_rl_policy 1").size(), "pomdp_rl_policy 7");
+  other_version.replace(0, std::string("pomdp_rl_policy 2").size(), "pomdp_rl_policy 7");
   write_bytes(path, other_version);
-  EXPECT_NE(error_of([&] { robot::read_policy_file(path); }).find("format version 7; this build reads version 1"),
+  EXPECT_NE(error_of([&] { robot::read_policy_file(path); }).find("format version 7; this build reads versions 1 and 2"),
             std::string::npos);
+
+  // Version 1 (before observers) has no observer line: read as observer none.
+  std::string version_1 = good;
+  version_1.replace(0, std::string("pomdp_rl_policy 2").size(), "pomdp_rl_policy 1");
+  version_1.erase(version_1.find("observer none\n"), std::string("observer none\n").size());
+  write_bytes(path, version_1);
+  EXPECT_EQ(robot::read_policy_file(path).observer, "none");
 
   write_bytes(path, good.substr(0, good.size() - 5));
   EXPECT_NE(error_of([&] { robot::read_policy_file(path); }).find("truncated"), std::string::npos);
@@ -191,6 +212,28 @@ TEST(PolicyFile, RefusesAnObservationOfAnotherLayout) {
   EXPECT_NE(error.find("entry 1 is b.vel (velocity) where a.vel (velocity) was expected"), std::string::npos) << error;
   EXPECT_NE(error_of([&] { policy.act({1.0}); }).find("1 entries; the policy reads 2"), std::string::npos);
   EXPECT_NE(error_of([&] { policy.act({1.0, NAN}); }).find("observation[1] (a.vel) is not finite"), std::string::npos);
+}
+
+// With an observer the first layer reads the observer's output: stack:2 of two entries gives four,
+// zeros before the episode's first observation, and begin_episode() forgets the last episode.
+TEST(PolicyFile, RunsItsObserverOnTheObservations) {
+  robot::PolicyFile p = small_policy();
+  p.observer = "stack:k=2";
+  EXPECT_NE(error_of([&] { robot::EigenPolicy{p}; }).find("layer 0 takes 2 inputs where the observer gives 4"),
+            std::string::npos);
+  p.layers = {{4, 1, robot::LayerActivation::kNone, {1, 10, 100, 1000}, {0.0f}}};
+  p.output = robot::PolicyOutput::kLinear;
+  p.action_low = {-1e9};
+  p.action_high = {1e9};
+  const std::string root = temp_folder();
+  robot::write_policy_file(p, root + "/p.bin");
+  robot::EigenPolicy policy = robot::EigenPolicy::load(root + "/p.bin");
+  EXPECT_EQ(policy.file().observer, "stack:k=2");
+  EXPECT_EQ(policy.act({1, 2})[0], 2100.0);   // (0, 0, 1, 2)
+  EXPECT_EQ(policy.act({3, 4})[0], 4321.0);   // (1, 2, 3, 4)
+  policy.begin_episode();
+  EXPECT_EQ(policy.act({5, 6})[0], 6500.0);   // (0, 0, 5, 6)
+  fs::remove_all(root);
 }
 
 TEST(PolicyExport, RefusesLstmTd3AndAFolderWithoutARun) {

@@ -1,6 +1,6 @@
 // Exact resume: a run killed with SIGKILL mid-episode, mid-evaluation or mid-checkpoint and then
 // resumed writes the same progress.csv and episodes.csv as the run that was never interrupted,
-// but for the wall_ columns. The run trains in a child process whose environments kill it at
+// but for the wall_ columns; with every observer in the agent's chain too (their episode state). The run trains in a child process whose environments kill it at
 // the chosen point; the parent resumes it from its folder as `train --resume` would.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "pomdp_rl/degradation/observers.h"
 #include "pomdp_rl/learning/flat_adam.h"
 #include "pomdp_rl/learning/named_state.h"
 #include "pomdp_rl/training/trainer.h"
@@ -66,7 +67,7 @@ class KillingEnvironment : public environment::EnvironmentInterface {
   mutable int saves_ = 0;
 };
 
-training::TrainConfig config_of(const std::string& algo) {
+training::TrainConfig config_of(const std::string& algo, const std::string& observer) {
   // Hopper under noise and a delay, learning from an accumulated reward: every kind of state an
   // episode carries (contacts and warm start, a stage's buffer, the reward window). Small
   // networks and short loops, by the options that apply to the algorithm.
@@ -76,6 +77,7 @@ training::TrainConfig config_of(const std::string& algo) {
   };
   std::string yaml = "{task: hopper, variant: rn+dly:k=2, reward: avg:3, algo: " + algo +
                      ", steps: 1500, eval_every: 500, eval_episodes: 3";
+  if (!observer.empty()) yaml += ", observer: '" + observer + "'";
   if (applies("steps_per_epoch")) yaml += ", steps_per_epoch: 300";
   if (applies("start_steps")) yaml += ", start_steps: 200, update_after: 200, update_every: 50, batch_size: 16";
   if (applies("width")) yaml += ", width: 8";
@@ -112,6 +114,7 @@ struct Case {
   std::string algo;
   KillPoint point;
   std::string name;
+  std::string observer;  // "" for none
 };
 
 class ExactResume : public ::testing::TestWithParam<Case> {};
@@ -119,7 +122,7 @@ class ExactResume : public ::testing::TestWithParam<Case> {};
 TEST_P(ExactResume, WritesTheUninterruptedRunsFiles) {
   training::configure_training_process();
   const Case& c = GetParam();
-  const training::TrainConfig config = config_of(c.algo);
+  const training::TrainConfig config = config_of(c.algo, c.observer);
   const std::string root = ::testing::TempDir() + "exact_resume_" + c.name;
   fs::remove_all(root);
   const std::string whole = root + "/whole", killed = root + "/killed";
@@ -164,6 +167,12 @@ std::vector<Case> cases() {
                                       std::pair{KillPoint::kMidEvaluation, "mid_evaluation"},
                                       std::pair{KillPoint::kMidCheckpoint, "mid_checkpoint"}})
       all.push_back({algo, point, algo + "_" + name});
+  // Every observer, each with an episode in progress at the kill, before the agent's networks.
+  std::string every_observer;
+  for (const auto& type : pomdp_rl::degradation::observer_types())
+    every_observer += (every_observer.empty() ? "" : "+") + type.name;
+  for (const std::string& algo : {"td3", "ppo"})
+    all.push_back({algo, KillPoint::kMidEpisode, algo + "_mid_episode_every_observer", every_observer});
   return all;
 }
 

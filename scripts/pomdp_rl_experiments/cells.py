@@ -2,8 +2,8 @@
 
 A cell is named from its runs' config.yaml, never from folder names: the task, the variant row
 (MDP, P-RN, ...), and a label made of the algorithm (TD3, MTD3(5), PPO(R(1),R(1)), ...), the
-learning reward when it is accumulated (+avg(5)) and the exploration setting when it is not the
-paper's (sigma=0.01). The seeds of a cell must agree on every other option; a results tree where
+learning reward when it is accumulated (+avg(5)), the agent's observer when it has one
+(TD3[stack:k=4]) and the exploration setting when it is not the paper's (sigma=0.01). The seeds of a cell must agree on every other option; a results tree where
 they do not is refused, naming the runs and the option.
 """
 
@@ -109,6 +109,10 @@ def cell_key(config):
     if reward != "original":
         kind, n = reward.split(":")
         label += f"+{kind}({n})"
+        main = False
+    observer = str(config.get("observer", registry().no_observer))
+    if observer != registry().no_observer:
+        label += f"[{observer}]"
         main = False
     defaults = registry().defaults(config["algo"]) if registry().algorithm(config.get("algo")) else {}
     for option, symbol in EXPLORATION_SYMBOLS.items():

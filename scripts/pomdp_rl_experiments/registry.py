@@ -83,6 +83,11 @@ class Registry:
         return self.data["fully_observed_variant"]
 
     @property
+    def no_observer(self):
+        """The observer value of a run without one ("none"; a tool that predates observers has none)."""
+        return self.data.get("no_observer", "none")
+
+    @property
     def reward_forms(self):
         """original, avg:N, sum:N: N an integer >= 1."""
         return self.data["reward_forms"]

@@ -80,16 +80,26 @@ void RandomStream::load_state(const std::string& state) {
 
 std::string task_reset_stream(const std::string& role) { return role + "/task/reset"; }
 
+std::string stage_stream(const std::string& role, const std::string& table, std::size_t index,
+                         const std::string& stage) {
+  return role + "/" + table + "/" + std::to_string(index) + "/" + stage;
+}
+
 std::string degradation_stream(const std::string& role, std::size_t index, const std::string& stage) {
-  return role + "/degrade/" + std::to_string(index) + "/" + stage;
+  return stage_stream(role, "degrade", index, stage);
+}
+
+std::string observer_stream(const std::string& role, std::size_t index, const std::string& stage) {
+  return stage_stream(role, "observe", index, stage);
 }
 
 std::string rollout_policy_stream(const std::string& role) { return role + "/policy"; }
 
 std::vector<std::string> stream_names() {
-  std::string stage = degradation_stream("<role>", 0, "<stage>");
+  std::string stage = degradation_stream("<role>", 0, "<stage>"), observer = observer_stream("<role>", 0, "<observer>");
   stage.replace(stage.find("/0/") + 1, 1, "<index>");
-  return {task_reset_stream("<role>"), stage, rollout_policy_stream("<role>"), kRandomActionsStream,
+  observer.replace(observer.find("/0/") + 1, 1, "<index>");
+  return {task_reset_stream("<role>"), stage, observer, rollout_policy_stream("<role>"), kRandomActionsStream,
           kExploreStream, kReplayStream, kUpdateNoiseStream, kNetworkInitStream};
 }
 

@@ -19,10 +19,10 @@ bool ends_with(const std::string& text, const std::string& suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-double parse_number(const std::string& field, const std::string& text) {
+double parse_number(const StageTable& table, const std::string& name, const std::string& text) {
   // As every number the tools read (base/strict_number.h): no hex, padding, inf or nan.
   if (const auto value = strict_real(text)) return *value;
-  throw std::invalid_argument("variant: " + field + " must be a finite decimal number, got '" + text + "'");
+  throw std::invalid_argument(table.field + ": " + name + " must be a finite decimal number, got '" + text + "'");
 }
 
 // The pieces of `text` between separators, empty ones included ("a+" gives "a" and "").
@@ -35,106 +35,124 @@ std::vector<std::string> split(const std::string& text, char separator) {
   return pieces;
 }
 
-std::vector<StageSpec> parse_spec_string(const std::string& spec) {
+std::vector<StageSpec> parse_spec_string(const StageTable& table, const std::string& spec) {
+  const std::string& field = table.field;
   std::vector<StageSpec> stages;
-  if (spec == "mdp") return stages;
+  if (spec == table.none) return stages;
   if (spec.empty())
-    throw std::invalid_argument("variant: empty (allowed: " + allowed_stage_names() +
-                                ", stages joined by '+')");
+    throw std::invalid_argument(field + ": empty (allowed: " + table.allowed_names() + ", stages joined by '+')");
   for (const std::string& part : split(spec, '+')) {
     if (part.empty())
-      throw std::invalid_argument("variant: '" + spec + "' has an empty stage (allowed: " +
-                                  allowed_stage_names() + ", joined by '+')");
+      throw std::invalid_argument(field + ": '" + spec + "' has an empty stage (allowed: " + table.allowed_names() +
+                                  ", joined by '+')");
     StageSpec stage;
     const auto colon = part.find(':');
     stage.name = part.substr(0, colon);
     if (colon != std::string::npos) {
       if (colon + 1 == part.size())
-        throw std::invalid_argument("variant: expected key=value after ':' in '" + part + "'");
-      for (const std::string& param : split(part.substr(colon + 1), ',')) {
+        throw std::invalid_argument(field + ": expected key=value after ':' in '" + part + "'");
+      const std::vector<StageParameter>& parameters = table.type(stage.name).parameters;
+      const std::vector<std::string> given = split(part.substr(colon + 1), ',');
+      for (std::size_t i = 0; i < given.size(); ++i) {
+        const std::string& param = given[i];
         const auto eq = param.find('=');
-        if (eq == std::string::npos)
-          throw std::invalid_argument("variant: expected key=value in '" + part + "', got '" +
-                                      param + "'");
-        const std::string key = param.substr(0, eq);
+        // Without a key, the value is the i-th parameter's ("stack:4").
+        if (eq == std::string::npos && i >= parameters.size())
+          throw std::invalid_argument(field + ": '" + part + "' gives " + std::to_string(given.size()) + " value" +
+                                      (given.size() == 1 ? "" : "s") + ", stage '" + stage.name + "' has " +
+                                      std::to_string(parameters.size()) + " parameter" +
+                                      (parameters.size() == 1 ? "" : "s") + " (expected key=value)");
+        const std::string key = eq == std::string::npos ? parameters[i].name : param.substr(0, eq);
         if (stage.params.count(key))
-          throw std::invalid_argument("variant: " + stage.name + ":" + key + " is given twice in '" + part +
+          throw std::invalid_argument(field + ": " + stage.name + ":" + key + " is given twice in '" + part +
                                       "'; give each parameter once");
-        stage.params[key] = parse_number(stage.name + ":" + key, param.substr(eq + 1));
+        stage.params[key] =
+            parse_number(table, stage.name + ":" + key, eq == std::string::npos ? param : param.substr(eq + 1));
       }
     }
-    stages.push_back(check_stage_spec(stage));
+    stages.push_back(table.check(stage));
   }
   return stages;
 }
 
 }  // namespace
 
-std::vector<StageSpec> parse_variant(const std::string& spec) {
+std::vector<StageSpec> parse_stages(const StageTable& table, const std::string& spec) {
+  const std::string& field = table.field;
   if (ends_with(spec, ".yaml") || ends_with(spec, ".yml")) {
     if (std::filesystem::is_directory(spec))
-      throw std::invalid_argument("variant: '" + spec + "' is a folder, not a YAML file");
-    const YAML::Node root = load_yaml_file(spec, "variant");
+      throw std::invalid_argument(field + ": '" + spec + "' is a folder, not a YAML file");
+    const YAML::Node root = load_yaml_file(spec, field);
     if (!root.IsMap())
-      throw std::invalid_argument("variant: YAML file '" + spec +
-                                  "' must be a map with a 'variant' string or a 'stages' list, not a " +
+      throw std::invalid_argument(field + ": YAML file '" + spec +
+                                  "' must be a map with a '" + field + "' string or a 'stages' list, not a " +
                                   (root.IsScalar() ? "scalar" : root.IsSequence() ? "list" : "null document"));
     for (const auto& kv : root) {  // a misspelt key would otherwise leave a stage at its default
       const std::string key = kv.first.Scalar();
-      if (key != "variant" && key != "stages")
-        throw std::invalid_argument("variant: YAML file '" + spec + "': unknown key '" + key +
-                                    "' (allowed: variant, stages)");
+      if (key != field && key != "stages")
+        throw std::invalid_argument(field + ": YAML file '" + spec + "': unknown key '" + key + "' (allowed: " + field +
+                                    ", stages)");
     }
-    if (root["variant"] && root["stages"])
-      throw std::invalid_argument("variant: YAML file '" + spec +
-                                  "' has both 'variant' and 'stages'; give one of them");
-    if (root["variant"]) return parse_variant_yaml(root["variant"]);
-    if (root["stages"]) return parse_variant_yaml(root["stages"]);
-    throw std::invalid_argument("variant: YAML file '" + spec +
-                                "' needs a 'variant' string or a 'stages' list");
+    if (root[field] && root["stages"])
+      throw std::invalid_argument(field + ": YAML file '" + spec + "' has both '" + field +
+                                  "' and 'stages'; give one of them");
+    if (root[field]) return parse_stages_yaml(table, root[field]);
+    if (root["stages"]) return parse_stages_yaml(table, root["stages"]);
+    throw std::invalid_argument(field + ": YAML file '" + spec + "' needs a '" + field + "' string or a 'stages' list");
   }
-  return parse_spec_string(spec);
+  return parse_spec_string(table, spec);
 }
 
-std::vector<StageSpec> parse_variant_yaml(const YAML::Node& node) {
-  if (node.IsScalar()) return parse_spec_string(node.as<std::string>());
+std::vector<StageSpec> parse_stages_yaml(const StageTable& table, const YAML::Node& node) {
+  const std::string& field = table.field;
+  if (node.IsScalar()) return parse_spec_string(table, node.as<std::string>());
   if (!node.IsSequence())
-    throw std::invalid_argument("variant: expected a spec string or a list of stages");
+    throw std::invalid_argument(field + ": expected a spec string or a list of stages");
   std::vector<StageSpec> stages;
   for (const auto& item : node) {
     if (!item.IsMap() || !item["stage"])
-      throw std::invalid_argument("variant: each stage needs a 'stage' name, e.g. {stage: rn}");
+      throw std::invalid_argument(field + ": each stage needs a 'stage' name, e.g. {stage: " +
+                                  table.types.front().name + "}");
     if (!item["stage"].IsScalar())
-      throw std::invalid_argument("variant: a stage's 'stage' must be a name such as rn, got " +
-                                  YAML::Dump(item["stage"]) + " (allowed: " + allowed_stage_names() + ")");
+      throw std::invalid_argument(field + ": a stage's 'stage' must be a name such as " + table.types.front().name +
+                                  ", got " + YAML::Dump(item["stage"]) + " (allowed: " + table.allowed_names() + ")");
     StageSpec stage;
     stage.name = item["stage"].as<std::string>();
     for (const auto& kv : item) {
       const std::string key = kv.first.as<std::string>();
       if (key == "stage") continue;
       if (!kv.second.IsScalar())
-        throw std::invalid_argument("variant: " + stage.name + ":" + key + " must be a number, got " +
+        throw std::invalid_argument(field + ": " + stage.name + ":" + key + " must be a number, got " +
                                     YAML::Dump(kv.second));
-      stage.params[key] = parse_number(stage.name + ":" + key, kv.second.as<std::string>());
+      stage.params[key] = parse_number(table, stage.name + ":" + key, kv.second.as<std::string>());
     }
-    stages.push_back(check_stage_spec(stage));
+    stages.push_back(table.check(stage));
   }
   return stages;
 }
 
-std::string resolved_variant(const std::string& spec) {
+std::string resolved_stages(const StageTable& table, const std::string& spec) {
   std::string text;
-  for (const auto& stage : parse_variant(spec)) text += (text.empty() ? "" : "+") + make_stage(stage)->spec();
-  return text.empty() ? "mdp" : text;
+  for (const auto& stage : parse_stages(table, spec)) text += (text.empty() ? "" : "+") + table.make(stage)->spec();
+  return text.empty() ? table.none : text;
 }
 
-DegradationChain::DegradationChain(const std::vector<StageSpec>& stages,
-                                   const ObservationLayout& input_layout, std::uint64_t run_seed,
-                                   const std::string& role)
-    : input_layout_(input_layout), output_layout_(input_layout) {
+std::vector<StageSpec> parse_variant(const std::string& spec) { return parse_stages(degradation_table(), spec); }
+std::vector<StageSpec> parse_variant_yaml(const YAML::Node& node) {
+  return parse_stages_yaml(degradation_table(), node);
+}
+std::string resolved_variant(const std::string& spec) { return resolved_stages(degradation_table(), spec); }
+
+DegradationChain::DegradationChain(const std::vector<StageSpec>& stages, const ObservationLayout& input_layout,
+                                   std::uint64_t run_seed, const std::string& role, const StageTable& table)
+    : table_(&table), input_layout_(input_layout), output_layout_(input_layout) {
   for (const auto& spec : stages) {
-    stages_.push_back(make_stage(spec));
-    output_layout_ = stages_.back()->configure(output_layout_);
+    stages_.push_back(table.make(spec));
+    try {
+      output_layout_ = stages_.back()->configure(output_layout_);
+    } catch (const std::invalid_argument& e) {  // a layout the stage cannot take
+      throw std::invalid_argument(table.field + ": " + e.what());
+    }
   }
   buffers_.resize(stages_.size());
   seed(run_seed, role);
@@ -142,7 +160,23 @@ DegradationChain::DegradationChain(const std::vector<StageSpec>& stages,
 
 void DegradationChain::seed(std::uint64_t run_seed, const std::string& role) {
   for (std::size_t i = 0; i < stages_.size(); ++i)
-    stages_[i]->seed(derive_seed(run_seed, degradation_stream(role, i, stages_[i]->name())));
+    stages_[i]->seed(derive_seed(run_seed, stage_stream(role, table_->stream, i, stages_[i]->name())));
+}
+
+void DegradationChain::save_state(StateWriter& out) const {
+  out.put<std::uint64_t>(stages_.size());
+  for (const auto& stage : stages_) {
+    out.put_string(stage->random_stream().save_state());
+    stage->save_episode(out);
+  }
+}
+
+void DegradationChain::load_state(StateReader& in, const std::string& what) {
+  if (in.get<std::uint64_t>() != stages_.size()) in.fail("of another " + what);
+  for (auto& stage : stages_) {
+    stage->random_stream().load_state(in.get_string());
+    stage->load_episode(in);
+  }
 }
 
 void DegradationChain::begin_episode() {
@@ -159,7 +193,7 @@ const std::vector<double>& DegradationChain::apply(const std::vector<double>& ob
 }
 
 std::string DegradationChain::spec() const {
-  if (stages_.empty()) return "mdp";
+  if (stages_.empty()) return table_->none;
   std::string text;
   for (const auto& stage : stages_) text += (text.empty() ? "" : "+") + stage->spec();
   return text;

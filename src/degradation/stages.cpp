@@ -17,11 +17,11 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // A parameter as a canonical spec says it: exactly (base::shortest_text).
 std::string format_number(double value) { return shortest_text(value); }
 
-// "in [0, 1]", ">= 0", "an integer >= 0"
+// "in [0, 1]", ">= 0", "an integer >= 0", "> 0", "in (0, 1]"
 std::string range_text(const StageParameter& p) {
   const std::string kind = p.integer ? "an integer " : "";
-  if (std::isinf(p.max)) return kind + ">= " + format_number(p.min);
-  return kind + "in [" + format_number(p.min) + ", " + format_number(p.max) + "]";
+  if (std::isinf(p.max)) return kind + (p.min_open ? "> " : ">= ") + format_number(p.min);
+  return kind + "in " + (p.min_open ? "(" : "[") + format_number(p.min) + ", " + format_number(p.max) + "]";
 }
 
 // RV: drops the velocity entries, keeps positions (and any "other" entries), in order.
@@ -45,31 +45,6 @@ class RemoveVelocity : public DegradationStage {
 
  private:
   std::vector<int> kept_;  // input indices that are not velocities
-};
-
-// A stage whose parameters are all real values kept by name (what most stages are).
-class ParameterizedStage : public DegradationStage {
- public:
-  explicit ParameterizedStage(const StageSpec& spec) : name_(spec.name), values_(spec.params) {}
-  std::string name() const override { return name_; }
-  std::map<std::string, double> parameters() const override { return values_; }
-  void set_parameter(const std::string& name, double value) override {
-    for (const auto& p : stage_type(name_).parameters)
-      if (p.name == name && p.run_time) {
-        values_[name] = value;
-        changed();
-        return;
-      }
-    DegradationStage::set_parameter(name, value);
-  }
-
- protected:
-  double value(const std::string& name) const { return values_.at(name); }
-  virtual void changed() {}  // after set_parameter
-
- private:
-  std::string name_;
-  std::map<std::string, double> values_;
 };
 
 // FLK(p): with probability p the whole observation becomes zeros.
@@ -180,14 +155,8 @@ class Bias : public ParameterizedStage {
   std::vector<double> offset_;  // the offsets of the next observation; empty before an episode's first
 };
 
-template <typename Stage>
-std::function<std::unique_ptr<DegradationStage>(const StageSpec&)> factory() {
-  return [](const StageSpec& spec) { return std::make_unique<Stage>(spec); };
-}
+}  // namespace
 
-// The registry's parameters, field by field: a real one may change while the stage runs (the
-// nodelets' dynamic_reconfigure), an integer one sizes the stage and is fixed at its start; each
-// reads (name, description, default, min, max).
 StageParameter real_parameter(std::string name, std::string description, double default_value, double min,
                               double max) {
   StageParameter p;
@@ -199,6 +168,7 @@ StageParameter real_parameter(std::string name, std::string description, double 
   p.run_time = true;
   return p;
 }
+
 StageParameter integer_parameter(std::string name, std::string description, double default_value, double min,
                                  double max) {
   StageParameter p = real_parameter(std::move(name), std::move(description), default_value, min, max);
@@ -207,10 +177,25 @@ StageParameter integer_parameter(std::string name, std::string description, doub
   return p;
 }
 
-}  // namespace
+StageParameter open_parameter(std::string name, std::string description, double default_value, double min,
+                              double max) {
+  StageParameter p = real_parameter(std::move(name), std::move(description), default_value, min, max);
+  p.min_open = true;
+  return p;
+}
 
-const std::vector<StageType>& stage_types() {
-  static const std::vector<StageType> registry = {
+void ParameterizedStage::set_parameter(const std::string& name, double value) {
+  for (const auto& p : type().parameters)
+    if (p.name == name && p.run_time) {
+      values_[name] = value;
+      changed();
+      return;
+    }
+  DegradationStage::set_parameter(name, value);
+}
+
+const StageTable& degradation_table() {
+  static const StageTable table{"variant", "mdp", "degrade", {
       {"rv", "remove velocity: keep the non-velocity entries, selected by the layout's kinds", {},
        [](const StageSpec&) { return std::make_unique<RemoveVelocity>(); }},
       {"flk", "flicker: with probability p the whole vector becomes zeros",
@@ -232,53 +217,68 @@ const std::vector<StageType>& stage_types() {
        {real_parameter("sigma", "stationary standard deviation of each offset", 0.1, 0.0, kInfinity),
         real_parameter("tau", "correlation time of the offsets, in steps", 100, 1.0, kInfinity)},
        factory<Bias>()},
-  };
-  return registry;
+  }};
+  return table;
 }
 
-std::string allowed_stage_names() {
-  std::string text = "mdp";
-  for (const auto& type : stage_types()) text += ", " + type.name;
+const std::vector<StageType>& stage_types() { return degradation_table().types; }
+const StageType& stage_type(const std::string& name) { return degradation_table().type(name); }
+std::string allowed_stage_names() { return degradation_table().allowed_names(); }
+StageSpec check_stage_spec(StageSpec spec) { return degradation_table().check(std::move(spec)); }
+std::unique_ptr<DegradationStage> make_stage(const StageSpec& spec) { return degradation_table().make(spec); }
+
+std::string StageTable::allowed_names() const {
+  std::string text = none;
+  for (const auto& type : types) text += ", " + type.name;
   return text;
 }
 
-const StageType& stage_type(const std::string& name) {
-  for (const auto& type : stage_types())
+const StageType& StageTable::type(const std::string& name) const {
+  for (const auto& type : types)
     if (type.name == name) return type;
-  throw std::invalid_argument("variant: unknown stage '" + name + "' (allowed: " + allowed_stage_names() + ")");
+  throw std::invalid_argument(field + ": unknown stage '" + name + "' (allowed: " + allowed_names() + ")");
 }
 
-StageSpec check_stage_spec(StageSpec spec) {
-  const StageType& type = stage_type(spec.name);
+StageSpec StageTable::check(StageSpec spec) const {
+  const StageType& type = this->type(spec.name);
   for (const auto& given : spec.params) {
     const auto known = std::find_if(type.parameters.begin(), type.parameters.end(),
                                     [&](const StageParameter& p) { return p.name == given.first; });
     if (known == type.parameters.end()) {
       std::string names;
       for (const auto& p : type.parameters) names += (names.empty() ? "" : ", ") + p.name;
-      throw std::invalid_argument("variant: stage '" + spec.name + "' has no parameter '" + given.first +
+      throw std::invalid_argument(field + ": stage '" + spec.name + "' has no parameter '" + given.first +
                                   "' (allowed: " + (names.empty() ? "none" : names) + ")");
     }
   }
   for (const auto& p : type.parameters) {
     const double value = spec.params.emplace(p.name, p.default_value).first->second;
-    if (!std::isfinite(value) || value < p.min || value > p.max || (p.integer && value != std::floor(value)))
+    if (!std::isfinite(value) || value < p.min || (p.min_open && value == p.min) || value > p.max ||
+        (p.integer && value != std::floor(value)))
       throw std::invalid_argument(spec.name + ":" + p.name + " must be " + range_text(p) + ", got " +
                                   format_number(value));
   }
   return spec;
 }
 
-std::unique_ptr<DegradationStage> make_stage(const StageSpec& given) {
-  const StageSpec spec = check_stage_spec(given);
-  return stage_type(spec.name).make(spec);
+std::unique_ptr<DegradationStage> StageTable::make(const StageSpec& given) const {
+  const StageSpec spec = check(given);
+  const StageType& row = type(spec.name);
+  std::unique_ptr<DegradationStage> stage = row.make(spec);
+  stage->type_ = &row;
+  return stage;
+}
+
+const StageType& DegradationStage::type() const {
+  if (!type_) throw std::logic_error("stage '" + name() + "' was not made by its table (StageTable::make)");
+  return *type_;
 }
 
 std::string DegradationStage::spec() const {
   const std::map<std::string, double> values = parameters();
   std::string text = name();
   char separator = ':';
-  for (const auto& p : stage_type(name()).parameters) {
+  for (const auto& p : type().parameters) {
     text += separator + p.name + "=" + format_number(values.at(p.name));
     separator = ',';
   }

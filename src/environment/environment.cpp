@@ -44,11 +44,7 @@ const Transition& Environment::step(const std::vector<double>& action) {
 std::string Environment::save_state() const {
   StateWriter out;
   out.put_string(reset_stream_.save_state());
-  out.put<std::uint64_t>(chain_.size());
-  for (std::size_t i = 0; i < chain_.size(); ++i) {
-    out.put_string(chain_.stage(i).random_stream().save_state());
-    chain_.stage(i).save_episode(out);
-  }
+  chain_.save_state(out);
   out.put(episodes_started_);
   task_->save_state(out);
   accumulator_.save_episode(out);
@@ -68,11 +64,7 @@ std::string Environment::save_state() const {
 void Environment::load_state(const std::string& state) {
   StateReader in(state, "the environment's state");
   reset_stream_.load_state(in.get_string());
-  if (in.get<std::uint64_t>() != chain_.size()) in.fail("of another variant");
-  for (std::size_t i = 0; i < chain_.size(); ++i) {
-    chain_.stage(i).random_stream().load_state(in.get_string());
-    chain_.stage(i).load_episode(in);
-  }
+  chain_.load_state(in, "variant");
   episodes_started_ = in.get<int>();
   task_->load_state(in);
   accumulator_.load_episode(in);

@@ -10,6 +10,7 @@
 
 #include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/base/random.h"
+#include "pomdp_rl/degradation/observers.h"
 
 namespace pomdp_rl {
 namespace robot {
@@ -38,6 +39,15 @@ std::string hex(std::uint64_t value) {
   return text;
 }
 
+// The layout the first layer reads: the observation through the policy's observer.
+ObservationLayout observer_output(const PolicyFile& p, const std::string& where) {
+  try {
+    return DegradationChain(parse_observer(p.observer), p.observation_layout, 0, "eval", observer_table()).output_layout();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where + ": " + e.what());
+  }
+}
+
 // What a policy must satisfy, written or read: sizes that chain from the observation to the
 // action, weights of those sizes, bounds with low <= high.
 void check_policy(const PolicyFile& p, const std::string& where) {
@@ -49,12 +59,13 @@ void check_policy(const PolicyFile& p, const std::string& where) {
   for (std::size_t i = 0; i < p.action_low.size(); ++i)
     if (!(p.action_low[i] <= p.action_high[i])) fail("low, high: bound " + std::to_string(i) + " has low > high or NaN");
   if (p.layers.empty()) fail("layers: none");
-  int in = static_cast<int>(p.observation_layout.size());
+  int in = static_cast<int>(observer_output(p, where).size());
   for (std::size_t l = 0; l < p.layers.size(); ++l) {
     const PolicyLayer& layer = p.layers[l];
     if (layer.inputs != in)
       fail("layer " + std::to_string(l) + " takes " + std::to_string(layer.inputs) + " inputs where the " +
-           (l == 0 ? "observation has " : "layer before gives ") + std::to_string(in));
+           (l > 0 ? "layer before gives " : p.observer == "none" ? "observation has " : "observer gives ") +
+           std::to_string(in));
     if (layer.outputs < 1) fail("layer " + std::to_string(l) + ": no outputs");
     if (layer.weight.size() != static_cast<std::size_t>(layer.inputs) * layer.outputs ||
         layer.bias.size() != static_cast<std::size_t>(layer.outputs))
@@ -85,6 +96,7 @@ void write_policy_file(const PolicyFile& p, const std::string& path) {
   head << "task " << word("task", p.task) << "\n";
   head << "algorithm " << word("algorithm", p.algorithm) << "\n";
   head << "variant " << word("variant", p.variant) << "\n";
+  head << "observer " << word("observer", p.observer) << "\n";
   head << "observation " << p.observation_layout.size() << "\n";
   for (const auto& e : p.observation_layout) head << word("entry name", e.name) << " " << to_string(e.kind) << "\n";
   head << "action " << p.action_low.size() << "\n";
@@ -150,13 +162,14 @@ PolicyFile read_policy_file(const std::string& path) {
   long version = -1;
   first >> magic >> version;
   if (magic != kMagic) fail("not a pomdp_rl policy file (its first line is not '" + std::string(kMagic) + " <version>')");
-  if (version != PolicyFile::kFormatVersion)
-    fail("format version " + std::to_string(version) + "; this build reads version " +
+  if (version != 1 && version != PolicyFile::kFormatVersion)
+    fail("format version " + std::to_string(version) + "; this build reads versions 1 and " +
          std::to_string(PolicyFile::kFormatVersion) + " (export the run again with this build)");
   PolicyFile p;
   p.task = next("task");
   p.algorithm = next("algorithm");
   p.variant = next("variant");
+  if (version >= 2) p.observer = next("observer");  // version 1 predates observers: none
   const long obs = number("observation", next("observation"));
   for (long i = 0; i < obs; ++i) {
     if (!std::getline(in, line)) fail("ends inside the observation layout: truncated");
@@ -223,6 +236,10 @@ PolicyFile read_policy_file(const std::string& path) {
 
 EigenPolicy::EigenPolicy(const PolicyFile& policy) : file_(policy) {
   check_policy(file_, "policy");
+  if (file_.observer != "none")
+    observer_ = std::make_unique<DegradationChain>(parse_observer(file_.observer), file_.observation_layout, 0, "eval",
+                                                   observer_table());
+  begin_episode();
   // The weights are float32, as trained; the arithmetic is double, so that the one rounding
   // that differs from libtorch's float32 arithmetic is libtorch's own.
   values_.emplace_back(Eigen::VectorXd::Zero(file_.layers.front().inputs));
@@ -253,6 +270,10 @@ void EigenPolicy::check_layout(const ObservationLayout& layout) const {
                                 " under " + file_.variant);
 }
 
+void EigenPolicy::begin_episode() {
+  if (observer_) observer_->begin_episode();
+}
+
 const std::vector<double>& EigenPolicy::act(const std::vector<double>& observation) {
   if (observation.size() != observation_size())
     throw std::invalid_argument("observation: " + std::to_string(observation.size()) + " entries; the policy reads " +
@@ -261,9 +282,10 @@ const std::vector<double>& EigenPolicy::act(const std::vector<double>& observati
     if (!std::isfinite(observation[i]))
       throw std::invalid_argument("observation[" + std::to_string(i) + "] (" + file_.observation_layout[i].name +
                                   ") is not finite");
-    // The networks see the observation as float32, as libtorch's agents do.
-    values_[0][i] = static_cast<float>(observation[i]);
   }
+  const std::vector<double>& input = observer_ ? observer_->apply(observation) : observation;
+  // The networks see their input as float32, as libtorch's agents do.
+  for (std::size_t i = 0; i < input.size(); ++i) values_[0][i] = static_cast<float>(input[i]);
   for (std::size_t l = 0; l < weights_.size(); ++l) {
     Eigen::VectorXd& out = values_[l + 1];
     out.noalias() = weights_[l] * values_[l];

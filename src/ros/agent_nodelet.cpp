@@ -168,7 +168,10 @@ class AgentNodelet : public nodelet::Nodelet {
         return std::unique_ptr<environment::EnvironmentInterface>(new RosEnvironment(link, role == "eval", layout));
       };
       if (mode_ == "train") train(environments, *link);
-      if (mode_ == "play") play(RosEnvironment(link, true, layout));
+      if (mode_ == "play")
+        play(*training::agent_environment(config_, "eval", [&](const training::TrainConfig&, const std::string&) {
+          return std::unique_ptr<environment::EnvironmentInterface>(new RosEnvironment(link, true, layout));
+        }));
       if (mode_ == "random") random(RosEnvironment(link, false, layout));
       exit_graph(kGraphOk);
     } catch (const GraphStopped&) {
@@ -281,7 +284,7 @@ class AgentNodelet : public nodelet::Nodelet {
     NODELET_INFO("agent: run complete; results in %s", out_.c_str());
   }
 
-  void play(RosEnvironment env) {
+  void play(environment::EnvironmentInterface& env) {
     std::unique_ptr<agents::Agent> agent = training::load_trained_agent(checkpoint_, config_, training::agent_shape(env));
     double total = 0;
     for (int e = 0; e < episodes_; ++e) {

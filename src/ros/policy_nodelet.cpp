@@ -8,6 +8,11 @@
 // policy's; or "joint_states", sensor_msgs/JointState (and nav_msgs/Odometry for Ant) through
 // JointStateInput, with the task of the policy file.
 // Timing: ~rate 0 answers each input message; ~rate > 0 acts at that rate on the latest input.
+// Observer: a policy exported with one (docs/observers.md) runs it on the input stream, each
+// observation once (a rate tick on an observation already answered repeats its action), and
+// starts it anew at each episode (an input of another episode, or of step 0). ~observer, when
+// given, must be the file's (none for a file without one): a launch that expects an observer
+// is refused a policy file that lacks it.
 //
 // A deploy node that is not sure of its input sends zero torque, never a stale or garbage action:
 // an input of the wrong layout, with a non-finite value, or that cannot be read gets zero torque
@@ -28,6 +33,7 @@
 
 #include "pomdp_rl/Action.h"
 #include "pomdp_rl/Observation.h"
+#include "pomdp_rl/degradation/observers.h"
 #include "pomdp_rl/robot/eigen_policy.h"
 #include "pomdp_rl/ros/graph_exit.h"
 #include "pomdp_rl/ros/joint_state_input.h"
@@ -55,6 +61,8 @@ class PolicyNodelet : public nodelet::Nodelet {
     pnh.param("actuators", actuators, 0);
     std::string robot_task;  // the robot's task, when the launch knows it: another task's policy is refused
     pnh.param<std::string>("task", robot_task, "");
+    std::string observer;  // the observer the launch expects the policy to carry; empty: the file's
+    pnh.param<std::string>("observer", observer, "");
     std::unique_lock<std::mutex> setting_up(mutex_);  // no input is answered before the publishers exist
     try {
       if (path.empty()) throw std::invalid_argument("policy: required (a file written by `rosrun pomdp_rl export`)");
@@ -63,6 +71,10 @@ class PolicyNodelet : public nodelet::Nodelet {
       if (!(rate_ >= 0)) throw std::invalid_argument("rate: must be >= 0 (0: on each message)");
       if (!(timeout_ >= 0)) throw std::invalid_argument("timeout: must be >= 0 seconds (0: no watchdog)");
       policy_ = std::make_unique<robot::EigenPolicy>(robot::EigenPolicy::load(path));
+      if (!observer.empty() && degradation::resolved_observer(observer) != policy_->file().observer)
+        throw std::invalid_argument("observer: " + observer + " expected; the policy file " + path + " carries " +
+                                    policy_->file().observer + " (allowed: " + policy_->file().observer +
+                                    ", the observer its run was trained with)");
       Observation layout;
       set_layout(policy_->file().observation_layout, layout);
       expected_names_ = layout.entry_names;
@@ -149,6 +161,14 @@ class PolicyNodelet : public nodelet::Nodelet {
     try {
       if (o.entry_names != expected_names_ || o.entry_kinds != expected_kinds_)
         policy_->check_layout(layout_of(o.entry_names, o.entry_kinds));  // throws, naming the difference
+      if (policy_->file().observer != "none") {  // the observer steps once per observation
+        const bool episode = answered_ && o.evaluation == answered_evaluation_ && o.episode == answered_episode_;
+        if (episode && o.step == answered_step_) return publish(&o, answered_action_);
+        if (!episode || o.step == 0) policy_->begin_episode();
+        answered_action_ = policy_->act(o.observation);
+        answered_ = true, answered_evaluation_ = o.evaluation, answered_episode_ = o.episode, answered_step_ = o.step;
+        return publish(&o, answered_action_);
+      }
       publish(&o, policy_->act(o.observation));
     } catch (const std::exception& e) {
       const std::vector<double>& zero = zero_for(o);
@@ -205,6 +225,10 @@ class PolicyNodelet : public nodelet::Nodelet {
   }
 
   std::unique_ptr<robot::EigenPolicy> policy_;
+  // With an observer: the observation it stepped on last (episode, step) and its action.
+  bool answered_ = false, answered_evaluation_ = false;
+  std::uint32_t answered_episode_ = 0, answered_step_ = 0;
+  std::vector<double> answered_action_;
   std::vector<std::string> expected_names_;  // the policy's layout, as messages carry it
   std::vector<std::uint8_t> expected_kinds_;
   std::vector<double> zero_;  // (the robot's actuators: ~actuators, else the policy's act_dim)

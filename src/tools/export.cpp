@@ -34,8 +34,9 @@ int main(int argc, char** argv) {
     robot::write_policy_file(policy, out);
     std::string sizes;
     for (const auto& layer : policy.layers) sizes += (sizes.empty() ? "" : "x") + std::to_string(layer.outputs);
-    std::printf("%s: %s policy for %s (%s), %zu observations -> layers %s, %s output\n", out.c_str(),
-                policy.algorithm.c_str(), policy.task.c_str(), policy.variant.c_str(),
+    const std::string observer = policy.observer == "none" ? "" : ", observer " + policy.observer;
+    std::printf("%s: %s policy for %s (%s%s), %zu observations -> layers %s, %s output\n", out.c_str(),
+                policy.algorithm.c_str(), policy.task.c_str(), policy.variant.c_str(), observer.c_str(),
                 policy.observation_layout.size(), sizes.c_str(),
                 policy.output == robot::PolicyOutput::kTanh ? "tanh" : "linear");
     return 0;

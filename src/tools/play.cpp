@@ -32,10 +32,12 @@ int main(int argc, char** argv) {
   training::configure_training_process();  // one thread, as in training: the same arithmetic
   return pomdp_rl::tools::run_tool([&] {
     const training::TrainConfig config = training::make_train_config(training::read_run_settings(folder));
-    const auto env = training::make_in_process_environment(config, "eval");
+    const auto env = training::agent_environment(config, "eval");
     const auto agent = training::load_trained_agent(folder, config, training::agent_shape(*env));
-    std::printf("%s on %s (%s), seed %llu: %d episodes of %s\n", config.algo.c_str(), config.task.c_str(),
-                config.variant.c_str(), static_cast<unsigned long long>(config.seed), episodes, folder.c_str());
+    const std::string observer = config.observer == "none" ? "" : ", observer " + config.observer;
+    std::printf("%s on %s (%s%s), seed %llu: %d episodes of %s\n", config.algo.c_str(), config.task.c_str(),
+                config.variant.c_str(), observer.c_str(), static_cast<unsigned long long>(config.seed), episodes,
+                folder.c_str());
     double total = 0;
     for (int e = 0; e < episodes; ++e) {
       const training::EpisodeScore score = training::run_deterministic_episode(*agent, *env);

@@ -24,6 +24,7 @@
 #include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/base/text.h"
 #include "pomdp_rl/base/yaml_file.h"
+#include "pomdp_rl/degradation/observers.h"
 #include "pomdp_rl/degradation/stages.h"
 #include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/describe.h"
@@ -53,7 +54,7 @@ std::vector<std::string> algorithm_names() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string config_file, out, task, variant, algo, reward, note;
+  std::string config_file, out, task, variant, observer, algo, reward, note;
   std::vector<std::string> sets;
   int n = 0;
   long steps = 0;
@@ -71,6 +72,9 @@ int main(int argc, char** argv) {
   app.add_option("--variant", variant,
                  "Partial-observability variant: mdp, or stages joined by '+' (" + degradation::allowed_stage_names() +
                      "), e.g. rv+flk:p=0.2");
+  app.add_option("--observer", observer,
+                 "The agent's observer of what it sees: none, or observers joined by '+' (" +
+                     degradation::observer_table().allowed_names() + "), e.g. hold+fd+stack:3 (docs/observers.md)");
   app.add_option("--algo", algo, "Algorithm: " + base::joined(algorithm_names()));
   app.add_option("--n", n, "n of the n-step targets (mtd3, msac default 5) or of PPO(R(n), R(n))")
       ->check(pomdp_rl::tools::at_least(1));
@@ -113,6 +117,7 @@ int main(int argc, char** argv) {
     // A flag given is used as given, even empty (an empty variant is then refused by name).
     if (app.count("--task")) settings["task"] = task;
     if (app.count("--variant")) settings["variant"] = variant;
+    if (app.count("--observer")) settings["observer"] = observer;
     if (app.count("--algo")) settings["algo"] = algo;
     if (app.count("--reward")) settings["reward"] = reward;
     if (app.count("--n")) settings["n"] = n;
@@ -121,7 +126,7 @@ int main(int argc, char** argv) {
     // Each option once on the command line: a --set of an option its own flag (or another --set)
     // also gives is refused, not decided by order.
     std::set<std::string> given;
-    for (const char* flag : {"task", "variant", "algo", "reward", "n", "steps", "seed"})
+    for (const char* flag : {"task", "variant", "observer", "algo", "reward", "n", "steps", "seed"})
       if (app.count(std::string("--") + flag)) given.insert(flag);
     for (const auto& s : sets) {
       const auto eq = s.find('=');
@@ -161,12 +166,13 @@ int main(int argc, char** argv) {
       }
     training::check_checkpoint_every(checkpoint_every, config);
     if (check) {  // what a run builds before it writes anything: the task, the variant's chain, the agent
-      const auto env = training::make_in_process_environment(config, "train");
+      const auto env = training::agent_environment(config, "train");  // the observer on the variant's layout too
       training::make_agent(config, training::agent_shape(*env));
       // With --resume, what the resume would find too, so a sweep refuses a run before it starts any.
       if (resume && out.empty()) throw std::invalid_argument("--out: required with --resume (the run to continue)");
       const long resume_step = resume ? training::check_resumable(out, config) : 0;
-      std::cout << "options ok: " << config.algo << " on " << config.task << " (" << config.variant << ")" << std::endl;
+      std::cout << "options ok: " << config.algo << " on " << config.task << " (" << config.variant
+                << (config.observer == "none" ? "" : ", observer " + config.observer) << ")" << std::endl;
       if (resume) std::cout << "resumable: " << out << " from step " << resume_step << std::endl;
       return 0;
     }
@@ -175,7 +181,8 @@ int main(int argc, char** argv) {
     for (int signal : {SIGTERM, SIGUSR1, SIGINT}) std::signal(signal, request_stop);
     trainer.set_stop_flag(&stop_requested);
     if (!quiet)
-      std::cout << config.algo << " on " << config.task << " (" << config.variant << "), seed " << config.seed
+      std::cout << config.algo << " on " << config.task << " (" << config.variant
+                << (config.observer == "none" ? "" : ", observer " + config.observer) << "), seed " << config.seed
                 << ", " << config.steps << " steps -> " << out << std::endl;
     try {
       trainer.run(quiet ? nullptr : &std::cout);

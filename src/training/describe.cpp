@@ -9,6 +9,7 @@
 
 #include "pomdp_rl/base/build_info.h"
 #include "pomdp_rl/environment/reward_accumulator.h"
+#include "pomdp_rl/degradation/observers.h"
 #include "pomdp_rl/degradation/stages.h"
 #include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/train_config.h"
@@ -105,6 +106,7 @@ std::string stage_json(const StageType& type) {
                                             {"type", quote(p.integer ? "integer" : "real")},
                                             {"default", number(p.default_value)},
                                             {"min", number(p.min)},
+                                            {"min_open", boolean(p.min_open)},
                                             {"max", number(p.max)},
                                             {"run_time", boolean(p.run_time)},
                                             {"description", quote(p.description)}});
@@ -119,7 +121,8 @@ std::string algorithm_json(const AlgorithmType& type, const std::vector<OptionIn
   std::vector<std::pair<std::string, std::string>> values;
   for (const std::string& name : option_names(type.name))
     for (const auto& o : options)
-      if (o.name == name) values.emplace_back(name, option_value(defaults[name], o.type));
+      if (o.name == name)  // a config without an observer holds no observer line (to_yaml)
+        values.emplace_back(name, defaults[name] ? option_value(defaults[name], o.type) : quote("none"));
   return object({
       {"name", quote(type.name)},
       {"family", quote(type.family)},
@@ -146,6 +149,8 @@ void write_description(std::ostream& out, const std::vector<std::string>& flags)
   out << "  " << quote("tasks") << ": " << array(task_types(), task_json) << ",\n";
   out << "  " << quote("fully_observed_variant") << ": " << quote("mdp") << ",\n";
   out << "  " << quote("stages") << ": " << array(stage_types(), stage_json) << ",\n";
+  out << "  " << quote("no_observer") << ": " << quote(degradation::observer_table().none) << ",\n";
+  out << "  " << quote("observers") << ": " << array(degradation::observer_types(), stage_json) << ",\n";
   out << "  " << quote("reward_forms") << ": " << strings(reward_forms()) << ",\n";
   out << "  " << quote("algorithms") << ": "
       << array(algorithm_types(), [&](const AlgorithmType& t) { return algorithm_json(t, options); }) << ",\n";

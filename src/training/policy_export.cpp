@@ -29,15 +29,17 @@ PolicyFile export_policy(const std::string& run_folder) {
   const std::string checkpoint = run_folder + "/checkpoint";
   if (!std::filesystem::exists(checkpoint))
     throw std::invalid_argument(checkpoint + ": not found (the run has not evaluated yet, or its checkpoint was removed)");
-  // The layout the agent saw: the task's, through the run's variant.
+  // The layout the agent was given: the task's, through the run's variant; its networks read
+  // that through the run's observer.
   const auto env = make_in_process_environment(config, "eval");
-  const AgentShape shape = agent_shape(*env);
+  const AgentShape shape = agent_shape(*agent_environment(config, "eval"));
 
   PolicyFile p;
   p.task = config.task;
   p.algorithm = config.algo;
   const auto* in_process = dynamic_cast<const Environment*>(env.get());
   p.variant = in_process ? in_process->variant() : config.variant;  // canonical, e.g. "rv+flk:p=0.2"
+  p.observer = config.observer;  // canonical, e.g. "stack:k=4"
   p.observation_layout = env->observation_layout();
   p.action_low = shape.action_low;
   p.action_high = shape.action_high;

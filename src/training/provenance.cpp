@@ -127,6 +127,7 @@ YAML::Node new_provenance(const TrainConfig& config, const std::string& run_id, 
   YAML::Node resolved;
   resolved["variant"] = settings["variant_resolved"];
   resolved["reward"] = settings["reward_resolved"];
+  if (config.observer != "none") resolved["observer"] = config.observer;  // canonical already
   resolved["model"] = settings["model_file"];
   node["resolved"] = resolved;
   if (!note.empty()) node["note"] = note;

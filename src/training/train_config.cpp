@@ -17,6 +17,7 @@
 #include "pomdp_rl/agents/sac.h"
 #include "pomdp_rl/agents/td3.h"
 #include "pomdp_rl/degradation/chain.h"
+#include "pomdp_rl/degradation/observers.h"
 #include "pomdp_rl/environment/reward_accumulator.h"
 #include "pomdp_rl/tasks/tasks.h"
 
@@ -125,6 +126,9 @@ const std::vector<Option>& options() {
                           FIELD(std::string, c.model_path)),
       option<std::string>("variant", "run", "the partial-observability variant: mdp or stages joined by '+' (see stages)",
                           FIELD(std::string, c.variant)),
+      option<std::string>("observer", "run",
+                          "the agent's observer of what it sees: none or observers joined by '+' (see observers)",
+                          FIELD(std::string, c.observer)),
       option<std::string>("reward", "run", "the learning reward (see reward_forms); evaluation uses the original",
                           FIELD(std::string, c.reward)),
       option<std::string>("algo", "run", "the algorithm (see algorithms)", FIELD(std::string, c.algo)),
@@ -345,6 +349,7 @@ TrainConfig make_train_config(const YAML::Node& settings) {
     return v.size() > 5 && (v.compare(v.size() - 5, 5, ".yaml") == 0 || v.compare(v.size() - 4, 4, ".yml") == 0);
   };
   if (is_file(config.variant)) config.variant = resolved_variant(config.variant);
+  config.observer = resolved_observer(config.observer);  // by content, every parameter: "stack:k=4"; names "observer"
   if (config.steps < 1) throw std::invalid_argument("steps: must be >= 1");
   if (config.eval_every < 1) throw std::invalid_argument("eval_every: must be >= 1");
   if (config.eval_episodes < 1) throw std::invalid_argument("eval_episodes: must be >= 1");
@@ -360,6 +365,9 @@ YAML::Node to_yaml(const TrainConfig& config) {
   YAML::Node node(YAML::NodeType::Map);
   for (const auto& o : options())
     if (in_group(config.algo, o.group)) node[o.name] = o.get(config);
+  // A run without an observer writes no observer line: its config.yaml, and the settings its
+  // checkpoints are bound to, are those of the runs trained before observers existed.
+  if (config.observer == "none") node.remove("observer");
   return node;
 }
 

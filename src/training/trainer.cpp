@@ -12,6 +12,7 @@
 #include "pomdp_rl/base/state_io.h"
 #include "pomdp_rl/base/strict_number.h"
 #include "pomdp_rl/base/yaml_file.h"
+#include "pomdp_rl/environment/observed_environment.h"
 #include "pomdp_rl/training/provenance.h"
 
 namespace pomdp_rl {
@@ -93,11 +94,16 @@ std::unique_ptr<EnvironmentInterface> make_in_process_environment(const TrainCon
   return std::make_unique<Environment>(environment_config(config, role));
 }
 
+std::unique_ptr<EnvironmentInterface> agent_environment(const TrainConfig& config, const std::string& role,
+                                                        const EnvironmentFactory& environments) {
+  return with_observer(environments(config, role), config.observer, config.seed, role);
+}
+
 Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume,
                  const EnvironmentFactory& environments, const std::string& note)
     : config_(config),
-      env_(environments(config, "train")),
-      eval_env_(environments(config, "eval")),
+      env_(agent_environment(config, "train", environments)),
+      eval_env_(agent_environment(config, "eval", environments)),
       agent_(make_agent(config, agent_shape(*env_))),
       random_action_stream_(RandomStream::derived(config.seed, kRandomActionsStream)),
       history_(agent_->history_length()) {

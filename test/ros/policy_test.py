@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The deployable policy on a real roscore. A short TD3 run is trained and exported with the
 tools; policy_node runs the policy file (Eigen, no libtorch) answering sim_node's evaluation
-episodes in lockstep, and gives the returns and lengths that `play` gives for the run; a second
+episodes in lockstep, and gives the returns and lengths that `play` gives for the run (and so does
+a run trained with an observer, whose policy file carries it; a policy file without one is
+refused where an observer is expected); a second
 policy_node, fed by the test, answers an observation of the right layout with the policy's
 action on both of its outputs, sends zero torque for an observation of another layout naming the
 difference, zero torque without an error before its first input, and zero torque with an error
@@ -28,6 +30,7 @@ from std_msgs.msg import Float64MultiArray
 
 EPISODES = 3
 TRAIN = ["--task", "hopper", "--algo", "td3", "--seed", "3", "--steps", "1000", "--quiet"]
+OBSERVER = "ema:alpha=0.5+stack:k=2"
 OPTIONS = {"start_steps": 300, "update_after": 300, "update_every": 50, "eval_every": 1000, "eval_episodes": 1}
 
 
@@ -54,9 +57,17 @@ class PolicyTest(unittest.TestCase):
         assert trained.returncode == 0, trained.stdout + trained.stderr
         exported = tool("export", cls.run_dir, "--out", cls.file)
         assert exported.returncode == 0, exported.stdout + exported.stderr
+        cls.observed_run, cls.observed_file = cls.tmp + "/observed_run", cls.tmp + "/observed.policy"
+        trained = tool("train", "--out", cls.observed_run, "--observer", OBSERVER, *(TRAIN + options))
+        assert trained.returncode == 0, trained.stdout + trained.stderr
+        exported = tool("export", cls.observed_run, "--out", cls.observed_file)
+        assert exported.returncode == 0, exported.stdout + exported.stderr
         cls.nodes = [
             start_node("lockstep_policy", policy=cls.file, input_topic="/sim/observation",
                        action_topic="/agent/action", command_topic="/lockstep/command", timeout=0),
+            start_node("observed_policy", policy=cls.observed_file, observer=OBSERVER,
+                       input_topic="/observed/sim/observation", action_topic="/observed/agent/action",
+                       command_topic="/observed/command", timeout=0),
             start_node("watched_policy", policy=cls.file, input_topic="/watched/observation",
                        action_topic="/watched/action", command_topic="/watched/command", timeout=0.3),
             start_node("joint_policy", policy=cls.file, input="joint_states", joint_states_topic="/joint/joint_states",
@@ -91,20 +102,34 @@ class PolicyTest(unittest.TestCase):
         self.assertIn("no_such_run", missing.stderr)
 
     def test_in_lockstep_it_plays_the_returns_of_play(self):
-        played = tool("play", self.run_dir, "--episodes", str(EPISODES))
+        self.check_plays_the_returns_of_play(self.run_dir, "", "/lockstep_policy")
+
+    def test_with_an_observer_it_plays_the_returns_of_play(self):
+        self.check_plays_the_returns_of_play(self.observed_run, "/observed", "/observed_policy")
+
+    def test_a_policy_file_without_the_expected_observer_is_refused(self):
+        r = bounded.run(["rosrun", "pomdp_rl", "policy_node", "__name:=expects_observer", "_policy:=" + self.file,
+                         "_observer:=" + OBSERVER], timeout=60)
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertIn("observer: %s expected; the policy file %s carries none" % (OBSERVER, self.file),
+                      r.stdout + r.stderr)
+
+    def check_plays_the_returns_of_play(self, run_dir, ns, policy_node):
+        """The policy node answering the simulator of namespace `ns` in lockstep gives play's episodes."""
+        played = tool("play", run_dir, "--episodes", str(EPISODES))
         self.assertEqual(played.returncode, 0, played.stderr)
         expected = [(float(r), int(n)) for r, n in re.findall(r"return (\S+), (\d+) steps", played.stdout)]
         self.assertEqual(len(expected), EPISODES, played.stdout)
 
         observations = queue.Queue()
-        rospy.Subscriber("/sim/observation", Observation, observations.put, queue_size=1000)
-        rospy.wait_for_service("/sim/describe", 30)
-        self.assertEqual(rospy.ServiceProxy("/sim/describe", Describe)().seed, 3)
-        wait_subscribed("/sim/observation", "/lockstep_policy")
-        wait_subscribed("/agent/action", "/sim")
-        wait_subscribed("/sim/observation", rospy.get_name())
+        rospy.Subscriber(ns + "/sim/observation", Observation, observations.put, queue_size=1000)
+        rospy.wait_for_service(ns + "/sim/describe", 30)
+        self.assertEqual(rospy.ServiceProxy(ns + "/sim/describe", Describe)().seed, 3)
+        wait_subscribed(ns + "/sim/observation", policy_node)
+        wait_subscribed(ns + "/agent/action", ns + "/sim")
+        wait_subscribed(ns + "/sim/observation", rospy.get_name())
         rospy.sleep(0.5)  # the connections themselves follow the registrations
-        reset = rospy.ServiceProxy("/sim/reset", Reset)
+        reset = rospy.ServiceProxy(ns + "/sim/reset", Reset)
         got = []
         for _ in range(EPISODES):
             reset(True)

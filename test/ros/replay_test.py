@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """rosrun pomdp_rl replay: a bag of a short run plays to its end and the replay exits 0 without
 roslaunch's red "REQUIRED process has died"; /clock comes once per recorded /clock message (the
-bag's own, not a second one from rosbag play --clock); /use_sim_time is as it was before; bad
+bag's own, not a second one from rosbag play --clock; the first few may go before this test's
+subscriber is connected); /use_sim_time is as it was before; bad
 input exits 2."""
 import shutil
 import tempfile
@@ -51,8 +52,12 @@ class ReplayTest(unittest.TestCase):
         self.assertIn("replay: the bag has ended", r.stdout)
         self.assertNotIn("REQUIRED process", r.stdout + r.stderr)
         self.assertIs(rospy.get_param("/use_sim_time"), False)
+        # rosbag play publishes 0.2 s after it advertises: on a loaded machine this subscriber's
+        # connection may come up after the first message or two. A second clock (rosbag play's
+        # --clock beside the bag's own) would double the count, which this still refuses.
         with lock:
-            self.assertEqual(clocks[0], self.recorded_clock)
+            self.assertLessEqual(clocks[0], self.recorded_clock)
+            self.assertGreaterEqual(clocks[0], self.recorded_clock - 3)
         self.assertGreater(self.recorded_clock, 150)
 
     def test_bad_input_exits_2(self):

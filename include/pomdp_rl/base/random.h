@@ -53,6 +53,11 @@ class RandomStream {
 std::string task_reset_stream(const std::string& role);  // "<role>/task/reset"
 std::string degradation_stream(const std::string& role, std::size_t index,
                                const std::string& stage);  // "<role>/degrade/<index>/<stage>"
+std::string observer_stream(const std::string& role, std::size_t index,
+                            const std::string& stage);  // "<role>/observe/<index>/<stage>"
+// A stage's stream in the table whose streams are "<role>/<table>/...": "degrade" or "observe".
+std::string stage_stream(const std::string& role, const std::string& table, std::size_t index,
+                         const std::string& stage);
 std::string rollout_policy_stream(const std::string& role);  // "<role>/policy": the rollout tool's policies
 // The learner's streams, all of role "train".
 constexpr const char* kRandomActionsStream = "train/random_actions";  // the first start_steps actions

@@ -8,6 +8,9 @@
 // A new stage is a class and a row of the registry, both in stages.cpp; the parser, the chain,
 // the nodelets and their dynamic_reconfigure, the train tool's --describe and the Python tools
 // take it from there.
+//
+// The agent-side observers (observers.h) are stages too, in a table of their own: what a stage
+// is, its spec grammar, its checks and its chain are the same for both tables (StageTable).
 #pragma once
 
 #include "pomdp_rl/base/layers.h"
@@ -26,12 +29,17 @@
 namespace pomdp_rl {
 namespace degradation {
 
+struct StageType;
+struct StageTable;
+
 class DegradationStage {
  public:
   virtual ~DegradationStage() = default;
 
-  // Its row's name in stage_types().
+  // Its row's name in its table (stage_types(), observer_types()).
   virtual std::string name() const = 0;
+  // Its row: set by the table that made it (StageTable::make).
+  const StageType& type() const;
   // Its parameters' current values, by name (the registry's).
   virtual std::map<std::string, double> parameters() const { return {}; }
   // The canonical spec text, e.g. "flk:p=0.2"; parsing it gives the same stage.
@@ -56,6 +64,10 @@ class DegradationStage {
 
  protected:
   RandomStream rng_;
+
+ private:
+  friend struct StageTable;
+  const StageType* type_ = nullptr;
 };
 
 // One parameter of a stage: its values are [min, max] (either end may be infinite), integers
@@ -65,6 +77,7 @@ struct StageParameter {
   double default_value = 0.0;
   double min = 0.0;
   double max = 0.0;
+  bool min_open = false;  // (min, max]: min itself is not allowed
   bool integer = false;
   bool run_time = false;  // may change while the stage runs (the nodelets' dynamic_reconfigure)
   std::string description;
@@ -83,17 +96,67 @@ struct StageType {
   std::function<std::unique_ptr<DegradationStage>(const StageSpec&)> make;
 };
 
+// A table of stages: the degradations (degradation_table(): the option "variant", none "mdp") or
+// the observers (observer_table() in observers.h: the option "observer", none "none").
+struct StageTable {
+  std::string field;   // the option a list of its stages is given in; every message names it
+  std::string none;    // the spec of no stage at all
+  std::string stream;  // the random streams' middle part, "<role>/<stream>/<index>/<name>"
+  std::vector<StageType> types;  // in the order of the docs and --describe
+
+  // The row called `name`; an unknown name throws std::invalid_argument naming `field` and listing
+  // `none` and every name.
+  const StageType& type(const std::string& name) const;
+  // "mdp, rv, flk, ...": what a stage of this table may be called.
+  std::string allowed_names() const;
+  // The spec with its name checked, its parameters checked against their ranges (throws
+  // std::invalid_argument naming "stage:parameter" and the range) and the missing ones defaulted.
+  StageSpec check(StageSpec spec) const;
+  // check(), then the row's factory.
+  std::unique_ptr<DegradationStage> make(const StageSpec& spec) const;
+};
+
+// The degradation stages.
+const StageTable& degradation_table();
+
+// For a table's rows: a real parameter, which may change while the stage runs (the nodelets'
+// dynamic_reconfigure), and an integer one, which sizes the stage and is fixed at its start.
+StageParameter real_parameter(std::string name, std::string description, double default_value, double min,
+                              double max);
+StageParameter integer_parameter(std::string name, std::string description, double default_value, double min,
+                                 double max);
+// A real parameter whose lower end is excluded, (min, max].
+StageParameter open_parameter(std::string name, std::string description, double default_value, double min,
+                              double max);
+
+// A stage whose parameters are all real values kept by name (what most stages are).
+class ParameterizedStage : public DegradationStage {
+ public:
+  explicit ParameterizedStage(const StageSpec& spec) : name_(spec.name), values_(spec.params) {}
+  std::string name() const override { return name_; }
+  std::map<std::string, double> parameters() const override { return values_; }
+  void set_parameter(const std::string& name, double value) override;
+
+ protected:
+  double value(const std::string& name) const { return values_.at(name); }
+  virtual void changed() {}  // after set_parameter
+
+ private:
+  std::string name_;
+  std::map<std::string, double> values_;
+};
+
+// A row's factory for a stage class built from its spec.
+template <typename Stage>
+std::function<std::unique_ptr<DegradationStage>(const StageSpec&)> factory() {
+  return [](const StageSpec& spec) { return std::make_unique<Stage>(spec); };
+}
 // Every stage, in the order of the docs and --describe.
 const std::vector<StageType>& stage_types();
-// The registered stage; an unknown name throws std::invalid_argument naming the field "variant"
-// and listing "mdp" and every registered name.
+// degradation_table()'s type(), allowed_names(), check() and make().
 const StageType& stage_type(const std::string& name);
-// "mdp, rv, flk, ...": what a variant's stage may be called.
 std::string allowed_stage_names();
-// The spec with its name checked, its parameters checked against their ranges (throws
-// std::invalid_argument naming "stage:parameter" and the range) and the missing ones defaulted.
 StageSpec check_stage_spec(StageSpec spec);
-// check_stage_spec, then the registry's factory.
 std::unique_ptr<DegradationStage> make_stage(const StageSpec& spec);
 
 }  // namespace degradation

@@ -25,6 +25,7 @@ struct TrainConfig {
   std::string task = "hopper";
   std::string model_path;           // empty: the package's model
   std::string variant = "mdp";
+  std::string observer = "none";    // the agent's observer (degradation/observers.h), canonical
   std::string reward = "original";  // the learning reward: original, avg:N, sum:N
   std::string algo = "td3";
   std::uint64_t seed = 0;

@@ -52,6 +52,11 @@ using EnvironmentFactory =
 std::unique_ptr<EnvironmentInterface> make_in_process_environment(const TrainConfig& config,
                                                                   const std::string& role);
 
+// The environment an agent of `config` acts on: the factory's environment of `role`, seen
+// through the run's observer (what the agent's networks read); the factory's own without one.
+std::unique_ptr<EnvironmentInterface> agent_environment(const TrainConfig& config, const std::string& role,
+                                                        const EnvironmentFactory& environments = make_in_process_environment);
+
 // The agent's input and output sizes for an environment.
 AgentShape agent_shape(const EnvironmentInterface& env);
 
