@@ -16,8 +16,8 @@ base:
 axes:
   cell:
     - {name: hopper_rn_td3_stack4, set: {task: hopper, variant: rn, algo: td3, observer: 'stack:4'}}
-    - {name: walker2d_rn_td3_stack4, set: {task: walker2d, variant: rn, algo: td3, observer: 'stack:4'}}
     - {name: hopper_rn_td3_kf, set: {task: hopper, variant: rn, algo: td3, observer: 'kf:q=0.001,r=0.01'}}
+    - {name: walker2d_rn_td3_stack4, set: {task: walker2d, variant: rn, algo: td3, observer: 'stack:4'}}
     - {name: walker2d_rn_td3_kf, set: {task: walker2d, variant: rn, algo: td3, observer: 'kf:q=0.001,r=0.01'}}
     - {name: hopper_rv_td3, set: {task: hopper, variant: rv, algo: td3}}
     - {name: hopper_rv_td3_fd, set: {task: hopper, variant: rv, algo: td3, observer: 'fd:dt=0.008'}}
