@@ -6,6 +6,7 @@
 <launch>
   <arg name="task" default="hopper" doc="a registered task (rosrun pomdp_rl train --describe lists them)"/>
   <arg name="variant" default="mdp" doc="degradation spec: mdp, or registered stages joined by +, e.g. rv+flk:p=0.2 (train --describe lists the stages)"/>
+  <arg name="observer" default="none" doc="the agent's observer: none, or registered observers joined by +, e.g. hold+fd+stack:3 (docs/observers.md)"/>
   <arg name="algo" default="td3" doc="a registered algorithm (rosrun pomdp_rl train --describe lists them)"/>
   <arg name="n" default="default" doc="multi-step n; default: the algorithm's own (1; mtd3 and msac: 5; ppo_nstep: 5)"/>
   <arg name="steps" default="300000" doc="environment steps of training (mode train)"/>
@@ -71,6 +72,7 @@
     <param name="mode" value="$(arg mode)"/>
     <param name="task" value="$(arg task)"/>
     <param name="variant" value="$(arg variant_spec)"/>
+    <param name="observer" value="$(arg observer)" unless="$(eval arg('observer') == 'none')"/>
     <param name="algo" value="$(arg algo)"/>
     <param name="n" value="$(arg n)" type="int" if="$(eval str(arg('n')) not in ('', 'default'))"/>
     <param name="steps" value="$(arg steps)" type="int"/>

@@ -13,6 +13,7 @@
   <arg name="rate" default="0" doc="actions per second on the latest input; 0: one per input message"/>
   <arg name="timeout" default="0.5" doc="seconds without input before zero torque; 0: no watchdog"/>
   <arg name="task" default="any" doc="the robot's task, when known: a policy trained on another task is refused at start; any: not checked"/>
+  <arg name="observer" default="file" doc="the observer the policy must carry (docs/observers.md); file: the file's, not checked"/>
   <arg name="required" default="false" doc="true: the launch ends when the policy node ends (it ends at start on bad input)"/>
   <!-- Paths as the caller gave them: roslaunch starts its nodes in $ROS_HOME, so a relative path
        is resolved (below, where it is used) against the folder roslaunch was started in ($PWD), ~
@@ -30,5 +31,6 @@
     <param name="rate" value="$(arg rate)" type="double"/>
     <param name="timeout" value="$(arg timeout)" type="double"/>
     <param name="task" value="$(eval '' if task == 'any' else task)"/>
+    <param name="observer" value="$(arg observer)" unless="$(eval arg('observer') == 'file')"/>
   </node>
 </launch>
