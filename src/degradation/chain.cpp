@@ -112,9 +112,9 @@ std::vector<StageSpec> parse_stages_yaml(const StageTable& table, const YAML::No
   for (const auto& item : node) {
     if (!item.IsMap() || !item["stage"])
       throw std::invalid_argument(field + ": each stage needs a 'stage' name, e.g. {stage: " +
-                                  table.types.front().name + "}");
+                                  table.example + "}");
     if (!item["stage"].IsScalar())
-      throw std::invalid_argument(field + ": a stage's 'stage' must be a name such as " + table.types.front().name +
+      throw std::invalid_argument(field + ": a stage's 'stage' must be a name such as " + table.example +
                                   ", got " + YAML::Dump(item["stage"]) + " (allowed: " + table.allowed_names() + ")");
     StageSpec stage;
     stage.name = item["stage"].as<std::string>();

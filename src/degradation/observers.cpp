@@ -158,7 +158,7 @@ class HoldLast : public DegradationStage {
 }  // namespace
 
 const StageTable& observer_table() {
-  static const StageTable table{"observer", "none", "observe", {
+  static const StageTable table{"observer", "none", "observe", "stack", {
       {"stack", "frame stacking: the last k observations side by side, zeros before the episode's first",
        {integer_parameter("k", "observations stacked", 4, 1.0, 100.0)}, factory<Stack>()},
       {"fd", "finite differences: appends (x_t - x_{t-1}) / dt for each position entry (by the layout's kinds)",

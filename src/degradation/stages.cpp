@@ -195,7 +195,7 @@ void ParameterizedStage::set_parameter(const std::string& name, double value) {
 }
 
 const StageTable& degradation_table() {
-  static const StageTable table{"variant", "mdp", "degrade", {
+  static const StageTable table{"variant", "mdp", "degrade", "rn", {
       {"rv", "remove velocity: keep the non-velocity entries, selected by the layout's kinds", {},
        [](const StageSpec&) { return std::make_unique<RemoveVelocity>(); }},
       {"flk", "flicker: with probability p the whole vector becomes zeros",

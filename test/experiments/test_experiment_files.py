@@ -46,7 +46,8 @@ class ExperimentFiles(unittest.TestCase):
         self.assertEqual(files, sorted(["paper.yaml", "reduced.yaml", "multistep.yaml", "accumulated_reward.yaml",
                                         "ppo_nstep.yaml", "exploration_td3.yaml", "exploration_sac.yaml",
                                         "exploration_ppo.yaml", "smoke.yaml", "matrix.yaml", "sensor_faults.yaml",
-                                        "headline.yaml", "headline_seeds.yaml", "hypotheses_small.yaml"]))
+                                        "headline.yaml", "headline_seeds.yaml", "hypotheses_small.yaml",
+                                        "observers.yaml"]))
 
     def test_paper_design(self):
         runs = load_experiment(EXPERIMENTS / "paper.yaml").runs
@@ -103,6 +104,25 @@ class ExperimentFiles(unittest.TestCase):
             expected = dict(headline[f"{cell}_s0"], seed=run.options["seed"])
             expected.pop("record_every", None)  # the coverage records are the first three seeds'
             self.assertEqual(run.options, expected, run.name)
+
+    def test_observers_study(self):
+        # TD3 with each observer, on the headline's P-RN cells with the headline's settings of TD3
+        # (so that the headline's TD3, MTD3(5) and PPO runs are its baselines), and the RV cell's
+        # four series; seeds 0-2, 500k steps.
+        runs = {r.name: r.options for r in load_experiment(EXPERIMENTS / "observers.yaml").runs}
+        self.assertEqual(len(runs), 24)
+        headline = {r.name: r.options for r in load_experiment(EXPERIMENTS / "headline.yaml").runs}
+        for task in ("hopper", "walker2d"):
+            for name, observer in (("stack4", "stack:4"), ("kf", "kf:q=0.001,r=0.01")):
+                for seed in range(3):
+                    td3 = dict(headline[f"{task}_rn_td3_s{seed}"])
+                    td3.pop("record_every", None)
+                    self.assertEqual(runs[f"{task}_rn_td3_{name}_s{seed}"], dict(td3, observer=observer))
+        for name, options in (("td3", {"algo": "td3"}), ("td3_fd", {"algo": "td3", "observer": "fd:dt=0.008"}),
+                              ("mtd3_5", {"algo": "mtd3", "n": 5}), ("ppo", {"algo": "ppo"})):
+            for seed in range(3):
+                self.assertEqual(runs[f"hopper_rv_{name}_s{seed}"],
+                                 dict(options, task="hopper", variant="rv", seed=seed, steps=500000))
 
     def test_hypotheses_small_study(self):
         # Hopper P-RN, seed 0, 100k steps: the matrix's five runs of the cell and its three runs

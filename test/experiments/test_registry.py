@@ -109,6 +109,14 @@ class DocsAgreeWithTheRegistry(unittest.TestCase):
                                 else f" in [{number(p['min'])}, {number(p['max'])}]") for p in stage["parameters"])
             self.assertEqual(rows[stage["name"]], (defaults, ranges), stage["name"])
 
+    def test_observer_docs_list_every_observer_with_its_parameters(self):
+        rows = self.table_rows("docs/observers.md", "## The observers and their equations")
+        documented = [row[0].strip("`") for row in rows]
+        observers = registry.registry().data["observers"]
+        self.assertEqual(documented, [":".join([o["name"], ",".join(p["name"] for p in o["parameters"])])
+                                      if o["parameters"] else o["name"] for o in observers])
+        self.assertEqual(registry.registry().no_observer, "none")
+
     def test_training_docs_list_every_algorithm_and_option(self):
         known = registry.registry()
         algorithms = [row[0].strip("`") for row in self.table_rows("docs/training.md", "## Algorithms")]

@@ -266,11 +266,12 @@ class ReportRefusesMismatchedSeeds(unittest.TestCase):
             make_run(runs, "b", config("hopper", "rn", "td3", 0, act_noise=0.01), [3, 4])
             make_run(runs, "c", config("hopper", "rn", "td3", 0, reward="avg:5"), [5, 6])
             make_run(runs, "d", config("hopper", "rn", "mtd3", 0, n=3), [7, 8])
+            make_run(runs, "e", config("hopper", "rn", "td3", 0, observer="stack:k=4"), [9, 10])
             result = common.tool("report", runs, "--out", Path(work) / "report")
             self.assertEqual(result.returncode, 0, result.stderr)
             with open(Path(work) / "report" / "cells.csv") as f:
                 labels = [r["label"] for r in csv.DictReader(f)]
-            self.assertEqual(sorted(labels), ["MTD3(3)", "TD3", "TD3 σ=0.01", "TD3+avg(5)"])
+            self.assertEqual(sorted(labels), ["MTD3(3)", "TD3", "TD3 σ=0.01", "TD3+avg(5)", "TD3[stack:k=4]"])
 
 
 def write_episodes(folder, episodes):

@@ -209,7 +209,7 @@ class GraphHardeningTest(unittest.TestCase):
         out = self.tmp + "/typo"
         r = self.experiment("tsak:=walker2d", "steps:=20", "out:=" + out)
         self.assertEqual(r.returncode, 2, r.stdout[-3000:] + r.stderr[-3000:])
-        self.assertIn("experiment: unknown argument 'tsak' (known: task, variant, algo, n, steps,", r.stderr)
+        self.assertIn("experiment: unknown argument 'tsak' (known: task, variant, observer, algo, n, steps,", r.stderr)
         self.assertFalse(os.path.exists(out))
 
     def test_every_launch_argument_has_a_doc_and_a_real_default(self):

@@ -102,6 +102,7 @@ struct StageTable {
   std::string field;   // the option a list of its stages is given in; every message names it
   std::string none;    // the spec of no stage at all
   std::string stream;  // the random streams' middle part, "<role>/<stream>/<index>/<name>"
+  std::string example;  // a stage's name, for the messages' "such as"
   std::vector<StageType> types;  // in the order of the docs and --describe
 
   // The row called `name`; an unknown name throws std::invalid_argument naming `field` and listing

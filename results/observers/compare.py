@@ -1,0 +1,81 @@
+#!/usr/bin/python3
+"""The observers study's table: per cell, each TD3-with-observer series against plain TD3, MTD3(5)
+and PPO of the same task and variant, by the maximum (the paper's figure) and the final figure,
+with Student's t (the paper's test) and Welch's p. The P-RN baselines are the headline's seeds 0-2
+(results/headline), the RV ones this tree's. Only COMPLETE runs count; a series without one is
+shown as missing. Run from the repository root:
+    python3 results/observers/compare.py
+"""
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "scripts"))
+
+from pomdp_rl_experiments.field_stats import NoSpread, welch_t_test  # noqa: E402
+from pomdp_rl_experiments.results import (DONE, final_average_return, max_average_return,  # noqa: E402
+                                          read_config, read_evaluations, run_state)
+from pomdp_rl_experiments.stats import student_t_test  # noqa: E402
+
+SEEDS = (0, 1, 2)
+HEADLINE, HERE = ROOT / "results/headline", ROOT / "results/observers"
+# (task, variant): [(label, tree, run name prefix)], the observers' series first.
+CELLS = {
+    ("hopper", "rn"): [("TD3[stack:4]", HERE, "hopper_rn_td3_stack4"), ("TD3[kf]", HERE, "hopper_rn_td3_kf"),
+                       ("TD3", HEADLINE, "hopper_rn_td3"), ("MTD3(5)", HEADLINE, "hopper_rn_mtd3_5"),
+                       ("PPO", HEADLINE, "hopper_rn_ppo")],
+    ("walker2d", "rn"): [("TD3[stack:4]", HERE, "walker2d_rn_td3_stack4"), ("TD3[kf]", HERE, "walker2d_rn_td3_kf"),
+                         ("TD3", HEADLINE, "walker2d_rn_td3"), ("MTD3(5)", HEADLINE, "walker2d_rn_mtd3_5"),
+                         ("PPO", HEADLINE, "walker2d_rn_ppo")],
+    ("hopper", "rv"): [("TD3[fd]", HERE, "hopper_rv_td3_fd"), ("TD3", HERE, "hopper_rv_td3"),
+                       ("MTD3(5)", HERE, "hopper_rv_mtd3_5"), ("PPO", HERE, "hopper_rv_ppo")],
+}
+OBSERVED = ("TD3[stack:4]", "TD3[kf]", "TD3[fd]")
+
+
+def figures(tree, prefix):
+    """{"max": [...], "final": [...]} over the COMPLETE runs of seeds 0-2, and the seeds missing."""
+    values, missing = {"max": [], "final": []}, []
+    for seed in SEEDS:
+        folder = tree / f"{prefix}_s{seed}"
+        if not folder.is_dir() or run_state(folder) != DONE:
+            missing.append(seed)
+            continue
+        assert read_config(folder).get("seed") == seed, folder
+        evaluations = read_evaluations(folder)
+        values["max"].append(max_average_return(evaluations))
+        values["final"].append(final_average_return(evaluations))
+    return values, missing
+
+
+def test(a, b):
+    if len(a) < 2 or len(b) < 2:
+        return "-"
+    s = student_t_test(a, b)
+    try:
+        welch = f"{welch_t_test(a, b).p:.2g}"
+    except NoSpread:
+        welch = "-"
+    return f"t({s.df}) = {s.t:.2f}, p = {s.p:.2g}; Welch p = {welch}"
+
+
+def main():
+    for figure in ("max", "final"):
+        print(f"\n## By the {'maximum' if figure == 'max' else 'final figure'}\n")
+        print("| cell | series | seeds | values | mean | against TD3 | against MTD3(5) | against PPO |")
+        print("|---|---|---|---|---:|---|---|---|")
+        for (task, variant), series in CELLS.items():
+            data = {label: figures(tree, prefix) for label, tree, prefix in series}
+            for label, _, _ in series:
+                (values, missing) = data[label]
+                v = values[figure]
+                mean = f"{sum(v) / len(v):.1f}" if v else "-"
+                against = ([test(v, data[other][0][figure]) for other in ("TD3", "MTD3(5)", "PPO")]
+                           if label in OBSERVED else ["", "", ""])
+                seeds = f"{len(v)}" + (f" (missing {', '.join(map(str, missing))})" if missing else "")
+                print(f"| {task} P-{variant.upper()} | {label} | {seeds} | {', '.join(f'{x:.1f}' for x in v)} | "
+                      f"{mean} | " + " | ".join(against) + " |")
+
+
+if __name__ == "__main__":
+    main()
