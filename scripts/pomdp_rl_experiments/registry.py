@@ -82,6 +82,35 @@ class Registry:
     def fully_observed(self):
         return self.data["fully_observed_variant"]
 
+    def canonical_observer(self, spec):
+        """An observer spec as the train tool keeps it: every parameter by name, defaults filled in
+        ("stack:4" -> "stack:k=4", "hold+fd" -> "hold+fd:dt=1"); a spec this cannot read (an
+        unknown name, a value that is no number) is returned as it is, for the train tool to refuse."""
+        spec = str(spec)
+        if spec == self.no_observer:
+            return spec
+        observers = {o["name"]: o for o in self.data.get("observers", [])}
+        parts = []
+        for part in spec.split("+"):
+            name, _, given = part.partition(":")
+            if name not in observers:
+                return spec
+            parameters = observers[name]["parameters"]
+            values = {}
+            for i, item in enumerate(given.split(",") if given else []):
+                key, eq, value = item.partition("=")
+                if not eq:
+                    if i >= len(parameters):
+                        return spec
+                    key, value = parameters[i]["name"], item
+                try:
+                    values[key] = float(value)
+                except ValueError:
+                    return spec
+            texts = [f"{p['name']}={_shortest_text(values.get(p['name'], p['default']))}" for p in parameters]
+            parts.append(name + (":" + ",".join(texts) if texts else ""))
+        return "+".join(parts)
+
     @property
     def no_observer(self):
         """The observer value of a run without one ("none"; a tool that predates observers has none)."""
@@ -155,3 +184,13 @@ class Registry:
     def is_epoch_based(self, algo):
         """An on-policy algorithm that trains on epochs of steps_per_epoch steps (PPO and its forms)."""
         return "steps_per_epoch" in self._algorithms.get(algo, {}).get("options", [])
+
+
+def _shortest_text(value):
+    """A number as the train tool writes a stage's parameter (base::shortest_text): %g from 12
+    significant digits, more only where needed to read back the same double."""
+    for precision in range(12, 18):
+        text = f"{value:.{precision}g}"
+        if float(text) == value:
+            return text
+    return text

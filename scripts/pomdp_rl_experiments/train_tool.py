@@ -95,7 +95,10 @@ def _knows_check(train):
 def expected_config(run):
     """The config.yaml that the train tool writes for the run: its algorithm's defaults and its options."""
     known = registry()
-    return dict(known.defaults(run.options["algo"]), format_version=known.results_format_version, **run.options)
+    options = dict(run.options)
+    if "observer" in options:  # config.yaml holds it canonical: "stack:4" is written "stack:k=4"
+        options["observer"] = known.canonical_observer(options["observer"])
+    return dict(known.defaults(options["algo"]), format_version=known.results_format_version, **options)
 
 
 def config_differences(expected, found):

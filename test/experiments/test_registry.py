@@ -4,6 +4,7 @@ of a task, an algorithm or a stage of their own, and the docs' tables list exact
 registers, with its defaults and ranges."""
 import ast
 import re
+import subprocess
 import unittest
 
 import common
@@ -116,6 +117,16 @@ class DocsAgreeWithTheRegistry(unittest.TestCase):
         self.assertEqual(documented, [":".join([o["name"], ",".join(p["name"] for p in o["parameters"])])
                                       if o["parameters"] else o["name"] for o in observers])
         self.assertEqual(registry.registry().no_observer, "none")
+
+    def test_observer_specs_are_made_canonical_as_the_train_tool_writes_them(self):
+        known = registry.registry()
+        result = subprocess.run([common.TRAIN, "--observer", "hold+fd+stack:3+kf:0.001", "--check"],
+                                capture_output=True, text=True, timeout=120)
+        self.assertIn("observer hold+fd:dt=1+stack:k=3+kf:q=0.001,r=0.01", result.stdout, result.stderr)
+        self.assertEqual(known.canonical_observer("hold+fd+stack:3+kf:0.001"), "hold+fd:dt=1+stack:k=3+kf:q=0.001,r=0.01")
+        self.assertEqual(known.canonical_observer("fd:dt=0.008"), "fd:dt=0.008")
+        self.assertEqual(known.canonical_observer("none"), "none")
+        self.assertEqual(known.canonical_observer("median"), "median")  # the train tool refuses it
 
     def test_training_docs_list_every_algorithm_and_option(self):
         known = registry.registry()
