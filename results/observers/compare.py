@@ -3,7 +3,8 @@
 and PPO of the same task and variant, by the maximum (the paper's figure) and the final figure,
 with Student's t (the paper's test) and Welch's p. The P-RN baselines are the headline's seeds 0-2
 (results/headline), the RV ones this tree's. Only COMPLETE runs count; a series without one is
-shown as missing. Run from the repository root:
+shown as missing. It also draws each cell's learning curves, every run's evaluations with its
+seed's marker (curves_<task>_<variant>.png here). Run from the repository root:
     python3 results/observers/compare.py
 """
 import sys
@@ -12,6 +13,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "scripts"))
 
+from pomdp_rl_experiments import plots  # noqa: E402
+from pomdp_rl_experiments.cells import build_cells, read_results  # noqa: E402
 from pomdp_rl_experiments.field_stats import NoSpread, welch_t_test  # noqa: E402
 from pomdp_rl_experiments.results import (DONE, final_average_return, max_average_return,  # noqa: E402
                                           read_config, read_evaluations, run_state)
@@ -59,6 +62,24 @@ def test(a, b):
     return f"t({s.df}) = {s.t:.2f}, p = {s.p:.2g}; Welch p = {welch}"
 
 
+def curves():
+    """Per cell of CELLS, one figure of its series' runs (seeds 0-2), drawn as the report draws them."""
+    runs = []
+    for tree in (HEADLINE, HERE):
+        complete, _, _ = read_results(tree)
+        runs += [r for r in complete if r.config.get("seed") in SEEDS]
+    cells = build_cells(runs)
+    for (task, variant), series in CELLS.items():
+        wanted = {(tree, prefix) for _, tree, prefix in series}
+        here = [c for c in cells if any((r.folder.parent, r.name.rsplit("_s", 1)[0]) in wanted for r in c.runs)]
+        if not any(c.label.startswith("TD3[") for c in here):
+            continue
+        path = HERE / f"curves_{task}_{variant}.png"
+        plots._plot_curves(here, path, f"{task} P-{variant.upper()}, seeds {', '.join(map(str, SEEDS))}",
+                           plots.default_smoothing(here))
+        print(f"wrote {path.relative_to(ROOT)}")
+
+
 def main():
     for figure in ("max", "final"):
         print(f"\n## By the {'maximum' if figure == 'max' else 'final figure'}\n")
@@ -79,3 +100,4 @@ def main():
 
 if __name__ == "__main__":
     main()
+    curves()
