@@ -5,7 +5,7 @@ with Student's t (the paper's test) and Welch's p. The P-RN baselines are the he
 (results/headline), the RV ones this tree's. Only COMPLETE runs count; a series without one is
 shown as missing. It also draws each cell's learning curves, every run's evaluations with its
 seed's marker (curves_<task>_<variant>.png here). Run from the repository root:
-    python3 results/observers/compare.py
+    python3 results/observers/compare.py > results/observers/comparison.md
 """
 import sys
 from pathlib import Path
@@ -77,10 +77,12 @@ def curves():
         path = HERE / f"curves_{task}_{variant}.png"
         plots._plot_curves(here, path, f"{task} P-{variant.upper()}, seeds {', '.join(map(str, SEEDS))}",
                            plots.default_smoothing(here))
-        print(f"wrote {path.relative_to(ROOT)}")
+        print(f"wrote {path.relative_to(ROOT)}", file=sys.stderr)
 
 
 def main():
+    print("# The observers study's comparison, as compare.py computes it from the COMPLETE runs\n")
+    print("Student's t is the observer's series minus the other; seeds 0-2 on both sides.")
     for figure in ("max", "final"):
         print(f"\n## By the {'maximum' if figure == 'max' else 'final figure'}\n")
         print("| cell | series | seeds | values | mean | against TD3 | against MTD3(5) | against PPO |")
