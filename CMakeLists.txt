@@ -221,11 +221,11 @@ if(CATKIN_ENABLE_TESTING)
   enable_testing()
   set(POMDP_RL_TEST_DATA ${PROJECT_SOURCE_DIR}/test/data)
   foreach(name test_models test_tasks test_degradation test_observers test_reward_accumulator test_environment
-               test_joint_states test_ghost test_urdf)
+               test_joint_states test_ghost test_urdf test_task_files)
     catkin_add_gtest(${name} test/${name}.cpp)
     target_link_libraries(${name} pomdp_rl_robot gtest_main)
-    target_compile_definitions(${name} PRIVATE
-      POMDP_RL_TEST_DATA="${POMDP_RL_TEST_DATA}" POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+    target_compile_definitions(${name} PRIVATE POMDP_RL_TEST_DATA="${POMDP_RL_TEST_DATA}"
+      POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models" POMDP_RL_TASK_DIR="${PROJECT_SOURCE_DIR}/config/tasks")
   endforeach()
   # the simulator node's rules, without a roscore
   catkin_add_gtest(test_simulator test/test_simulator.cpp)

@@ -12,7 +12,8 @@ TaskDefinition ant_definition() {
                                     mjJNT_HINGE, mjJNT_HINGE, mjJNT_HINGE, mjJNT_HINGE},
                  {"torso"}};
   d.reward_terms = {"forward", "healthy", "ctrl_cost"};
-  d.observed_qpos_from = 2;  // x and y are hidden, as Ant-v4 does by default (27 entries)
+  d.observed_qpos = index_range(2, 15);  // x and y are hidden, as Ant-v4 does by default (27 entries)
+  d.observed_qvel = index_range(0, 14);
   return d;
 }
 

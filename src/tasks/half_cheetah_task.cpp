@@ -11,7 +11,8 @@ TaskDefinition half_cheetah_definition() {
   d.signature = {"half_cheetah", 9, 9, 6, std::vector<int>(9, mjJNT_HINGE), {"torso", "bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"}};
   d.signature.joint_types[0] = d.signature.joint_types[1] = mjJNT_SLIDE;
   d.reward_terms = {"forward", "ctrl_cost"};
-  d.observed_qpos_from = 1;
+  d.observed_qpos = index_range(1, 9);
+  d.observed_qvel = index_range(0, 9);
   return d;
 }
 

@@ -13,7 +13,8 @@ TaskDefinition hopper_definition() {
   d.signature = {"hopper", 6, 6, 3, std::vector<int>(6, mjJNT_HINGE), {"torso", "thigh", "leg", "foot"}};
   d.signature.joint_types[0] = d.signature.joint_types[1] = mjJNT_SLIDE;
   d.reward_terms = {"forward", "healthy", "ctrl_cost"};
-  d.observed_qpos_from = 1;
+  d.observed_qpos = index_range(1, 6);
+  d.observed_qvel = index_range(0, 6);
   d.velocity_clip = 10.0;
   return d;
 }

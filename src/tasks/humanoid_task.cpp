@@ -13,7 +13,8 @@ TaskDefinition humanoid_definition() {
   d.signature = {"humanoid", 24, 23, 17, joints,
                  {"torso", "lwaist", "pelvis", "right_thigh", "left_shin", "right_upper_arm", "left_lower_arm"}};
   d.reward_terms = {"forward", "healthy", "ctrl_cost"};
-  d.observed_qpos_from = 2;  // x and y are hidden, as Humanoid-v4 does by default
+  d.observed_qpos = index_range(2, 24);  // x and y are hidden, as Humanoid-v4 does by default
+  d.observed_qvel = index_range(0, 23);
   d.observed_data = {DataBlock::kComInertia, DataBlock::kComVelocity, DataBlock::kActuatorForce,
                      DataBlock::kExternalForce};
   return d;

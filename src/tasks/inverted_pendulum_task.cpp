@@ -12,7 +12,8 @@ TaskDefinition inverted_pendulum_definition() {
   d.frame_skip = 2;
   d.signature = {"inverted_pendulum", 2, 2, 1, {mjJNT_SLIDE, mjJNT_HINGE}, {"cart", "pole"}};
   d.reward_terms = {"alive"};
-  d.observed_qpos_from = 0;
+  d.observed_qpos = index_range(0, 2);
+  d.observed_qvel = index_range(0, 2);
   return d;
 }
 

@@ -54,6 +54,12 @@ std::string entry_name(const mjModel* m, int index, bool use_qvel) {
   }
 }
 
+}  // namespace
+
+std::string state_entry_name(const mjModel* m, int index, bool velocity) { return entry_name(m, index, velocity); }
+
+namespace {
+
 // The name of degree of freedom `index`: the joint's for a hinge or slide, "root.vx" ... for the
 // coordinates of a free or ball joint.
 std::string dof_name(const mjModel* m, int index) {
@@ -146,6 +152,12 @@ void warn_on_stderr(const char* message) {
 
 }  // namespace
 
+std::vector<int> index_range(int from, int to) {
+  std::vector<int> indices;
+  for (int i = from; i < to; ++i) indices.push_back(i);
+  return indices;
+}
+
 ModelPtr load_model(const std::string& path, const std::string& field) {
   static std::once_flag handler_installed;
   std::call_once(handler_installed, [] { mju_user_warning = warn_on_stderr; });
@@ -175,10 +187,16 @@ ModelPtr load_model(const std::string& path, const std::string& field) {
 
 MujocoTask::MujocoTask(const TaskDefinition& definition, const std::string& model_path)
     : model_(load_model(model_path)),
-      observed_qpos_from_(definition.observed_qpos_from),
+      observed_qpos_(definition.observed_qpos),
+      observed_qvel_(definition.observed_qvel),
       velocity_clip_(definition.velocity_clip),
-      observed_data_(definition.observed_data) {
+      observed_data_(definition.observed_data),
+      computes_contact_forces_(!definition.observed_data.empty() || definition.reads_contact_forces) {
   check_signature(model_.get(), definition.signature, model_path);
+  for (int i : observed_qpos_)
+    if (i < 0 || i >= model_->nq) throw std::invalid_argument("observed qpos index " + std::to_string(i) + " out of range");
+  for (int i : observed_qvel_)
+    if (i < 0 || i >= model_->nv) throw std::invalid_argument("observed qvel index " + std::to_string(i) + " out of range");
   data_.reset(mj_makeData(model_.get()));
   if (!data_) throw std::runtime_error("MuJoCo could not allocate data for " + model_path);
 
@@ -192,7 +210,7 @@ MujocoTask::MujocoTask(const TaskDefinition& definition, const std::string& mode
   spec_.timestep = model_->opt.timestep;
   spec_.frame_skip = definition.frame_skip;
   spec_.dt = spec_.timestep * spec_.frame_skip;
-  spec_.max_episode_steps = 1000;
+  spec_.max_episode_steps = definition.max_episode_steps;
 
   result_.observation.assign(spec_.observation_size(), 0.0);
   result_.reward_terms.assign(spec_.reward_terms.size(), 0.0);
@@ -205,24 +223,22 @@ MujocoTask::MujocoTask(const TaskDefinition& definition, const std::string& mode
 
 ObservationLayout MujocoTask::make_layout() const {
   ObservationLayout layout;
-  for (int i = observed_qpos_from_; i < model_->nq; ++i)
-    layout.push_back({entry_name(model_.get(), i, false), EntryKind::kPosition});
-  for (int i = 0; i < model_->nv; ++i)
-    layout.push_back({entry_name(model_.get(), i, true), EntryKind::kVelocity});
+  for (int i : observed_qpos_) layout.push_back({entry_name(model_.get(), i, false), EntryKind::kPosition});
+  for (int i : observed_qvel_) layout.push_back({entry_name(model_.get(), i, true), EntryKind::kVelocity});
   for (DataBlock block : observed_data_) add_block_entries(model_.get(), block, layout);
   return layout;
 }
 
 void MujocoTask::write_joint_part(const double* qpos, const double* qvel, double* o) const {
-  for (int i = observed_qpos_from_; i < model_->nq; ++i) *o++ = qpos[i];
-  for (int i = 0; i < model_->nv; ++i) {
+  for (int i : observed_qpos_) *o++ = qpos[i];
+  for (int i : observed_qvel_) {
     const double v = qvel[i];
     *o++ = velocity_clip_ > 0.0 ? std::clamp(v, -velocity_clip_, velocity_clip_) : v;
   }
 }
 
 void MujocoTask::write_data_blocks(const mjData* d, double* o) const {
-  o += (model_->nq - observed_qpos_from_) + model_->nv;
+  o += observed_qpos_.size() + observed_qvel_.size();
   for (DataBlock block : observed_data_) {
     const auto [values, n] = block_values(model_.get(), d, block);
     o = std::copy(values, values + n, o);
@@ -336,7 +352,7 @@ const StepResult& MujocoTask::step(const std::vector<double>& action) {
   std::copy(ctrl_.begin(), ctrl_.end(), data_->ctrl);
   for (int k = 0; k < spec_.frame_skip; ++k) mj_step(model_.get(), data_.get());
   // v4 then computes the contact forces, which mj_step leaves out without a force sensor.
-  if (!observed_data_.empty()) mj_rnePostConstraint(model_.get(), data_.get());
+  if (computes_contact_forces_) mj_rnePostConstraint(model_.get(), data_.get());
   ++episode_step_;
 
   result_.unstable = warning_count() > 0 || !state_is_finite();

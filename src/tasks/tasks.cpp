@@ -1,5 +1,6 @@
 #include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/base/text.h"
+#include "pomdp_rl/tasks/file_task.h"
 
 #include <dlfcn.h>
 
@@ -71,6 +72,7 @@ const std::string& model_folder() {
 std::string default_model_path(const std::string& task_name) { return model_folder() + "/" + task_name + ".xml"; }
 
 std::unique_ptr<MujocoTask> make_task(const TaskConfig& config) {
+  if (is_task_file(config.name)) return make_file_task(config.name, config.model_path);
   const TaskType& type = task_type(config.name);
   return type.make(config.model_path.empty() ? default_model_path(config.name) : config.model_path);
 }

@@ -12,7 +12,8 @@ TaskDefinition walker2d_definition() {
                  {"torso", "thigh", "leg", "foot", "thigh_left", "leg_left", "foot_left"}};
   d.signature.joint_types[0] = d.signature.joint_types[1] = mjJNT_SLIDE;
   d.reward_terms = {"forward", "healthy", "ctrl_cost"};
-  d.observed_qpos_from = 1;
+  d.observed_qpos = index_range(1, 9);
+  d.observed_qvel = index_range(0, 9);
   d.velocity_clip = 10.0;
   return d;
 }

@@ -49,14 +49,27 @@ struct TaskDefinition {
   int frame_skip = 1;
   RobotSignature signature;
   std::vector<std::string> reward_terms;  // names, in the order score() fills them
-  // The observation is qpos[observed_qpos_from:] then qvel, the velocities clipped to
-  // [-velocity_clip, velocity_clip] (0: no clipping), as every v4 task here defines it.
-  int observed_qpos_from = 0;
+  int max_episode_steps = 1000;           // truncation limit
+  // The observation is the qpos entries observed_qpos, then the qvel entries observed_qvel (v4:
+  // qpos[k:] and every qvel), the velocities clipped to [-velocity_clip, velocity_clip]
+  // (0: no clipping).
+  std::vector<int> observed_qpos;
+  std::vector<int> observed_qvel;
   double velocity_clip = 0.0;
-  // Blocks appended after qvel, in this order, as v4 reads them right after the frame_skip
-  // mj_step calls and mj_rnePostConstraint (which computes cfrc_ext). Humanoid has all four.
+  // Blocks appended after the velocities, in this order, as v4 reads them right after the
+  // frame_skip mj_step calls and mj_rnePostConstraint (which computes cfrc_ext). Humanoid has all four.
   std::vector<DataBlock> observed_data;
+  // Whether score() reads cfrc_ext (a contact cost) when no block is observed.
+  bool reads_contact_forces = false;
 };
+
+// The name of entry `index` of qpos (velocity false) or qvel (velocity true), as observation
+// layouts give it: "<joint>.pos" / "<joint>.vel" for a hinge or slide, "<joint>.x" ... "<joint>.qz"
+// and "<joint>.vx" ... "<joint>.wz" for a free joint's coordinates.
+std::string state_entry_name(const mjModel* m, int index, bool velocity);
+
+// The integers from, from + 1, ..., to - 1.
+std::vector<int> index_range(int from, int to);
 
 class MujocoTask : public Task {
  public:
@@ -120,9 +133,11 @@ class MujocoTask : public Task {
   int warning_count() const;
 
   TaskSpec spec_;
-  int observed_qpos_from_;
+  std::vector<int> observed_qpos_;
+  std::vector<int> observed_qvel_;
   double velocity_clip_;
   std::vector<DataBlock> observed_data_;
+  bool computes_contact_forces_;  // mj_rnePostConstraint after each step
   mutable DataPtr scratch_;  // for observation_of when blocks are observed; made on first use
   StepResult result_;
   std::vector<double> ctrl_;     // (act_dim) the clipped action

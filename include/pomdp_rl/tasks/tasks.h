@@ -16,7 +16,7 @@ namespace pomdp_rl {
 namespace tasks {
 
 struct TaskConfig {
-  std::string name;        // one of task_names()
+  std::string name;        // one of task_names(), or a task file (is_task_file)
   std::string model_path;  // an MJCF file of the same robot; empty: the package's model
 };
 
@@ -41,7 +41,8 @@ const std::string& model_folder();
 // The package's own MJCF file for a task name (in model_folder()).
 std::string default_model_path(const std::string& task_name);
 
-// Builds a task; throws std::invalid_argument naming the field ("task" or "model_path").
+// Builds a task, a registered one or a task file's; throws std::invalid_argument naming the
+// field ("task" or "model_path").
 std::unique_ptr<MujocoTask> make_task(const TaskConfig& config);
 
 }  // namespace tasks
