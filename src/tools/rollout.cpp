@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "command_line.h"
+#include "pomdp_rl/base/text.h"
 #include "pomdp_rl/environment/environment.h"
 #include "pomdp_rl/degradation/stages.h"
 
@@ -137,8 +138,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "Runs episodes of a MuJoCo task seen through a partial-observability variant, with a\n"
       "random or zero policy, and prints returns, lengths and steps per second."};
-  app.add_option("--task", options.task, "Task name")
-      ->check(CLI::IsMember(tasks::task_names()))
+  app.add_option("--task", options.task, "Task: " + pomdp_rl::base::joined(tasks::task_names()) +
+                                             ", or a task file (my_robot.yaml)")
       ->capture_default_str();
   app.add_option("--variant", options.variant,
                  "Partial-observability variant: mdp, rv, flk[:p=0.2], rn[:sigma=0.1], "

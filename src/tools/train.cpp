@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
                "Exit codes: 0 done, 2 bad input, 3 non-finite loss, 75 stopped by a signal, 1 other failure."};
   app.add_option("--config", config_file, "YAML file of options (option: value); flags below override it");
   app.add_option("--out", out, "Results folder (required, but with --describe)");
-  app.add_option("--task", task, "Task: " + base::joined(tasks::task_names()));
+  app.add_option("--task", task, "Task: " + base::joined(tasks::task_names()) + ", or a task file (my_robot.yaml)");
   app.add_option("--variant", variant,
                  "Partial-observability variant: mdp, or stages joined by '+' (" + degradation::allowed_stage_names() +
                      "), e.g. rv+flk:p=0.2");
@@ -115,7 +115,10 @@ int main(int argc, char** argv) {
     }
     const YAML::Node file_settings = YAML::Clone(settings);  // before the command line overrides them
     // A flag given is used as given, even empty (an empty variant is then refused by name).
-    if (app.count("--task")) settings["task"] = task;
+    if (app.count("--task")) {
+      settings["task"] = task;
+      settings.remove("task_file");  // a task file given again stands for the run's copy; its content is checked
+    }
     if (app.count("--variant")) settings["variant"] = variant;
     if (app.count("--observer")) settings["observer"] = observer;
     if (app.count("--algo")) settings["algo"] = algo;

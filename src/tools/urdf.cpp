@@ -25,7 +25,7 @@ namespace tasks = pomdp_rl::tasks;
 int main(int argc, char** argv) {
   std::string task = "hopper", model, out;
   CLI::App app{"Writes the URDF of a task's MuJoCo model (robot_description for robot_state_publisher and rviz)."};
-  app.add_option("--task", task, "A registered task: " + base::joined(tasks::task_names()))
+  app.add_option("--task", task, "A registered task (" + base::joined(tasks::task_names()) + ") or a task file")
       ->capture_default_str();
   app.add_option("--model", model, "Your own MJCF file of the same robot (default: the package's model)");
   app.add_option("--out", out, "The file to write (default: standard output)");
@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   return pomdp_rl::tools::run_tool([&] {
     if (!out.empty()) pomdp_rl::tools::check_output_file("out", out);
     const auto mujoco_task = tasks::make_task({task, model});  // names "task" or "model_path"
-    const std::string xml = robot::urdf_xml(robot::urdf_of(mujoco_task->model(), task));
+    const std::string xml = robot::urdf_xml(robot::urdf_of(mujoco_task->model(), mujoco_task->spec().name));
     if (out.empty()) {
       std::cout << xml;
       return 0;

@@ -147,6 +147,8 @@ void write_description(std::ostream& out, const std::vector<std::string>& flags)
                  {"id", quote(base::build_id())}})
       << ",\n";
   out << "  " << quote("tasks") << ": " << array(task_types(), task_json) << ",\n";
+  out << "  " << quote("task_files") << ": "
+      << quote("a task file (a .yaml path, docs/tasks.md) goes wherever a task name goes") << ",\n";
   out << "  " << quote("fully_observed_variant") << ": " << quote("mdp") << ",\n";
   out << "  " << quote("stages") << ": " << array(stage_types(), stage_json) << ",\n";
   out << "  " << quote("no_observer") << ": " << quote(degradation::observer_table().none) << ",\n";

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <ctime>
 #include <fstream>
 #include <iterator>
@@ -15,6 +16,8 @@
 
 #include "pomdp_rl/base/build_info.h"
 #include "pomdp_rl/degradation/chain.h"
+#include "pomdp_rl/base/yaml_file.h"
+#include "pomdp_rl/tasks/task_file.h"
 #include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/trainer.h"
 
@@ -83,14 +86,28 @@ YAML::Node resolved_settings(const TrainConfig& config) {
   YAML::Node node = to_yaml(config);
   node["variant_resolved"] = degradation::resolved_variant(config.variant);
   node["reward_resolved"] = config.reward;
-  const std::string model = config.model_path.empty() ? tasks::default_model_path(config.task) : config.model_path;
+  const bool from_file = !config.task_file.empty();
+  std::string model = config.model_path;
+  if (model.empty()) model = from_file ? tasks::read_task_file(config.task_file).model : tasks::default_model_path(config.task);
+  if (from_file) {
+    // A task file by content, wherever it is (the original or the run's copy): what it says but
+    // the model's place, which the model file's bytes stand for.
+    YAML::Node task = base::load_yaml_file(config.task_file, "task_file");
+    task.remove("model");
+    const std::string text = YAML::Dump(task);
+    YAML::Node content;
+    content["crc32"] = hex32(static_cast<std::uint32_t>(
+        crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(text.data()), static_cast<uInt>(text.size()))));
+    node["task_file"] = content;
+  }
   std::ifstream in(model, std::ios::binary);
   if (!in) throw std::invalid_argument("model_path: cannot read " + model);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const auto crc = static_cast<std::uint32_t>(
       crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size())));
   YAML::Node file;
-  file["path"] = model;
+  // A task file's model is known by its copy's place in the run folder, beside the file's copy.
+  file["path"] = from_file && config.model_path.empty() ? "task/" + std::filesystem::path(model).filename().string() : model;
   file["bytes"] = bytes.size();
   file["crc32"] = hex32(crc);
   node["model_file"] = file;

@@ -21,6 +21,7 @@
 #include "pomdp_rl/base/state_io.h"
 #include "pomdp_rl/base/strict_number.h"
 #include "pomdp_rl/base/yaml_file.h"
+#include "pomdp_rl/tasks/task_file.h"
 #include "pomdp_rl/training/provenance.h"
 
 namespace pomdp_rl {
@@ -297,9 +298,62 @@ void check_new_run_folder(const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// The files an MJCF model names with file="..." (includes, meshes, textures) by a relative path
+// inside its folder: they are kept beside the model's copy.
+std::vector<std::string> files_a_model_names(const std::string& text) {
+  std::vector<std::string> files;
+  const std::string key = "file=\"";
+  for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+    const std::size_t start = at + key.size(), end = text.find('"', start);
+    if (end == std::string::npos) break;
+    const fs::path file = fs::path(text.substr(start, end - start)).lexically_normal();
+    if (file.is_relative() && !file.empty() && *file.begin() != "..") files.push_back(file.string());
+  }
+  return files;
+}
+
+std::string read_bytes(const std::string& path, const std::string& field) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(field + ": cannot read " + path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// A run keeps its task file and its model (with the files the model names) in its folder, at
+// `copy` (task/<name>.yaml), so that it resumes, plays and reports without the originals. The copy
+// is the file's content with the model named beside it.
+void keep_task_file(const std::string& task_file, const std::string& folder, const std::string& copy,
+                    std::vector<std::string>& written) {
+  const fs::path target = fs::path(folder) / copy;
+  const fs::path dir = target.parent_path();
+  YAML::Node node = load_yaml_file(task_file, "task");
+  const fs::path model = tasks::read_task_file(task_file).model;
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error) throw std::invalid_argument("out: cannot create " + dir.string() + ": " + error.message());
+  const std::string model_text = read_bytes(model.string(), "model");
+  written.push_back((dir / model.filename()).string());
+  replace_file(written.back(), model_text);
+  for (const auto& file : files_a_model_names(model_text)) {
+    const fs::path to = dir / file;
+    fs::create_directories(to.parent_path(), error);
+    written.push_back(to.string());
+    replace_file(written.back(), read_bytes((model.parent_path() / file).string(), "model"));
+  }
+  node["model"] = model.filename().string();
+  written.push_back(target.string());
+  replace_file(written.back(), "# This run's copy of " + fs::absolute(task_file).lexically_normal().string() + "\n" +
+                                   YAML::Dump(node) + "\n");
+  sync_directory(dir.string());
+}
+
+}  // namespace
+
 RunFolder::RunFolder(const std::string& path, const YAML::Node& config, const YAML::Node& defaults, bool resume,
                      const std::vector<std::string>& metric_names, long record_every,
-                     const std::vector<std::string>& record_columns, const YAML::Node& provenance)
+                     const std::vector<std::string>& record_columns, const YAML::Node& provenance,
+                     const std::string& task_file)
     : path_(path),
       progress_(path + "/progress.csv", progress_columns(metric_names)),
       episodes_(path + "/episodes.csv", episode_columns()) {
@@ -345,6 +399,7 @@ RunFolder::RunFolder(const std::string& path, const YAML::Node& config, const YA
     lock_ = std::make_unique<FolderLock>(path);
     check_new_run_folder(path);  // a run that started here while this one was being set up
     run_id_ = provenance["run_id"].Scalar();
+    if (!task_file.empty() && config["task_file"]) keep_task_file(task_file, path, config["task_file"].Scalar(), written);
     written.push_back(config_path);
     replace_file(config_path, YAML::Dump(config));
     written.push_back(path + "/" + kProvenanceFile);

@@ -19,6 +19,7 @@
 #include "pomdp_rl/degradation/chain.h"
 #include "pomdp_rl/degradation/observers.h"
 #include "pomdp_rl/environment/reward_accumulator.h"
+#include "pomdp_rl/tasks/task_file.h"
 #include "pomdp_rl/tasks/tasks.h"
 
 namespace pomdp_rl {
@@ -121,7 +122,10 @@ Option option(const std::string& name, const std::string& group, const std::stri
 // off-policy networks' hidden layers), td3, lstm, sac, ppo, gae, nstep_returns.
 const std::vector<Option>& options() {
   static const std::vector<Option> table = {
-      option<std::string>("task", "run", "the task (see tasks)", FIELD(std::string, c.task)),
+      option<std::string>("task", "run", "the task (see tasks), or a task file (docs/tasks.md)", FIELD(std::string, c.task)),
+      option<std::string>("task_file", "run",
+                          "the task file of a task given as a file: the run folder's copy (written by train)",
+                          FIELD(std::string, c.task_file)),
       option<std::string>("model_path", "run", "an MJCF file of the same robot; empty: the package's model",
                           FIELD(std::string, c.model_path)),
       option<std::string>("variant", "run", "the partial-observability variant: mdp or stages joined by '+' (see stages)",
@@ -342,7 +346,19 @@ TrainConfig make_train_config(const YAML::Node& settings) {
                                   joined(option_names(config.algo)) + ")");
   }
 
-  task_type(config.task);  // names the allowed ones
+  if (tasks::is_task_file(config.task)) {  // a file as the task: the run goes by the file's name
+    if (!config.task_file.empty())
+      throw std::invalid_argument("task_file: give a task file as task or as task_file, not both");
+    config.task_file = config.task;
+    config.task = tasks::make_task({config.task_file, config.model_path})->spec().name;  // its names against its model
+  } else if (!config.task_file.empty()) {
+    const std::string named = tasks::make_task({config.task_file, config.model_path})->spec().name;
+    if (named != config.task)
+      throw std::invalid_argument("task_file: " + config.task_file + " is the task '" + named + "', the config's task is '" +
+                                  config.task + "'");
+  } else {
+    task_type(config.task);  // names the allowed ones
+  }
   // A variant file is kept by content: config.yaml holds the stages it gave, so that editing or
   // deleting the file later changes nothing of the run (resume, play, export).
   const auto is_file = [](const std::string& v) {
@@ -368,8 +384,14 @@ YAML::Node to_yaml(const TrainConfig& config) {
   // A run without an observer writes no observer line: its config.yaml, and the settings its
   // checkpoints are bound to, are those of the runs trained before observers existed.
   if (config.observer == "none") node.remove("observer");
+  if (config.task_file.empty()) node.remove("task_file");  // likewise for a registered task
+  else node["task_file"] = task_file_in_run(config);
   return node;
 }
+
+std::string task_file_in_run(const TrainConfig& config) { return "task/" + config.task + ".yaml"; }
+
+std::string task_source(const TrainConfig& config) { return config.task_file.empty() ? config.task : config.task_file; }
 
 namespace {
 

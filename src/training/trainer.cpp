@@ -22,7 +22,7 @@ namespace {
 
 EnvironmentConfig environment_config(const TrainConfig& c, const std::string& role) {
   EnvironmentConfig e;
-  e.task = {c.task, c.model_path};
+  e.task = {task_source(c), c.model_path};
   e.variant = c.variant;
   e.reward = c.reward;
   e.seed = c.seed;
@@ -114,7 +114,7 @@ Trainer::Trainer(const TrainConfig& config, const std::string& out, bool resume,
   settings_ = resolved_settings(config);
   folder_ = std::make_unique<RunFolder>(out, config_file_node(config), defaults, resume, agent_->metric_names(),
                                         config.record_every, record_columns,
-                                        new_provenance(config, new_run_id(), note));
+                                        new_provenance(config, new_run_id(), note), config.task_file);
   if (resume) resume_from_checkpoint();
   else start_episode();
 }
@@ -281,6 +281,9 @@ YAML::Node read_run_settings(const std::string& folder) {
   if (!fs::exists(path)) throw std::invalid_argument(path + ": not found (not a results folder of the train tool?)");
   YAML::Node settings = load_yaml_file(path, "config");
   settings.remove("format_version");
+  // The run's copy of its task file is where config.yaml says, in the folder.
+  if (settings["task_file"] && settings["task_file"].IsScalar() && fs::path(settings["task_file"].Scalar()).is_relative())
+    settings["task_file"] = (fs::path(folder) / settings["task_file"].Scalar()).string();
   return settings;
 }
 

@@ -138,7 +138,8 @@ class RunFolder {
   // `record_columns` is empty for a run without a training record.
   RunFolder(const std::string& path, const YAML::Node& config, const YAML::Node& defaults, bool resume,
             const std::vector<std::string>& metric_names, long record_every,
-            const std::vector<std::string>& record_columns, const YAML::Node& provenance);
+            const std::vector<std::string>& record_columns, const YAML::Node& provenance,
+            const std::string& task_file = "");
 
   const std::string& path() const { return path_; }
   bool complete() const;

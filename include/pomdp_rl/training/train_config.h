@@ -22,7 +22,10 @@ namespace pomdp_rl {
 namespace training {
 
 struct TrainConfig {
-  std::string task = "hopper";
+  std::string task = "hopper";        // a registered task, or the name a task file gives
+  // A task given as a file: the file as given, or the run folder's copy; config.yaml holds its
+  // place in the run folder (task_file_in_run). Empty: a registered task.
+  std::string task_file;
   std::string model_path;           // empty: the package's model
   std::string variant = "mdp";
   std::string observer = "none";    // the agent's observer (degradation/observers.h), canonical
@@ -84,6 +87,11 @@ std::vector<OptionInfo> option_infos();
 // Builds a config from settings (a YAML map of option: value). Unknown options, options that
 // do not apply to the algorithm and bad values throw std::invalid_argument naming the option.
 TrainConfig make_train_config(const YAML::Node& settings);
+// Where a run folder keeps its copy of a task file (and the model beside it): task/<name>.yaml.
+std::string task_file_in_run(const TrainConfig& config);
+// The task the config trains on: its file when it has one, else its registered name.
+std::string task_source(const TrainConfig& config);
+
 // Every option that applies to config.algo, with its value (what config.yaml holds).
 YAML::Node to_yaml(const TrainConfig& config);
 // The options that apply to an algorithm, in config.yaml's order.
