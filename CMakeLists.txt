@@ -20,6 +20,7 @@ find_package(catkin REQUIRED COMPONENTS
   message_generation dynamic_reconfigure)
 find_package(mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(tinyxml2 REQUIRED)  # a URDF robot's import (src/tasks/urdf_model.cpp)
 find_package(Eigen3 REQUIRED)
 find_package(CLI11 REQUIRED)
 # A robot's computer needs no learning stack: ON builds the torch-free layers (base to robot),
@@ -76,8 +77,9 @@ add_dependencies(pomdp_rl_base pomdp_rl_build_info)
 file(GLOB task_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tasks/*.cpp)
 pomdp_rl_layer(tasks
   SOURCES ${task_sources}
-  LINKS pomdp_rl_base mujoco::mujoco ${CMAKE_DL_LIBS})  # dladdr: the installed models beside the library
-target_compile_definitions(pomdp_rl_tasks PRIVATE POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+  LINKS pomdp_rl_base mujoco::mujoco tinyxml2::tinyxml2 ${CMAKE_DL_LIBS})  # dladdr: the installed models beside the library
+target_compile_definitions(pomdp_rl_tasks PRIVATE POMDP_RL_MODEL_DIR="${PROJECT_SOURCE_DIR}/models"
+  POMDP_RL_TASK_DIR="${PROJECT_SOURCE_DIR}/config/tasks")
 pomdp_rl_layer(degradation
   SOURCES src/degradation/stages.cpp src/degradation/chain.cpp src/degradation/observers.cpp src/degradation/joint_states.cpp
   LINKS pomdp_rl_base yaml-cpp)
@@ -207,7 +209,7 @@ install(TARGETS ${POMDP_RL_ROBOT_LIBRARIES} ${POMDP_RL_LEARNING_LIBRARIES} ${POM
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-install(DIRECTORY models config launch data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY models config launch data robots DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # The user's scripts and their Python package, laid out in the share folder as in the source tree
 # (rosrun finds them there, and they find launch/, data/ and the programs from where they are);
@@ -271,6 +273,10 @@ if(CATKIN_ENABLE_TESTING)
     add_test(NAME test_checkpoint_integrity_${algo}
       COMMAND ${PROJECT_SOURCE_DIR}/test/checkpoint_integrity_test.sh $<TARGET_FILE:train> $<TARGET_FILE:full_disk> ${algo})
   endforeach()
+  # a robot of one's own (task files, MJCF and URDF) through the tools, and bad task files
+  add_test(NAME test_task_file_cli
+    COMMAND ${PROJECT_SOURCE_DIR}/test/task_file_cli_test.sh $<TARGET_FILE:train> $<TARGET_FILE:play>
+      $<TARGET_FILE:rollout> $<TARGET_FILE:urdf> ${PROJECT_SOURCE_DIR})
   # a run folder sealed against the edits, copies, deletions and bad numbers a user can throw at it
   add_test(NAME test_sealed_run
     COMMAND ${PROJECT_SOURCE_DIR}/test/sealed_run_test.sh $<TARGET_FILE:train> $<TARGET_FILE:play> ${PROJECT_SOURCE_DIR})

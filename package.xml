@@ -15,6 +15,7 @@
   <build_depend>libmujoco-dev</build_depend>
   <build_depend>libqhull-dev</build_depend>
   <build_depend>yaml-cpp</build_depend>
+  <depend>tinyxml2</depend>
   <build_depend>libcli11-dev</build_depend>
   <build_depend>eigen</build_depend>
   <depend>libtorch-dev</depend>

@@ -1,10 +1,13 @@
-// Task files: each registered task's file in config/tasks gives the registered task's rollouts
-// bit for bit, and a bad file is refused naming the file, the field and the allowed values.
+// Task files: each registered task is its file in config/tasks and rolls out bit for bit as the
+// C++ class it replaced did, and a bad file is refused naming the file, the field and the
+// allowed values.
 #include <gtest/gtest.h>
 
-#include <cstring>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "error_of.h"
 #include "pomdp_rl/tasks/file_task.h"
@@ -18,77 +21,88 @@ namespace {
 
 std::string task_file_of(const std::string& name) { return std::string(POMDP_RL_TASK_DIR) + "/" + name + ".yaml"; }
 
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
-
-class TaskFileOfEveryTask : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(TaskFileOfEveryTask, SaysTheSameSpec) {
-  const auto registered = tasks::make_task({GetParam(), ""});
-  const auto from_file = tasks::make_task({task_file_of(GetParam()), ""});
-  const auto& a = registered->spec();
-  const auto& b = from_file->spec();
-  EXPECT_EQ(a.name, b.name);
-  ASSERT_EQ(a.observation_layout.size(), b.observation_layout.size());
-  for (std::size_t i = 0; i < a.observation_layout.size(); ++i) {
-    EXPECT_EQ(a.observation_layout[i].name, b.observation_layout[i].name) << i;
-    EXPECT_EQ(a.observation_layout[i].kind, b.observation_layout[i].kind) << i;
-  }
-  EXPECT_EQ(a.action_low, b.action_low);
-  EXPECT_EQ(a.action_high, b.action_high);
-  EXPECT_EQ(a.reward_terms, b.reward_terms);
-  EXPECT_EQ(a.frame_skip, b.frame_skip);
-  EXPECT_EQ(a.timestep, b.timestep);
-  EXPECT_EQ(a.max_episode_steps, b.max_episode_steps);
-}
-
-// 20 episodes of random actions (a fifth beyond the control range, so that clipping and the
-// control cost on the action as sent are exercised) with the default reset noise: the same
-// observations, reward terms, rewards and ends, bit for bit.
-TEST_P(TaskFileOfEveryTask, RollsOutBitForBitAsTheRegisteredTask) {
-  const auto registered = tasks::make_task({GetParam(), ""});
-  const auto from_file = tasks::make_task({task_file_of(GetParam()), ""});
-  const auto& spec = registered->spec();
-  RandomStream reset_a(7), reset_b(7), actions(11);
+// A digest of a rollout: 20 episodes of random actions (a fifth beyond the control range) with
+// the default reset noise, every observation, reward term, reward and end flag, as bytes.
+std::uint64_t rollout_digest(tasks::MujocoTask& task) {
+  const auto& spec = task.spec();
+  RandomStream reset(7), actions(11);
   std::vector<double> action(spec.action_size());
-  long steps = 0, terminations = 0;
+  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
+  const auto add = [&](const void* bytes, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) hash = (hash ^ static_cast<const unsigned char*>(bytes)[i]) * 1099511628211ull;
+  };
   for (int episode = 0; episode < 20; ++episode) {
-    ASSERT_TRUE(same_bits(registered->reset(reset_a), from_file->reset(reset_b))) << "episode " << episode;
+    const auto& first = task.reset(reset);
+    add(first.data(), first.size() * sizeof(double));
     for (bool done = false; !done;) {
       for (std::size_t i = 0; i < action.size(); ++i) {
         const double half = 0.6 * (spec.action_high[i] - spec.action_low[i]);
         const double mid = 0.5 * (spec.action_high[i] + spec.action_low[i]);
         action[i] = actions.uniform(mid - half, mid + half);
       }
-      const auto& a = registered->step(action);
-      const auto& b = from_file->step(action);
-      ++steps;
-      ASSERT_TRUE(same_bits(a.observation, b.observation)) << "episode " << episode << " step " << a.observation.size();
-      ASSERT_TRUE(same_bits(a.reward_terms, b.reward_terms)) << "episode " << episode;
-      ASSERT_TRUE(same_bits(a.reward, b.reward)) << "episode " << episode;
-      ASSERT_EQ(a.terminated, b.terminated);
-      ASSERT_EQ(a.truncated, b.truncated);
-      ASSERT_EQ(a.unstable, b.unstable);
-      terminations += a.terminated;
-      done = a.terminated || a.truncated;
+      const auto& r = task.step(action);
+      add(r.observation.data(), r.observation.size() * sizeof(double));
+      add(r.reward_terms.data(), r.reward_terms.size() * sizeof(double));
+      add(&r.reward, sizeof(double));
+      const char flags[3] = {r.terminated, r.truncated, r.unstable};
+      add(flags, 3);
+      done = r.terminated || r.truncated;
     }
   }
-  EXPECT_GT(steps, 20);
-  // Every task but HalfCheetah (which never falls) ends episodes by its healthy ranges here.
-  if (GetParam() != "half_cheetah") {
-    EXPECT_GT(terminations, 0);
+  return hash;
+}
+
+// The digests of the registered tasks as C++ classes wrote them (one per robot, before their
+// task files replaced them), for the rollouts above: a task file that says the robot whole
+// rolls out as the class did, bit for bit.
+const std::map<std::string, std::uint64_t> kDigestsOfTheClasses = {
+    {"ant", 0x2700222b3f60cef1ull},      {"half_cheetah", 0x9beaba50abbb4f60ull}, {"hopper", 0x8d61635655cebd9bull},
+    {"walker2d", 0xac33fdd6deeea142ull}, {"humanoid", 0x823a0cb15752446aull},
+    {"inverted_pendulum", 0xfdce1c0ce6791fa0ull}};
+
+class RegisteredTask : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RegisteredTask, RollsOutAsItsClassDid) {
+  ASSERT_EQ(kDigestsOfTheClasses.count(GetParam()), 1u) << "a new registered task has no digest here";
+  const auto task = tasks::make_task({GetParam(), ""});
+  EXPECT_EQ(rollout_digest(*task), kDigestsOfTheClasses.at(GetParam()));
+}
+
+// Its file given by path, as a user's own task is, is the same task.
+TEST_P(RegisteredTask, ItsFileByPathIsTheSameTask) {
+  const auto registered = tasks::make_task({GetParam(), ""});
+  const auto from_file = tasks::make_task({task_file_of(GetParam()), ""});
+  EXPECT_EQ(registered->spec().name, from_file->spec().name);
+  EXPECT_EQ(registered->spec().observation_layout.size(), from_file->spec().observation_layout.size());
+  EXPECT_EQ(rollout_digest(*from_file), kDigestsOfTheClasses.at(GetParam()));
+}
+
+TEST(RegisteredTasks, EpisodesEndByTheHealthyRanges) {
+  // The digests cover terminations: every task but HalfCheetah (which never falls) ends some of
+  // the 20 episodes of random actions before the step limit.
+  for (const auto& name : tasks::task_names()) {
+    const auto task = tasks::make_task({name, ""});
+    RandomStream reset(7), actions(11);
+    std::vector<double> action(task->spec().action_size());
+    int terminations = 0;
+    for (int episode = 0; episode < 20; ++episode) {
+      task->reset(reset);
+      for (bool done = false; !done;) {
+        for (auto& a : action) a = actions.uniform(-1.0, 1.0);
+        const auto& r = task->step(action);
+        terminations += r.terminated;
+        done = r.terminated || r.truncated;
+      }
+    }
+    if (name == "half_cheetah") {
+      EXPECT_EQ(terminations, 0) << name;
+    } else {
+      EXPECT_GT(terminations, 0) << name;
+    }
   }
 }
 
-// What the task file of every registered task is: a test of the registry, so a new task needs
-// its file (or a reason in this list why it has none).
-TEST(TaskFiles, EveryRegisteredTaskHasOne) {
-  for (const auto& name : tasks::task_names()) EXPECT_TRUE(fs::exists(task_file_of(name))) << name;
-}
-
-INSTANTIATE_TEST_SUITE_P(Registered, TaskFileOfEveryTask, ::testing::ValuesIn(tasks::task_names()),
+INSTANTIATE_TEST_SUITE_P(Registry, RegisteredTask, ::testing::ValuesIn(tasks::task_names()),
                          [](const auto& info) { return info.param; });
 
 // A copy of hopper.yaml in a scratch folder with `edit` applied (old text -> new text), its model
@@ -131,7 +145,7 @@ TEST_F(BadTaskFile, TheCopyItselfLoads) {
 TEST_F(BadTaskFile, UnknownKeyNamesTheAllowedOnes) {
   const std::string path = (folder_ / "robot.yaml").string();
   EXPECT_EQ(error_with("frame_skip: 4", "frame_skips: 4"),
-            "task: " + path + ": frame_skips: unknown key (allowed: name, title, description, model, frame_skip, "
+            "task: " + path + ": frame_skips: unknown key (allowed: name, title, description, model, urdf, frame_skip, "
             "max_episode_steps, observation, forward, reward, healthy, reset_noise)");
   EXPECT_EQ(error_with("velocity_clip: 10", "velocity_clamp: 10"),
             "task: " + path + ": observation.velocity_clamp: unknown key (allowed: qpos, qvel, velocity_clip, data)");

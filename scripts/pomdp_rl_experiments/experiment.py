@@ -20,9 +20,13 @@ hopper_rn_mtd3_5_s0 above has no task part because task is not an axis. A plain 
 itself; a bundle names itself by `name`, which may be empty ("") for the bundle that repeats the
 base setting, so that its runs keep the names they have in the files without that axis.
 Names are stable: the same file always gives the same names, and a run's folder is its name.
+
+A task may be a task file (task: robots/my_robot.yaml, docs/tasks.md), relative to the experiment
+file; its runs go by the name the file gives (config.yaml's task), and each keeps a copy of it.
 """
 
 import itertools
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -67,11 +71,16 @@ def load_experiment(path):
         where = getattr(e, "problem_mark", None)
         line = f" at line {where.line + 1}" if where else ""
         raise BadInput(f"{path}: not valid YAML{line}: {getattr(e, 'problem', None) or e}")
-    return experiment_from_data(data, source=str(path), name=path.stem)
+    return experiment_from_data(data, source=str(path), name=path.stem, folder=path.parent)
 
 
-def experiment_from_data(data, source, name):
-    """Checks and expands experiment data (the parsed YAML of an experiment file)."""
+def is_task_file(task):
+    return isinstance(task, str) and task.endswith((".yaml", ".yml"))
+
+
+def experiment_from_data(data, source, name, folder=None):
+    """Checks and expands experiment data (the parsed YAML of an experiment file); a relative
+    task file is relative to `folder` (the experiment file's), or to the working folder."""
     def fail(field, message):
         raise BadInput(f"{source}: {field}: {message}")
 
@@ -129,6 +138,8 @@ def experiment_from_data(data, source, name):
             if run_name in names:
                 fail("axes", f"two runs are named {run_name} ({names[run_name]} and "
                              f"{dict(options, seed=seed)}); give the axis values distinct names")
+            if folder is not None and is_task_file(options.get("task")) and not os.path.isabs(options["task"]):
+                options["task"] = os.path.normpath(os.path.join(folder, options["task"]))
             names[run_name] = dict(options, seed=seed)
             runs.append(Run(run_name, dict(options, seed=seed)))
 

@@ -13,7 +13,9 @@ import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from .errors import BAD_INPUT_EXIT_CODE
+import yaml
+
+from .errors import BAD_INPUT_EXIT_CODE, BadInput
 from .registry import find_tool, find_train, registry  # noqa: F401 (find_tool, find_train: where tools are)
 from .train_options import train_arguments
 
@@ -96,9 +98,23 @@ def expected_config(run):
     """The config.yaml that the train tool writes for the run: its algorithm's defaults and its options."""
     known = registry()
     options = dict(run.options)
+    if str(options.get("task", "")).endswith((".yaml", ".yml")):  # a task file: the run goes by its name
+        options["task"] = task_file_name(options["task"])
+        options["task_file"] = f"task/{options['task']}.yaml"  # the run's copy
     if "observer" in options:  # config.yaml holds it canonical: "stack:4" is written "stack:k=4"
         options["observer"] = known.canonical_observer(options["observer"])
     return dict(known.defaults(options["algo"]), format_version=known.results_format_version, **options)
+
+
+def task_file_name(path):
+    """The name a task file gives its task (the train tool checks the rest of it)."""
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except (OSError, yaml.YAMLError) as e:
+        raise BadInput(f"task: cannot read the task file {path} ({getattr(e, 'strerror', None) or e})")
+    if not isinstance(data, dict) or not isinstance(data.get("name"), str):
+        raise BadInput(f"task: {path}: name: is required (the task's name in run folders and reports)")
+    return data["name"]
 
 
 def config_differences(expected, found):

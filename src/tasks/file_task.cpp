@@ -6,6 +6,7 @@
 
 #include "pomdp_rl/base/strict_number.h"
 #include "pomdp_rl/base/text.h"
+#include "pomdp_rl/tasks/urdf_model.h"
 
 namespace pomdp_rl {
 namespace tasks {
@@ -117,8 +118,13 @@ std::vector<int> indices_of(const std::vector<Reading>& readings) {
   return indices;
 }
 
+// The file's model, or `path` (another file of the same robot) read as the file reads its model.
+ModelPtr load_task_model(const TaskFile& file, const std::string& path, const std::string& field) {
+  return is_urdf(path) ? load_urdf_model(path, file.urdf, field) : load_model(path, field);
+}
+
 ResolvedFile resolve_file(const TaskFile& file) {
-  const ModelPtr model = load_model(file.model, "model");
+  const ModelPtr model = load_task_model(file, file.model, "model");
   const mjModel* m = model.get();
   ResolvedFile r;
   TaskDefinition& d = r.definition;
@@ -134,12 +140,10 @@ ResolvedFile resolve_file(const TaskFile& file) {
   for (const auto& term : file.reward) d.reads_contact_forces |= term.kind == RewardTermFile::Kind::kContactCost;
   if (file.forward) r.forward = resolve(m, *file.forward);
   for (const auto& range : file.healthy) r.healthy.push_back({resolve(m, range.quantity), range});
-  // A user's model given for this file must have the bodies the file names.
-  const auto add_body = [&](const StateSelector& s) {
-    if (s.source == StateSelector::Source::kBody) d.signature.bodies.push_back(s.what[0]);
-  };
-  if (file.forward) add_body(*file.forward);
-  for (const auto& range : file.healthy) add_body(range.quantity);
+  // Another MJCF file given for this one (--model) must be the same robot: its joints, and a body
+  // of each name.
+  for (int b = 1; b < m->nbody; ++b)
+    if (const char* body = mj_id2name(m, mjOBJ_BODY, b)) d.signature.bodies.push_back(body);
   for (int u = 0; u < m->nu; ++u) {
     const mjtNum low = m->actuator_ctrlrange[2 * u], high = m->actuator_ctrlrange[2 * u + 1];
     if (m->actuator_ctrllimited[u] && !(low < high))
@@ -152,7 +156,7 @@ ResolvedFile resolve_file(const TaskFile& file) {
 class FileTask : public MujocoTask {
  public:
   FileTask(const TaskFile& file, ResolvedFile resolved, const std::string& model_path)
-      : MujocoTask(resolved.definition, model_path),
+      : MujocoTask(resolved.definition, load_task_model(file, model_path, "model_path"), model_path),
         file_(file),
         forward_(std::move(resolved.forward)),
         healthy_(std::move(resolved.healthy)) {

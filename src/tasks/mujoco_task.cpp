@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -158,14 +159,15 @@ std::vector<int> index_range(int from, int to) {
   return indices;
 }
 
-ModelPtr load_model(const std::string& path, const std::string& field) {
-  static std::once_flag handler_installed;
-  std::call_once(handler_installed, [] { mju_user_warning = warn_on_stderr; });
-  char error[1024] = "";
-  ModelPtr model(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
-  if (!model)
-    throw std::invalid_argument(field + ": cannot load MJCF file '" + path + "': " + error);
-  // MuJoCo takes non-finite options ("nan" parses as a number) and would simulate garbage.
+namespace {
+
+void install_warning_handler() {
+  static std::once_flag installed;
+  std::call_once(installed, [] { mju_user_warning = warn_on_stderr; });
+}
+
+// MuJoCo takes non-finite options ("nan" parses as a number) and would simulate garbage.
+void check_options(const mjModel* model, const std::string& path, const std::string& field) {
   const mjOption& o = model->opt;
   if (!std::isfinite(o.timestep) || o.timestep <= 0)
     throw std::invalid_argument(field + ": '" + path + "': option timestep must be a finite number > 0, got " +
@@ -182,11 +184,44 @@ ModelPtr load_model(const std::string& path, const std::string& field) {
     for (mjtNum v : values)
       if (!std::isfinite(v))
         throw std::invalid_argument(field + ": '" + path + "': option " + name + " must be finite");
+}
+
+}  // namespace
+
+ModelPtr load_model(const std::string& path, const std::string& field) {
+  install_warning_handler();
+  std::error_code missing;
+  if (!std::filesystem::is_regular_file(path, missing))  // MuJoCo's XML reader would print its own line too
+    throw std::invalid_argument(field + ": cannot load MJCF file '" + path + "': no such file");
+  char error[1024] = "";
+  ModelPtr model(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
+  if (!model)
+    throw std::invalid_argument(field + ": cannot load MJCF file '" + path + "': " + error);
+  check_options(model.get(), path, field);
+  return model;
+}
+
+ModelPtr load_model_text(const std::string& text, const std::string& name, const std::string& path,
+                         const std::string& field) {
+  install_warning_handler();
+  const auto vfs = std::make_unique<mjVFS>();  // megabytes of file names: not on the stack
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), name.c_str(), static_cast<int>(text.size())) != 0)
+    throw std::runtime_error("MuJoCo could not make a virtual file for " + path);
+  std::copy(text.begin(), text.end(), static_cast<char*>(vfs->filedata[mj_findFileVFS(vfs.get(), name.c_str())]));
+  char error[1024] = "";
+  ModelPtr model(mj_loadXML(name.c_str(), vfs.get(), error, sizeof(error)));
+  mj_deleteVFS(vfs.get());
+  if (!model) throw std::invalid_argument(field + ": cannot load '" + path + "': " + error);
+  check_options(model.get(), path, field);
   return model;
 }
 
 MujocoTask::MujocoTask(const TaskDefinition& definition, const std::string& model_path)
-    : model_(load_model(model_path)),
+    : MujocoTask(definition, load_model(model_path), model_path) {}
+
+MujocoTask::MujocoTask(const TaskDefinition& definition, ModelPtr model, const std::string& model_path)
+    : model_(std::move(model)),
       observed_qpos_(definition.observed_qpos),
       observed_qvel_(definition.observed_qvel),
       velocity_clip_(definition.velocity_clip),

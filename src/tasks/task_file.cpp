@@ -173,9 +173,46 @@ RewardTermFile read_term(const YAML::Node& node, const std::string& field) {
   return term;
 }
 
+UrdfAdditions read_urdf(const YAML::Node& node) {
+  UrdfAdditions urdf;
+  check_keys(node, "urdf", {"root", "position", "floor", "timestep", "actuators"});
+  if (node["root"])
+    urdf.root = static_cast<UrdfAdditions::Root>(choice(scalar(node["root"], "urdf.root"), "urdf.root", {"fixed", "planar", "free"}));
+  if (const YAML::Node position = node["position"]) {
+    if (!position.IsSequence() || position.size() != 3) fail("urdf.position", "expected [x, y, z]");
+    for (int i = 0; i < 3; ++i) urdf.position[i] = real(position[i], "urdf.position[" + std::to_string(i) + "]");
+  }
+  if (node["floor"]) urdf.floor = boolean(node["floor"], "urdf.floor");
+  if (node["timestep"]) {
+    urdf.timestep = real(node["timestep"], "urdf.timestep");
+    if (!(urdf.timestep > 0)) fail("urdf.timestep", "must be > 0");
+  }
+  const YAML::Node actuators = node["actuators"];
+  if (!actuators || !actuators.IsSequence() || actuators.size() == 0)
+    fail("urdf.actuators", "is required: a list such as [{joint: hip, gear: 100, ctrl: [-1, 1]}]");
+  for (std::size_t i = 0; i < actuators.size(); ++i) {
+    const std::string field = "urdf.actuators[" + std::to_string(i) + "]";
+    check_keys(actuators[i], field, {"joint", "gear", "ctrl"});
+    UrdfActuator a;
+    if (!actuators[i]["joint"]) fail(field, "needs the joint it drives");
+    a.joint = scalar(actuators[i]["joint"], sub(field, "joint"));
+    if (actuators[i]["gear"]) a.gear = real(actuators[i]["gear"], sub(field, "gear"));
+    if (const YAML::Node ctrl = actuators[i]["ctrl"]) {
+      if (!ctrl.IsSequence() || ctrl.size() != 2) fail(sub(field, "ctrl"), "expected [low, high]");
+      a.ctrl_low = real(ctrl[0], sub(field, "ctrl[0]"));
+      a.ctrl_high = real(ctrl[1], sub(field, "ctrl[1]"));
+    }
+    if (!(a.ctrl_low < a.ctrl_high))
+      fail(sub(field, "ctrl"), "needs low < high, got [" + base::shortest_text(a.ctrl_low) + ", " +
+                                   base::shortest_text(a.ctrl_high) + "]");
+    urdf.actuators.push_back(a);
+  }
+  return urdf;
+}
+
 TaskFile parse(const YAML::Node& root, const std::string& path) {
-  check_keys(root, "", {"name", "title", "description", "model", "frame_skip", "max_episode_steps", "observation",
-                        "forward", "reward", "healthy", "reset_noise"});
+  check_keys(root, "", {"name", "title", "description", "model", "urdf", "frame_skip", "max_episode_steps",
+                        "observation", "forward", "reward", "healthy", "reset_noise"});
   TaskFile file;
   file.path = path;
   if (!root["name"]) fail("name", "is required (the task's name in run folders and reports)");
@@ -188,6 +225,12 @@ TaskFile parse(const YAML::Node& root, const std::string& path) {
   if (!root["model"]) fail("model", "is required (an MJCF file, relative to the task file)");
   const std::filesystem::path model = scalar(root["model"], "model");
   file.model = (model.is_absolute() ? model : std::filesystem::path(path).parent_path() / model).lexically_normal().string();
+  if (is_urdf(file.model)) {
+    if (!root["urdf"]) fail("urdf", "a URDF model needs it: its actuators, and its root, floor and timestep");
+    file.urdf = read_urdf(root["urdf"]);
+  } else if (root["urdf"]) {
+    fail("urdf", "goes with a URDF model (a .urdf file) only; an MJCF file says all of it");
+  }
   if (root["frame_skip"]) file.frame_skip = integer(root["frame_skip"], "frame_skip", 1);
   if (root["max_episode_steps"]) file.max_episode_steps = integer(root["max_episode_steps"], "max_episode_steps", 1);
 
@@ -257,6 +300,10 @@ bool is_task_file(const std::string& task) {
     return task.size() > suffix.size() && task.compare(task.size() - suffix.size(), suffix.size(), suffix) == 0;
   };
   return ends_with(".yaml") || ends_with(".yml");
+}
+
+bool is_urdf(const std::string& model) {
+  return model.size() > 5 && model.compare(model.size() - 5, 5, ".urdf") == 0;
 }
 
 const std::vector<std::string>& data_block_names() {

@@ -7,30 +7,54 @@
 #include <filesystem>
 #include <stdexcept>
 
-#ifndef POMDP_RL_MODEL_DIR
-#error "POMDP_RL_MODEL_DIR must name the folder of the package's MJCF models in the source tree"
+#if !defined(POMDP_RL_MODEL_DIR) || !defined(POMDP_RL_TASK_DIR)
+#error "POMDP_RL_MODEL_DIR and POMDP_RL_TASK_DIR must name the source tree's models/ and config/tasks/"
 #endif
 
 namespace pomdp_rl {
 namespace tasks {
-// Each task's factory, defined in the task's source file (src/tasks/<name>_task.cpp).
-std::unique_ptr<MujocoTask> make_ant_task(const std::string& model_path);
-std::unique_ptr<MujocoTask> make_half_cheetah_task(const std::string& model_path);
-std::unique_ptr<MujocoTask> make_hopper_task(const std::string& model_path);
-std::unique_ptr<MujocoTask> make_walker2d_task(const std::string& model_path);
-std::unique_ptr<MujocoTask> make_humanoid_task(const std::string& model_path);
-std::unique_ptr<MujocoTask> make_inverted_pendulum_task(const std::string& model_path);
+namespace {
+
+// The folder of `name` beside an installed library (<prefix>/share/pomdp_rl/NAME, catkin's install
+// layout, wherever the prefix was copied to), else `source` (a build tree, the devel space).
+std::string package_folder(const std::string& name, const std::string& source) {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<const void*>(&package_folder), &info) != 0 && info.dli_fname != nullptr) {
+    namespace fs = std::filesystem;
+    std::error_code error;
+    const fs::path library = fs::canonical(info.dli_fname, error);
+    if (!error) {
+      const fs::path installed = library.parent_path().parent_path() / "share" / "pomdp_rl" / name;
+      if (fs::is_directory(installed, error)) return installed.string();
+    }
+  }
+  return source;
+}
+
+// The registered tasks' files (config/tasks/<name>.yaml), in the registry's order: the paper's
+// tasks, then the others. A task of Gymnasium's v4 family is its file; C++ only for what a file
+// cannot say (a TaskType whose make builds a MujocoTask subclass).
+const char* const kRegisteredTasks[] = {"ant", "half_cheetah", "hopper", "walker2d", "humanoid", "inverted_pendulum"};
+
+}  // namespace
+
+const std::string& task_folder() {
+  static const std::string folder = package_folder("config/tasks", POMDP_RL_TASK_DIR);
+  return folder;
+}
+
+std::string registered_task_file(const std::string& task_name) { return task_folder() + "/" + task_name + ".yaml"; }
 
 const std::vector<TaskType>& task_types() {
-  static const std::vector<TaskType> registry = {
-      {"ant", "Ant", "Ant-v4 without contact forces: a quadruped with a floating torso", make_ant_task},
-      {"half_cheetah", "HalfCheetah", "HalfCheetah-v4: a planar runner that never falls", make_half_cheetah_task},
-      {"hopper", "Hopper", "Hopper-v4: a planar one-legged hopper", make_hopper_task},
-      {"walker2d", "Walker2d", "Walker2d-v4: a planar biped", make_walker2d_task},
-      {"humanoid", "Humanoid", "Humanoid-v4: a 3D biped with arms (not in the paper)", make_humanoid_task},
-      {"inverted_pendulum", "InvertedPendulum", "InvertedPendulum-v4: a cart-pole (a smoke task, not in the paper)",
-       make_inverted_pendulum_task},
-  };
+  static const std::vector<TaskType> registry = [] {
+    std::vector<TaskType> types;
+    for (const char* name : kRegisteredTasks) {
+      const TaskFile file = read_task_file(registered_task_file(name));
+      types.push_back({file.name, file.title, file.description,
+                       [file](const std::string& model_path) { return make_file_task(file, model_path); }});
+    }
+    return types;
+  }();
   return registry;
 }
 
@@ -50,26 +74,13 @@ const TaskType& task_type(const std::string& name) {
 }
 
 const std::string& model_folder() {
-  // An installed library lives in <prefix>/lib and the models in <prefix>/share/pomdp_rl/models
-  // (catkin's install layout), wherever the prefix was copied to; a library of a build tree has no
-  // share folder beside it and reads the source tree's models, as the devel space does.
-  static const std::string folder = [] {
-    Dl_info info{};
-    if (dladdr(reinterpret_cast<const void*>(&model_folder), &info) != 0 && info.dli_fname != nullptr) {
-      namespace fs = std::filesystem;
-      std::error_code error;
-      const fs::path library = fs::canonical(info.dli_fname, error);
-      if (!error) {
-        const fs::path installed = library.parent_path().parent_path() / "share" / "pomdp_rl" / "models";
-        if (fs::is_directory(installed, error)) return installed.string();
-      }
-    }
-    return std::string(POMDP_RL_MODEL_DIR);
-  }();
+  static const std::string folder = package_folder("models", POMDP_RL_MODEL_DIR);
   return folder;
 }
 
-std::string default_model_path(const std::string& task_name) { return model_folder() + "/" + task_name + ".xml"; }
+std::string default_model_path(const std::string& task_name) {
+  return read_task_file(registered_task_file(task_type(task_name).name)).model;
+}
 
 std::unique_ptr<MujocoTask> make_task(const TaskConfig& config) {
   if (is_task_file(config.name)) return make_file_task(config.name, config.model_path);

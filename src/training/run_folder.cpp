@@ -300,17 +300,18 @@ void check_new_run_folder(const std::string& path) {
 
 namespace {
 
-// The files an MJCF model names with file="..." (includes, meshes, textures) by a relative path
-// inside its folder: they are kept beside the model's copy.
+// The files a model names by a relative path inside its folder (an MJCF file's file="...":
+// includes, meshes, textures; a URDF's filename="...": meshes): they are kept beside its copy.
 std::vector<std::string> files_a_model_names(const std::string& text) {
   std::vector<std::string> files;
-  const std::string key = "file=\"";
-  for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
-    const std::size_t start = at + key.size(), end = text.find('"', start);
-    if (end == std::string::npos) break;
-    const fs::path file = fs::path(text.substr(start, end - start)).lexically_normal();
-    if (file.is_relative() && !file.empty() && *file.begin() != "..") files.push_back(file.string());
-  }
+  for (const std::string key : {" file=\"", " filename=\""})
+    for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+      const std::size_t start = at + key.size(), end = text.find('"', start);
+      if (end == std::string::npos) break;
+      const fs::path file = fs::path(text.substr(start, end - start)).lexically_normal();
+      if (file.is_relative() && !file.empty() && *file.begin() != ".." && file.string().find("://") == std::string::npos)
+        files.push_back(file.string());
+    }
   return files;
 }
 

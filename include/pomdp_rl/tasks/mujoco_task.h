@@ -28,6 +28,10 @@ using DataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 
 // Loads an MJCF file; throws std::invalid_argument naming `field` and the loader's message.
 ModelPtr load_model(const std::string& path, const std::string& field = "model_path");
+// Loads MJCF (or URDF) text as the file `name` (its kind: .xml or .urdf); `path` names it in
+// messages. Throws as load_model does.
+ModelPtr load_model_text(const std::string& text, const std::string& name, const std::string& path,
+                         const std::string& field);
 
 // What a model must have to be the named robot (a user's own MJCF must match it too).
 struct RobotSignature {
@@ -102,6 +106,8 @@ class MujocoTask : public Task {
   // Loads `model_path` and checks it against definition.signature; throws
   // std::invalid_argument naming "model_path" when it does not load or is another robot.
   MujocoTask(const TaskDefinition& definition, const std::string& model_path);
+  // The same with the model loaded already (a URDF's); `model_path` names it in messages.
+  MujocoTask(const TaskDefinition& definition, ModelPtr model, const std::string& model_path);
 
   // Reset noise: adds the episode's noise to qpos (nq, holding qpos0) and qvel (nv, zeros).
   virtual void add_reset_noise(RandomStream& rng, double* qpos, double* qvel) const = 0;

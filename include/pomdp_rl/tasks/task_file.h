@@ -59,12 +59,29 @@ struct ResetNoise {
   double scale = 0.0;  // uniform: U(-scale, scale); normal: scale * N(0, 1)
 };
 
+// What a URDF cannot say of a simulated robot, which a task file adds to it.
+struct UrdfActuator {
+  std::string joint;        // a joint of the URDF
+  double gear = 1.0;        // torque (or force) per unit of control
+  double ctrl_low = -1.0;   // the control range, low < high
+  double ctrl_high = 1.0;
+};
+struct UrdfAdditions {
+  enum class Root { kFixed, kPlanar, kFree };
+  Root root = Root::kFixed;  // planar: slides rootx, rootz and hinge rooty (x-z plane); free: joint root
+  std::vector<double> position = {0.0, 0.0, 0.0};  // the root link's place at qpos0
+  bool floor = true;         // a ground plane at z = 0
+  double timestep = 0.002;   // seconds per physics step
+  std::vector<UrdfActuator> actuators;  // a motor each, in this order (the action's)
+};
+
 struct TaskFile {
   std::string path;         // the file as given
   std::string name;         // the task's name: run folders, reports and messages use it
   std::string title;        // its name in tables (defaults to name)
   std::string description;  // one line
-  std::string model;        // the MJCF file, resolved relative to the task file
+  std::string model;        // the MJCF or URDF (.urdf) file, resolved relative to the task file
+  UrdfAdditions urdf;       // for a URDF model
   int frame_skip = 1;
   int max_episode_steps = 1000;
   StateSelector observed_qpos;  // Source kQpos
@@ -83,6 +100,9 @@ struct TaskFile {
 // file that cannot be read or parsed, an unknown key, a value of the wrong type, a non-finite
 // or out-of-range number, or a choice outside its allowed values.
 TaskFile read_task_file(const std::string& path);
+
+// Whether a model file is a URDF (it ends in .urdf), read with the task file's urdf additions.
+bool is_urdf(const std::string& model);
 
 // The names a data block has in a task file (cinert, cvel, qfrc_actuator, cfrc_ext).
 const std::vector<std::string>& data_block_names();

@@ -1,6 +1,5 @@
 // The registry of the MuJoCo tasks, the one place where task names live. Each task (Gymnasium v4
-// semantics exactly, see docs/tasks.md) is a MujocoTask defined in its own source file, which
-// the registry reaches through the task's factory.
+// semantics exactly, see docs/tasks.md) is a task file in config/tasks, read by FileTask.
 #pragma once
 
 #include "pomdp_rl/base/layers.h"
@@ -35,10 +34,12 @@ const TaskType& task_type(const std::string& name);
 // The registry's names, in its order.
 const std::vector<std::string>& task_names();
 
-// The folder of the package's MJCF models: <prefix>/share/pomdp_rl/models beside an installed
-// library, else the source tree's models/ (a build tree, the devel space).
+// The folders of the package's MJCF models and task files: <prefix>/share/pomdp_rl/models and
+// .../config/tasks beside an installed library, else the source tree's (a build tree, the devel space).
 const std::string& model_folder();
-// The package's own MJCF file for a task name (in model_folder()).
+const std::string& task_folder();
+// A registered task's file (in task_folder()) and the MJCF file it names (in model_folder()).
+std::string registered_task_file(const std::string& task_name);
 std::string default_model_path(const std::string& task_name);
 
 // Builds a task, a registered one or a task file's; throws std::invalid_argument naming the
