@@ -291,6 +291,10 @@ if(CATKIN_ENABLE_TESTING)
   # the wrappers and launch files as a user runs them, from a folder of their own, on a roscore of the test's own
   add_test(NAME test_ros_day_one COMMAND ${PROJECT_SOURCE_DIR}/test/ros/day_one_test.sh ${CATKIN_DEVEL_PREFIX}/setup.bash)
   set_tests_properties(test_ros_day_one PROPERTIES TIMEOUT 900)
+  # a robot of one's own (a task file over its own model) through the graph, the bag read back
+  add_test(NAME test_ros_own_robot
+    COMMAND ${PROJECT_SOURCE_DIR}/test/ros/own_robot_test.sh ${CATKIN_DEVEL_PREFIX}/setup.bash ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_ros_own_robot PROPERTIES TIMEOUT 600)
   # the install space (catkin_make install), moved, run from its setup.bash alone
   add_test(NAME test_install_space COMMAND ${PROJECT_SOURCE_DIR}/test/ros/install_space_test.sh ${CMAKE_BINARY_DIR})
   add_rostest_gtest(topic_setup_test test/ros/topic_setup.test test/ros/topic_setup_test.cpp)

@@ -7,6 +7,9 @@
 <launch>
   <arg name="policy" doc="the policy file (rosrun pomdp_rl export RUN_DIR --out FILE); required"/>
   <arg name="task" default="hopper" doc="the policy's task"/>
+  <!-- A task file's path as the caller gave it: roslaunch starts its nodes in $ROS_HOME, so a relative
+       path is resolved here against the folder roslaunch was started in ($PWD), ~ against $HOME. -->
+  <arg name="task_spec" value="$(eval str(arg('task')) if str(arg('task')).startswith('/') or not str(arg('task')).endswith(('.yaml', '.yml')) else (env('HOME') + str(arg('task'))[1:] if str(arg('task')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('task'))))"/>
   <arg name="variant" default="mdp" doc="the policy's variant: the stages between the simulator and the policy"/>
   <arg name="seed" default="0" doc="the seed of the resets and the stages (the run's seed: the episodes play gives)"/>
   <arg name="episodes" default="5" doc="episodes to run, then the launch ends"/>
@@ -15,7 +18,7 @@
   <arg name="rviz" default="false" doc="open rviz with the package's view"/>
 
   <include file="$(find pomdp_rl)/launch/sim.launch">
-    <arg name="task" value="$(arg task)"/>
+    <arg name="task" value="$(arg task_spec)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="episodes" value="$(arg episodes)"/>
@@ -31,7 +34,7 @@
   <include file="$(find pomdp_rl)/launch/policy.launch">
     <arg name="policy" value="$(arg policy)"/>
     <!-- a policy of another robot, or a file that does not open, ends the launch at start -->
-    <arg name="task" value="$(arg task)"/>
+    <arg name="task" value="$(arg task_spec)"/>
     <arg name="required" value="true"/>
     <arg name="input_topic" value="agent/observation"/>
     <arg name="action_topic" value="policy/action"/>

@@ -4,7 +4,10 @@
      The run ends the graph when it completes; results (config.yaml, progress.csv, episodes.csv,
      checkpoint/) and the bag (run.bag) are in `out`. -->
 <launch>
-  <arg name="task" default="hopper" doc="a registered task (rosrun pomdp_rl train --describe lists them)"/>
+  <arg name="task" default="hopper" doc="a registered task (rosrun pomdp_rl train --describe lists them) or a task file (docs/tasks.md)"/>
+  <!-- A task file's path as the caller gave it: roslaunch starts its nodes in $ROS_HOME, so a relative
+       path is resolved here against the folder roslaunch was started in ($PWD), ~ against $HOME. -->
+  <arg name="task_spec" value="$(eval str(arg('task')) if str(arg('task')).startswith('/') or not str(arg('task')).endswith(('.yaml', '.yml')) else (env('HOME') + str(arg('task'))[1:] if str(arg('task')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('task'))))"/>
   <arg name="variant" default="mdp" doc="degradation spec: mdp, or registered stages joined by +, e.g. rv+flk:p=0.2 (train --describe lists the stages)"/>
   <arg name="observer" default="none" doc="the agent's observer: none, or registered observers joined by +, e.g. hold+fd+stack:3 (docs/observers.md)"/>
   <arg name="algo" default="td3" doc="a registered algorithm (rosrun pomdp_rl train --describe lists them)"/>
@@ -14,7 +17,7 @@
   <arg name="reward" default="original" doc="original, avg:N or sum:N"/>
   <arg name="options" default="{}" doc="any other train option, as a YAML map: {start_steps: 1000}"/>
   <arg name="config" default="none" doc="a YAML file of train options (the train tool's --config); none: the defaults and options:="/>
-  <arg name="out" default="$(env HOME)/pomdp_rl_runs/$(arg task)_$(arg algo)_s$(arg seed)" doc="the results folder"/>
+  <arg name="out" default="$(eval env('HOME') + '/pomdp_rl_runs/' + str(arg('task')).rsplit('/', 1)[-1].rsplit('.', 1)[0] + '_' + str(arg('algo')) + '_s' + str(arg('seed')))" doc="the results folder (a task file: named by its file name)"/>
   <arg name="mode" default="train" doc="train, play (a trained run's policy, from checkpoint) or random"/>
   <arg name="checkpoint" default="none" doc="play: the results folder of a trained run (required with mode:=play)"/>
   <arg name="episodes" default="5" doc="play: episodes to run"/>
@@ -43,7 +46,7 @@
   </group>
 
   <include file="$(find pomdp_rl)/launch/sim.launch">
-    <arg name="task" value="$(arg task)"/>
+    <arg name="task" value="$(arg task_spec)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="reward" value="$(arg reward)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
@@ -70,7 +73,7 @@
   <!-- clear_params: the agent starts from this launch's parameters only, never from a previous run's on the same roscore -->
   <node pkg="nodelet" type="nodelet" name="agent" args="$(arg agent_args)" required="true" clear_params="true" output="screen">
     <param name="mode" value="$(arg mode)"/>
-    <param name="task" value="$(arg task)"/>
+    <param name="task" value="$(arg task_spec)"/>
     <param name="variant" value="$(arg variant_spec)"/>
     <param name="observer" value="$(arg observer)" unless="$(eval arg('observer') == 'none')"/>
     <param name="algo" value="$(arg algo)"/>
@@ -105,7 +108,7 @@
   </group>
 
   <include file="$(find pomdp_rl)/launch/ghost.launch" if="$(arg ghost)">
-    <arg name="task" value="$(arg task)"/>
+    <arg name="task" value="$(arg task_spec)"/>
     <arg name="manager" value="$(arg manager)" unless="$(arg separate_processes)"/>
     <arg name="manager" value="" if="$(arg separate_processes)"/>
   </include>

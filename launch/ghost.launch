@@ -3,7 +3,10 @@
      agent/observation + sim/joint_states (+ sim/odometry for Ant) -> agent/ghost_markers, drawn
      translucent over the robot of sim/markers. With manager:=none it runs as its own process. -->
 <launch>
-  <arg name="task" default="hopper" doc="a registered task (rosrun pomdp_rl train --describe lists them)"/>
+  <arg name="task" default="hopper" doc="a registered task (rosrun pomdp_rl train --describe lists them) or a task file (docs/tasks.md)"/>
+  <!-- A task file's path as the caller gave it: roslaunch starts its nodes in $ROS_HOME, so a relative
+       path is resolved here against the folder roslaunch was started in ($PWD), ~ against $HOME. -->
+  <arg name="task_spec" value="$(eval str(arg('task')) if str(arg('task')).startswith('/') or not str(arg('task')).endswith(('.yaml', '.yml')) else (env('HOME') + str(arg('task'))[1:] if str(arg('task')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('task'))))"/>
   <arg name="model_path" default="default" doc="your own MJCF of the same robot; default: the package's model"/>
   <arg name="observation" default="agent/observation" doc="the degraded observation"/>
   <arg name="joint_states" default="sim/joint_states" doc="the true state"/>
@@ -22,7 +25,7 @@
   <arg name="ghost_args" value="load pomdp_rl/Ghost $(arg manager)" if="$(eval manager not in ('', 'none'))"/>
   <arg name="ghost_args" value="standalone pomdp_rl/Ghost" if="$(eval manager in ('', 'none'))"/>
   <node pkg="nodelet" type="nodelet" name="ghost" args="$(arg ghost_args)" clear_params="true" output="screen">
-    <param name="task" value="$(arg task)"/>
+    <param name="task" value="$(arg task_spec)"/>
     <param name="model_path" value="$(eval '' if model_file == 'default' else model_file)"/>
     <param name="observation_topic" value="$(arg observation)"/>
     <param name="joint_states_topic" value="$(arg joint_states)"/>

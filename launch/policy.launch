@@ -13,6 +13,9 @@
   <arg name="rate" default="0" doc="actions per second on the latest input; 0: one per input message"/>
   <arg name="timeout" default="0.5" doc="seconds without input before zero torque; 0: no watchdog"/>
   <arg name="task" default="any" doc="the robot's task, when known: a policy trained on another task is refused at start; any: not checked"/>
+  <!-- A task file's path as the caller gave it: roslaunch starts its nodes in $ROS_HOME, so a relative
+       path is resolved here against the folder roslaunch was started in ($PWD), ~ against $HOME. -->
+  <arg name="task_spec" value="$(eval str(arg('task')) if str(arg('task')).startswith('/') or not str(arg('task')).endswith(('.yaml', '.yml')) else (env('HOME') + str(arg('task'))[1:] if str(arg('task')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('task'))))"/>
   <arg name="observer" default="file" doc="the observer the policy must carry (docs/observers.md); file: the file's, not checked"/>
   <arg name="required" default="false" doc="true: the launch ends when the policy node ends (it ends at start on bad input)"/>
   <!-- Paths as the caller gave them: roslaunch starts its nodes in $ROS_HOME, so a relative path
@@ -30,7 +33,7 @@
     <param name="command_topic" value="$(arg command_topic)"/>
     <param name="rate" value="$(arg rate)" type="double"/>
     <param name="timeout" value="$(arg timeout)" type="double"/>
-    <param name="task" value="$(eval '' if task == 'any' else task)"/>
+    <param name="task" value="$(eval '' if task == 'any' else task_spec)"/>
     <param name="observer" value="$(arg observer)" unless="$(eval arg('observer') == 'file')"/>
   </node>
 </launch>

@@ -2,7 +2,10 @@
      Publishes sim/observation, sim/joint_states, sim/odometry (Ant), /tf, sim/markers and /clock; answers sim/reset
      and sim/describe; steps on agent/action. With manager:=none it runs as its own process. -->
 <launch>
-  <arg name="task" default="hopper" doc="a registered task (rosrun pomdp_rl train --describe lists them)"/>
+  <arg name="task" default="hopper" doc="a registered task (rosrun pomdp_rl train --describe lists them) or a task file (docs/tasks.md)"/>
+  <!-- A task file's path as the caller gave it: roslaunch starts its nodes in $ROS_HOME, so a relative
+       path is resolved here against the folder roslaunch was started in ($PWD), ~ against $HOME. -->
+  <arg name="task_spec" value="$(eval str(arg('task')) if str(arg('task')).startswith('/') or not str(arg('task')).endswith(('.yaml', '.yml')) else (env('HOME') + str(arg('task'))[1:] if str(arg('task')).startswith('~') else optenv('PWD', '.') + '/' + str(arg('task'))))"/>
   <arg name="model_path" default="default" doc="your own MJCF of the same robot; default: the package's model"/>
   <arg name="seed" default="0" doc="the seed of the resets' random stream"/>
   <arg name="reward" default="original" doc="the reward published with each step: original, avg:N or sum:N"/>
@@ -26,11 +29,11 @@
 
   <!-- The robot's URDF, made from the same model (rviz's RobotModel, robot_state_publisher) -->
   <param name="robot_description"
-         command="$(eval 'rosrun pomdp_rl urdf --task ' + task + ('' if model_file == 'default' else ' --model ' + model_file))"/>
+         command="$(eval 'rosrun pomdp_rl urdf --task ' + task_spec + ('' if model_file == 'default' else ' --model ' + model_file))"/>
   <arg name="sim_args" value="load pomdp_rl/Sim $(arg manager)" if="$(eval manager not in ('', 'none'))"/>
   <arg name="sim_args" value="standalone pomdp_rl/Sim" if="$(eval manager in ('', 'none'))"/>
   <node pkg="nodelet" type="nodelet" name="sim" args="$(arg sim_args)" required="true" clear_params="true" output="screen">
-    <param name="task" value="$(arg task)"/>
+    <param name="task" value="$(arg task_spec)"/>
     <param name="model_path" value="$(eval '' if model_file == 'default' else model_file)"/>
     <param name="seed" value="$(arg seed)" type="int"/>
     <param name="reward" value="$(arg reward)"/>

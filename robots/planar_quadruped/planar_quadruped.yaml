@@ -6,7 +6,7 @@ description: "A planar quadruped written for pomdp_rl: run forward without turni
 model: planar_quadruped.xml
 frame_skip: 5
 max_episode_steps: 1000
-observation:            # 18 entries: qpos[1:11] (x hidden), clip(qvel, -10, 10)
+observation:            # 21 entries: qpos[1:11] (x hidden), clip(qvel, -10, 10)
   qpos: {from: 1}
   qvel: all
   velocity_clip: 10

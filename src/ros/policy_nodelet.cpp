@@ -39,6 +39,7 @@
 #include "pomdp_rl/ros/joint_state_input.h"
 #include "pomdp_rl/ros/messages.h"
 #include "pomdp_rl/ros/topic_setup.h"
+#include "pomdp_rl/tasks/task_file.h"
 #include "pomdp_rl/tasks/tasks.h"
 
 namespace pomdp_rl {
@@ -61,6 +62,7 @@ class PolicyNodelet : public nodelet::Nodelet {
     pnh.param("actuators", actuators, 0);
     std::string robot_task;  // the robot's task, when the launch knows it: another task's policy is refused
     pnh.param<std::string>("task", robot_task, "");
+    std::string robot_task_file;  // the robot's task given as a file: the policy's task is its name
     std::string observer;  // the observer the launch expects the policy to carry; empty: the file's
     pnh.param<std::string>("observer", observer, "");
     std::unique_lock<std::mutex> setting_up(mutex_);  // no input is answered before the publishers exist
@@ -79,6 +81,10 @@ class PolicyNodelet : public nodelet::Nodelet {
       set_layout(policy_->file().observation_layout, layout);
       expected_names_ = layout.entry_names;
       expected_kinds_ = layout.entry_kinds;
+      if (tasks::is_task_file(robot_task)) {
+        robot_task_file = robot_task;
+        robot_task = tasks::read_task_file(robot_task_file).name;
+      }
       if (!robot_task.empty() && robot_task != policy_->file().task)
         throw std::invalid_argument("task: the robot is " + robot_task + "; this policy (" + path + ") was trained on " +
                                     policy_->file().task + ": export a policy of a " + robot_task + " run");
@@ -91,7 +97,8 @@ class PolicyNodelet : public nodelet::Nodelet {
       zero_.assign(policy_->action_size(), 0.0);  // equal to ~actuators when given
       if (input == "joint_states") {
         joint_input_ = std::make_unique<JointStateInput>(
-            nh, pnh, policy_->file().task, [this](const Observation::Ptr& o) { on_input(o); },
+            nh, pnh, robot_task_file.empty() ? policy_->file().task : robot_task_file,
+            [this](const Observation::Ptr& o) { on_input(o); },
             [this](const std::string& error) { on_bad_input(error); });
         input_topic = joint_input_->topics();
       } else {

@@ -18,6 +18,16 @@ def tasks():
     return {t["name"]: len(t["action_low"]) for t in describe()["tasks"]}
 
 
+def robot_task_files():
+    """{task name: task file} of the package's robots of one's own (robots/*/*.yaml): task files
+    over models of their own, given by path as a user gives theirs."""
+    import glob
+    import os
+    import rospkg
+    files = sorted(glob.glob(os.path.join(rospkg.RosPack().get_path("pomdp_rl"), "robots", "*", "*.yaml")))
+    return {os.path.splitext(os.path.basename(f))[0]: f for f in files}
+
+
 def outputs_of_launched_stages(prefix):
     """The last parts of the output topics under `prefix` that the launch file gave its stage
     nodes (e.g. "rv" of /test/rv): the stages this test's graph holds, as its launch file says."""

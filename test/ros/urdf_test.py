@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The simulator's tf tree is the URDF's, as robot_state_publisher computes it: for every
-registered task, every transform robot_state_publisher publishes from the generated URDF and
+registered task and each robot of one's own (robots/, a task file each: one in MJCF, one given as
+URDF), every transform robot_state_publisher publishes from the generated URDF and
 sim/joint_states equals the simulator's own for the same stamp (to 1e-6), the fixed ones on
 /tf_static included; a floating root (world -> its root body, which a URDF leaves to the
 odometry: Ant's and Humanoid's) equals sim/odometry's pose; sim/joint_states carries the applied torques as effort (a held command)."""
@@ -46,13 +47,16 @@ class UrdfTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("urdf_test")
-        cls.tasks = list(registered.tasks())
+        # every registered task, and the robots of one's own given by their task files (MJCF, URDF)
+        sources = {task: task for task in registered.tasks()}
+        sources.update(registered.robot_task_files())
+        cls.tasks = list(sources)
         cls.nodes = registered.Nodes()
-        for task in cls.tasks:
-            urdf = subprocess.run(["rosrun", "pomdp_rl", "urdf", "--task", task], capture_output=True, text=True,
+        for task, source in sources.items():
+            urdf = subprocess.run(["rosrun", "pomdp_rl", "urdf", "--task", source], capture_output=True, text=True,
                                   check=True).stdout
             rospy.set_param(f"/{task}/robot_description", urdf)
-            cls.nodes.start("pomdp_rl", "sim_node", "sim", f"/{task}", params={"task": task, "lockstep": False},
+            cls.nodes.start("pomdp_rl", "sim_node", "sim", f"/{task}", params={"task": source, "lockstep": False},
                             remaps=[("/tf", f"/{task}/tf"), ("/tf_static", f"/{task}/tf_static"),
                                     ("/clock", f"/{task}/clock")])
             cls.nodes.start("robot_state_publisher", "robot_state_publisher", "robot_state_publisher", f"/{task}",
