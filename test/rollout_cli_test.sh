@@ -28,7 +28,7 @@ for option in --task --variant --episodes --seed --policy --model --reward --qui
     failures=$((failures + 1))
   fi
 done
-expect 2 "--task: swimmer not in" --task swimmer
+expect 2 "--task: unknown task 'swimmer' \\(allowed: [a-z0-9_, ]*, or a task file .yaml\\)" --task swimmer
 expect 2 "variant: unknown stage 'xyz'" --variant xyz
 expect 2 "flk:p must be in \[0, 1\]" --variant flk:p=1.5
 expect 2 "rn:sigma must be >= 0" --variant rn:sigma=-1

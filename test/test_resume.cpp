@@ -166,12 +166,12 @@ std::vector<Case> cases() {
     for (const auto& [point, name] : {std::pair{KillPoint::kMidEpisode, "mid_episode"},
                                       std::pair{KillPoint::kMidEvaluation, "mid_evaluation"},
                                       std::pair{KillPoint::kMidCheckpoint, "mid_checkpoint"}})
-      all.push_back({algo, point, algo + "_" + name});
+      all.push_back({algo, point, algo + "_" + name, ""});
   // Every observer, each with an episode in progress at the kill, before the agent's networks.
   std::string every_observer;
   for (const auto& type : pomdp_rl::degradation::observer_types())
     every_observer += (every_observer.empty() ? "" : "+") + type.name;
-  for (const std::string& algo : {"td3", "ppo"})
+  for (const std::string algo : {"td3", "ppo"})
     all.push_back({algo, KillPoint::kMidEpisode, algo + "_mid_episode_every_observer", every_observer});
   return all;
 }

@@ -16,6 +16,9 @@
 #include <string>
 
 #include "pomdp_rl/base/strict_number.h"
+#include "pomdp_rl/base/text.h"
+#include "pomdp_rl/tasks/task_file.h"
+#include "pomdp_rl/tasks/tasks.h"
 
 namespace pomdp_rl {
 namespace tools {
@@ -59,6 +62,18 @@ inline CLI::Validator seed_value() {
         return "";
       },
       "SEED >= 0");
+}
+
+// A task: a registered name, or a task file (its content is checked when the task is built).
+inline CLI::Validator task_value() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (tasks::is_task_file(text)) return "";
+        for (const auto& name : tasks::task_names())
+          if (name == text) return "";
+        return "unknown task '" + text + "' (allowed: " + base::joined(tasks::task_names()) + ", or a task file .yaml)";
+      },
+      "TASK|FILE.yaml");
 }
 
 // An output file the tool is to write, checked before any work: its folder exists and takes a

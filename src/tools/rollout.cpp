@@ -140,6 +140,7 @@ int main(int argc, char** argv) {
       "random or zero policy, and prints returns, lengths and steps per second."};
   app.add_option("--task", options.task, "Task: " + pomdp_rl::base::joined(tasks::task_names()) +
                                              ", or a task file (my_robot.yaml)")
+      ->check(pomdp_rl::tools::task_value())
       ->capture_default_str();
   app.add_option("--variant", options.variant,
                  "Partial-observability variant: mdp, rv, flk[:p=0.2], rn[:sigma=0.1], "

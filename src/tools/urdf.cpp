@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   std::string task = "hopper", model, out;
   CLI::App app{"Writes the URDF of a task's MuJoCo model (robot_description for robot_state_publisher and rviz)."};
   app.add_option("--task", task, "A registered task (" + base::joined(tasks::task_names()) + ") or a task file")
+      ->check(pomdp_rl::tools::task_value())
       ->capture_default_str();
   app.add_option("--model", model, "Your own MJCF file of the same robot (default: the package's model)");
   app.add_option("--out", out, "The file to write (default: standard output)");

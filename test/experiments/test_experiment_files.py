@@ -10,7 +10,7 @@ from pomdp_rl_experiments import registry
 from pomdp_rl_experiments.errors import BadInput
 from pomdp_rl_experiments.paper_table import load_paper_table
 from pomdp_rl_experiments.experiment import Run, experiment_from_data, load_experiment
-from pomdp_rl_experiments.train_tool import check_options
+from pomdp_rl_experiments.train_tool import check_options, expected_config
 
 EXPERIMENTS = common.REPO / "config" / "experiments"
 
@@ -47,7 +47,7 @@ class ExperimentFiles(unittest.TestCase):
                                         "ppo_nstep.yaml", "exploration_td3.yaml", "exploration_sac.yaml",
                                         "exploration_ppo.yaml", "smoke.yaml", "matrix.yaml", "sensor_faults.yaml",
                                         "headline.yaml", "headline_seeds.yaml", "hypotheses_small.yaml",
-                                        "observers.yaml"]))
+                                        "observers.yaml", "robots.yaml"]))
 
     def test_paper_design(self):
         runs = load_experiment(EXPERIMENTS / "paper.yaml").runs
@@ -219,6 +219,32 @@ class TrainToolAcceptsEveryFile(unittest.TestCase):
         self.assertEqual(sorted(refused), ["a_s0", "b_s0"])
         self.assertIn("act_noise: does not apply to algorithm 'sac'", refused["a_s0"])
         self.assertIn("flk:p must be in [0, 1]", refused["b_s0"])
+
+
+class TaskFilesInExperimentFiles(unittest.TestCase):
+    """A task file in an experiment file is relative to the experiment file; its runs go by the
+    file's name, and each would keep a copy of it (config.yaml's task_file)."""
+
+    def test_relative_to_the_experiment_file_and_by_its_name(self):
+        robots = EXPERIMENTS.parent.parent / "robots"
+        runs = load_experiment(EXPERIMENTS / "robots.yaml").runs
+        self.assertEqual([r.name for r in runs], ["planar_quadruped_td3_s0", "planar_quadruped_ppo_s0",
+                                                  "urdf_crawler_td3_s0", "urdf_crawler_ppo_s0"])
+        for run in runs:
+            robot = run.name.rsplit("_", 2)[0]  # planar_quadruped, urdf_crawler
+            self.assertTrue(Path(run.options["task"]).samefile(robots / robot / f"{robot}.yaml"), run.options["task"])
+        expected = expected_config(runs[0])
+        self.assertEqual((expected["task"], expected["task_file"]), ("planar_quadruped", "task/planar_quadruped.yaml"))
+        self.assertEqual(check_options(common.TRAIN, list(runs)), {})
+
+    def test_a_missing_task_file_is_refused_by_the_train_tool(self):
+        with tempfile.TemporaryDirectory() as folder:
+            path = Path(folder) / "e.yaml"
+            path.write_text("base: {steps: 10, task: nowhere/robot.yaml}\naxes: {algo: [td3]}\nseeds: [0]\n")
+            runs = load_experiment(path).runs
+            self.assertEqual(runs[0].options["task"], str(Path(folder) / "nowhere/robot.yaml"))
+            refused = check_options(common.TRAIN, list(runs))
+            self.assertIn("task: " + str(Path(folder) / "nowhere/robot.yaml") + " not found", refused["td3_s0"])
 
 
 class MalformedFiles(unittest.TestCase):
