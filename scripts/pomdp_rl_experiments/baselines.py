@@ -24,12 +24,13 @@ def find_rollout(path=None):
 
 
 def trivial_returns(tasks, rollout):
-    """{task: {"random": mean return, "zero": mean return}} over EPISODES episodes, seed 0."""
+    """{task: {"random": mean return, "zero": mean return}} over EPISODES episodes, seed 0, for
+    {task name: what rollout's --task takes}: the name, or a run's copy of its task file."""
     returns = {}
-    for task in sorted(set(tasks)):
+    for task in sorted(tasks):
         returns[task] = {}
         for policy in POLICIES:
-            command = [rollout, "--task", task, "--policy", policy, "--episodes", str(EPISODES), "--seed", "0",
+            command = [rollout, "--task", tasks[task], "--policy", policy, "--episodes", str(EPISODES), "--seed", "0",
                        "--quiet"]
             result = subprocess.run(command, capture_output=True, text=True)
             match = _SUMMARY.search(result.stdout)

@@ -100,7 +100,13 @@ def write_report(results, out, sigma, paper_table_path, ppo_statistic="eval", ro
     except BadInput as e:
         other_cells, other_problem = None, str(e)
     final_cells = build_cells(runs, ppo_statistic, figure="final")
-    random = baselines.trivial_returns({c.task for c in cells}, baselines.find_rollout(rollout))
+    # A task given as a file is measured on a run's copy of it (config.yaml's task_file, in the folder).
+    sources = {}
+    for c in cells:
+        for r in c.runs:
+            task_file = r.config.get("task_file")
+            sources.setdefault(c.task, str(r.folder / task_file) if task_file else c.task)
+    random = baselines.trivial_returns(sources, baselines.find_rollout(rollout))
     paper = load_paper_table(paper_table_path)
     out.mkdir(parents=True, exist_ok=True)
     print(f"report: {len(runs)} complete runs in {len(cells)} cells from {results}", flush=True)

@@ -23,7 +23,7 @@ def check_option(name, value):
         return "expected a value or a flat list"
     known = registry()
     if name == "task" and value not in known.tasks and not str(value).endswith((".yaml", ".yml")):
-        return f"unknown task '{value}' (allowed: {', '.join(known.tasks)}, or a task file .yaml)"
+        return f"unknown task '{value}' (allowed: {', '.join(known.tasks)})"
     if name == "algo" and value not in known.algorithms:
         return f"unknown algorithm '{value}' (allowed: {', '.join(known.algorithms)})"
     if name == "variant":
