@@ -3,6 +3,7 @@
 // allowed values.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -137,6 +138,54 @@ class BadTaskFile : public ::testing::Test {
 
   fs::path folder_;
 };
+
+// The terms no registered task has: a clipped contact cost (Ant-v4's with use_contact_forces),
+// and a healthy reward that an unhealthy state withholds without ending the episode.
+TEST_F(BadTaskFile, ContactCostAndHealthyWithoutTermination) {
+  std::ifstream in(task_file_of("ant"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto replace = [&](const std::string& a, const std::string& b) {
+    ASSERT_NE(text.find(a), std::string::npos) << a;
+    text.replace(text.find(a), a.size(), b);
+  };
+  replace("model: ../../models/ant.xml", "model: " + std::string(POMDP_RL_MODEL_DIR) + "/ant.xml");
+  replace("  - {term: ctrl_cost, control_cost: 0.5}",
+          "  - {term: ctrl_cost, control_cost: 0.5}\n  - {term: contact_cost, contact_cost: 5.0e-4, clip: [-1, 1]}");
+  replace("terminate_when_unhealthy: true", "terminate_when_unhealthy: false");
+  const std::string path = (folder_ / "ant_contacts.yaml").string();
+  std::ofstream(path) << text;
+  const auto task = tasks::make_task({path, ""});
+  ASSERT_EQ(task->spec().reward_terms, (std::vector<std::string>{"forward", "healthy", "ctrl_cost", "contact_cost"}));
+  RandomStream reset(3), actions(5);
+  task->reset(reset);
+  std::vector<double> action(8);
+  bool touched = false;
+  for (int step = 0; step < 300; ++step) {
+    for (auto& a : action) a = actions.uniform(-1.0, 1.0);
+    const auto& r = task->step(action);
+    // -5e-4 x the sum of squares of every body's contact forces (cfrc_ext), each clipped to [-1, 1]
+    double sum = 0.0;
+    for (int i = 0; i < 6 * task->model()->nbody; ++i) {
+      const double f = std::min(1.0, std::max(-1.0, task->data()->cfrc_ext[i]));
+      sum += f * f;
+    }
+    EXPECT_DOUBLE_EQ(r.reward_terms[3], -5.0e-4 * sum);
+    touched = touched || sum > 0.0;
+    const double z = task->data()->qpos[2];
+    const bool healthy = z >= 0.2 && z <= 1.0;
+    EXPECT_EQ(r.reward_terms[1], healthy ? 1.0 : 0.0) << "step " << step;
+    EXPECT_FALSE(r.terminated) << "step " << step;
+    if (r.truncated) break;
+  }
+  EXPECT_TRUE(touched) << "no contact in 300 steps: the term was not exercised";
+  // Lifted above its healthy range, the ant is unhealthy: no healthy reward, and it goes on.
+  std::vector<double> qpos(task->model()->qpos0, task->model()->qpos0 + task->model()->nq);
+  qpos[2] = 3.0;
+  task->set_state(qpos, std::vector<double>(task->model()->nv, 0.0));
+  const auto& lifted = task->step(std::vector<double>(8, 0.0));
+  EXPECT_EQ(lifted.reward_terms[1], 0.0);
+  EXPECT_FALSE(lifted.terminated);
+}
 
 TEST_F(BadTaskFile, TheCopyItselfLoads) {
   EXPECT_EQ(error_with("", ""), "");
