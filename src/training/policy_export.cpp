@@ -29,6 +29,7 @@ PolicyFile export_policy(const std::string& run_folder) {
   const std::string checkpoint = run_folder + "/checkpoint";
   if (!std::filesystem::exists(checkpoint))
     throw std::invalid_argument(checkpoint + ": not found (the run has not evaluated yet, or its checkpoint was removed)");
+  check_task_file_is_the_runs(checkpoint, config);
   // The layout the agent was given: the task's, through the run's variant; its networks read
   // that through the run's observer.
   const auto env = make_in_process_environment(config, "eval");

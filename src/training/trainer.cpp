@@ -287,6 +287,18 @@ YAML::Node read_run_settings(const std::string& folder) {
   return settings;
 }
 
+void check_task_file_is_the_runs(const std::string& checkpoint, const TrainConfig& config) {
+  const std::string state_path = checkpoint + "/" + Trainer::kStateFile;
+  if (config.task_file.empty() || !fs::exists(state_path)) return;
+  const YAML::Node saved = YAML::LoadFile(state_path)["settings"];
+  const YAML::Node now = resolved_settings(config);
+  for (const char* key : {"task_file", "model_file"})
+    if (saved && saved[key] && YAML::Dump(saved[key]["crc32"]) != YAML::Dump(now[key]["crc32"]))
+      throw std::invalid_argument(std::string(key) + ": the run's checkpoint (" + checkpoint + ") was trained on crc32: " +
+                                  YAML::Dump(saved[key]["crc32"]) + ", " + config.task_file + " now gives crc32: " +
+                                  YAML::Dump(now[key]["crc32"]) + " (the run's task file or model edited since)");
+}
+
 std::unique_ptr<Agent> load_trained_agent(const std::string& folder, const TrainConfig& config,
                                           const AgentShape& shape) {
   const std::string checkpoint = folder + "/checkpoint";
@@ -294,6 +306,7 @@ std::unique_ptr<Agent> load_trained_agent(const std::string& folder, const Train
     throw std::invalid_argument(checkpoint + ": not found (the run has not evaluated yet, or its checkpoint was removed)");
   // A checkpoint written before manifests (the committed results of older builds) loads as it is.
   if (fs::exists(checkpoint + "/" + CheckpointManifest::kFile)) CheckpointManifest::read(checkpoint).verify(checkpoint);
+  check_task_file_is_the_runs(checkpoint, config);
   std::unique_ptr<Agent> agent = make_agent(config, shape);
   agent->load(checkpoint);
   return agent;

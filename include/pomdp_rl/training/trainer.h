@@ -75,7 +75,12 @@ YAML::Node read_settings_file(const std::string& path);
 // The options of the run in a results folder, from its config.yaml (without the format
 // version); throws std::invalid_argument when the folder holds no run.
 YAML::Node read_run_settings(const std::string& folder);
-// The agent of a results folder's last checkpoint, for the run's config and `shape`.
+// Throws std::invalid_argument naming task_file (or model_file) when the run's copy of its task
+// file, or of the model, is not what its checkpoint trained on (edited since): a task given as a
+// file is played and exported only as the run knew it.
+void check_task_file_is_the_runs(const std::string& checkpoint, const TrainConfig& config);
+// The agent of a results folder's last checkpoint, for the run's config and `shape` (checked as
+// above).
 std::unique_ptr<Agent> load_trained_agent(const std::string& folder, const TrainConfig& config,
                                           const AgentShape& shape);
 
