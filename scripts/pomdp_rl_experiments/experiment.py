@@ -139,7 +139,8 @@ def experiment_from_data(data, source, name, folder=None):
                 fail("axes", f"two runs are named {run_name} ({names[run_name]} and "
                              f"{dict(options, seed=seed)}); give the axis values distinct names")
             if folder is not None and is_task_file(options.get("task")) and not os.path.isabs(options["task"]):
-                options["task"] = os.path.normpath(os.path.join(folder, options["task"]))
+                # absolute: a Slurm task may start in another folder than the sweep
+                options["task"] = os.path.abspath(os.path.join(folder, options["task"]))
             names[run_name] = dict(options, seed=seed)
             runs.append(Run(run_name, dict(options, seed=seed)))
 

@@ -7,6 +7,9 @@
 #include <cstring>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
 
 namespace pomdp_rl {
 namespace base {
@@ -113,6 +116,12 @@ void AppendFile::close() {
   const int fd = fd_;
   fd_ = -1;
   sync_and_close(fd, path_);
+}
+
+std::string read_file(const std::string& path, const std::string& field) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(field + ": cannot read " + path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 }  // namespace base

@@ -10,6 +10,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/base/strict_number.h"
 #include "pomdp_rl/base/text.h"
 
@@ -20,12 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 using tinyxml2::XMLDocument;
 using tinyxml2::XMLElement;
-
-std::string read_text(const std::string& path, const std::string& field) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(field + ": cannot read URDF file '" + path + "'");
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 std::string printed(const XMLDocument& document) {
   tinyxml2::XMLPrinter printer;
@@ -51,7 +46,7 @@ std::string numbers(const std::vector<double>& values) {
 // go into it), collision geometry only, meshes found beside the file.
 std::string prepared_urdf(const std::string& path, const std::string& field) {
   XMLDocument urdf;
-  if (urdf.Parse(read_text(path, field).c_str()) != tinyxml2::XML_SUCCESS)
+  if (urdf.Parse(base::read_file(path, field).c_str()) != tinyxml2::XML_SUCCESS)
     throw std::invalid_argument(field + ": '" + path + "' is not XML: " + std::string(urdf.ErrorStr()));
   XMLElement* robot = urdf.RootElement();
   if (!robot || std::string(robot->Name()) != "robot")

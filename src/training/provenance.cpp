@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "pomdp_rl/base/build_info.h"
+#include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/degradation/chain.h"
 #include "pomdp_rl/base/yaml_file.h"
 #include "pomdp_rl/tasks/task_file.h"
@@ -32,6 +33,12 @@ std::string hex32(std::uint32_t value) {
   char text[9];
   std::snprintf(text, sizeof(text), "%08x", value);
   return text;
+}
+
+// The CRC-32 of `bytes`, as eight hex digits.
+std::string crc32_of(const std::string& bytes) {
+  return hex32(static_cast<std::uint32_t>(
+      crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size()))));
 }
 
 std::string read_file_or_empty(const std::string& path) {
@@ -94,22 +101,16 @@ YAML::Node resolved_settings(const TrainConfig& config) {
     // the model's place, which the model file's bytes stand for.
     YAML::Node task = base::load_yaml_file(config.task_file, "task_file");
     task.remove("model");
-    const std::string text = YAML::Dump(task);
     YAML::Node content;
-    content["crc32"] = hex32(static_cast<std::uint32_t>(
-        crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(text.data()), static_cast<uInt>(text.size()))));
+    content["crc32"] = crc32_of(YAML::Dump(task));
     node["task_file"] = content;
   }
-  std::ifstream in(model, std::ios::binary);
-  if (!in) throw std::invalid_argument("model_path: cannot read " + model);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto crc = static_cast<std::uint32_t>(
-      crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size())));
+  const std::string bytes = base::read_file(model, "model_path");
   YAML::Node file;
   // A task file's model is known by its copy's place in the run folder, beside the file's copy.
   file["path"] = from_file && config.model_path.empty() ? "task/" + std::filesystem::path(model).filename().string() : model;
   file["bytes"] = bytes.size();
-  file["crc32"] = hex32(crc);
+  file["crc32"] = crc32_of(bytes);
   node["model_file"] = file;
   return node;
 }

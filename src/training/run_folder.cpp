@@ -315,12 +315,6 @@ std::vector<std::string> files_a_model_names(const std::string& text) {
   return files;
 }
 
-std::string read_bytes(const std::string& path, const std::string& field) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(field + ": cannot read " + path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 // A run keeps its task file and its model (with the files the model names) in its folder, at
 // `copy` (task/<name>.yaml), so that it resumes, plays and reports without the originals. The copy
 // is the file's content with the model named beside it.
@@ -333,14 +327,14 @@ void keep_task_file(const std::string& task_file, const std::string& folder, con
   std::error_code error;
   fs::create_directories(dir, error);
   if (error) throw std::invalid_argument("out: cannot create " + dir.string() + ": " + error.message());
-  const std::string model_text = read_bytes(model.string(), "model");
+  const std::string model_text = read_file(model.string(), "model");
   written.push_back((dir / model.filename()).string());
   replace_file(written.back(), model_text);
   for (const auto& file : files_a_model_names(model_text)) {
     const fs::path to = dir / file;
     fs::create_directories(to.parent_path(), error);
     written.push_back(to.string());
-    replace_file(written.back(), read_bytes((model.parent_path() / file).string(), "model"));
+    replace_file(written.back(), read_file((model.parent_path() / file).string(), "model"));
   }
   node["model"] = model.filename().string();
   written.push_back(target.string());

@@ -20,6 +20,10 @@ class WriteError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The whole file at `path`, as bytes; throws std::invalid_argument "FIELD: cannot read PATH" when
+// it cannot be opened.
+std::string read_file(const std::string& path, const std::string& field);
+
 // Writes `bytes` to `path`, replacing what it held, and fsyncs it.
 void write_file(const std::string& path, const std::string& bytes);
 // Writes `bytes` to `path`.partial and renames it over `path`: a reader (or a kill) meets the old
