@@ -27,16 +27,22 @@ grep -q '^task: planar_quadruped$' run/config.yaml || fail "config.yaml does not
 grep -q '^task_file: task/planar_quadruped.yaml$' run/config.yaml || fail "config.yaml does not name the run's copy"
 cmp -s run/task/planar_quadruped.xml ../robots/planar_quadruped/planar_quadruped.xml || fail "the model's copy differs"
 
+# killed_at_1200 FOLDER: the quadruped's 2400-step run in FOLDER, killed with SIGKILL once its
+# step-1200 evaluation (and checkpoint) is written.
+killed_at_1200() {
+  "$train" --task ../robots/planar_quadruped/planar_quadruped.yaml --algo td3 --steps 2400 --set eval_every=600 \
+    --set start_steps=500 --set eval_episodes=1 --out "$1" --quiet &
+  local pid=$!
+  while kill -0 "$pid" 2>/dev/null && ! grep -q '^1200,' "$1/progress.csv" 2>/dev/null; do sleep 0.1; done
+  kill -KILL "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+}
+
 # Killed, the originals gone, resumed from the run's copy from yet another folder: the same rows
 # as a run never stopped.
 "$train" --task ../robots/planar_quadruped/planar_quadruped.yaml --algo td3 --steps 2400 --set eval_every=600 \
   --set start_steps=500 --set eval_episodes=1 --out whole --quiet || fail "the whole run failed"
-"$train" --task ../robots/planar_quadruped/planar_quadruped.yaml --algo td3 --steps 2400 --set eval_every=600 \
-  --set start_steps=500 --set eval_episodes=1 --out stopped --quiet &
-pid=$!
-while kill -0 "$pid" 2>/dev/null && ! grep -q '^1200,' stopped/progress.csv 2>/dev/null; do sleep 0.1; done
-kill -KILL "$pid" 2>/dev/null
-wait "$pid" 2>/dev/null
+killed_at_1200 stopped
 mv ../robots ../robots.away
 (cd / && "$train" --out "$work/elsewhere/stopped" --resume --quiet) || fail "the resume without the original task file failed"
 for f in progress.csv episodes.csv; do
@@ -46,12 +52,7 @@ done
 mv ../robots.away ../robots
 
 # An edited copy is refused by content, naming task_file; the folder is left as it was.
-"$train" --task ../robots/planar_quadruped/planar_quadruped.yaml --algo td3 --steps 2400 --set eval_every=600 \
-  --set start_steps=500 --set eval_episodes=1 --out edited --quiet &
-pid=$!
-while kill -0 "$pid" 2>/dev/null && ! grep -q '^1200,' edited/progress.csv 2>/dev/null; do sleep 0.1; done
-kill -KILL "$pid" 2>/dev/null
-wait "$pid" 2>/dev/null
+killed_at_1200 edited
 sed -i 's/control_cost: 0.1/control_cost: 0.2/' edited/task/planar_quadruped.yaml
 before=$(ls -l edited | md5sum)
 expect_refused "task_file: the run's checkpoint .* was written with crc32" --out edited --resume

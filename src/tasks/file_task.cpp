@@ -31,6 +31,7 @@ struct ResolvedRange {
 
 // The file's names as indices of its model.
 struct ResolvedFile {
+  ModelPtr model;  // the file's own model, loaded once; null when another file is given for it
   TaskDefinition definition;
   std::vector<Reading> forward;  // empty or one
   std::vector<ResolvedRange> healthy;
@@ -124,7 +125,7 @@ ModelPtr load_task_model(const TaskFile& file, const std::string& path, const st
 }
 
 ResolvedFile resolve_file(const TaskFile& file) {
-  const ModelPtr model = load_task_model(file, file.model, "model");
+  ModelPtr model = load_task_model(file, file.model, "model");
   const mjModel* m = model.get();
   ResolvedFile r;
   TaskDefinition& d = r.definition;
@@ -150,13 +151,16 @@ ResolvedFile resolve_file(const TaskFile& file) {
       fail("model", "actuator " + std::to_string(u) + " has ctrlrange [" + base::shortest_text(low) + ", " +
                         base::shortest_text(high) + "]: low must be < high");
   }
+  r.model = std::move(model);
   return r;
 }
 
 class FileTask : public MujocoTask {
  public:
   FileTask(const TaskFile& file, ResolvedFile resolved, const std::string& model_path)
-      : MujocoTask(resolved.definition, load_task_model(file, model_path, "model_path"), model_path),
+      : MujocoTask(resolved.definition,
+                   resolved.model ? std::move(resolved.model) : load_task_model(file, model_path, "model_path"),
+                   model_path),
         file_(file),
         forward_(std::move(resolved.forward)),
         healthy_(std::move(resolved.healthy)) {
@@ -243,6 +247,7 @@ class FileTask : public MujocoTask {
 std::unique_ptr<MujocoTask> make_file_task(const TaskFile& file, const std::string& model_path) {
   try {
     ResolvedFile resolved = resolve_file(file);
+    if (!model_path.empty()) resolved.model.reset();  // another MJCF file of the robot: that one is simulated
     return std::make_unique<FileTask>(file, std::move(resolved), model_path.empty() ? file.model : model_path);
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
