@@ -1,0 +1,25 @@
+task: hopper
+model_path: ""
+variant: rv
+reward: original
+algo: ppo
+seed: 2
+steps: 500000
+eval_every: 4000
+eval_episodes: 5
+record_every: 0
+steps_per_epoch: 4000
+pi_iters: 80
+vf_iters: 80
+target_kl: 0.01
+pi_lr: 0.00029999999999999997
+vf_lr: 0.001
+clip: 0.20000000000000001
+gamma: 0.98999999999999999
+lam: 0.96999999999999997
+log_std_init: -0.5
+hidden:
+  - 256
+  - 256
+pi_output: tanh
+format_version: 2
