@@ -1,7 +1,10 @@
 #!/usr/bin/python3
 """The observers study's table: per cell, each TD3-with-observer series against plain TD3, MTD3(5)
 and PPO of the same task and variant, by the maximum (the paper's figure) and the final figure,
-with Student's t (the paper's test) and Welch's p. The P-RN baselines are the headline's seeds 0-2
+with Student's t (the paper's test) and Welch's p, and the field's statistics as the report
+computes them (scipy): each series' IQM with its 95% bootstrap interval, and for each observer
+against each baseline the probability of improvement with its interval, Cohen's d and the seeds
+a side for 80% power. The P-RN baselines are the headline's seeds 0-2
 (results/headline), the RV ones this tree's. Only COMPLETE runs count; a series without one is
 shown as missing. It also draws each cell's learning curves, every run's evaluations with its
 seed's marker (curves_<task>_<variant>.png here). Run from the repository root:
@@ -15,7 +18,8 @@ sys.path.insert(0, str(ROOT / "scripts"))
 
 from pomdp_rl_experiments import plots  # noqa: E402
 from pomdp_rl_experiments.cells import build_cells, read_results  # noqa: E402
-from pomdp_rl_experiments.field_stats import NoSpread, welch_t_test  # noqa: E402
+from pomdp_rl_experiments.field_stats import (NoSpread, cohens_d, improvement_interval, iqm_interval,  # noqa: E402
+                                              seeds_needed, welch_t_test)
 from pomdp_rl_experiments.results import (DONE, final_average_return, max_average_return,  # noqa: E402
                                           read_config, read_evaluations, run_state)
 from pomdp_rl_experiments.stats import student_t_test  # noqa: E402
@@ -100,6 +104,37 @@ def main():
                       f"{mean} | " + " | ".join(against) + " |")
 
 
+def field_statistics():
+    """The report's interval statistics (pomdp_rl_experiments.field_stats) on the same figures."""
+    print("\n## The field's statistics\n")
+    print("As the report computes them (docs/experiments.md): the IQM of 3 runs is their mean, its 95% "
+          "interval a percentile bootstrap over them; P(X > Y), the probability that a run of the observer's "
+          "series beats a run of the baseline (the Mann-Whitney U over n m), with its 95% bootstrap interval; "
+          "Cohen's d over the pooled standard deviation; the seeds a side with which Student's test at 0.05 "
+          "would find that d four times in five.")
+    for figure in ("max", "final"):
+        name = "maximum" if figure == "max" else "final figure"
+        print(f"\n### The IQM of the {name}\n")
+        print("| cell | series | IQM | 95% interval |\n|---|---|---:|---|")
+        for (task, variant), series in CELLS.items():
+            for label, tree, prefix in series:
+                v = figures(tree, prefix)[0][figure]
+                ci = iqm_interval(v)
+                print(f"| {task} P-{variant.upper()} | {label} | {ci.value:.1f} | [{ci.low:.1f}, {ci.high:.1f}] |")
+        print(f"\n### Each observer against each baseline, by the {name}\n")
+        print("| cell | observer | against | P(X > Y) [95% interval] | Cohen's d | seeds a side for 80% power |")
+        print("|---|---|---|---|---:|---:|")
+        for (task, variant), series in CELLS.items():
+            data = {label: figures(tree, prefix)[0][figure] for label, tree, prefix in series}
+            for label in (x for x in data if x in OBSERVED):
+                for other in ("TD3", "MTD3(5)", "PPO"):
+                    ci = improvement_interval(data[label], data[other])
+                    d = cohens_d(data[label], data[other])
+                    print(f"| {task} P-{variant.upper()} | {label} | {other} | {ci.value:.2f} "
+                          f"[{ci.low:.2f}, {ci.high:.2f}] | {d:.2f} | {seeds_needed(d)} |")
+
+
 if __name__ == "__main__":
     main()
+    field_statistics()
     curves()
