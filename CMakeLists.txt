@@ -104,8 +104,13 @@ pomdp_rl_layer(agents
 pomdp_rl_layer(training
   SOURCES src/training/train_config.cpp src/training/trainer.cpp src/training/training_record.cpp
           src/training/run_folder.cpp src/training/policy_export.cpp src/training/describe.cpp
-          src/training/process.cpp src/training/provenance.cpp
+          src/training/process.cpp src/training/provenance.cpp src/training/crc32.cpp
   LINKS pomdp_rl_agents pomdp_rl_robot ZLIB::ZLIB)
+# libtorch's headers cost a dozen seconds of every file that includes them, more than most of
+# these files' own code: each learning layer compiles as one file (a unity build), which makes its
+# files keep their file-local names apart.
+set_target_properties(pomdp_rl_learning pomdp_rl_agents pomdp_rl_training PROPERTIES UNITY_BUILD ON
+  UNITY_BUILD_BATCH_SIZE 0)
 endif()
 
 # ---- the ROS graph: thin adapters around the layers, as nodelets (and one process each). The
@@ -247,10 +252,11 @@ if(CATKIN_ENABLE_TESTING)
   # libtorch, and its own tests
   add_test(NAME test_robot_only_build COMMAND ${PROJECT_SOURCE_DIR}/test/robot_side_test.sh build ${PROJECT_SOURCE_DIR})
   set_tests_properties(test_robot_only_build PROPERTIES TIMEOUT 1500)
-  foreach(name test_replay test_agents test_train_config test_eigen_policy test_training_record)
-    catkin_add_gtest(${name} test/${name}.cpp)
-    target_link_libraries(${name} pomdp_rl_training gtest_main)
-  endforeach()
+  # the learning layers' unit tests, one program compiled as one file (libtorch's headers once)
+  catkin_add_gtest(test_learning_layers test/test_replay.cpp test/test_agents.cpp test/test_train_config.cpp
+    test/test_eigen_policy.cpp test/test_training_record.cpp)
+  target_link_libraries(test_learning_layers pomdp_rl_training gtest_main)
+  set_target_properties(test_learning_layers PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   # The learning checks and the exact resumes, minutes in all, as gtest shards (each runs every
   # fourth case), so that `ctest -j` runs them side by side.
   foreach(name test_learning test_resume)

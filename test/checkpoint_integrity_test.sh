@@ -2,9 +2,9 @@
 # Checkpoints that prove their integrity, and writes that are checked (the train tool), for TD3
 # and PPO on Hopper P-RN:
 # - every file of a real checkpoint, its manifest included, flipped, cut short or deleted, and a
-#   file added to it: the resume is refused naming that file (exit 2), the folder left as it was,
-#   and so is train --check --resume (what a sweep asks before it starts anything), which passes
-#   an intact checkpoint of a stopped run, naming its step;
+#   file added to it: the resume, or train --check --resume (what a sweep asks before it starts
+#   anything; the cases take turns), is refused naming that file (exit 2), the folder left as it
+#   was; the check passes an intact checkpoint of a stopped run, naming its step;
 # - a full disk (test/fault/full_disk.cpp) at each file of the second checkpoint, at the training
 #   record and at COMPLETE: exit 1 with a message naming the file and "No space left on device";
 #   the first checkpoint stays, nothing half-written is left beside it (no checkpoint.new, no
@@ -30,19 +30,22 @@ same_files() {  # same_files FOLDER REFERENCE WHAT: the results files equal the 
   done
   [ -f "$1/COMPLETE" ] || fail "$3: not COMPLETE"
 }
-refused() {  # refused FOLDER PATTERN WHAT: --check --resume and --resume exit 2 naming PATTERN, and change nothing
+# refused FOLDER PATTERN WHAT: the resume exits 2 naming PATTERN and changes nothing. The cases
+# take turns between train --check --resume and train --resume, so that over a file's three
+# damages and over each damage's files both are asked (the check must find what the resume
+# finds) at one start of the train tool per case.
+refused() {
   cases=$((cases + 1))
   cp -a "$1" "$work/before"
-  local output status
-  for check in --check ""; do  # the check first: it must find what the resume finds
-    output=$("$train" --out "$1" --resume --quiet $check 2>&1)
-    status=$?
-    if [ "$status" -ne 2 ] || ! grep -qE -- "$2" <<<"$output"; then
-      fail "$3: resume $check -> exit $status, output: $output (expected exit 2 and: $2)"
-    else
-      echo "ok: $3 refused${check:+ by $check}: $(tail -n 1 <<<"$output" | cut -c1-160)"
-    fi
-  done
+  local output status check=""
+  [ $((cases % 2)) -eq 0 ] || check=--check
+  output=$("$train" --out "$1" --resume --quiet $check 2>&1)
+  status=$?
+  if [ "$status" -ne 2 ] || ! grep -qE -- "$2" <<<"$output"; then
+    fail "$3: resume $check -> exit $status, output: $output (expected exit 2 and: $2)"
+  else
+    echo "ok: $3 refused${check:+ by $check}: $(tail -n 1 <<<"$output" | cut -c1-160)"
+  fi
   diff -r --exclude=.lock "$work/before" "$1" >/dev/null || fail "$3: the refused resume changed the folder"
   rm -rf "$work/before"
 }

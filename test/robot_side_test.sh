@@ -2,7 +2,7 @@
 # The robot side without libtorch.
 #   robot_side_test.sh needed FILE...   no NEEDED entry of these libraries and programs names
 #                                       libtorch or its parts (libtorch*, libc10*)
-#   robot_side_test.sh build SOURCE     configures and builds SOURCE robot-only in a scratch folder
+#   robot_side_test.sh build SOURCE     configures and builds SOURCE robot-only (-O0) in a scratch folder
 #                                       (CMake never looks for Torch: its cache holds no Torch_DIR),
 #                                       checks that nothing of the learning layers was built, then
 #                                       runs that build's tests. As root it does so with libtorch
@@ -56,7 +56,9 @@ case "$mode" in
     scratch=$(mktemp -d /tmp/pomdp_rl_robot_only_XXXXXX)
     trap 'rm -rf "$scratch"' EXIT
     export PATH=/usr/bin:$PATH
-    "$source/scripts/build" --robot-only --build-dir "$scratch/build"
+    # Unoptimised (-O0, asserts on): what it shows is that the robot side configures, compiles,
+    # links and passes its tests without libtorch, at a fraction of an optimised build's time.
+    "$source/scripts/build" --robot-only --build-dir "$scratch/build" -DCMAKE_CXX_FLAGS_RELEASE=-O0
     # nothing of the learning layers was configured or built
     if ls "$scratch/build/devel/lib" | grep -E 'pomdp_rl_(learning|agents|training|agent_nodelet)'; then
       echo "FAIL: the robot-only build built a learning layer"

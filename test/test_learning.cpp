@@ -1,11 +1,11 @@
 // Real learning: on InvertedPendulum (a random policy scores under 10) each algorithm reaches a
 // mean evaluation return of at least 500 within a small budget. The budgets shorten start_steps
 // and evaluate more often than the paper; every other setting is the paper's default.
-// TD3 runs on seeds 0, 1 and 2, so that its pass does not rest on one seed's last bits.
-// LSTM-TD3 runs the same architecture and protocol at width 32; at the paper's width of 128 it
-// first passes 500 after 14k-16k steps (seeds 1 and 0), several minutes on this machine: that
-// case carries the ctest label `long`, which the test command skips (`scripts/test -L long`
-// runs it).
+// LSTM-TD3 runs the same architecture and protocol at width 32. The cases that show more than
+// that each algorithm learns carry the ctest label `long`, which the test command skips
+// (`scripts/test -L long` runs them): TD3 on seeds 1 and 2 too (20k and 28k steps), so that its
+// pass does not rest on one seed's last bits, and LSTM-TD3 at the paper's width of 128, which
+// first passes 500 after 14k-16k steps (seeds 1 and 0), several minutes on this machine.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -57,8 +57,6 @@ TEST_P(LearnsInvertedPendulum, ReachesFiveHundred) {
 INSTANTIATE_TEST_SUITE_P(
     Algorithms, LearnsInvertedPendulum,
     ::testing::Values(Budget{"td3", "{steps: 40000, start_steps: 1000}", 0},
-                      Budget{"td3", "{steps: 40000, start_steps: 1000}", 1},
-                      Budget{"td3", "{steps: 40000, start_steps: 1000}", 2},
                       Budget{"mtd3", "{steps: 40000, start_steps: 1000, n: 3}"},
                       Budget{"sac", "{steps: 30000, start_steps: 1000}"},
                       Budget{"msac", "{steps: 30000, start_steps: 1000, n: 3}"},
@@ -68,9 +66,14 @@ INSTANTIATE_TEST_SUITE_P(
       return info.param.algo + (info.param.algo == "td3" ? "_seed" + std::to_string(info.param.seed) : "");
     });
 
-// The paper's LSTM-TD3 width (label `long`).
+// TD3's other seeds and the paper's LSTM-TD3 width (label `long`).
 INSTANTIATE_TEST_SUITE_P(Long, LearnsInvertedPendulum,
-                         ::testing::Values(Budget{"lstm_td3", "{steps: 40000, start_steps: 1000, width: 128}"}),
-                         [](const ::testing::TestParamInfo<Budget>& info) { return info.param.algo + "_width128"; });
+                         ::testing::Values(Budget{"td3", "{steps: 40000, start_steps: 1000}", 1},
+                                           Budget{"td3", "{steps: 40000, start_steps: 1000}", 2},
+                                           Budget{"lstm_td3", "{steps: 40000, start_steps: 1000, width: 128}"}),
+                         [](const ::testing::TestParamInfo<Budget>& info) {
+                           return info.param.algo == "td3" ? "td3_seed" + std::to_string(info.param.seed)
+                                                           : info.param.algo + "_width128";
+                         });
 
 }  // namespace

@@ -20,7 +20,8 @@ namespace training = pomdp_rl::training;
 
 namespace {
 
-std::string error_of(const std::string& yaml) {
+// The message of the std::invalid_argument that a TrainConfig of `yaml` throws ("" when none).
+std::string config_error_of(const std::string& yaml) {
   try {
     training::make_train_config(YAML::Load(yaml));
   } catch (const std::invalid_argument& e) {
@@ -51,32 +52,32 @@ TEST(TrainConfig, DefaultsAreThePapers) {
 TEST(TrainConfig, BadInputNamesTheOption) {
   std::vector<std::string> algorithms;
   for (const auto& type : training::algorithm_types()) algorithms.push_back(type.name);
-  EXPECT_EQ(error_of("{algo: ddpg}"), "algo: unknown algorithm 'ddpg' (allowed: " + base::joined(algorithms) + ")");
-  EXPECT_EQ(error_of("{algo: mtd3, n: 0}"), "n: must be >= 1, got 0");
-  EXPECT_EQ(error_of("{algo: ppo_nstep, n: -2}"), "n: must be >= 1, got -2");
-  EXPECT_EQ(error_of("{algo: lstm_td3, history: 0}"), "history: must be >= 1, got 0");
-  EXPECT_EQ(error_of("{algo: lstm_td3, width: 0}"), "width: must be >= 1, got 0");
-  EXPECT_EQ(error_of("{algo: td3, width: 32}").rfind("width: does not apply", 0), 0u);
-  EXPECT_EQ(error_of("{algo: sac, act_noise: 0.1}").rfind("act_noise: does not apply to algorithm 'sac'", 0), 0u);
-  EXPECT_EQ(error_of("{algo: ppo, n: 3}").rfind("n: does not apply to algorithm 'ppo'", 0), 0u);
-  EXPECT_EQ(error_of("{algo: td3, history: 5}").rfind("history: does not apply", 0), 0u);
-  EXPECT_EQ(error_of("{speed: 11}"), "speed: unknown option");
-  EXPECT_EQ(error_of("{task: swimmer}"), "task: unknown task 'swimmer' (allowed: " + base::joined(tasks::task_names()) + ")");
-  EXPECT_EQ(error_of("{hidden: [256, 0]}"), "hidden: every layer needs at least 1 unit, got [256, 0]");
-  EXPECT_EQ(error_of("{algo: td3, pi_lr: -1}"), "pi_lr: must be > 0, got -1");
+  EXPECT_EQ(config_error_of("{algo: ddpg}"), "algo: unknown algorithm 'ddpg' (allowed: " + base::joined(algorithms) + ")");
+  EXPECT_EQ(config_error_of("{algo: mtd3, n: 0}"), "n: must be >= 1, got 0");
+  EXPECT_EQ(config_error_of("{algo: ppo_nstep, n: -2}"), "n: must be >= 1, got -2");
+  EXPECT_EQ(config_error_of("{algo: lstm_td3, history: 0}"), "history: must be >= 1, got 0");
+  EXPECT_EQ(config_error_of("{algo: lstm_td3, width: 0}"), "width: must be >= 1, got 0");
+  EXPECT_EQ(config_error_of("{algo: td3, width: 32}").rfind("width: does not apply", 0), 0u);
+  EXPECT_EQ(config_error_of("{algo: sac, act_noise: 0.1}").rfind("act_noise: does not apply to algorithm 'sac'", 0), 0u);
+  EXPECT_EQ(config_error_of("{algo: ppo, n: 3}").rfind("n: does not apply to algorithm 'ppo'", 0), 0u);
+  EXPECT_EQ(config_error_of("{algo: td3, history: 5}").rfind("history: does not apply", 0), 0u);
+  EXPECT_EQ(config_error_of("{speed: 11}"), "speed: unknown option");
+  EXPECT_EQ(config_error_of("{task: swimmer}"), "task: unknown task 'swimmer' (allowed: " + base::joined(tasks::task_names()) + ")");
+  EXPECT_EQ(config_error_of("{hidden: [256, 0]}"), "hidden: every layer needs at least 1 unit, got [256, 0]");
+  EXPECT_EQ(config_error_of("{algo: td3, pi_lr: -1}"), "pi_lr: must be > 0, got -1");
   // Numbers as the tools write them: not finite, hex or padded is refused as such, naming the option.
-  EXPECT_EQ(error_of("{algo: ppo, vf_lr: .nan}"), "vf_lr: must be a finite decimal number (such as 0.1 or 1e-4), got '.nan'");
-  EXPECT_EQ(error_of("{act_noise: .inf}"), "act_noise: must be a finite decimal number (such as 0.1 or 1e-4), got '.inf'");
-  EXPECT_EQ(error_of("{steps: 0x10}"), "steps: must be a decimal integer (such as 5), got '0x10'");
-  EXPECT_EQ(error_of("{steps: ' 5'}"), "steps: must be a decimal integer (such as 5), got ' 5'");
-  EXPECT_EQ(error_of("{replay_size: -1}"), "replay_size: must be an integer in [0, 2^64 - 1 = 18446744073709551615], got '-1'");
-  EXPECT_EQ(error_of("{eval_episodes: 99999999999}"), "eval_episodes: 99999999999 is out of range [-2147483648, 2147483647]");
-  EXPECT_EQ(error_of("{hidden: [1e8]}"), "hidden[0]: must be a decimal integer (such as 5), got '1e8'");
-  EXPECT_EQ(error_of("{algo: sac, automatic_alpha: yes}"), "automatic_alpha: must be true or false, got yes");
-  EXPECT_EQ(error_of("{algo: ppo, pi_output: relu}"), "pi_output: unknown output 'relu' (allowed: tanh, linear)");
-  EXPECT_EQ(error_of("{steps: many}").rfind("steps: must be a decimal integer", 0), 0u);
-  EXPECT_EQ(error_of("{variant: flk:p=2}").rfind("flk:p must be in [0, 1]", 0), 0u);
-  EXPECT_EQ(error_of("{reward: avg:0}").rfind("reward: ", 0), 0u);
+  EXPECT_EQ(config_error_of("{algo: ppo, vf_lr: .nan}"), "vf_lr: must be a finite decimal number (such as 0.1 or 1e-4), got '.nan'");
+  EXPECT_EQ(config_error_of("{act_noise: .inf}"), "act_noise: must be a finite decimal number (such as 0.1 or 1e-4), got '.inf'");
+  EXPECT_EQ(config_error_of("{steps: 0x10}"), "steps: must be a decimal integer (such as 5), got '0x10'");
+  EXPECT_EQ(config_error_of("{steps: ' 5'}"), "steps: must be a decimal integer (such as 5), got ' 5'");
+  EXPECT_EQ(config_error_of("{replay_size: -1}"), "replay_size: must be an integer in [0, 2^64 - 1 = 18446744073709551615], got '-1'");
+  EXPECT_EQ(config_error_of("{eval_episodes: 99999999999}"), "eval_episodes: 99999999999 is out of range [-2147483648, 2147483647]");
+  EXPECT_EQ(config_error_of("{hidden: [1e8]}"), "hidden[0]: must be a decimal integer (such as 5), got '1e8'");
+  EXPECT_EQ(config_error_of("{algo: sac, automatic_alpha: yes}"), "automatic_alpha: must be true or false, got yes");
+  EXPECT_EQ(config_error_of("{algo: ppo, pi_output: relu}"), "pi_output: unknown output 'relu' (allowed: tanh, linear)");
+  EXPECT_EQ(config_error_of("{steps: many}").rfind("steps: must be a decimal integer", 0), 0u);
+  EXPECT_EQ(config_error_of("{variant: flk:p=2}").rfind("flk:p must be in [0, 1]", 0), 0u);
+  EXPECT_EQ(config_error_of("{reward: avg:0}").rfind("reward: ", 0), 0u);
 }
 
 TEST(TrainConfig, ConfigYamlHoldsEveryApplicableOptionAndReadsBack) {

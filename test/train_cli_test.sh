@@ -42,6 +42,34 @@ expect_refused "act_noise: does not apply to algorithm 'ppo'" --algo ppo --set a
 expect_refused "record_every: must be >= 0" --set record_every=-1 --check
 expect_refused "variant: unknown stage 'xyz'" --variant "rv+xyz" --check
 expect_refused "pi_lr: must be a finite decimal number \(such as 0.1 or 1e-4\), got '.inf'" --set pi_lr=.inf --check
+# --check-each: many runs checked by one process, each verdict the one its own --check gives.
+each=("--task walker2d --variant rn --algo mtd3 --set record_every=10"
+      "--algo ppo --set act_noise=0.1"
+      "--variant rv+xyz"
+      "--n 0"
+      "--task hopper --observer stack:0")
+for args in "${each[@]}"; do
+  /usr/bin/python3 -c 'import json, sys; print(json.dumps(sys.argv[1:]))' $args
+done > "$work/runs.jsonl"
+echo >> "$work/runs.jsonl"  # a blank line: skipped
+(cd "$work" && "$train" --check-each runs.jsonl > each.yaml) || fail "--check-each exited $?"
+verdicts=$(/usr/bin/python3 -c 'import sys, yaml; [print(e["line"], e["ok"], e["message"]) for e in yaml.safe_load(open(sys.argv[1]))]' "$work/each.yaml")
+[ "$(wc -l <<<"$verdicts")" -eq ${#each[@]} ] || fail "--check-each: ${#each[@]} runs, verdicts: $verdicts"
+line=0
+for args in "${each[@]}"; do
+  line=$((line + 1))
+  alone=$("$train" $args --check 2>&1 | head -n 1)
+  alone=${alone#error: }
+  [ "$(sed -n "${line}p" <<<"$verdicts")" = "$line $([ "$line" -eq 1 ] && echo True || echo False) $alone" ] ||
+    fail "--check-each line $line: '$(sed -n "${line}p" <<<"$verdicts")', its --check alone: '$alone'"
+done
+rm "$work/runs.jsonl" "$work/each.yaml"
+echo '{"task": "hopper"}' > "$work/bad.jsonl"
+expect_refused "--check-each: .*/bad.jsonl line 1: expected a JSON array of a train command's arguments" \
+  --check-each "$work/bad.jsonl"
+expect_refused "--check-each: given with --task; the runs' options are in the file: give it alone" \
+  --check-each "$work/bad.jsonl" --task hopper
+rm "$work/bad.jsonl"
 # A bad --checkpoint-every is refused before the results folder is written.
 expect_refused "checkpoint-every: must be 0 \(every evaluation\) or a multiple of eval_every \(4000\), got 3" \
   --checkpoint-every 3 --out "$work/checkpoint_every"

@@ -7,6 +7,8 @@ itself before anything runs:
   compared with the run folders that exist)
 """
 
+import functools
+import json
 import re
 import subprocess
 import tempfile
@@ -32,39 +34,47 @@ def check_options(train, runs, jobs=1, progress=None):
     message naming the field). The seed never makes options bad, so runs that differ only by
     seed are checked once. Returns {run name: message} for the runs whose options it refuses.
 
-    A train tool built before --check (a study's own build, kept so that its runs stay alike) is
-    asked to resume from an empty folder instead: it builds and checks everything the same way,
-    and then finds no run to resume.
+    A train tool that knows --check-each checks them all in one process (split over `jobs`
+    processes); one built before it, in a process each. One built before --check (a study's own
+    build, kept so that its runs stay alike) is asked to resume from an empty folder instead: it
+    builds and checks everything the same way, and then finds no run to resume.
     """
     distinct = {}
     for run in runs:
         distinct.setdefault(repr(sorted(run.options_without_seed().items())), []).append(run)
     groups = list(distinct.values())
-    knows_check = _knows_check(train)
+    knows_check = _knows(train, "--check")
     refused = {}
 
     with tempfile.TemporaryDirectory(prefix="pomdp_rl_check_") as scratch:
-        def check(i):
-            if knows_check:
-                command = [train] + train_arguments(groups[i][0].options) + ["--check"]
-            else:
-                command = train_command(train, groups[i][0], Path(scratch) / f"probe_{i}", resume=True)
-            result = subprocess.run(command, capture_output=True, text=True)
-            message = (result.stderr.strip() or result.stdout.strip()).removeprefix("error: ")
-            if not knows_check and message.startswith("out: no run to resume"):
-                return None
-            if result.returncode not in (0, BAD_INPUT_EXIT_CODE):
-                raise RuntimeError(f"the train tool {train} failed (exit {result.returncode}) while "
-                                   f"checking options: {message}")
-            return message if result.returncode == BAD_INPUT_EXIT_CODE else None
+        if _knows(train, "--check-each"):
+            commands = [train_arguments(group[0].options) for group in groups]
+            verdicts = _check_each(train, commands, jobs, Path(scratch), "checking options", progress)
+        else:
+            def check(i):
+                if knows_check:
+                    command = [train] + train_arguments(groups[i][0].options) + ["--check"]
+                else:
+                    command = train_command(train, groups[i][0], Path(scratch) / f"probe_{i}", resume=True)
+                result = subprocess.run(command, capture_output=True, text=True)
+                message = (result.stderr.strip() or result.stdout.strip()).removeprefix("error: ")
+                if not knows_check and message.startswith("out: no run to resume"):
+                    return None
+                if result.returncode not in (0, BAD_INPUT_EXIT_CODE):
+                    raise RuntimeError(f"the train tool {train} failed (exit {result.returncode}) while "
+                                       f"checking options: {message}")
+                return message if result.returncode == BAD_INPUT_EXIT_CODE else None
 
-        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-            for i, message in enumerate(pool.map(check, range(len(groups)))):
-                if progress and (i + 1) % 20 == 0:
-                    progress(f"  checked {i + 1}/{len(groups)}")
-                if message:
-                    for run in groups[i]:
-                        refused[run.name] = message
+            with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+                verdicts = []
+                for i, message in enumerate(pool.map(check, range(len(groups)))):
+                    if progress and (i + 1) % 20 == 0:
+                        progress(f"  checked {i + 1}/{len(groups)}")
+                    verdicts.append(message)
+        for group, message in zip(groups, verdicts):
+            if message:
+                for run in group:
+                    refused[run.name] = message
     return refused
 
 
@@ -74,24 +84,64 @@ def check_resumable(train, runs_and_folders):
     was written in), writing nothing. Returns {run name: message} for the runs it would refuse.
     A train tool built before --check cannot be asked: nothing is refused then, and a run it
     cannot resume fails when it starts, its folder left as it was."""
-    if not runs_and_folders or not _knows_check(train):
+    if not runs_and_folders or not _knows(train, "--check"):
         return {}
-    refused = {}
-    for run, folder in runs_and_folders:
-        result = subprocess.run(train_command(train, run, folder, resume=True) + ["--check"], capture_output=True,
-                                text=True)
-        message = (result.stderr.strip() or result.stdout.strip()).removeprefix("error: ")
-        if result.returncode == BAD_INPUT_EXIT_CODE:
-            refused[run.name] = message
-        elif result.returncode != 0:
-            raise RuntimeError(f"the train tool {train} failed (exit {result.returncode}) while checking the "
-                               f"checkpoint of {run.name}: {message}")
-    return refused
+    commands = [train_command(train, run, folder, resume=True)[1:] + ["--check"] for run, folder in runs_and_folders]
+    if _knows(train, "--check-each"):
+        with tempfile.TemporaryDirectory(prefix="pomdp_rl_check_") as scratch:
+            verdicts = _check_each(train, commands, 1, Path(scratch), "checking checkpoints")
+    else:
+        verdicts = []
+        for (run, _), command in zip(runs_and_folders, commands):
+            result = subprocess.run([train] + command, capture_output=True, text=True)
+            message = (result.stderr.strip() or result.stdout.strip()).removeprefix("error: ")
+            if result.returncode not in (0, BAD_INPUT_EXIT_CODE):
+                raise RuntimeError(f"the train tool {train} failed (exit {result.returncode}) while checking the "
+                                   f"checkpoint of {run.name}: {message}")
+            verdicts.append(message if result.returncode == BAD_INPUT_EXIT_CODE else None)
+    return {run.name: message for (run, _), message in zip(runs_and_folders, verdicts) if message}
 
 
-def _knows_check(train):
-    help_text = subprocess.run([train, "--help"], capture_output=True, text=True).stdout
-    return re.search(r"--check(?![\w-])", help_text) is not None
+def _check_each(train, commands, jobs, scratch, what, progress=None):
+    """train --check-each over `commands` (each a train command's arguments), split over up to
+    `jobs` processes: for each command in order, the message of its refusal, or None."""
+    parts = max(1, min(jobs, len(commands)))
+    chunks = [list(range(len(commands)))[p::parts] for p in range(parts)]
+
+    def check(p):
+        listing = scratch / f"runs_{p}.jsonl"
+        listing.write_text("".join(json.dumps([str(a) for a in commands[i]]) + "\n" for i in chunks[p]))
+        result = subprocess.run([train, "--check-each", str(listing)], capture_output=True, text=True)
+        if result.returncode != 0:
+            message = (result.stderr.strip() or result.stdout.strip()).removeprefix("error: ")
+            raise RuntimeError(f"the train tool {train} failed (exit {result.returncode}) while {what}: {message}")
+        return yaml.safe_load(result.stdout) or []
+
+    verdicts = [None] * len(commands)
+    with ThreadPoolExecutor(max_workers=parts) as pool:
+        for p, entries in enumerate(pool.map(check, range(parts))):
+            if len(entries) != len(chunks[p]):
+                raise RuntimeError(f"the train tool {train} answered {len(entries)} of {len(chunks[p])} runs "
+                                   f"while {what}")
+            for i, entry in zip(chunks[p], entries):
+                verdicts[i] = None if entry["ok"] else entry["message"]
+    if progress and len(commands) >= 20:
+        progress(f"  checked {len(commands)}/{len(commands)}")
+    return verdicts
+
+
+@functools.lru_cache(maxsize=None)
+def _help_text(train, modified):  # `modified`: the tool's mtime, so that a rebuilt tool is asked again
+    return subprocess.run([train, "--help"], capture_output=True, text=True).stdout
+
+
+def _knows(train, flag):
+    """Whether the train tool has `flag` (one built before it does not)."""
+    try:
+        modified = Path(train).stat().st_mtime_ns
+    except OSError:
+        modified = None
+    return re.search(re.escape(flag) + r"(?![\w-])", _help_text(str(train), modified)) is not None
 
 
 def expected_config(run):

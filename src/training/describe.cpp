@@ -37,7 +37,7 @@ std::string quote(const std::string& text) {
 }
 
 // The shortest text that reads back as the same double; null for an infinite bound.
-std::string number(double value) {
+std::string json_number(double value) {
   if (!std::isfinite(value)) return "null";
   if (value == std::floor(value) && std::abs(value) < 1e15) return std::to_string(static_cast<long long>(value));
   for (int precision = 1; precision <= 17; ++precision) {
@@ -73,7 +73,7 @@ std::string option_value(const YAML::Node& value, const std::string& type) {
   if (type == "string") return quote(value.as<std::string>());
   if (type == "boolean") return boolean(value.as<bool>());
   if (type == "integer") return std::to_string(value.as<long long>());
-  if (type == "real") return number(value.as<double>());
+  if (type == "real") return json_number(value.as<double>());
   return array(value.as<std::vector<long long>>(), [](long long v) { return std::to_string(v); });
 }
 
@@ -89,9 +89,9 @@ std::string task_json(const TaskType& type) {
                             [](const ObservationEntry& e) {
                               return object({{"name", quote(e.name)}, {"kind", quote(to_string(e.kind))}});
                             })},
-      {"action_low", array(spec.action_low, number)},
-      {"action_high", array(spec.action_high, number)},
-      {"dt", number(spec.dt)},
+      {"action_low", array(spec.action_low, json_number)},
+      {"action_high", array(spec.action_high, json_number)},
+      {"dt", json_number(spec.dt)},
       {"max_episode_steps", std::to_string(spec.max_episode_steps)},
   });
 }
@@ -104,10 +104,10 @@ std::string stage_json(const StageType& type) {
                            [](const StageParameter& p) {
                              return object({{"name", quote(p.name)},
                                             {"type", quote(p.integer ? "integer" : "real")},
-                                            {"default", number(p.default_value)},
-                                            {"min", number(p.min)},
+                                            {"default", json_number(p.default_value)},
+                                            {"min", json_number(p.min)},
                                             {"min_open", boolean(p.min_open)},
-                                            {"max", number(p.max)},
+                                            {"max", json_number(p.max)},
                                             {"run_time", boolean(p.run_time)},
                                             {"description", quote(p.description)}});
                            })},

@@ -1,9 +1,9 @@
 #include "pomdp_rl/training/provenance.h"
+#include "pomdp_rl/training/crc32.h"
 
 #include <mujoco/mujoco.h>
 #include <torch/version.h>
 #include <unistd.h>
-#include <zlib.h>
 
 #include <chrono>
 #include <cstdio>
@@ -29,17 +29,6 @@ namespace pomdp_rl {
 namespace training {
 namespace {
 
-std::string hex32(std::uint32_t value) {
-  char text[9];
-  std::snprintf(text, sizeof(text), "%08x", value);
-  return text;
-}
-
-// The CRC-32 of `bytes`, as eight hex digits.
-std::string crc32_of(const std::string& bytes) {
-  return hex32(static_cast<std::uint32_t>(
-      crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size()))));
-}
 
 std::string read_file_or_empty(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -102,7 +91,7 @@ YAML::Node resolved_settings(const TrainConfig& config) {
     YAML::Node task = base::load_yaml_file(config.task_file, "task_file");
     task.remove("model");
     YAML::Node content;
-    content["crc32"] = crc32_of(YAML::Dump(task));
+    content["crc32"] = crc32_hex(crc32_of(YAML::Dump(task)));
     node["task_file"] = content;
   }
   const std::string bytes = base::read_file(model, "model_path");
@@ -110,7 +99,7 @@ YAML::Node resolved_settings(const TrainConfig& config) {
   // A task file's model is known by its copy's place in the run folder, beside the file's copy.
   file["path"] = from_file && config.model_path.empty() ? "task/" + std::filesystem::path(model).filename().string() : model;
   file["bytes"] = bytes.size();
-  file["crc32"] = crc32_of(bytes);
+  file["crc32"] = crc32_hex(crc32_of(bytes));
   node["model_file"] = file;
   return node;
 }

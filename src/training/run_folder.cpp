@@ -22,6 +22,7 @@
 #include "pomdp_rl/base/strict_number.h"
 #include "pomdp_rl/base/yaml_file.h"
 #include "pomdp_rl/tasks/task_file.h"
+#include "pomdp_rl/training/crc32.h"
 #include "pomdp_rl/training/provenance.h"
 
 namespace pomdp_rl {
@@ -62,16 +63,6 @@ void FolderLock::check_in_place() const {
 
 namespace {
 
-std::uint32_t crc32_of(const std::string& bytes, std::uint32_t crc = 0) {
-  return static_cast<std::uint32_t>(
-      crc32(crc, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size())));
-}
-
-std::string hex(std::uint32_t value) {
-  char text[9];
-  std::snprintf(text, sizeof(text), "%08x", value);
-  return text;
-}
 
 // The table's bytes that `extent` vouches for; std::invalid_argument naming the table otherwise.
 std::string vouched_bytes(const std::string& path, const CsvTable::Extent& extent) {
@@ -88,8 +79,8 @@ std::string vouched_bytes(const std::string& path, const CsvTable::Extent& exten
   const std::string vouched = text.substr(0, extent.bytes);
   if (crc32_of(vouched) != extent.crc32)
     throw std::invalid_argument(name + ": " + path + " differs from what the checkpoint vouches for in its first " +
-                                std::to_string(extent.bytes) + " bytes (CRC-32 " + hex(crc32_of(vouched)) +
-                                ", the checkpoint's " + hex(extent.crc32) + "): rows edited, or another run's" + left);
+                                std::to_string(extent.bytes) + " bytes (CRC-32 " + crc32_hex(crc32_of(vouched)) +
+                                ", the checkpoint's " + crc32_hex(extent.crc32) + "): rows edited, or another run's" + left);
   return vouched;
 }
 
@@ -145,10 +136,6 @@ std::uint32_t file_crc32(const std::string& path, std::uint64_t* bytes) {
   return static_cast<std::uint32_t>(crc);
 }
 
-std::uint32_t text_crc32(const std::string& text) {
-  return static_cast<std::uint32_t>(
-      crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(text.data()), static_cast<uInt>(text.size())));
-}
 
 
 constexpr const char* kManifestCrcKey = "manifest_crc32: ";
@@ -180,8 +167,8 @@ void CheckpointManifest::write(const std::string& folder) const {
   std::string text = "# Every file of this checkpoint: its size in bytes and its CRC-32 (zlib's); the last line is\n"
                      "# the CRC-32 of the lines above it. A resume verifies them all.\nfiles:\n";
   for (const auto& [name, entry] : entries_)
-    text += "  " + name + ": [" + std::to_string(entry.bytes) + ", \"" + hex(entry.crc32) + "\"]\n";
-  write_file(folder + "/" + kFile, text + kManifestCrcKey + "\"" + hex(text_crc32(text)) + "\"\n");
+    text += "  " + name + ": [" + std::to_string(entry.bytes) + ", \"" + crc32_hex(entry.crc32) + "\"]\n";
+  write_file(folder + "/" + kFile, text + kManifestCrcKey + "\"" + crc32_hex(crc32_of(text)) + "\"\n");
 }
 
 CheckpointManifest CheckpointManifest::read(const std::string& folder) {
@@ -198,7 +185,7 @@ CheckpointManifest CheckpointManifest::read(const std::string& folder) {
   const std::size_t last = text.rfind(kManifestCrcKey);
   if (last == std::string::npos || (last > 0 && text[last - 1] != '\n')) throw damaged("no checksum line");
   const std::string body = text.substr(0, last);
-  if (text.substr(last) != std::string(kManifestCrcKey) + "\"" + hex(text_crc32(body)) + "\"\n")
+  if (text.substr(last) != std::string(kManifestCrcKey) + "\"" + crc32_hex(crc32_of(body)) + "\"\n")
     throw damaged("its checksum line does not match its text");
   CheckpointManifest manifest;
   try {
@@ -228,8 +215,8 @@ void CheckpointManifest::verify(const std::string& folder) const {
                                   " bytes, its manifest says " + std::to_string(entry.bytes) +
                                   " (cut short or grown); the folder is left as it was");
     if (it->second.crc32 != entry.crc32)
-      throw std::invalid_argument("checkpoint: " + path + " is altered (CRC-32 " + hex(it->second.crc32) +
-                                  ", its manifest says " + hex(entry.crc32) + "); the folder is left as it was");
+      throw std::invalid_argument("checkpoint: " + path + " is altered (CRC-32 " + crc32_hex(it->second.crc32) +
+                                  ", its manifest says " + crc32_hex(entry.crc32) + "); the folder is left as it was");
   }
   for (const auto& [name, entry] : found.entries_)
     if (!entries_.count(name))
@@ -480,7 +467,7 @@ void RunFolder::write_extents(YAML::Node& state) const {
   for (const CsvTable* table : {&progress_, &episodes_}) {
     YAML::Node extent;
     extent["bytes"] = table->extent().bytes;
-    extent["crc32"] = hex(table->extent().crc32);
+    extent["crc32"] = crc32_hex(table->extent().crc32);
     state[table == &progress_ ? "progress_csv" : "episodes_csv"] = extent;
   }
 }
