@@ -61,8 +61,9 @@ TEST(RemoveVelocity, KeepsExactlyThePaperIndices) {
     for (std::size_t i = 0; i < layout.size(); ++i)
       if (layout[i].kind != base::EntryKind::kVelocity) non_velocity.push_back(i);
     EXPECT_EQ(kept, non_velocity) << name;
-    if (expected.count(name))
+    if (expected.count(name)) {
       EXPECT_EQ(kept, std::vector<double>(expected.at(name).begin(), expected.at(name).end())) << name;
+    }
     for (std::size_t i = 0; i < out.size(); ++i)
       EXPECT_EQ(out[i].kind, layout[static_cast<std::size_t>(kept[i])].kind) << name;
     for (const auto& entry : out) EXPECT_NE(entry.kind, base::EntryKind::kVelocity) << name;

@@ -119,12 +119,19 @@ void add_visuals(const mjModel* m, int g, UrdfLink& link) {
   }
 }
 
+// A link with a name and nothing else: the world, or one that a body's joints add between bodies.
+UrdfLink bare_link(const std::string& name) {
+  UrdfLink link;
+  link.name = name;
+  return link;
+}
+
 }  // namespace
 
 UrdfRobot urdf_of(const mjModel* m, const std::string& name) {
   UrdfRobot robot;
   robot.name = name;
-  robot.links.push_back({"world"});
+  robot.links.push_back(bare_link("world"));
   for (int b = 1; b < m->nbody; ++b) {
     UrdfLink link;
     link.name = name_of(m, mjOBJ_BODY, b, "body");
@@ -187,7 +194,7 @@ UrdfRobot urdf_of(const mjModel* m, const std::string& name) {
       const bool at_origin = anchor[0] == 0 && anchor[1] == 0 && anchor[2] == 0;
       joint.child = last && at_origin ? link.name : joint_name + "_link";
       robot.joints.push_back(joint);
-      if (joint.child != link.name) robot.links.push_back({joint.child});
+      if (joint.child != link.name) robot.links.push_back(bare_link(joint.child));
       from = joint.child;
       pending = translation(-anchor[0], -anchor[1], -anchor[2]);  // back from the anchor to the body's origin
       if (last && !at_origin) {
