@@ -51,19 +51,21 @@ class ReplayTest(unittest.TestCase):
         self.assertIn("replay: the bag has ended", r.stdout)
         self.assertNotIn("REQUIRED process", r.stdout + r.stderr)
         self.assertIs(rospy.get_param("/use_sim_time"), False)
-        # rosbag play publishes 0.2 s after it advertises: on a loaded machine this subscriber's
-        # connection may come up after the first messages, and a message of the first few can be
-        # lost while it does (CI once missed 5 of 154; 8 ms came, 16 ms did not, 24 ms did). What
-        # came is the bag's clock, each stamp once and in order, every one after the start, to the
-        # last: a second clock (rosbag play's --clock beside the bag's own) would bring stamps the
-        # bag does not hold.
+        # What came is the bag's clock alone: each stamp once and in order, none the bag does not
+        # hold (a second clock, rosbag play's --clock beside the bag's own, would bring them), and
+        # it ran to the bag's end. Not every message must come: on a loaded machine this
+        # subscriber's connection may come up after the first messages (rosbag play publishes
+        # 0.2 s after it advertises; CI once missed 5 of 154 at the start), and a subscriber that
+        # falls behind loses one where rosbag play's outgoing queue is full (roscpp drops the
+        # oldest; CI once missed the 26th message alone).
         self.assertGreater(len(self.recorded), 150)
         with lock:
             received = list(clocks)
         self.assertEqual(received, sorted(set(received)), "a stamp twice, or out of order")
         self.assertLessEqual(set(received), set(self.recorded), "stamps the bag does not hold: a second clock")
-        missing = [i for i, stamp in enumerate(self.recorded) if stamp not in set(received)]
-        self.assertLess(max(missing, default=-1), 20, f"clock messages missing after the start: {missing}")
+        self.assertGreaterEqual(len(received), 0.9 * len(self.recorded),
+                                f"{len(received)} of the bag's {len(self.recorded)} clock messages came")
+        self.assertIn(received[-1], self.recorded[-10:], "the clock stopped before the bag's end")
 
     def test_bad_input_exits_2(self):
         for args, message in (((self.tmp + "/no_such.bag",), "replay: bag: cannot read"),
