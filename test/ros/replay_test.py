@@ -55,9 +55,10 @@ class ReplayTest(unittest.TestCase):
         # hold (a second clock, rosbag play's --clock beside the bag's own, would bring them), and
         # it ran to the bag's end. Not every message must come: on a loaded machine this
         # subscriber's connection may come up after the first messages (rosbag play publishes
-        # 0.2 s after it advertises; CI once missed 5 of 154 at the start), and a subscriber that
-        # falls behind loses one where rosbag play's outgoing queue is full (roscpp drops the
-        # oldest; CI once missed the 26th message alone).
+        # 0.2 s after it advertises; CI once missed 5 of 154 at the start), and CI once missed
+        # the 26th message alone, with the ones around it received. (A subscriber that falls
+        # behind can lose messages where the publisher's outgoing queue is full: roscpp drops the
+        # oldest. Whether that was the cause here was not shown.)
         self.assertGreater(len(self.recorded), 150)
         with lock:
             received = list(clocks)
