@@ -33,14 +33,31 @@ class Recorder:
 
     def __init__(self):
         self.lock = threading.Lock()
+        self.recording = True
         self.transforms, self.static, self.odometry = {}, {}, {}
 
     def on_tf(self, store):
         def callback(message):
             with self.lock:
-                for t in message.transforms:
-                    store[(t.header.stamp.to_nsec(), t.header.frame_id, t.child_frame_id)] = values(t)
+                if self.recording:
+                    for t in message.transforms:
+                        store[(t.header.stamp.to_nsec(), t.header.frame_id, t.child_frame_id)] = values(t)
         return callback
+
+    def on_odometry(self, message):
+        with self.lock:
+            if self.recording:
+                self.odometry[message.header.stamp.to_nsec()] = message
+
+    def stamps(self):
+        with self.lock:
+            return len({k[0] for k in self.transforms})
+
+    def stop(self):
+        """No message changes what was recorded from here on: the tests iterate over it while
+        the subscribers' threads still run."""
+        with self.lock:
+            self.recording = False
 
 
 class UrdfTest(unittest.TestCase):
@@ -69,13 +86,13 @@ class UrdfTest(unittest.TestCase):
             rospy.Subscriber(f"/{task}/tf_static", TFMessage, sim.on_tf(sim.static), queue_size=100)
             rospy.Subscriber(f"/{task}/rsp/tf", TFMessage, rsp.on_tf(rsp.transforms), queue_size=10000)
             rospy.Subscriber(f"/{task}/rsp/tf_static", TFMessage, rsp.on_tf(rsp.static), queue_size=100)
-            rospy.Subscriber(f"/{task}/sim/odometry", Odometry,
-                             lambda m, s=sim: s.odometry.__setitem__(m.header.stamp.to_nsec(), m), queue_size=10000)
+            rospy.Subscriber(f"/{task}/sim/odometry", Odometry, sim.on_odometry, queue_size=10000)
             cls.sim[task], cls.rsp[task] = sim, rsp
         deadline = rospy.get_time() + 60
-        while rospy.get_time() < deadline and not all(
-                len({k[0] for k in cls.rsp[t].transforms}) >= STEPS for t in cls.tasks):
+        while rospy.get_time() < deadline and not all(cls.rsp[t].stamps() >= STEPS for t in cls.tasks):
             rospy.sleep(0.2)
+        for recorder in list(cls.sim.values()) + list(cls.rsp.values()):
+            recorder.stop()
 
     @classmethod
     def tearDownClass(cls):
