@@ -29,6 +29,9 @@ find_package(CLI11 REQUIRED)
 option(POMDP_RL_ROBOT_ONLY "Build only what a robot runs: no libtorch, no learning" OFF)
 if(NOT POMDP_RL_ROBOT_ONLY)
   find_package(Torch REQUIRED)
+  # The networks' passes call the BLAS that libtorch calls (libblas, whichever the system selects).
+  set(BLA_VENDOR Generic)
+  find_package(BLAS REQUIRED)
 endif()
 find_package(ZLIB REQUIRED)  # the training record (record.f32.gz)
 
@@ -95,7 +98,11 @@ pomdp_rl_layer(learning
   SOURCES src/learning/networks.cpp src/learning/flat_adam.cpp src/learning/lstm_sequence.cpp
           src/learning/replay_buffer.cpp src/learning/named_state.cpp src/learning/policy_input.cpp
           src/learning/parameters.cpp
-  LINKS pomdp_rl_base ${TORCH_LIBRARIES} yaml-cpp)
+  LINKS pomdp_rl_base ${TORCH_LIBRARIES} BLAS::BLAS yaml-cpp)
+# Adam's and Polyak's element loops: sqrt vectorised (no errno), no fused multiply-adds, so that
+# every CPU rounds them alike (the files say why).
+set_source_files_properties(src/learning/flat_adam.cpp src/learning/parameters.cpp
+                            PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 # Every source of src/agents/, as of src/tasks/: a new algorithm's file needs no edit here.
 file(GLOB agent_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/agents/*.cpp)
 pomdp_rl_layer(agents

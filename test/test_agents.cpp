@@ -154,7 +154,9 @@ TEST_P(WrittenOutPasses, OfTheCriticEqualAutograd) {
   const torch::Tensor action_grad = leaf.grad();
   const auto expected = gradients_of(*critic);
 
-  EXPECT_TRUE(torch::equal(critic->forward_pass(o, a), q.detach()));
+  // To rounding: the written-out pass calls the BLAS directly, and for the last layer's single
+  // output BLAS may arrange the product otherwise than libtorch does.
+  EXPECT_TRUE(torch::allclose(critic->forward_pass(o, a), q.detach(), tolerance(), tolerance()));
   const torch::Tensor written_action_grad = critic->backward_pass(weights, true, true);
   EXPECT_TRUE(torch::allclose(written_action_grad, action_grad, tolerance(), tolerance()));
   expect_close(gradients_of(*critic), expected, tolerance());
@@ -424,35 +426,72 @@ TEST(Sac, AutomaticAlphaMovesTowardsTheTargetEntropyAndIsCheckpointed) {
 
 namespace {
 
-TEST(FlatAdam, FollowsTorchAdamExactlyAndSurvivesAModuleLoad) {
+// FlatAdam's step is one pass of its own (flat_adam.cpp), not torch::optim::Adam's eight ops, so
+// the two round differently: libtorch fuses some multiply-adds, FlatAdam none. Given the same
+// gradients, they agree to float rounding at every step.
+TEST(FlatAdam, StepsAsTorchAdamDoesToFloatRoundingAndSurvivesAModuleLoad) {
   torch::manual_seed(5);
-  learning::Mlp a(3, std::vector<int>{8}, 2, learning::Activation::kRelu);
-  learning::Mlp b(3, std::vector<int>{8}, 2, learning::Activation::kRelu);
+  learning::Mlp a(3, std::vector<int>{64}, 2, learning::Activation::kRelu);
+  learning::Mlp b(3, std::vector<int>{64}, 2, learning::Activation::kRelu);
   learning::copy_parameters(*b, *a);
-  torch::optim::Adam reference(a->parameters(), torch::optim::AdamOptions(1e-2));
-  learning::FlatAdam flat(b->parameters(), 1e-2);
-  const torch::Tensor x = torch::randn({16, 3}), y = torch::randn({16, 2});
+  const double lr = 1e-2;
+  torch::optim::Adam reference(a->parameters(), torch::optim::AdamOptions(lr));
+  learning::FlatAdam flat(b->parameters(), lr);
+  // The largest difference of any parameter in units in the last place of its value, or of the
+  // step (about lr) where the value is smaller: the two roundings a step makes.
+  const auto largest_difference_in_ulps = [&] {
+    double largest = 0;
+    for (std::size_t i = 0; i < a->parameters().size(); ++i) {
+      const torch::Tensor magnitude = a->parameters()[i].abs().clamp_min(lr);
+      const torch::Tensor ulp = torch::nextafter(magnitude, torch::full_like(magnitude, INFINITY)) - magnitude;
+      largest = std::max(largest, ((a->parameters()[i] - b->parameters()[i]).abs() / ulp).max().item<double>());
+    }
+    return largest;
+  };
+  int steps_taken = 0;
+  // The same gradients to both, drawn independently of the parameters, so that a difference
+  // cannot grow through the gradients: what remains is each step's rounding. Some are tiny, where
+  // eps and the square root's rounding count most.
   auto train = [&](int steps) {
-    for (int i = 0; i < steps; ++i) {
-      reference.zero_grad();
-      (a->forward(x) - y).pow(2).mean().backward();
+    for (int s = 0; s < steps; ++s) {
+      for (std::size_t i = 0; i < a->parameters().size(); ++i) {
+        const auto shape = a->parameters()[i].sizes();
+        const torch::Tensor g = torch::randn(shape) * torch::pow(10.0, -8 * torch::rand(shape));
+        a->parameters()[i].mutable_grad() = g.clone();
+        b->parameters()[i].mutable_grad().copy_(g);
+      }
       reference.step();
-      flat.zero_grad();
-      (b->forward(x) - y).pow(2).mean().backward();
       flat.step();
+      ++steps_taken;
+      // The first step parts them by the roundings of its half-dozen operations (2 units seen),
+      // and each later one adds its own to the state it carries (10 units after 40 steps seen).
+      const double ulps = largest_difference_in_ulps();
+      ASSERT_LE(ulps, 4 + steps_taken) << "step " << steps_taken;
+      if (steps_taken == 1 || steps_taken == 40) std::printf("after %d steps: %.0f ulps at most\n", steps_taken, ulps);
     }
   };
   train(20);
-  for (std::size_t i = 0; i < a->parameters().size(); ++i)
-    EXPECT_TRUE(torch::allclose(a->parameters()[i], b->parameters()[i], 1e-6, 1e-7)) << i;
   // A module load gives the parameters new storage; regather() takes them back.
   const std::string path = ::testing::TempDir() + "flat_adam_module.pt";
   learning::save_module(*b, path);
   learning::load_module(*b, path);
   flat.regather();
   train(20);
-  for (std::size_t i = 0; i < a->parameters().size(); ++i)
-    EXPECT_TRUE(torch::allclose(a->parameters()[i], b->parameters()[i], 1e-5, 1e-6)) << i;
+}
+
+// Polyak averaging as one pass: the value libtorch's mul_ and add_ give, to a unit in the last
+// place (libtorch fuses the multiply-add, the pass does not).
+TEST(PolyakUpdate, AveragesAsLibtorchDoesToFloatRounding) {
+  torch::manual_seed(6);
+  const torch::Tensor source = torch::randn({70000});
+  torch::Tensor target = torch::randn({70000});
+  const torch::Tensor expected = target * 0.995 + source * (1.0 - 0.995);
+  learning::polyak_update(target, source, 0.995);
+  const torch::Tensor magnitude = expected.abs();
+  const torch::Tensor ulp = torch::nextafter(magnitude, torch::full_like(magnitude, INFINITY)) - magnitude;
+  EXPECT_LE(((target - expected).abs() / ulp).max().item<double>(), 1.0);
+  torch::Tensor shorter = torch::zeros({10});
+  EXPECT_THROW(learning::polyak_update(shorter, source, 0.995), std::logic_error);
 }
 
 }  // namespace

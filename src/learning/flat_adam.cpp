@@ -47,15 +47,37 @@ void FlatAdam::regather() {
   }
 }
 
+namespace {
+
+// Adam's update of each element in one pass over the four buffers, where libtorch's ops take
+// eight (each a pass of its own, two with a temporary). This file is compiled with
+// -fno-math-errno, so that sqrt vectorises, and -ffp-contract=off, so that no multiply-add is
+// fused: each clone below (the widest the CPU has is chosen at load time) rounds every element
+// alike.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void adam_pass(
+    long n, float* values, const float* grad, float* exp_avg, float* exp_avg_sq, float beta1, float one_minus_beta1,
+    float beta2, float one_minus_beta2, float sqrt_bias_correction2, float eps, float step_size) {
+  for (long i = 0; i < n; ++i) {
+    const float m = exp_avg[i] * beta1 + grad[i] * one_minus_beta1;
+    const float v = exp_avg_sq[i] * beta2 + grad[i] * grad[i] * one_minus_beta2;
+    exp_avg[i] = m;
+    exp_avg_sq[i] = v;
+    values[i] -= step_size * m / (std::sqrt(v) / sqrt_bias_correction2 + eps);
+  }
+}
+
+}  // namespace
+
 void FlatAdam::step() {
-  torch::NoGradGuard no_grad;
   ++step_;
   const double bias_correction1 = 1.0 - std::pow(beta1_, step_);
   const double bias_correction2 = 1.0 - std::pow(beta2_, step_);
-  exp_avg_.mul_(beta1_).add_(grad_, 1.0 - beta1_);
-  exp_avg_sq_.mul_(beta2_).addcmul_(grad_, grad_, 1.0 - beta2_);
-  const torch::Tensor denom = (exp_avg_sq_.sqrt() / std::sqrt(bias_correction2)).add_(eps_);
-  flat_.addcdiv_(exp_avg_, denom, -lr_ / bias_correction1);
+  adam_pass(flat_.numel(), flat_.data_ptr<float>(), grad_.data_ptr<float>(), exp_avg_.data_ptr<float>(),
+            // 1 - beta in double: in float, 1 - 0.999f is 1.3e-5 away from 0.001.
+            exp_avg_sq_.data_ptr<float>(), static_cast<float>(beta1_), static_cast<float>(1.0 - beta1_),
+            static_cast<float>(beta2_), static_cast<float>(1.0 - beta2_),
+            static_cast<float>(std::sqrt(bias_correction2)), static_cast<float>(eps_),
+            static_cast<float>(lr_ / bias_correction1));
 }
 
 void FlatAdam::save(const std::string& path) const {

@@ -1,5 +1,8 @@
 #include "pomdp_rl/learning/networks.h"
 
+#include <cblas.h>
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -53,18 +56,88 @@ void zero_gradients(torch::nn::Module& module) {
     if (p.grad().defined()) p.mutable_grad().zero_();
 }
 
+// C (m x n) = op(A) op(B), + C when `accumulate`, on row-major buffers: the BLAS gemm that
+// libtorch's mm and addmm call, with the arguments they give it, so the same kernel and the same
+// bits. Called directly, it skips the dispatch, checks and views libtorch wraps around each
+// product, which at the paper's sizes cost as much as a tenth of a gradient step.
+void multiply(bool transpose_a, const float* a, bool transpose_b, const float* b, long m, long n, long k, float* c,
+              bool accumulate) {
+  cblas_sgemm(CblasRowMajor, transpose_a ? CblasTrans : CblasNoTrans, transpose_b ? CblasTrans : CblasNoTrans, m, n,
+              k, 1.0f, a, transpose_a ? m : k, b, transpose_b ? k : n, accumulate ? 1.0f : 0.0f, c, n);
+}
+void multiply(bool transpose_a, const double* a, bool transpose_b, const double* b, long m, long n, long k, double* c,
+              bool accumulate) {
+  cblas_dgemm(CblasRowMajor, transpose_a ? CblasTrans : CblasNoTrans, transpose_b ? CblasTrans : CblasNoTrans, m, n,
+              k, 1.0, a, transpose_a ? m : k, b, transpose_b ? k : n, accumulate ? 1.0 : 0.0, c, n);
+}
+
+// A tensor's values (its constness does not reach its storage); the passes take contiguous ones.
+template <typename T>
+T* data_of(const torch::Tensor& t) {
+  return t.data_ptr<T>();
+}
+
+// out (B x outs) = activation(x W^T + b) for x (B x ins), as addmm_out and relu_ compute it: the
+// bias in every row, then the product added to it. `activation` is applied unless null.
+template <typename T>
+void linear_forward(const torch::Tensor& x, torch::nn::LinearImpl& layer, torch::Tensor& out,
+                    const Activation* activation) {
+  const long batch = x.size(0), outs = layer.weight.size(0), ins = layer.weight.size(1);
+  T* o = data_of<T>(out);
+  const T* bias = data_of<T>(layer.bias);
+  for (long r = 0; r < batch; ++r) std::copy(bias, bias + outs, o + r * outs);
+  multiply(false, data_of<T>(x), true, data_of<T>(layer.weight), batch, outs, ins, o, /*accumulate=*/true);
+  if (!activation) return;
+  if (*activation == Activation::kRelu) {
+    for (long j = 0; j < batch * outs; ++j) o[j] = o[j] <= 0 ? T(0) : o[j];  // as relu_: -0 to 0, NaN kept
+  } else {
+    out.tanh_();
+  }
+}
+
+// Given dL/dy (B x outs) of a layer that read x: dL/dW = dy^T x and dL/db = the sum of dy over the
+// batch, row by row, written into `grad_weight` and `grad_bias`.
+template <typename T>
+void linear_weight_gradients(const torch::Tensor& grad, const torch::Tensor& x, torch::Tensor& grad_weight,
+                             torch::Tensor& grad_bias) {
+  const long batch = grad.size(0), outs = grad.size(1), ins = x.size(1);
+  const T* g = data_of<T>(grad);
+  multiply(true, g, false, data_of<T>(x), outs, ins, batch, data_of<T>(grad_weight), /*accumulate=*/false);
+  T* db = data_of<T>(grad_bias);
+  std::copy(g, g + outs, db);
+  for (long r = 1; r < batch; ++r)
+    for (long j = 0; j < outs; ++j) db[j] += g[r * outs + j];
+}
+
+// dL/dx (B x ins) = dy W, then through the activation whose output was x when `activation`.
+template <typename T>
+void linear_input_gradient(const torch::Tensor& grad, torch::nn::LinearImpl& layer, const torch::Tensor& x,
+                           torch::Tensor& grad_input, const Activation* activation) {
+  const long batch = grad.size(0), outs = layer.weight.size(0), ins = layer.weight.size(1);
+  T* g = data_of<T>(grad_input);
+  multiply(false, data_of<T>(grad), false, data_of<T>(layer.weight), batch, ins, outs, g, /*accumulate=*/false);
+  if (!activation) return;
+  if (*activation == Activation::kRelu) {
+    const T* y = data_of<T>(x);
+    for (long j = 0; j < batch * ins; ++j) g[j] = y[j] <= 0 ? T(0) : g[j];  // as threshold_backward
+  } else {
+    at::tanh_backward_out(grad_input, grad_input, x);
+  }
+}
+
 }  // namespace
 
 const torch::Tensor& MlpImpl::forward_pass(const torch::Tensor& x) {
   torch::NoGradGuard no_grad;
   const long batch = x.size(0);
   outputs_.resize(layers_.size());
-  input_ = x;
-  const torch::Tensor* in = &x;
+  input_ = x.contiguous();
+  const torch::Tensor* in = &input_;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
     torch::Tensor& out = sized(outputs_[i], batch, layers_[i]->weight.size(0), x);
-    at::addmm_out(out, layers_[i]->bias, *in, layers_[i]->weight.t());  // torch::nn::Linear's product
-    if (i + 1 < layers_.size()) activation_ == Activation::kRelu ? out.relu_() : out.tanh_();
+    const Activation* activation = i + 1 < layers_.size() ? &activation_ : nullptr;
+    AT_DISPATCH_FLOATING_TYPES(x.scalar_type(), "Mlp::forward_pass",
+                               [&] { linear_forward<scalar_t>(*in, *layers_[i], out, activation); });
     in = &out;
   }
   return outputs_.back();
@@ -74,19 +147,20 @@ torch::Tensor MlpImpl::backward_pass(const torch::Tensor& grad_output, bool weig
   torch::NoGradGuard no_grad;
   const long batch = grad_output.size(0);
   input_grads_.resize(layers_.size());
-  torch::Tensor grad = grad_output;
+  torch::Tensor grad = grad_output.contiguous();
   for (std::size_t i = layers_.size(); i-- > 0;) {
+    torch::nn::LinearImpl& layer = *layers_[i];
     const torch::Tensor& input = i == 0 ? input_ : outputs_[i - 1];
-    if (weight_gradients) write_linear_gradients(layers_[i], grad, input);
+    if (weight_gradients)
+      AT_DISPATCH_FLOATING_TYPES(grad.scalar_type(), "Mlp::backward_pass", [&] {
+        linear_weight_gradients<scalar_t>(grad, input, gradient_of(layer.weight), gradient_of(layer.bias));
+      });
     if (i == 0 && !input_gradient) return {};
-    torch::Tensor& grad_input = sized(input_grads_[i], batch, layers_[i]->weight.size(1), grad_output);
-    at::mm_out(grad_input, grad, layers_[i]->weight);
-    if (i > 0) {  // through the activation, from its output as autograd does
-      if (activation_ == Activation::kRelu)
-        at::threshold_backward_out(grad_input, grad_input, input, 0);
-      else
-        at::tanh_backward_out(grad_input, grad_input, input);
-    }
+    torch::Tensor& grad_input = sized(input_grads_[i], batch, layer.weight.size(1), grad_output);
+    // Through the activation before this layer, from its output as autograd does.
+    const Activation* activation = i > 0 ? &activation_ : nullptr;
+    AT_DISPATCH_FLOATING_TYPES(grad.scalar_type(), "Mlp::backward_pass",
+                               [&] { linear_input_gradient<scalar_t>(grad, layer, input, grad_input, activation); });
     grad = grad_input;
   }
   return grad;

@@ -11,9 +11,23 @@ namespace learning {
 
 void seed_network_init(std::uint64_t seed) { torch::manual_seed(derive_seed(seed, kNetworkInitStream)); }
 
+namespace {
+
+// One pass where libtorch's ops take two; compiled as flat_adam.cpp is, for the same reasons.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void polyak_pass(long n, float* target,
+                                                                              const float* source, float polyak,
+                                                                              float one_minus_polyak) {
+  for (long i = 0; i < n; ++i) target[i] = target[i] * polyak + source[i] * one_minus_polyak;
+}
+
+}  // namespace
+
 void polyak_update(torch::Tensor& target, const torch::Tensor& source, double polyak) {
-  torch::NoGradGuard no_grad;
-  target.mul_(polyak).add_(source, 1.0 - polyak);
+  if (target.numel() != source.numel() || !target.is_contiguous() || !source.is_contiguous())
+    throw std::logic_error("polyak_update: the target and the source must be buffers of one size");
+  // 1 - polyak in double, as libtorch's alpha: in float it would lose digits to the cancellation.
+  polyak_pass(target.numel(), target.data_ptr<float>(), source.data_ptr<float>(), static_cast<float>(polyak),
+              static_cast<float>(1.0 - polyak));
 }
 
 std::vector<torch::Tensor> joined_parameters(const torch::nn::Module& a, const torch::nn::Module& b) {
