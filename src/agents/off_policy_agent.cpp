@@ -47,6 +47,28 @@ OffPolicyAgent::OffPolicyAgent(const AgentShape& shape, const OffPolicyConfig& l
   high_ = torch::tensor(high);
 }
 
+OffPolicyAgent::CriticLoss OffPolicyAgent::critic_loss(const torch::Tensor& q1, const torch::Tensor& q2,
+                                                       const torch::Tensor& y) {
+  const torch::Tensor a = q1.contiguous(), b = q2.contiguous(), target = y.contiguous();
+  const long batch = target.numel();
+  CriticLoss loss{0, 0, torch::empty_like(target), torch::empty_like(target)};
+  const float *qa = a.data_ptr<float>(), *qb = b.data_ptr<float>(), *t = target.data_ptr<float>();
+  float *ga = loss.grad1.data_ptr<float>(), *gb = loss.grad2.data_ptr<float>();
+  const float scale = static_cast<float>(2.0 / batch);
+  double squares_a = 0, squares_b = 0, sum_a = 0;
+  for (long i = 0; i < batch; ++i) {
+    const float error_a = qa[i] - t[i], error_b = qb[i] - t[i];
+    ga[i] = error_a * scale;
+    gb[i] = error_b * scale;
+    squares_a += static_cast<double>(error_a) * error_a;
+    squares_b += static_cast<double>(error_b) * error_b;
+    sum_a += qa[i];
+  }
+  loss.value = (squares_a + squares_b) / batch;
+  loss.q1_mean = sum_a / batch;
+  return loss;
+}
+
 std::vector<double> OffPolicyAgent::clip_to_bounds(std::vector<double> action) const {
   for (std::size_t i = 0; i < action.size(); ++i)
     action[i] = std::clamp(action[i], shape_.action_low[i], shape_.action_high[i]);

@@ -1,6 +1,7 @@
 #include "pomdp_rl/agents/sac.h"
 #include "pomdp_rl/learning/parameters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -54,7 +55,8 @@ std::vector<double> Sac::act(const std::vector<double>& observation, const Episo
 torch::Tensor Sac::critic_target(const NStepBatch& batch) {
   torch::NoGradGuard no_grad;
   const torch::Tensor eps = torch::randn({batch.bootstrap_observation.size(0), shape_.act_dim}, update_noise_);
-  const SquashedSample next = actor_->forward(batch.bootstrap_observation, eps);
+  // The written-out pass (its buffers are written again by the policy's own pass below).
+  const SquashedSample next = actor_->forward_pass(batch.bootstrap_observation, eps);
   const torch::Tensor q_target = torch::min(q1_target_->forward_pass(batch.bootstrap_observation, next.action),
                                             q2_target_->forward_pass(batch.bootstrap_observation, next.action));
   return batch.reward + batch.bootstrap_discount * (q_target - alpha() * next.log_prob);
@@ -66,11 +68,10 @@ Metrics Sac::update() {
     const NStepBatch batch = replay_.sample(loop_.batch_size, loop_.n, loop_.gamma, replay_stream_);
     const torch::Tensor y = critic_target(batch);
     const double batch_size = static_cast<double>(batch.reward.size(0));
-    // The critics' loss mean((Q1 - y)^2) + mean((Q2 - y)^2), and its gradient 2 (Q_j - y) / B.
-    const torch::Tensor error1 = q1_->forward_pass(batch.observation, batch.action) - y;
-    const torch::Tensor error2 = q2_->forward_pass(batch.observation, batch.action) - y;
-    q1_->backward_pass(error1 * (2.0 / batch_size), /*weight_gradients=*/true, /*action_gradient=*/false);
-    q2_->backward_pass(error2 * (2.0 / batch_size), /*weight_gradients=*/true, /*action_gradient=*/false);
+    const CriticLoss loss = critic_loss(q1_->forward_pass(batch.observation, batch.action),
+                                        q2_->forward_pass(batch.observation, batch.action), y);
+    q1_->backward_pass(loss.grad1, /*weight_gradients=*/true, /*action_gradient=*/false);
+    q2_->backward_pass(loss.grad2, /*weight_gradients=*/true, /*action_gradient=*/false);
     q_optimizer_->step();
 
     // The policy is updated at every gradient step against the online critics, held fixed:
@@ -79,14 +80,31 @@ Metrics Sac::update() {
     const SquashedSample sample = actor_->forward_pass(batch.observation, eps);
     const torch::Tensor qa1 = q1_->forward_pass(batch.observation, sample.action);
     const torch::Tensor qa2 = q2_->forward_pass(batch.observation, sample.action);
-    const torch::Tensor pi_loss = (alpha() * sample.log_prob - torch::min(qa1, qa2)).mean();
-    // The minimum's gradient goes to the smaller critic (half to each on a tie, as autograd's).
-    const torch::Tensor to_q1 = (qa1 < qa2).to(qa1.dtype()) + 0.5 * (qa1 == qa2).to(qa1.dtype());
-    const torch::Tensor grad_q = torch::full_like(qa1, -1.0 / batch_size);
+    // loss mean(alpha log pi - min(Q1, Q2)) and the entropy -mean(log pi) (in double, for the
+    // metrics); the minimum's gradient -1/B goes to the smaller critic (half to each on a tie,
+    // as autograd's), in one pass.
+    const double current_alpha = alpha();
+    const torch::Tensor a1 = qa1.contiguous(), a2 = qa2.contiguous(), log_prob = sample.log_prob.contiguous();
+    torch::Tensor grad_q1 = torch::empty_like(a1), grad_q2 = torch::empty_like(a2);
+    double pi_loss = 0, entropy = 0;
+    {
+      const float *q1v = a1.data_ptr<float>(), *q2v = a2.data_ptr<float>(), *lp = log_prob.data_ptr<float>();
+      float *g1 = grad_q1.data_ptr<float>(), *g2 = grad_q2.data_ptr<float>();
+      const float grad_min = static_cast<float>(-1.0 / batch_size);
+      for (long i = 0; i < a1.numel(); ++i) {
+        const float to_q1 = q1v[i] < q2v[i] ? 1.0f : q1v[i] == q2v[i] ? 0.5f : 0.0f;
+        g1[i] = grad_min * to_q1;
+        g2[i] = grad_min * (1.0f - to_q1);
+        pi_loss += current_alpha * lp[i] - std::min(q1v[i], q2v[i]);
+        entropy -= lp[i];
+      }
+      pi_loss /= batch_size;
+      entropy /= batch_size;
+    }
     const torch::Tensor grad_action =
-        q1_->backward_pass(grad_q * to_q1, /*weight_gradients=*/false, /*action_gradient=*/true) +
-        q2_->backward_pass(grad_q * (1.0 - to_q1), /*weight_gradients=*/false, /*action_gradient=*/true);
-    actor_->backward_pass(grad_action, torch::full_like(qa1, alpha() / batch_size));
+        q1_->backward_pass(grad_q1, /*weight_gradients=*/false, /*action_gradient=*/true) +
+        q2_->backward_pass(grad_q2, /*weight_gradients=*/false, /*action_gradient=*/true);
+    actor_->backward_pass(grad_action, torch::full_like(qa1, current_alpha / batch_size));
     pi_optimizer_->step();
 
     if (config_.automatic_alpha) {
@@ -98,9 +116,9 @@ Metrics Sac::update() {
     }
     polyak_update(critic_target_values_, q_optimizer_->values(), loop_.polyak);
     ++gradient_steps_;
-    q_loss_sum += (error1.pow(2).mean() + error2.pow(2).mean()).item<double>();
-    pi_loss_sum += pi_loss.item<double>();
-    entropy_sum += -sample.log_prob.mean().item<double>();
+    q_loss_sum += loss.value;
+    pi_loss_sum += pi_loss;
+    entropy_sum += entropy;
   }
   return {{"loss_q", q_loss_sum / loop_.update_every},
           {"loss_pi", pi_loss_sum / loop_.update_every},

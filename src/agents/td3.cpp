@@ -1,6 +1,7 @@
 #include "pomdp_rl/agents/td3.h"
 #include "pomdp_rl/learning/parameters.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace pomdp_rl {
@@ -78,15 +79,34 @@ torch::Tensor Td3::critic_target(const NStepBatch& batch) {
   torch::NoGradGuard no_grad;
   const PolicyInput next = bootstrap_input(batch);
   // The targets' forward passes reuse their networks' buffers (no backward follows).
-  const torch::Tensor target_action = actor_target_->forward_pass(next);
-  const torch::Tensor noise =
-      torch::clamp(torch::randn(target_action.sizes(), update_noise_) * config_.target_noise,
-                   -config_.noise_clip, config_.noise_clip) * scale_.half_range;
-  const torch::Tensor smoothed = torch::max(torch::min(target_action + noise, high_), low_);
-  const torch::Tensor q_target =
-      torch::min(q1_target_->forward_pass(next, smoothed), q2_target_->forward_pass(next, smoothed));
-  // The paper's n-step target; the discount is 0 past a terminal transition.
-  return batch.reward + batch.bootstrap_discount * q_target;
+  const torch::Tensor target_action = actor_target_->forward_pass(next).contiguous();
+  const torch::Tensor noise = torch::randn(target_action.sizes(), update_noise_);
+  // The smoothed action clamp(target_action + clamp(noise * sigma, -c, c) * half_range, low,
+  // high), element by element in float, as libtorch's ops in that order would round it.
+  torch::Tensor smoothed = torch::empty_like(target_action);
+  {
+    const long batch_size = target_action.size(0), act_dim = target_action.size(1);
+    const float sigma = static_cast<float>(config_.target_noise), clip = static_cast<float>(config_.noise_clip);
+    const float *action = target_action.data_ptr<float>(), *draw = noise.data_ptr<float>();
+    const float *half = scale_.half_range.data_ptr<float>(), *low = low_.data_ptr<float>(), *high = high_.data_ptr<float>();
+    float* out = smoothed.data_ptr<float>();
+    for (long r = 0; r < batch_size; ++r)
+      for (long j = 0; j < act_dim; ++j) {
+        const long i = r * act_dim + j;
+        const float offset = std::clamp(draw[i] * sigma, -clip, clip) * half[j];
+        out[i] = std::max(std::min(action[i] + offset, high[j]), low[j]);
+      }
+  }
+  const torch::Tensor q1 = q1_target_->forward_pass(next, smoothed).contiguous();
+  const torch::Tensor q2 = q2_target_->forward_pass(next, smoothed).contiguous();
+  // The paper's n-step target r + discount min(Q1', Q2'); the discount is 0 past a terminal.
+  const torch::Tensor reward = batch.reward.contiguous(), discount = batch.bootstrap_discount.contiguous();
+  torch::Tensor y = torch::empty_like(reward);
+  const float *r = reward.data_ptr<float>(), *d = discount.data_ptr<float>();
+  const float *a = q1.data_ptr<float>(), *b = q2.data_ptr<float>();
+  float* out = y.data_ptr<float>();
+  for (long i = 0; i < y.numel(); ++i) out[i] = r[i] + d[i] * std::min(a[i], b[i]);
+  return y;
 }
 
 Metrics Td3::update() {
@@ -97,15 +117,13 @@ Metrics Td3::update() {
     const PolicyInput now = current_input(batch);
     const torch::Tensor y = critic_target(batch);
     const double batch_size = static_cast<double>(batch.reward.size(0));
-    // The critics' loss mean((Q1 - y)^2) + mean((Q2 - y)^2), and its gradient 2 (Q_j - y) / B.
     const torch::Tensor q1 = q1_->forward_pass(now, batch.action);
-    const torch::Tensor error1 = q1 - y;
-    const torch::Tensor error2 = q2_->forward_pass(now, batch.action) - y;
-    q1_->backward_pass(error1 * (2.0 / batch_size), /*weight_gradients=*/true, /*action_gradient=*/false);
-    q2_->backward_pass(error2 * (2.0 / batch_size), /*weight_gradients=*/true, /*action_gradient=*/false);
+    const CriticLoss loss = critic_loss(q1, q2_->forward_pass(now, batch.action), y);
+    q1_->backward_pass(loss.grad1, /*weight_gradients=*/true, /*action_gradient=*/false);
+    q2_->backward_pass(loss.grad2, /*weight_gradients=*/true, /*action_gradient=*/false);
     q_optimizer_->step();
-    q_loss_sum += (error1.pow(2).mean() + error2.pow(2).mean()).item<double>();
-    q_sum += q1.mean().item<double>();
+    q_loss_sum += loss.value;
+    q_sum += loss.q1_mean;
     ++gradient_steps_;
 
     if (gradient_steps_ % config_.policy_delay == 0) {

@@ -100,7 +100,7 @@ void linear_forward(const torch::Tensor& x, torch::nn::LinearImpl& layer, torch:
 template <typename T>
 void linear_weight_gradients(const torch::Tensor& grad, const torch::Tensor& x, torch::Tensor& grad_weight,
                              torch::Tensor& grad_bias) {
-  const long batch = grad.size(0), outs = grad.size(1), ins = x.size(1);
+  const long batch = grad.size(0), outs = grad.numel() / batch, ins = x.size(1);
   const T* g = data_of<T>(grad);
   multiply(true, g, false, data_of<T>(x), outs, ins, batch, data_of<T>(grad_weight), /*accumulate=*/false);
   T* db = data_of<T>(grad_bias);
@@ -210,14 +210,27 @@ torch::Tensor MlpCritic::forward(const torch::Tensor& obs, const torch::Tensor& 
 
 torch::Tensor MlpCritic::forward_pass(const torch::Tensor& obs, const torch::Tensor& act) {
   torch::NoGradGuard no_grad;
-  torch::Tensor& input = sized(input_, obs.size(0), obs_dim_ + act_dim_, obs);
-  input.narrow(1, 0, obs_dim_).copy_(obs);
-  input.narrow(1, obs_dim_, act_dim_).copy_(act);
-  return net_->forward_pass(input).squeeze(-1);
+  const long batch = obs.size(0);
+  torch::Tensor& input = sized(input_, batch, obs_dim_ + act_dim_, obs);
+  const torch::Tensor o = obs.contiguous(), a = act.contiguous();
+  AT_DISPATCH_FLOATING_TYPES(obs.scalar_type(), "MlpCritic::forward_pass", [&] {
+    // The concatenation, row by row (two narrowed copies would be four libtorch calls).
+    const scalar_t *from_o = data_of<scalar_t>(o), *from_a = data_of<scalar_t>(a);
+    scalar_t* to = data_of<scalar_t>(input);
+    for (long r = 0; r < batch; ++r) {
+      to = std::copy(from_o + r * obs_dim_, from_o + (r + 1) * obs_dim_, to);
+      to = std::copy(from_a + r * act_dim_, from_a + (r + 1) * act_dim_, to);
+    }
+  });
+  const torch::Tensor& q = net_->forward_pass(input);  // (B x 1)
+  // Its values as (B), a view made again only when the buffer is.
+  if (!q_.defined() || !q_.is_alias_of(q) || q_.size(0) != batch) q_ = q.view({batch});
+  return q_;
 }
 
 torch::Tensor MlpCritic::backward_pass(const torch::Tensor& grad_q, bool weight_gradients, bool action_gradient) {
-  const torch::Tensor grad_input = net_->backward_pass(grad_q.unsqueeze(-1), weight_gradients, action_gradient);
+  // The MLP reads dL/dQ (B) as the (B x 1) it stands for.
+  const torch::Tensor grad_input = net_->backward_pass(grad_q, weight_gradients, action_gradient);
   return action_gradient ? grad_input.narrow(1, obs_dim_, act_dim_) : torch::Tensor();
 }
 

@@ -52,6 +52,15 @@ class OffPolicyAgent : public Agent {
   virtual void save_extra(const std::string& /*directory*/) const {}
   virtual void load_extra(const std::string& /*directory*/) {}
 
+  // The twin critics' loss mean((Q1 - y)^2) + mean((Q2 - y)^2) over a batch, in one pass: its
+  // value and the mean of Q1 (in double, for the metrics), and its gradients 2 (Qj - y) / B, as
+  // libtorch's ops would round them. Each argument is (B), float.
+  struct CriticLoss {
+    double value = 0, q1_mean = 0;
+    torch::Tensor grad1, grad2;
+  };
+  static CriticLoss critic_loss(const torch::Tensor& q1, const torch::Tensor& q2, const torch::Tensor& y);
+
   // Clips each entry to the action bounds.
   std::vector<double> clip_to_bounds(std::vector<double> action) const;
   // The action tensor (1 x act_dim) as a vector.

@@ -33,9 +33,9 @@ class MlpImpl : public torch::nn::Module {
   // forward's values, the activations kept for backward_pass; `x` must stay unchanged until then.
   // The result is a buffer of this module, overwritten by the next forward_pass.
   const torch::Tensor& forward_pass(const torch::Tensor& x);
-  // Given dL/d(output) of the last forward_pass: the weight and bias gradients written into the
-  // layers' .grad() when `weight_gradients`, and dL/d(input) returned when `input_gradient`
-  // (undefined otherwise; a buffer of this module).
+  // Given dL/d(output) of the last forward_pass (B x output; (B) when output is 1): the weight
+  // and bias gradients written into the layers' .grad() when `weight_gradients`, and dL/d(input)
+  // returned when `input_gradient` (undefined otherwise; a buffer of this module).
   torch::Tensor backward_pass(const torch::Tensor& grad_output, bool weight_gradients, bool input_gradient);
 
  private:
@@ -145,6 +145,7 @@ class MlpCritic : public CriticNetwork {
   Mlp net_{nullptr};
   int obs_dim_, act_dim_;
   torch::Tensor input_;  // (B x (obs_dim + act_dim)) the concatenation
+  torch::Tensor q_;      // (B) a view of the MLP's output buffer
 };
 
 // log N(u; mean, std) - sum log(1 - tanh(u)^2), in a numerically stable form. (B x d) -> (B)
