@@ -3,6 +3,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
 
 #include "pomdp_rl/learning/lstm_sequence.h"
 #include "pomdp_rl/agents/lstm_td3.h"
@@ -391,6 +394,64 @@ std::vector<std::string> every_algorithm() {
 }
 
 INSTANTIATE_TEST_SUITE_P(Agents, CheckpointRoundTrip, ::testing::ValuesIn(every_algorithm()));
+
+// The bytes of every file under `dir`, by path relative to it.
+std::map<std::string, std::string> files_under(const std::string& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    if (entry.is_regular_file()) {
+      std::ifstream in(entry.path(), std::ios::binary);
+      files[fs::relative(entry.path(), dir).string()] =
+          std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+  return files;
+}
+
+// The updates' own loops (Adam, Polyak, the passes) are as repeatable as libtorch's ops: the same
+// seed and data give the same bits again, at the paper's network sizes.
+class RepeatedRun : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RepeatedRun, GivesTheSameBitsAgain) {
+  YAML::Node settings;
+  settings["algo"] = GetParam();
+  if (GetParam().rfind("ppo", 0) == 0) {
+    settings["steps_per_epoch"] = 200;
+  } else {
+    settings["update_after"] = 0;
+    settings["update_every"] = 10;
+    settings["replay_size"] = 1000;
+  }
+  const training::TrainConfig config = training::make_train_config(settings);
+  std::vector<std::map<std::string, std::string>> checkpoints;
+  std::vector<std::vector<agents::Metrics>> metrics(2);
+  std::vector<std::vector<std::vector<double>>> actions;
+  for (int run = 0; run < 2; ++run) {
+    auto agent = training::make_agent(config, shape());
+    for (int u = 0; u < 3; ++u) {
+      feed(*agent, 200);
+      metrics[run].push_back(agent->update());
+    }
+    const std::string dir = ::testing::TempDir() + "repeat_" + GetParam() + "_" + std::to_string(run);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    agent->save(dir, "");
+    checkpoints.push_back(files_under(dir));
+    actions.push_back(next_actions(*agent, 3));
+  }
+  EXPECT_EQ(metrics[0], metrics[1]);
+  EXPECT_EQ(actions[0], actions[1]);
+  ASSERT_EQ(checkpoints[0].size(), checkpoints[1].size());
+  for (const auto& [path, bytes] : checkpoints[0]) {
+    // torch::optim's archives (PPO's optimisers) name each state by its parameter's address,
+    // which differs from one agent to the next; FlatAdam's hold the values alone.
+    const bool named_by_address = GetParam().rfind("ppo", 0) == 0 && path.find("optimizer") != std::string::npos;
+    if (!named_by_address) {
+      EXPECT_TRUE(bytes == checkpoints[1][path]) << path;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Agents, RepeatedRun, ::testing::ValuesIn(every_algorithm()));
 
 }  // namespace
 
