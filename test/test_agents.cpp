@@ -157,8 +157,8 @@ TEST_P(WrittenOutPasses, OfTheCriticEqualAutograd) {
   const torch::Tensor action_grad = leaf.grad();
   const auto expected = gradients_of(*critic);
 
-  // To rounding: the written-out pass calls the BLAS directly, and for the last layer's single
-  // output BLAS may arrange the product otherwise than libtorch does.
+  // To rounding: the written-out pass calls the BLAS directly, and in double its result is not
+  // autograd's bit for bit (in float it is).
   EXPECT_TRUE(torch::allclose(critic->forward_pass(o, a), q.detach(), tolerance(), tolerance()));
   const torch::Tensor written_action_grad = critic->backward_pass(weights, true, true);
   EXPECT_TRUE(torch::allclose(written_action_grad, action_grad, tolerance(), tolerance()));
