@@ -7,11 +7,11 @@
 // on one seed's last bits, and LSTM-TD3 at the paper's width of 128, which first passes 500
 // after 14k-16k steps (seeds 1 and 0), several minutes on this machine.
 // TD3 here first holds its actions at a bound (every evaluation returns 3) for 18k steps or
-// more, until its critic learns otherwise; when it leaves the bound rests on the last bits. On
-// seeds 0-5, TD3 first passed 500 at 18k-30k steps on all six before Adam's step became one pass
-// (which rounds otherwise, bench/RESULTS.md); since, at 20k-24k on five, while seed 0 (the
-// suite's seed before) stays at the bound past 40k steps. So the suite runs seed 1 (24k; 28k
-// before).
+// more, and whether and when it leaves the bound rests on the last bits. Over seeds 0-11, TD3
+// first passed 500 on 11 seeds (at 18k-30k steps, median 22k) before Adam's step became one pass
+// (which rounds otherwise, bench/RESULTS.md), and on 10 since (20k-24k, median 22k). Seed 7
+// stays at the bound for 40k steps in both builds; seed 0, the suite's seed before, does since
+// (and for 100k steps). So the suite runs seed 1 (24k; 28k before).
 #include <gtest/gtest.h>
 
 #include <cstdlib>

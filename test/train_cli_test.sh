@@ -69,6 +69,9 @@ expect_refused "--check-each: .*/bad.jsonl line 1: expected a JSON array of a tr
   --check-each "$work/bad.jsonl"
 expect_refused "--check-each: given with --task; the runs' options are in the file: give it alone" \
   --check-each "$work/bad.jsonl" --task hopper
+echo '["--task", "hopper", ["--seed", "1"]]' > "$work/bad.jsonl"
+expect_refused "--check-each: .*/bad.jsonl line 1: argument 3 is not a string \(each argument is one\)" \
+  --check-each "$work/bad.jsonl"
 rm "$work/bad.jsonl"
 # A bad --checkpoint-every is refused before the results folder is written.
 expect_refused "checkpoint-every: must be 0 \(every evaluation\) or a multiple of eval_every \(4000\), got 3" \

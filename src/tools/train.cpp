@@ -182,7 +182,8 @@ std::string checked(const TrainOptions& o, const training::TrainConfig& config) 
 // of runs without a start of the train tool each). Writes a YAML list, one entry per line of
 // the file in order: {line, ok, message}, the message what the command would print (its
 // verdict, or its error without "error: "). Returns 0 when every line was checked, whatever the
-// verdicts; throws std::invalid_argument for a file it cannot read or a line that is no array.
+// verdicts; throws std::invalid_argument for a file it cannot read, a line that is no array or an
+// argument that is no string.
 int check_each(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::invalid_argument("--check-each: cannot read " + path);
@@ -200,7 +201,12 @@ int check_each(const std::string& path) {
       throw std::invalid_argument("--check-each: " + path + " line " + std::to_string(line) +
                                   ": expected a JSON array of a train command's arguments");
     std::vector<std::string> args;  // reversed: CLI11 parses from the back
-    for (std::size_t i = arguments.size(); i-- > 0;) args.push_back(arguments[i].as<std::string>());
+    for (std::size_t i = arguments.size(); i-- > 0;) {
+      if (!arguments[i].IsScalar())
+        throw std::invalid_argument("--check-each: " + path + " line " + std::to_string(line) + ": argument " +
+                                    std::to_string(i + 1) + " is not a string (each argument is one)");
+      args.push_back(arguments[i].as<std::string>());
+    }
     TrainOptions o;
     CLI::App app;
     add_train_options(app, o);
