@@ -1,7 +1,8 @@
 // Adam (Kingma and Ba 2015) over parameters gathered into one contiguous buffer, their gradients
-// into another, so that a step is a handful of whole-buffer ops instead of several ops per
-// parameter tensor (which dominate small networks' updates on a CPU). The arithmetic is
-// torch::optim::Adam's (no weight decay, no amsgrad), element by element.
+// into another, so that a step is one pass over the buffers instead of several ops per parameter
+// tensor (which dominate small networks' updates on a CPU). The arithmetic is
+// torch::optim::Adam's (no weight decay, no amsgrad), element by element; its rounding is not,
+// within a few units in the last place per step (test_agents.cpp).
 #pragma once
 
 #include "pomdp_rl/base/layers.h"

@@ -17,12 +17,12 @@ namespace learning {
 enum class Activation { kRelu, kTanh };
 
 // The update of TD3 and SAC runs its networks through forward_pass and backward_pass, which the
-// MLPs write out with libtorch's kernels into buffers kept between calls instead of recording an
-// autograd graph: at the paper's sizes autograd's bookkeeping and allocations (about 200 small ops
-// per gradient step) cost almost as much as the matrix products themselves. The written-out
-// passes compute exactly what autograd computes, product for product (test_agents.cpp checks
-// them against autograd). A backward_pass writes the parameters' gradients; it does not add to
-// them.
+// MLPs write out as BLAS products and loops on buffers kept between calls instead of recording
+// an autograd graph: at the paper's sizes autograd's bookkeeping and allocations, and libtorch's
+// dispatch of each small op, cost almost as much as the matrix products themselves. The
+// written-out passes compute what autograd computes, product for product, to float rounding
+// (test_agents.cpp checks them against autograd). A backward_pass writes the parameters'
+// gradients; it does not add to them.
 
 // A multilayer perceptron: Linear layers with `activation` between them, none after the last.
 class MlpImpl : public torch::nn::Module {

@@ -14,7 +14,8 @@ namespace pomdp_rl {
 namespace learning {
 
 // target <- polyak * target + (1 - polyak) * source, over parameters gathered into flat buffers
-// of the same order (gather_into, FlatAdam::values): two passes instead of two per tensor.
+// of the same order (gather_into, FlatAdam::values): one pass (std::logic_error when the two
+// differ in size or are not contiguous).
 void polyak_update(torch::Tensor& target, const torch::Tensor& source, double polyak);
 // The parameters of a, then those of b (twin critics, optimised and averaged together).
 std::vector<torch::Tensor> joined_parameters(const torch::nn::Module& a, const torch::nn::Module& b);
