@@ -57,9 +57,9 @@ void zero_gradients(torch::nn::Module& module) {
 }
 
 // C (m x n) = op(A) op(B), + C when `accumulate`, on row-major buffers: the BLAS gemm that
-// libtorch's mm and addmm call, with the arguments they give it, so the same kernel and the same
-// bits. Called directly, it skips the dispatch, checks and views libtorch wraps around each
-// product, which at the paper's sizes cost as much as a tenth of a gradient step.
+// libtorch's mm and addmm call (in float, at the networks' shapes, with libtorch's bits:
+// test_agents.cpp). Called directly, it skips the dispatch, checks and views libtorch wraps
+// around each product, which at the paper's sizes cost as much as a tenth of a gradient step.
 void multiply(bool transpose_a, const float* a, bool transpose_b, const float* b, long m, long n, long k, float* c,
               bool accumulate) {
   cblas_sgemm(CblasRowMajor, transpose_a ? CblasTrans : CblasNoTrans, transpose_b ? CblasTrans : CblasNoTrans, m, n,
@@ -71,9 +71,10 @@ void multiply(bool transpose_a, const double* a, bool transpose_b, const double*
               k, 1.0, a, transpose_a ? m : k, b, transpose_b ? k : n, accumulate ? 1.0 : 0.0, c, n);
 }
 
-// A tensor's values (its constness does not reach its storage); the passes take contiguous ones.
+// A contiguous tensor's values (its constness does not reach its storage).
 template <typename T>
 T* data_of(const torch::Tensor& t) {
+  if (!t.is_contiguous()) throw std::logic_error("networks: a pass was given a tensor that is not contiguous");
   return t.data_ptr<T>();
 }
 
