@@ -72,8 +72,8 @@ void FlatAdam::step() {
   ++step_;
   const double bias_correction1 = 1.0 - std::pow(beta1_, step_);
   const double bias_correction2 = 1.0 - std::pow(beta2_, step_);
+  // 1 - beta in double: in float, 1 - 0.999f is 1.3e-5 away from 0.001.
   adam_pass(flat_.numel(), flat_.data_ptr<float>(), grad_.data_ptr<float>(), exp_avg_.data_ptr<float>(),
-            // 1 - beta in double: in float, 1 - 0.999f is 1.3e-5 away from 0.001.
             exp_avg_sq_.data_ptr<float>(), static_cast<float>(beta1_), static_cast<float>(1.0 - beta1_),
             static_cast<float>(beta2_), static_cast<float>(1.0 - beta2_),
             static_cast<float>(std::sqrt(bias_correction2)), static_cast<float>(eps_),
