@@ -1,6 +1,7 @@
-// Real learning: on InvertedPendulum (a random policy scores under 10) each algorithm reaches a
-// mean evaluation return of at least 500 within a small budget. The budgets shorten start_steps
-// and evaluate more often than the paper; every other setting is the paper's default.
+// Real learning: on InvertedPendulum (a random policy scores under 10) every algorithm of the
+// registry reaches a mean evaluation return of at least 500 within a small budget. The budgets
+// shorten start_steps and evaluate more often than the paper; every other setting is the
+// paper's default.
 // LSTM-TD3 runs the same architecture and protocol at width 32. The cases that show more than
 // that each algorithm learns carry the ctest label `long`, which the test command skips
 // (`scripts/test -L long` runs them): TD3 on seeds 2 and 3 too, so that its pass does not rest
@@ -16,6 +17,10 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
 
 #include "pomdp_rl/training/trainer.h"
 #include "pomdp_rl/training/process.h"
@@ -30,11 +35,14 @@ struct Budget {
   std::uint64_t seed = 0;
 };
 
+void PrintTo(const Budget& b, std::ostream* os) { *os << b.algo << " seed " << b.seed << " " << b.settings; }
+
 class LearnsInvertedPendulum : public ::testing::TestWithParam<Budget> {};
 
 TEST_P(LearnsInvertedPendulum, ReachesFiveHundred) {
   training::configure_training_process();
   const Budget& b = GetParam();
+  ASSERT_FALSE(b.settings.empty()) << b.algo << " has no learning budget: give it one in budgets()";
   const std::string suite = ::testing::UnitTest::GetInstance()->current_test_info()->test_suite_name();
   const bool long_case = suite.rfind("Long/", 0) == 0;
   if (long_case && !std::getenv("POMDP_RL_LONG_TESTS")) GTEST_SKIP() << "a long case: run with scripts/test -L long";
@@ -60,14 +68,38 @@ TEST_P(LearnsInvertedPendulum, ReachesFiveHundred) {
   std::filesystem::remove_all(out);
 }
 
+// Each registered algorithm's budget. The cases are the registry's algorithms, so that one
+// added there runs here too, and fails until it is given a budget.
+const std::map<std::string, Budget>& budgets() {
+  static const std::map<std::string, Budget> table = {
+      {"td3", {"td3", "{steps: 40000, start_steps: 1000}", 1}},
+      {"mtd3", {"mtd3", "{steps: 40000, start_steps: 1000, n: 3}"}},
+      {"sac", {"sac", "{steps: 30000, start_steps: 1000}"}},
+      {"msac", {"msac", "{steps: 30000, start_steps: 1000, n: 3}"}},
+      {"ppo", {"ppo", "{steps: 150000}"}},
+      {"ppo_nstep", {"ppo_nstep", "{steps: 150000}"}},
+      {"lstm_td3", {"lstm_td3", "{steps: 40000, start_steps: 1000, width: 32}"}}};
+  return table;
+}
+
+std::vector<Budget> registered_algorithms() {
+  std::vector<Budget> cases;
+  for (const auto& type : training::algorithm_types()) {
+    const auto found = budgets().find(type.name);
+    cases.push_back(found != budgets().end() ? found->second : Budget{type.name, ""});
+  }
+  return cases;
+}
+
+TEST(LearningBudgets, NameRegisteredAlgorithms) {
+  for (const auto& [name, budget] : budgets()) {
+    EXPECT_NO_THROW(training::algorithm_type(name)) << name;
+    EXPECT_EQ(budget.algo, name);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(
-    Algorithms, LearnsInvertedPendulum,
-    ::testing::Values(Budget{"td3", "{steps: 40000, start_steps: 1000}", 1},
-                      Budget{"mtd3", "{steps: 40000, start_steps: 1000, n: 3}"},
-                      Budget{"sac", "{steps: 30000, start_steps: 1000}"},
-                      Budget{"msac", "{steps: 30000, start_steps: 1000, n: 3}"},
-                      Budget{"ppo", "{steps: 150000}"},
-                      Budget{"lstm_td3", "{steps: 40000, start_steps: 1000, width: 32}"}),
+    Algorithms, LearnsInvertedPendulum, ::testing::ValuesIn(registered_algorithms()),
     [](const ::testing::TestParamInfo<Budget>& info) {
       return info.param.algo + (info.param.algo == "td3" ? "_seed" + std::to_string(info.param.seed) : "");
     });
