@@ -68,17 +68,23 @@ TEST_P(LearnsInvertedPendulum, ReachesFiveHundred) {
   std::filesystem::remove_all(out);
 }
 
-// Each registered algorithm's budget. The cases are the registry's algorithms, so that one
-// added there runs here too, and fails until it is given a budget.
-const std::map<std::string, Budget>& budgets() {
-  static const std::map<std::string, Budget> table = {
-      {"td3", {"td3", "{steps: 40000, start_steps: 1000}", 1}},
-      {"mtd3", {"mtd3", "{steps: 40000, start_steps: 1000, n: 3}"}},
-      {"sac", {"sac", "{steps: 30000, start_steps: 1000}"}},
-      {"msac", {"msac", "{steps: 30000, start_steps: 1000, n: 3}"}},
-      {"ppo", {"ppo", "{steps: 150000}"}},
-      {"ppo_nstep", {"ppo_nstep", "{steps: 150000}"}},
-      {"lstm_td3", {"lstm_td3", "{steps: 40000, start_steps: 1000, width: 32}"}}};
+// Each registered algorithm's budget: its settings (YAML) and seed. The cases are the
+// registry's algorithms, so that one added there runs here too, and fails until it is given a
+// budget.
+struct Allowance {
+  std::string settings;
+  std::uint64_t seed = 0;
+};
+
+const std::map<std::string, Allowance>& budgets() {
+  static const std::map<std::string, Allowance> table = {
+      {"td3", {"{steps: 40000, start_steps: 1000}", 1}},
+      {"mtd3", {"{steps: 40000, start_steps: 1000, n: 3}"}},
+      {"sac", {"{steps: 30000, start_steps: 1000}"}},
+      {"msac", {"{steps: 30000, start_steps: 1000, n: 3}"}},
+      {"ppo", {"{steps: 150000}"}},
+      {"ppo_nstep", {"{steps: 150000}"}},
+      {"lstm_td3", {"{steps: 40000, start_steps: 1000, width: 32}"}}};
   return table;
 }
 
@@ -86,16 +92,14 @@ std::vector<Budget> registered_algorithms() {
   std::vector<Budget> cases;
   for (const auto& type : training::algorithm_types()) {
     const auto found = budgets().find(type.name);
-    cases.push_back(found != budgets().end() ? found->second : Budget{type.name, ""});
+    const Allowance allowance = found != budgets().end() ? found->second : Allowance{};
+    cases.push_back(Budget{type.name, allowance.settings, allowance.seed});
   }
   return cases;
 }
 
 TEST(LearningBudgets, NameRegisteredAlgorithms) {
-  for (const auto& [name, budget] : budgets()) {
-    EXPECT_NO_THROW(training::algorithm_type(name)) << name;
-    EXPECT_EQ(budget.algo, name);
-  }
+  for (const auto& entry : budgets()) EXPECT_NO_THROW(training::algorithm_type(entry.first)) << entry.first;
 }
 
 INSTANTIATE_TEST_SUITE_P(
