@@ -110,7 +110,7 @@ pomdp_rl_layer(agents
   LINKS pomdp_rl_learning)
 pomdp_rl_layer(training
   SOURCES src/training/train_config.cpp src/training/trainer.cpp src/training/training_record.cpp
-          src/training/run_folder.cpp src/training/policy_export.cpp src/training/describe.cpp
+          src/training/run_folder.cpp src/training/trained_run.cpp src/training/policy_export.cpp src/training/describe.cpp
           src/training/process.cpp src/training/provenance.cpp src/training/crc32.cpp
   LINKS pomdp_rl_agents pomdp_rl_robot ZLIB::ZLIB)
 # libtorch's headers cost a dozen seconds of every file that includes them, more than most of
@@ -304,6 +304,10 @@ if(CATKIN_ENABLE_TESTING)
   # the wrappers and launch files as a user runs them, from a folder of their own, on a roscore of the test's own
   add_test(NAME test_ros_day_one COMMAND ${PROJECT_SOURCE_DIR}/test/ros/day_one_test.sh ${CATKIN_DEVEL_PREFIX}/setup.bash)
   set_tests_properties(test_ros_day_one PROPERTIES TIMEOUT 900)
+  # every reader of a run folder (resume, play, export, the agent's play mode) refuses a tampered one
+  add_test(NAME test_sealed_readers
+    COMMAND ${PROJECT_SOURCE_DIR}/test/ros/sealed_readers_test.sh ${CATKIN_DEVEL_PREFIX}/setup.bash ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_sealed_readers PROPERTIES TIMEOUT 600)
   # a robot of one's own (a task file over its own model) through the graph, the bag read back
   add_test(NAME test_ros_own_robot
     COMMAND ${PROJECT_SOURCE_DIR}/test/ros/own_robot_test.sh ${CATKIN_DEVEL_PREFIX}/setup.bash ${PROJECT_SOURCE_DIR})

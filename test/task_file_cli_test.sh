@@ -55,11 +55,11 @@ mv ../robots.away ../robots
 killed_at_1200 edited
 sed -i 's/control_cost: 0.1/control_cost: 0.2/' edited/task/planar_quadruped.yaml
 before=$(ls -l edited | md5sum)
-expect_refused "task_file: the run's checkpoint .* was written with crc32" --out edited --resume
+expect_refused "task_file.crc32: the run's checkpoint .* was written with [0-9a-f]+" --out edited --resume
 [ "$(ls -l edited | md5sum)" = "$before" ] || fail "a refused resume changed the folder"
 # Nor is it played or exported as the run.
-train=$play expect_refused "task_file: the run's checkpoint .* was trained on crc32: .* \(the run's task file or model edited since\)" edited --episodes 1
-train=$(dirname "$play")/export expect_refused "task_file: the run's checkpoint .* was trained on crc32:" edited --out "$work/edited.policy"
+train=$play expect_refused "task_file.crc32: the run's checkpoint .* was written with [0-9a-f]+, the run's settings now give [0-9a-f]+ \(config.yaml, a variant, the task file or a model file changed" edited --episodes 1
+train=$(dirname "$play")/export expect_refused "task_file.crc32: the run's checkpoint .* was written with [0-9a-f]+" edited --out "$work/edited.policy"
 [ ! -e "$work/edited.policy" ] || fail "export of an edited run wrote $work/edited.policy"
 
 # A URDF robot: the urdf block gives its root, floor and motors; trained 10k steps.

@@ -21,6 +21,7 @@
 #include "pomdp_rl/robot/eigen_policy.h"
 #include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/policy_export.h"
+#include "pomdp_rl/training/trained_run.h"
 #include "pomdp_rl/training/trainer.h"
 #include "pomdp_rl/training/process.h"
 #include "error_of.h"
@@ -61,9 +62,10 @@ TEST_P(ExportedPolicy, GivesLibtorchsDeterministicActions) {
   robot::write_policy_file(training::export_policy(run), path);
   robot::EigenPolicy policy = robot::EigenPolicy::load(path);
 
-  const training::TrainConfig config = training::make_train_config(training::read_run_settings(run));
+  const training::TrainedRun trained = training::verify_trained_run(run);
+  const training::TrainConfig& config = trained.config;
   const auto env = training::agent_environment(config, "eval");  // what the agent's networks read
-  const auto agent = training::load_trained_agent(run, config, training::agent_shape(*env));
+  const auto agent = training::load_trained_agent(trained, training::agent_shape(*env));
   // What the robot gives the policy: the observation before the observer.
   const auto* observed = dynamic_cast<const environment::ObservedEnvironment*>(env.get());
   const environment::EnvironmentInterface& given = observed ? observed->inner() : *env;

@@ -27,6 +27,11 @@ void require_unit_interval(const std::string& field, double value) {
   if (!(value >= 0 && value <= 1)) throw std::invalid_argument(field + ": must be in [0, 1], got " + shown(value));
 }
 
+void require_in_range(const std::string& field, double value, double low, double high) {
+  if (!(value >= low && value <= high))
+    throw std::invalid_argument(field + ": must be in [" + shown(low) + ", " + shown(high) + "], got " + shown(value));
+}
+
 void require_layers(const std::vector<int>& hidden) {
   if (hidden.empty()) throw std::invalid_argument("hidden: needs at least one layer");
   std::string sizes;

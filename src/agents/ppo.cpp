@@ -59,6 +59,9 @@ void PpoConfig::validate() const {
   require_unit_interval("gamma", gamma);
   require_at_least("n", n, 1);
   require_layers(hidden);
+  // A standard deviation between e^-20 and e^2 (7.4): wider, the first actions are far outside
+  // the action range and the losses overflow.
+  require_in_range("log_std_init", log_std_init, -20, 2);
   if (pi_output != "tanh" && pi_output != "linear")
     throw std::invalid_argument("pi_output: unknown output '" + pi_output + "' (allowed: tanh, linear)");
 }

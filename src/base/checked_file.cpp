@@ -96,7 +96,8 @@ AppendFile::~AppendFile() {
 void AppendFile::open(const std::string& path, bool truncate) {
   if (fd_ >= 0) close();
   path_ = path;
-  fd_ = open_for_writing(path, O_APPEND | (truncate ? O_TRUNC : 0));
+  // Never through a link: a table replaced by a link to a file elsewhere is not written there.
+  fd_ = open_for_writing(path, O_APPEND | O_NOFOLLOW | (truncate ? O_TRUNC : 0));
 }
 
 void AppendFile::append(const std::string& bytes) {

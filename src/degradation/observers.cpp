@@ -162,8 +162,9 @@ const StageTable& observer_table() {
       {"stack", "frame stacking: the last k observations side by side, zeros before the episode's first",
        {integer_parameter("k", "observations stacked", 4, 1.0, 100.0)}, factory<Stack>()},
       {"fd", "finite differences: appends (x_t - x_{t-1}) / dt for each position entry (by the layout's kinds)",
-       {open_parameter("dt", "seconds between two observations (the task's control period; 1: per step)", 1.0, 0.0,
-                       kInfinity)},
+       // At least a microsecond: a smaller dt turns a position's rounding into a velocity past float range.
+       {real_parameter("dt", "seconds between two observations (the task's control period; 1: per step)", 1.0, 1e-6,
+                       1e6)},
        factory<FiniteDifference>()},
       {"ema", "exponential moving average of every entry: y = alpha x + (1 - alpha) y_prev",
        {open_parameter("alpha", "weight of the newest observation", 0.5, 0.0, 1.0)}, factory<ExponentialAverage>()},

@@ -21,6 +21,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <filesystem>
 #include <sstream>
 #include <thread>
@@ -28,6 +29,7 @@
 #include "pomdp_rl/EpisodeSummary.h"
 #include "pomdp_rl/EvaluationSummary.h"
 #include "pomdp_rl/agents/agent.h"
+#include "pomdp_rl/training/trained_run.h"
 #include "pomdp_rl/training/trainer.h"
 #include "pomdp_rl/ros/chain_names.h"
 #include "pomdp_rl/ros/graph_exit.h"
@@ -124,8 +126,9 @@ class AgentNodelet : public nodelet::Nodelet {
   }
 
   training::TrainConfig read_config(ros::NodeHandle& pnh) {
-    if (mode_ == "play") {  // the trained run's own config
-      return training::make_train_config(training::read_run_settings(checkpoint_));
+    if (mode_ == "play") {  // the trained run's own config, its folder checked as a resume checks it
+      trained_ = training::verify_trained_run(checkpoint_);
+      return trained_->config;
     }
     YAML::Node settings(YAML::NodeType::Map);
     std::string file;
@@ -285,7 +288,7 @@ class AgentNodelet : public nodelet::Nodelet {
   }
 
   void play(environment::EnvironmentInterface& env) {
-    std::unique_ptr<agents::Agent> agent = training::load_trained_agent(checkpoint_, config_, training::agent_shape(env));
+    std::unique_ptr<agents::Agent> agent = training::load_trained_agent(*trained_, training::agent_shape(env));
     double total = 0;
     for (int e = 0; e < episodes_; ++e) {
       const training::EpisodeScore score = training::run_deterministic_episode(*agent, env);
@@ -313,6 +316,7 @@ class AgentNodelet : public nodelet::Nodelet {
   }
 
   std::string mode_, out_, checkpoint_;
+  std::optional<training::TrainedRun> trained_;  // play: the verified run
   std::string observation_publisher_;  // the node that must publish agent/observation; "": the first;
                                        // degradation_chain: the chain's last stage
   int episodes_ = 5;

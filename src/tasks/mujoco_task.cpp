@@ -191,6 +191,8 @@ void check_options(const mjModel* model, const std::string& path, const std::str
 ModelPtr load_model(const std::string& path, const std::string& field) {
   install_warning_handler();
   std::error_code missing;
+  if (std::filesystem::is_directory(path, missing))
+    throw std::invalid_argument(field + ": cannot load MJCF file '" + path + "': it is a folder, not a file");
   if (!std::filesystem::is_regular_file(path, missing))  // MuJoCo's XML reader would print its own line too
     throw std::invalid_argument(field + ": cannot load MJCF file '" + path + "': no such file");
   char error[1024] = "";

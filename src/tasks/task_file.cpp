@@ -14,6 +14,11 @@ namespace {
 
 using base::joined;
 
+// Bounds that keep a task finite and quick: a step of at most 1000 physics steps, reset noise of
+// at most 10 (rad, m or per second; Gymnasium's tasks use 0.005 to 0.1).
+constexpr int kMaxFrameSkip = 1000;
+constexpr double kMaxResetNoise = 10;
+
 [[noreturn]] void fail(const std::string& field, const std::string& message) {
   throw std::invalid_argument(field + ": " + message);
 }
@@ -38,9 +43,11 @@ std::string scalar(const YAML::Node& node, const std::string& field) {
 
 double real(const YAML::Node& node, const std::string& field) { return base::parse_real(field, scalar(node, field)); }
 
-int integer(const YAML::Node& node, const std::string& field, int minimum) {
+int integer(const YAML::Node& node, const std::string& field, int minimum, int maximum = 1000000000) {
   const long long value = base::parse_integer(field, scalar(node, field));
-  if (value < minimum || value > 1000000000) fail(field, "must be an integer >= " + std::to_string(minimum) + ", got " + std::to_string(value));
+  if (value < minimum || value > maximum)
+    fail(field, "must be an integer in [" + std::to_string(minimum) + ", " + std::to_string(maximum) + "], got " +
+                    std::to_string(value));
   return static_cast<int>(value);
 }
 
@@ -143,7 +150,9 @@ ResetNoise read_noise(const YAML::Node& node, const std::string& field) {
   const bool uniform = bool(node["uniform"]);
   noise.kind = uniform ? ResetNoise::Kind::kUniform : ResetNoise::Kind::kNormal;
   noise.scale = real(node[uniform ? "uniform" : "normal"], sub(field, uniform ? "uniform" : "normal"));
-  if (noise.scale < 0) fail(sub(field, uniform ? "uniform" : "normal"), "must be >= 0");
+  if (!(noise.scale >= 0 && noise.scale <= kMaxResetNoise))
+    fail(sub(field, uniform ? "uniform" : "normal"), "must be in [0, " + std::to_string(static_cast<int>(kMaxResetNoise)) +
+                                                         "] (qpos in rad or m, qvel per second), got " + base::shortest_text(noise.scale));
   return noise;
 }
 
@@ -217,9 +226,12 @@ TaskFile parse(const YAML::Node& root, const std::string& path) {
   file.path = path;
   if (!root["name"]) fail("name", "is required (the task's name in run folders and reports)");
   file.name = scalar(root["name"], "name");
-  const bool valid = !file.name.empty() && file.name[0] >= 'a' && file.name[0] <= 'z' &&
+  // At most 64 characters: the name is part of run folders' and files' names.
+  const bool valid = !file.name.empty() && file.name.size() <= 64 && file.name[0] >= 'a' && file.name[0] <= 'z' &&
                      file.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") == std::string::npos;
-  if (!valid) fail("name", "must be lower-case letters, digits and _, starting with a letter, got '" + file.name + "'");
+  if (!valid) fail("name", "must be 1 to 64 lower-case letters, digits and _, starting with a letter, got '" +
+                           (file.name.size() > 80 ? file.name.substr(0, 80) + "...' (" + std::to_string(file.name.size()) +
+                                                        " characters)" : file.name + "'"));
   file.title = root["title"] ? scalar(root["title"], "title") : file.name;
   file.description = root["description"] ? scalar(root["description"], "description") : "";
   if (!root["model"]) fail("model", "is required (an MJCF file, relative to the task file)");
@@ -231,7 +243,7 @@ TaskFile parse(const YAML::Node& root, const std::string& path) {
   } else if (root["urdf"]) {
     fail("urdf", "goes with a URDF model (a .urdf file) only; an MJCF file says all of it");
   }
-  if (root["frame_skip"]) file.frame_skip = integer(root["frame_skip"], "frame_skip", 1);
+  if (root["frame_skip"]) file.frame_skip = integer(root["frame_skip"], "frame_skip", 1, kMaxFrameSkip);
   if (root["max_episode_steps"]) file.max_episode_steps = integer(root["max_episode_steps"], "max_episode_steps", 1);
 
   const YAML::Node observation = root["observation"];

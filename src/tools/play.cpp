@@ -15,6 +15,7 @@
 
 #include "command_line.h"
 #include "pomdp_rl/agents/agent.h"
+#include "pomdp_rl/training/trained_run.h"
 #include "pomdp_rl/training/trainer.h"
 #include "pomdp_rl/training/process.h"
 
@@ -31,9 +32,11 @@ int main(int argc, char** argv) {
 
   training::configure_training_process();  // one thread, as in training: the same arithmetic
   return pomdp_rl::tools::run_tool([&] {
-    const training::TrainConfig config = training::make_train_config(training::read_run_settings(folder));
+    // The folder checked as a resume checks it: a refusal names the file and the field (exit 2).
+    const training::TrainedRun run = training::verify_trained_run(folder);
+    const training::TrainConfig& config = run.config;
     const auto env = training::agent_environment(config, "eval");
-    const auto agent = training::load_trained_agent(folder, config, training::agent_shape(*env));
+    const auto agent = training::load_trained_agent(run, training::agent_shape(*env));
     const std::string observer = config.observer == "none" ? "" : ", observer " + config.observer;
     std::printf("%s on %s (%s%s), seed %llu: %d episodes of %s\n", config.algo.c_str(), config.task.c_str(),
                 config.variant.c_str(), observer.c_str(), static_cast<unsigned long long>(config.seed), episodes,

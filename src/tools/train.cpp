@@ -31,6 +31,7 @@
 #include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/describe.h"
 #include "pomdp_rl/training/train_config.h"
+#include "pomdp_rl/training/trained_run.h"
 #include "pomdp_rl/training/trainer.h"
 #include "pomdp_rl/training/process.h"
 

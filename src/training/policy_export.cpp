@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "pomdp_rl/training/trained_run.h"
 #include "pomdp_rl/training/trainer.h"
 
 namespace pomdp_rl {
@@ -25,11 +26,11 @@ std::string exportable_algorithms() {
 }
 
 PolicyFile export_policy(const std::string& run_folder) {
-  const TrainConfig config = make_train_config(read_run_settings(run_folder));
-  const std::string checkpoint = run_folder + "/checkpoint";
-  if (!std::filesystem::exists(checkpoint))
-    throw std::invalid_argument(checkpoint + ": not found (the run has not evaluated yet, or its checkpoint was removed)");
-  check_task_file_is_the_runs(checkpoint, config);
+  // The folder checked as a resume checks it: the policy written is this run's checkpoint, trained
+  // with the settings its config.yaml gives.
+  const TrainedRun run = verify_trained_run(run_folder);
+  const TrainConfig& config = run.config;
+  const std::string& checkpoint = run.checkpoint.dir;
   // The layout the agent was given: the task's, through the run's variant; its networks read
   // that through the run's observer.
   const auto env = make_in_process_environment(config, "eval");

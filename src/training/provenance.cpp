@@ -18,6 +18,7 @@
 #include "pomdp_rl/base/checked_file.h"
 #include "pomdp_rl/degradation/chain.h"
 #include "pomdp_rl/base/yaml_file.h"
+#include "pomdp_rl/tasks/model_files.h"
 #include "pomdp_rl/tasks/task_file.h"
 #include "pomdp_rl/tasks/tasks.h"
 #include "pomdp_rl/training/trainer.h"
@@ -95,11 +96,20 @@ YAML::Node resolved_settings(const TrainConfig& config) {
     node["task_file"] = content;
   }
   const std::string bytes = base::read_file(model, "model_path");
+  const std::vector<std::string> named = tasks::files_a_model_names(model);
   YAML::Node file;
-  // A task file's model is known by its copy's place in the run folder, beside the file's copy.
-  file["path"] = from_file && config.model_path.empty() ? "task/" + std::filesystem::path(model).filename().string() : model;
+  // A task file's model is known by its copy's place in the run folder, with the file's copy.
+  file["path"] = from_file && config.model_path.empty() ? "task/" + tasks::model_place_in_copy(model, named) : model;
   file["bytes"] = bytes.size();
   file["crc32"] = crc32_hex(crc32_of(bytes));
+  // Every file the model names (includes, meshes, textures) by content, wherever it lies.
+  for (const auto& name : named) {
+    const std::string content = base::read_file((std::filesystem::path(model).parent_path() / name).string(), "model");
+    YAML::Node entry;
+    entry["bytes"] = content.size();
+    entry["crc32"] = crc32_hex(crc32_of(content));
+    file["files"][name] = entry;
+  }
   node["model_file"] = file;
   return node;
 }

@@ -21,6 +21,7 @@
 #include "pomdp_rl/base/state_io.h"
 #include "pomdp_rl/base/strict_number.h"
 #include "pomdp_rl/base/yaml_file.h"
+#include "pomdp_rl/tasks/model_files.h"
 #include "pomdp_rl/tasks/task_file.h"
 #include "pomdp_rl/training/crc32.h"
 #include "pomdp_rl/training/provenance.h"
@@ -287,21 +288,6 @@ void check_new_run_folder(const std::string& path) {
 
 namespace {
 
-// The files a model names by a relative path inside its folder (an MJCF file's file="...":
-// includes, meshes, textures; a URDF's filename="...": meshes): they are kept beside its copy.
-std::vector<std::string> files_a_model_names(const std::string& text) {
-  std::vector<std::string> files;
-  for (const std::string key : {" file=\"", " filename=\""})
-    for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
-      const std::size_t start = at + key.size(), end = text.find('"', start);
-      if (end == std::string::npos) break;
-      const fs::path file = fs::path(text.substr(start, end - start)).lexically_normal();
-      if (file.is_relative() && !file.empty() && *file.begin() != ".." && file.string().find("://") == std::string::npos)
-        files.push_back(file.string());
-    }
-  return files;
-}
-
 // A run keeps its task file and its model (with the files the model names) in its folder, at
 // `copy` (task/<name>.yaml), so that it resumes, plays and reports without the originals. The copy
 // is the file's content with the model named beside it.
@@ -314,16 +300,20 @@ void keep_task_file(const std::string& task_file, const std::string& folder, con
   std::error_code error;
   fs::create_directories(dir, error);
   if (error) throw std::invalid_argument("out: cannot create " + dir.string() + ": " + error.message());
-  const std::string model_text = read_file(model.string(), "model");
-  written.push_back((dir / model.filename()).string());
-  replace_file(written.back(), model_text);
-  for (const auto& file : files_a_model_names(model_text)) {
-    const fs::path to = dir / file;
-    fs::create_directories(to.parent_path(), error);
-    written.push_back(to.string());
-    replace_file(written.back(), read_file((model.parent_path() / file).string(), "model"));
+  // The model and every file it names, placed so that the copy loads as the original does.
+  const std::vector<std::string> named = tasks::files_a_model_names(model.string());
+  const fs::path place = tasks::model_place_in_copy(model.string(), named);
+  std::vector<std::pair<fs::path, fs::path>> copies = {{model, place}};
+  for (const auto& file : named)
+    copies.emplace_back(model.parent_path() / file, (place.parent_path() / file).lexically_normal());
+  for (const auto& [from, to] : copies) {
+    const fs::path destination = dir / to;
+    fs::create_directories(destination.parent_path(), error);
+    if (error) throw std::invalid_argument("out: cannot create " + destination.parent_path().string() + ": " + error.message());
+    written.push_back(destination.string());
+    replace_file(written.back(), read_file(from.string(), "model"));
   }
-  node["model"] = model.filename().string();
+  node["model"] = place.string();
   written.push_back(target.string());
   replace_file(written.back(), "# This run's copy of " + fs::absolute(task_file).lexically_normal().string() + "\n" +
                                    YAML::Dump(node) + "\n");
@@ -400,6 +390,9 @@ RunFolder::RunFolder(const std::string& path, const YAML::Node& config, const YA
     // starts cleanly. (The lock is held: no other run wrote these files.)
     record_.reset();
     for (const auto& file : written) fs::remove(file, error);
+    // The folders made for the task's copy too: a new run's folder held no task/ before
+    // (check_new_run_folder), so all of it is this start's.
+    if (!task_file.empty()) fs::remove_all(fs::path(path) / "task", error);
     lock_.reset();
     if (created) fs::remove(path, error);
     throw;
@@ -454,13 +447,9 @@ std::string RunFolder::verified_checkpoint(const std::string& path, CheckpointMa
   return dir;
 }
 
-std::string RunFolder::checkpoint_to_resume() {
-  CheckpointManifest manifest;
-  const std::string dir = verified_checkpoint(path_, &manifest);
-  if (dir.empty()) return "";
+void RunFolder::resume_from(const std::string& dir, const CheckpointManifest& manifest) {
   last_checkpoint_ = dir;
-  last_manifest_ = std::move(manifest);
-  return dir;
+  last_manifest_ = manifest;
 }
 
 void RunFolder::write_extents(YAML::Node& state) const {

@@ -14,6 +14,7 @@
 #include "pomdp_rl/base/yaml_file.h"
 #include "pomdp_rl/environment/observed_environment.h"
 #include "pomdp_rl/training/provenance.h"
+#include "pomdp_rl/training/trained_run.h"
 
 namespace pomdp_rl {
 namespace training {
@@ -287,31 +288,6 @@ YAML::Node read_run_settings(const std::string& folder) {
   return settings;
 }
 
-void check_task_file_is_the_runs(const std::string& checkpoint, const TrainConfig& config) {
-  const std::string state_path = checkpoint + "/" + Trainer::kStateFile;
-  if (config.task_file.empty() || !fs::exists(state_path)) return;
-  const YAML::Node saved = YAML::LoadFile(state_path)["settings"];
-  const YAML::Node now = resolved_settings(config);
-  for (const char* key : {"task_file", "model_file"})
-    if (saved && saved[key] && YAML::Dump(saved[key]["crc32"]) != YAML::Dump(now[key]["crc32"]))
-      throw std::invalid_argument(std::string(key) + ": the run's checkpoint (" + checkpoint + ") was trained on crc32: " +
-                                  YAML::Dump(saved[key]["crc32"]) + ", " + config.task_file + " now gives crc32: " +
-                                  YAML::Dump(now[key]["crc32"]) + " (the run's task file or model edited since)");
-}
-
-std::unique_ptr<Agent> load_trained_agent(const std::string& folder, const TrainConfig& config,
-                                          const AgentShape& shape) {
-  const std::string checkpoint = folder + "/checkpoint";
-  if (!fs::exists(checkpoint))
-    throw std::invalid_argument(checkpoint + ": not found (the run has not evaluated yet, or its checkpoint was removed)");
-  // A checkpoint written before manifests (the committed results of older builds) loads as it is.
-  if (fs::exists(checkpoint + "/" + CheckpointManifest::kFile)) CheckpointManifest::read(checkpoint).verify(checkpoint);
-  check_task_file_is_the_runs(checkpoint, config);
-  std::unique_ptr<Agent> agent = make_agent(config, shape);
-  agent->load(checkpoint);
-  return agent;
-}
-
 EvaluationResult Trainer::evaluate() {
   EvaluationResult r;
   r.step = step_;
@@ -349,6 +325,7 @@ void Trainer::write_checkpoint() {
     state["checkpoint_version"] = kCheckpointVersion;
     // Whose it is: the run (provenance.yaml's id) and its settings by content, checked on resume.
     state["run_id"] = folder_->run_id();
+    state["provenance_crc32"] = provenance_digest(folder_->path());
     state["settings"] = settings_;
     state["step"] = step_;
     state["episodes"] = episodes_;
@@ -375,87 +352,18 @@ void Trainer::write_checkpoint() {
   checkpoints_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-namespace {
-
-// The counters of a verified checkpoint `dir`, refused when a build of another results or
-// checkpoint format wrote it, or, for a run with a training record, when it holds no record size.
-YAML::Node checkpoint_state(const std::string& dir, bool recorded) {
-  const YAML::Node state = YAML::LoadFile(dir + "/" + Trainer::kStateFile);
-  if (state["format_version"].as<int>() != Trainer::kFormatVersion)
-    throw std::invalid_argument("checkpoint: format version " + state["format_version"].as<std::string>() +
-                                ", this build reads " + std::to_string(Trainer::kFormatVersion));
-  const int checkpoint_version = state["checkpoint_version"] ? state["checkpoint_version"].as<int>() : 2;
-  if (checkpoint_version != Trainer::kCheckpointVersion)
-    throw std::invalid_argument("checkpoint: " + dir + " has checkpoint format " + std::to_string(checkpoint_version) +
-                                (checkpoint_version < Trainer::kCheckpointVersion ? " (its state stored by position)" : "") +
-                                ", this build reads format " + std::to_string(Trainer::kCheckpointVersion) +
-                                " (stored by name); resume it with the build that wrote it, or start it again");
-  if (recorded && !state["record_bytes"])
-    throw std::invalid_argument("record_every: " + dir + " has no record size (written without a record)");
-  return state;
-}
-
-// Refuses a checkpoint that is not this run's: another run's (its run id is not the one of the
-// folder's provenance.yaml) or one written with other settings (config.yaml edited since, a
-// variant or model file changed), naming the first field that differs.
-void check_checkpoint_is_the_runs(const YAML::Node& state, const std::string& dir, const std::string& run_id,
-                                  const YAML::Node& settings) {
-  const std::string left = "; the folder is left as it was";
-  if (run_id.empty())
-    throw std::invalid_argument(std::string(kProvenanceFile) + ": " + fs::path(dir).parent_path().string() + "/" +
-                                kProvenanceFile + " is missing (the record of the run's build and id, which its "
-                                "checkpoints carry)" + left);
-  const std::string owner = state["run_id"] ? state["run_id"].as<std::string>() : std::string("none");
-  if (owner != run_id)
-    throw std::invalid_argument("checkpoint: " + dir + " belongs to run " + owner + ", the run of this folder is " +
-                                run_id + " (" + kProvenanceFile + "): a checkpoint of another run is not resumed" + left);
-  const YAML::Node saved = state["settings"];
-  const auto text = [](const YAML::Node& node) { return node ? YAML::Dump(node) : std::string("nothing"); };
-  const auto shown = [&](const YAML::Node& node) {  // a number as it was written: 0.1, not 0.10000000000000001
-    const auto number = node && node.IsScalar() ? strict_real(node.Scalar()) : std::nullopt;
-    return number ? shortest_text(*number) : text(node);
-  };
-  for (const YAML::Node* side : {&settings, &saved})
-    for (const auto& kv : *side) {
-      const std::string key = kv.first.as<std::string>();
-      if (text(settings[key]) != text(saved[key]))
-        throw std::invalid_argument(key + ": the run's checkpoint (" + dir + ") was written with " + shown(saved[key]) +
-                                    ", the run's settings now give " + shown(settings[key]) +
-                                    " (config.yaml, a variant or a model file changed since the run started)" + left);
-    }
-}
-
-// The run id in a run folder's provenance.yaml ("" without one).
-std::string run_id_of(const std::string& out) {
-  const std::string path = out + "/" + kProvenanceFile;
-  if (!fs::exists(path)) return "";
-  const YAML::Node provenance = load_yaml_file(path, kProvenanceFile);
-  if (!provenance["run_id"]) throw std::invalid_argument(std::string(kProvenanceFile) + ": " + path + " has no run_id");
-  return provenance["run_id"].as<std::string>();
-}
-
-}  // namespace
-
-long check_resumable(const std::string& out, const TrainConfig& config) {
-  if (!fs::exists(out + "/config.yaml")) throw std::invalid_argument("out: no run to resume in " + out);
-  const std::string dir = RunFolder::verified_checkpoint(out);
-  if (dir.empty()) return 0;
-  const YAML::Node state = checkpoint_state(dir, config.record_every > 0);
-  check_checkpoint_is_the_runs(state, dir, run_id_of(out), resolved_settings(config));
-  RunFolder::verify_tables(out, state, dir);
-  return state["step"].as<long>();
-}
-
 void Trainer::resume_from_checkpoint() {
-  const std::string dir = folder_->checkpoint_to_resume();
+  // What every reader of a run folder checks (trained_run.h), now under the folder's lock.
+  const VerifiedCheckpoint found = verify_run_folder(folder_->path(), config_);
+  const std::string& dir = found.dir;
   if (dir.empty()) {
     // Killed before the first evaluation: nothing to keep but the config; start over.
     folder_->resume_at(0, YAML::Node());
     start_episode();
     return;
   }
-  const YAML::Node state = checkpoint_state(dir, folder_->record() != nullptr);
-  check_checkpoint_is_the_runs(state, dir, folder_->run_id(), settings_);
+  folder_->resume_from(dir, found.manifest);
+  const YAML::Node& state = found.state;
   last_checkpoint_ = dir;
   checkpointed_step_ = state["step"].as<long>();
   agent_->load(dir);

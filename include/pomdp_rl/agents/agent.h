@@ -57,6 +57,7 @@ class Agent {
 void require_positive(const std::string& field, double value);            // finite and > 0
 void require_at_least(const std::string& field, long value, long least);  // >= least
 void require_unit_interval(const std::string& field, double value);       // in [0, 1]
+void require_in_range(const std::string& field, double value, double low, double high);  // in [low, high]
 void require_layers(const std::vector<int>& hidden);                      // at least one, each >= 1 unit
 
 }  // namespace agents

@@ -155,13 +155,14 @@ class RunFolder {
   // base::WriteError naming the file; the current checkpoint is then left as it was.
   std::string begin_checkpoint();
   std::string commit_checkpoint();
+  // The checkpoint a resume continues from, verified (trained_run.h) against `manifest`: the next
+  // checkpoint links its unchanged files from it.
+  void resume_from(const std::string& dir, const CheckpointManifest& manifest);
   // The checkpoint to resume from ("" when the run was killed before its first one), verified
   // against its manifest: the current one, or the previous one when a kill fell between the
   // swap's two renames. A checkpoint folder without a manifest, or with a file that does not
-  // match it, is refused (std::invalid_argument naming the file), never restarted from.
-  std::string checkpoint_to_resume();
-  // The same choice and verification for the run folder at `path`, without its lock and
-  // writing nothing (train --check --resume); `manifest`, when given, receives the manifest.
+  // match it, is refused (std::invalid_argument naming the file), never restarted from. Without
+  // the folder's lock, writing nothing; `manifest`, when given, receives the manifest.
   static std::string verified_checkpoint(const std::string& path, CheckpointManifest* manifest = nullptr);
   // The run id of provenance.yaml, which the run's checkpoints carry ("" when the folder has none).
   const std::string& run_id() const { return run_id_; }

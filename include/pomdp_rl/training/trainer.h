@@ -75,20 +75,7 @@ YAML::Node read_settings_file(const std::string& path);
 // The options of the run in a results folder, from its config.yaml (without the format
 // version); throws std::invalid_argument when the folder holds no run.
 YAML::Node read_run_settings(const std::string& folder);
-// Throws std::invalid_argument naming task_file (or model_file) when the run's copy of its task
-// file, or of the model, is not what its checkpoint trained on (edited since): a task given as a
-// file is played and exported only as the run knew it.
-void check_task_file_is_the_runs(const std::string& checkpoint, const TrainConfig& config);
-// The agent of a results folder's last checkpoint, for the run's config and `shape` (checked as
-// above).
-std::unique_ptr<Agent> load_trained_agent(const std::string& folder, const TrainConfig& config,
-                                          const AgentShape& shape);
-
-// What a resume of the run in `out` checks before it loads anything, without its lock and
-// writing nothing: a run is there, and its checkpoint matches its manifest and was written in
-// this build's results and checkpoint formats. Returns the checkpoint's step (0 when the run was
-// stopped before its first one); throws std::invalid_argument naming "out", "checkpoint" or the file.
-long check_resumable(const std::string& out, const TrainConfig& config);
+// Verifying a run folder, playing and exporting its checkpoint: training/trained_run.h.
 
 // Told of each finished episode and evaluation as it is written (to publish summaries).
 struct TrainerListener {
@@ -150,8 +137,9 @@ class Trainer {
   // a checkpoint of an older format is refused, naming both formats. 4: a manifest of every
   // file's size and CRC-32 (CheckpointManifest), verified before a resume. 5: the run it belongs
   // to (run id and settings by content) and the tables' extents (bytes and CRC-32), refused on
-  // resume when they are not the folder's.
-  static constexpr int kCheckpointVersion = 5;
+  // resume when they are not the folder's. 6: the CRC-32 of provenance.yaml's recorded fields,
+  // and the model's named files (includes, meshes) among the settings by content.
+  static constexpr int kCheckpointVersion = 6;
   // The checkpoint's counters and random streams (its manifest is written after it).
   static constexpr const char* kStateFile = "trainer_state.yaml";
 
