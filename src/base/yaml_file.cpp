@@ -31,7 +31,11 @@ void check_unique_keys(const YAML::Node& node, const std::string& where) {
   if (node.IsMap()) {
     std::map<std::string, YAML::Mark> seen;
     for (const auto& kv : node) {
-      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : YAML::Dump(kv.first);
+      // A key is a name: a list or map as a key ("? [a, b]") is no option of any file the tools read.
+      if (!kv.first.IsScalar())
+        throw std::invalid_argument(where + ": line " + line_of(kv.first.Mark()) + " has a key that is not a name (" +
+                                    YAML::Dump(kv.first) + "); every key is a plain name");
+      const std::string key = kv.first.Scalar();
       const auto [it, first] = seen.emplace(key, kv.first.Mark());
       if (!first)
         throw std::invalid_argument(where + ": key '" + key + "' is given twice (lines " + line_of(it->second) +

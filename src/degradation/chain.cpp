@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -19,10 +20,27 @@ bool ends_with(const std::string& text, const std::string& suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-double parse_number(const StageTable& table, const std::string& name, const std::string& text) {
-  // As every number the tools read (base/strict_number.h): no hex, padding, inf or nan.
+// A stage's parameter `key` from its text: as every number the tools read (base/strict_number.h),
+// no hex, padding, inf or nan; an integer parameter's as strictly as --set takes integers (digits
+// only: "1e3" is refused).
+double parse_number(const StageTable& table, const std::string& stage, const std::string& key, const std::string& text) {
+  const std::string name = stage + ":" + key;
+  const std::vector<StageParameter>& parameters = table.type(stage).parameters;
+  const auto parameter = std::find_if(parameters.begin(), parameters.end(), [&](const auto& p) { return p.name == key; });
+  if (parameter != parameters.end() && parameter->integer) {
+    if (const auto value = strict_integer(text)) return static_cast<double>(*value);
+    throw std::invalid_argument(table.field + ": " + name + " must be a decimal integer (digits only), got '" + text + "'");
+  }
   if (const auto value = strict_real(text)) return *value;
   throw std::invalid_argument(table.field + ": " + name + " must be a finite decimal number, got '" + text + "'");
+}
+
+// Refuses the name of "no stage" (mdp, none) inside a chain: it stands alone.
+void check_not_none(const StageTable& table, const std::string& name, const std::string& spec) {
+  if (name == table.none)
+    throw std::invalid_argument(table.field + ": '" + table.none + "' stands alone (no stage at all) and is not a stage "
+                                "of a chain, as in '" + spec + "'; leave it out (allowed stages: " +
+                                table.allowed_names().substr(table.none.size() + 2) + ")");
 }
 
 // The pieces of `text` between separators, empty ones included ("a+" gives "a" and "").
@@ -48,6 +66,7 @@ std::vector<StageSpec> parse_spec_string(const StageTable& table, const std::str
     StageSpec stage;
     const auto colon = part.find(':');
     stage.name = part.substr(0, colon);
+    check_not_none(table, stage.name, spec);
     if (colon != std::string::npos) {
       if (colon + 1 == part.size())
         throw std::invalid_argument(field + ": expected key=value after ':' in '" + part + "'");
@@ -67,7 +86,7 @@ std::vector<StageSpec> parse_spec_string(const StageTable& table, const std::str
           throw std::invalid_argument(field + ": " + stage.name + ":" + key + " is given twice in '" + part +
                                       "'; give each parameter once");
         stage.params[key] =
-            parse_number(table, stage.name + ":" + key, eq == std::string::npos ? param : param.substr(eq + 1));
+            parse_number(table, stage.name, key, eq == std::string::npos ? param : param.substr(eq + 1));
       }
     }
     stages.push_back(table.check(stage));
@@ -118,13 +137,14 @@ std::vector<StageSpec> parse_stages_yaml(const StageTable& table, const YAML::No
                                   ", got " + YAML::Dump(item["stage"]) + " (allowed: " + table.allowed_names() + ")");
     StageSpec stage;
     stage.name = item["stage"].as<std::string>();
+    check_not_none(table, stage.name, stage.name);
     for (const auto& kv : item) {
       const std::string key = kv.first.as<std::string>();
       if (key == "stage") continue;
       if (!kv.second.IsScalar())
         throw std::invalid_argument(field + ": " + stage.name + ":" + key + " must be a number, got " +
                                     YAML::Dump(kv.second));
-      stage.params[key] = parse_number(table, stage.name + ":" + key, kv.second.as<std::string>());
+      stage.params[key] = parse_number(table, stage.name, key, kv.second.as<std::string>());
     }
     stages.push_back(table.check(stage));
   }

@@ -7,8 +7,9 @@
 // bag's clock is the run's one simulated clock, training and evaluation alike: a bag of N
 // simulated steps lasts N x dt, and `rosbag play --clock` replays the run at physical speed.
 //
-// Parameters (private): bag (the file, required), config (a file copied beside the bag when the
-// bag closes, normally the run's config.yaml; skipped when it is already in the same folder),
+// Parameters (private): bag (the file, required; one that exists already is refused, never
+// overwritten), config (a file copied beside the bag when the bag closes, normally the run's
+// config.yaml; skipped when it is already in the same folder),
 // record (the topics to record, separated by spaces or commas, each as in kTopics with or without
 // its leading '/'; empty: the default ones), ghost (false; true adds agent/ghost_markers to the
 // default topics), record_every (1; N > 1 records the training episodes whose number is a
@@ -140,6 +141,10 @@ class BagLoggerNodelet : public nodelet::Nodelet {
       if (path_.empty()) throw std::invalid_argument("bag: the file to record to is required");
       const fs::path folder = fs::path(path_).parent_path();
       if (!folder.empty()) fs::create_directories(folder);
+      // Never over a recording: a re-run into a finished run's folder would otherwise destroy its bag.
+      if (fs::exists(fs::symlink_status(path_)))
+        throw std::invalid_argument("it exists already (a run's recording is never overwritten); give another "
+                                    "folder (out:=), or move the bag away first");
       bag_.open(path_, rosbag::bagmode::Write);
     } catch (const std::exception& e) {
       NODELET_ERROR("logger: cannot record to '%s': %s", path_.c_str(), e.what());

@@ -230,6 +230,13 @@ MujocoTask::MujocoTask(const TaskDefinition& definition, ModelPtr model, const s
       observed_data_(definition.observed_data),
       computes_contact_forces_(!definition.observed_data.empty() || definition.reads_contact_forces) {
   check_signature(model_.get(), definition.signature, model_path);
+  // At most 10,000 position and velocity entries: a model of more (thousands of free bodies) steps
+  // at a few steps a second and its observation fills the networks' first layer.
+  constexpr int kMaxEntries = 10000;
+  if (model_->nq > kMaxEntries || model_->nv > kMaxEntries || model_->nu > kMaxEntries)
+    throw std::invalid_argument("model: " + model_path + " has nq = " + std::to_string(model_->nq) + ", nv = " +
+                                std::to_string(model_->nv) + ", nu = " + std::to_string(model_->nu) + "; at most " +
+                                std::to_string(kMaxEntries) + " each");
   for (int i : observed_qpos_)
     if (i < 0 || i >= model_->nq) throw std::invalid_argument("observed qpos index " + std::to_string(i) + " out of range");
   for (int i : observed_qvel_)

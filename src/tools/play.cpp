@@ -5,6 +5,7 @@
 // graph, so both print the same returns.
 //
 //   rosrun pomdp_rl play runs/hopper_rn_mtd3_5_s0 --episodes 5
+//   rosrun pomdp_rl play runs/hopper_rn_mtd3_5_s0 --check   # the folder's checks only
 //
 // Exit codes: 0 success, 2 bad input (named in the message), 1 any other failure.
 #include <CLI/CLI.hpp>
@@ -24,10 +25,13 @@ namespace training = pomdp_rl::training;
 int main(int argc, char** argv) {
   std::string folder;
   int episodes = 5;
+  bool check = false;
   CLI::App app{"Runs the deterministic policy of a trained run's last checkpoint, without learning, on the\n"
                "run's task and variant, and prints each episode's return (original reward)."};
   app.add_option("folder", folder, "Results folder of a train run (config.yaml and checkpoint/)")->required();
   app.add_option("--episodes", episodes, "Episodes to run")->check(pomdp_rl::tools::at_least(1))->capture_default_str();
+  app.add_flag("--check", check, "Only check the run folder as play (and experiment mode:=play) would, load its\n"
+               "agent, and exit: 0, or 2 naming the file or field");
   if (const int code = pomdp_rl::tools::parse_command_line(app, argc, argv); code >= 0) return code;
 
   training::configure_training_process();  // one thread, as in training: the same arithmetic
@@ -37,6 +41,11 @@ int main(int argc, char** argv) {
     const training::TrainConfig& config = run.config;
     const auto env = training::agent_environment(config, "eval");
     const auto agent = training::load_trained_agent(run, training::agent_shape(*env));
+    if (check) {
+      std::printf("playable: %s (%s on %s, checkpoint of step %ld)\n", folder.c_str(), config.algo.c_str(),
+                  config.task.c_str(), run.checkpoint.step);
+      return 0;
+    }
     const std::string observer = config.observer == "none" ? "" : ", observer " + config.observer;
     std::printf("%s on %s (%s%s), seed %llu: %d episodes of %s\n", config.algo.c_str(), config.task.c_str(),
                 config.variant.c_str(), observer.c_str(), static_cast<unsigned long long>(config.seed), episodes,

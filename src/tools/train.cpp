@@ -172,6 +172,9 @@ std::string checked(const TrainOptions& o, const training::TrainConfig& config) 
   // With --resume, what the resume would find too, so a sweep refuses a run before it starts any.
   if (o.resume && o.out.empty()) throw std::invalid_argument("--out: required with --resume (the run to continue)");
   const long resume_step = o.resume ? training::check_resumable(o.out, config) : 0;
+  // A new run's folder too, when it is named: a folder holding a run is refused before any
+  // writer starts (the ROS graph's logger among them).
+  if (!o.resume && !o.out.empty()) training::RunFolder::check_new(o.out);
   std::string verdict = "options ok: " + config.algo + " on " + config.task + " (" + config.variant +
                         (config.observer == "none" ? "" : ", observer " + config.observer) + ")";
   if (o.resume) verdict += "\nresumable: " + o.out + " from step " + std::to_string(resume_step);

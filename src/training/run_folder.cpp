@@ -251,15 +251,17 @@ bool same_value(const YAML::Node& a, const YAML::Node& b) {
   return YAML::Dump(a) == YAML::Dump(b);
 }
 
-// Refuses a folder a new run must not write in: a filesystem root, a folder holding a run or a
-// stray COMPLETE, or a folder holding anything a run does not write (a user's files would be
-// overwritten or deleted).
-void check_new_run_folder(const std::string& path) {
+}  // namespace
+
+void RunFolder::check_new(const std::string& path) {
   std::error_code error;
   const fs::path absolute = fs::weakly_canonical(fs::absolute(path), error);
   if (error) throw std::invalid_argument("out: " + path + ": " + error.message());
   if (absolute == absolute.root_path())
     throw std::invalid_argument("out: " + path + " is the filesystem root; give a folder of its own for the run");
+  if (fs::is_symlink(fs::symlink_status(path, error)) && !fs::exists(path, error))
+    throw std::invalid_argument("out: " + path + " is a symbolic link to " + fs::read_symlink(path, error).string() +
+                                ", which does not exist; give a folder, or make the link's target first");
   if (!fs::exists(path, error)) return;
   if (!fs::is_directory(path, error)) throw std::invalid_argument("out: " + path + " is a file, not a results folder");
   if (fs::exists(path + "/config.yaml"))
@@ -283,8 +285,6 @@ void check_new_run_folder(const std::string& path) {
                                 "); a new run takes a new or empty folder, so that nothing there is overwritten");
   }
 }
-
-}  // namespace
 
 namespace {
 
@@ -362,14 +362,14 @@ RunFolder::RunFolder(const std::string& path, const YAML::Node& config, const YA
     if (record_every > 0) record_ = std::make_unique<TrainingRecord>(path, record_every, record_columns);
     return;  // the tables open in resume_at(), once the checkpoint vouching for them is known
   }
-  check_new_run_folder(path);
+  check_new(path);
   const bool created = !fs::exists(path, error);
   fs::create_directories(path, error);
   if (error) throw std::invalid_argument("out: cannot create " + path + ": " + error.message());
   std::vector<std::string> written;  // what this constructor wrote, to remove if a write fails
   try {
     lock_ = std::make_unique<FolderLock>(path);
-    check_new_run_folder(path);  // a run that started here while this one was being set up
+    check_new(path);  // a run that started here while this one was being set up
     run_id_ = provenance["run_id"].Scalar();
     if (!task_file.empty() && config["task_file"]) keep_task_file(task_file, path, config["task_file"].Scalar(), written);
     written.push_back(config_path);
@@ -391,7 +391,7 @@ RunFolder::RunFolder(const std::string& path, const YAML::Node& config, const YA
     record_.reset();
     for (const auto& file : written) fs::remove(file, error);
     // The folders made for the task's copy too: a new run's folder held no task/ before
-    // (check_new_run_folder), so all of it is this start's.
+    // (check_new), so all of it is this start's.
     if (!task_file.empty()) fs::remove_all(fs::path(path) / "task", error);
     lock_.reset();
     if (created) fs::remove(path, error);

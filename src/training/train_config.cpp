@@ -422,6 +422,14 @@ void check_fits_memory(const TrainConfig& config, const AgentShape& shape) {
       networks = 4.0 * 5 *
                  (mlp_parameters(shape.obs_dim, loop->hidden, shape.act_dim) +
                   2 * mlp_parameters(shape.obs_dim + shape.act_dim, loop->hidden, 1));
+    } else if (in_group(config.algo, "lstm")) {
+      // LSTM-TD3's networks, each a memory branch (an LSTM over observation and action), a current
+      // branch and a combined layer of `width` units: about 6 width^2 parameters each, 3 networks
+      // and their targets, about 5 copies with the gradients and Adam's moments.
+      const double width = config.settings<Td3Config>().width, in = shape.obs_dim + shape.act_dim;
+      const double one = 4 * width * (in + width + 1) + (in + 1) * width + (2 * width + 1) * width + (width + 1);
+      networks = 4.0 * 5 * 3 * one;
+      field = "width";
     }
   } else if (in_group(config.algo, "ppo")) {
     const PpoConfig& s = config.settings<PpoConfig>();

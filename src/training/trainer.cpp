@@ -266,6 +266,10 @@ EpisodeScore run_deterministic_episode(Agent& agent, EnvironmentInterface& env) 
 
 YAML::Node read_settings_file(const std::string& path) {
   YAML::Node settings = load_yaml_file(path, "config");  // a repeated key is refused, naming its lines
+  // An empty file (or one of comments only) would train every default without a word.
+  if (!settings.IsMap() || settings.size() == 0)
+    throw std::invalid_argument("config: " + path + " holds no options (expected a map of option: value, such as "
+                                "task: hopper)");
   // A results folder's config.yaml reruns the run, if this build writes its format.
   if (settings.IsMap() && settings["format_version"]) {
     const std::string version = YAML::Dump(settings["format_version"]);

@@ -141,6 +141,12 @@ class RunFolder {
             const std::vector<std::string>& record_columns, const YAML::Node& provenance,
             const std::string& task_file = "");
 
+  // Refuses (std::invalid_argument naming "out") a folder a new run must not write in: a
+  // filesystem root, a dangling link, a file, a folder holding a run or a stray COMPLETE, or a
+  // folder holding anything a run does not write (a user's files would be overwritten or
+  // deleted); writes nothing.
+  static void check_new(const std::string& path);
+
   const std::string& path() const { return path_; }
   bool complete() const;
   CsvTable& progress() { return progress_; }
