@@ -24,3 +24,23 @@ seeds: [0, 1, 2]
 where:
   - match: {task: walker2d, variant: rn, algo: [td3, mtd3_5]}
     set: {record_every: 10}
+# The paper's claims on these cells, by its figure (the maximum), at this design's three seeds:
+# the inversion (PPO above TD3 and SAC under noise), the MDP order (TD3 and SAC above PPO) and the
+# multi-step gain (MTD3(5) above TD3, MSAC(5) above SAC under noise), on both tasks; one family,
+# Welch's test, Holm's correction.
+claims:
+  families:
+    paper: {test: welch, alpha: 0.05, correction: holm, smallest_effect: {return: 200}}
+  list:
+    - {name: walker2d_rn_ppo_over_td3, better: walker2d_rn_ppo, than: walker2d_rn_td3, figure: max, sided: one, family: paper}
+    - {name: walker2d_rn_ppo_over_sac, better: walker2d_rn_ppo, than: walker2d_rn_sac, figure: max, sided: one, family: paper}
+    - {name: walker2d_mdp_td3_over_ppo, better: walker2d_mdp_td3, than: walker2d_mdp_ppo, figure: max, sided: one, family: paper}
+    - {name: walker2d_mdp_sac_over_ppo, better: walker2d_mdp_sac, than: walker2d_mdp_ppo, figure: max, sided: one, family: paper}
+    - {name: walker2d_rn_mtd3_5_over_td3, better: walker2d_rn_mtd3_5, than: walker2d_rn_td3, figure: max, sided: one, family: paper}
+    - {name: walker2d_rn_msac_5_over_sac, better: walker2d_rn_msac_5, than: walker2d_rn_sac, figure: max, sided: one, family: paper}
+    - {name: hopper_rn_ppo_over_td3, better: hopper_rn_ppo, than: hopper_rn_td3, figure: max, sided: one, family: paper}
+    - {name: hopper_rn_ppo_over_sac, better: hopper_rn_ppo, than: hopper_rn_sac, figure: max, sided: one, family: paper}
+    - {name: hopper_mdp_td3_over_ppo, better: hopper_mdp_td3, than: hopper_mdp_ppo, figure: max, sided: one, family: paper}
+    - {name: hopper_mdp_sac_over_ppo, better: hopper_mdp_sac, than: hopper_mdp_ppo, figure: max, sided: one, family: paper}
+    - {name: hopper_rn_mtd3_5_over_td3, better: hopper_rn_mtd3_5, than: hopper_rn_td3, figure: max, sided: one, family: paper}
+    - {name: hopper_rn_msac_5_over_sac, better: hopper_rn_msac_5, than: hopper_rn_sac, figure: max, sided: one, family: paper}

@@ -24,3 +24,42 @@ axes:
     - {name: hopper_rv_mtd3_5, set: {task: hopper, variant: rv, algo: mtd3, n: 5}}
     - {name: hopper_rv_ppo, set: {task: hopper, variant: rv, algo: ppo}}
 seeds: [0, 1, 2]
+# Every comparison results/observers/README.md makes: each observer's series against TD3, MTD3(5)
+# and PPO of its cell, by the maximum and by the final figure, two-sided (30 claims, one family,
+# Welch's test, Holm's correction). The P-RN baselines are the headline's seeds 0-2.
+claims:
+  trees:
+    headline: {path: ../../results/headline, seeds: [0, 1, 2]}
+  families:
+    observers: {test: welch, alpha: 0.05, correction: holm, smallest_effect: {return: 200}}
+  list:
+    - {name: hopper_rn_td3_stack4_vs_td3_max, better: hopper_rn_td3_stack4, than: headline/hopper_rn_td3, figure: max, sided: two, family: observers}
+    - {name: hopper_rn_td3_stack4_vs_mtd3_5_max, better: hopper_rn_td3_stack4, than: headline/hopper_rn_mtd3_5, figure: max, sided: two, family: observers}
+    - {name: hopper_rn_td3_stack4_vs_ppo_max, better: hopper_rn_td3_stack4, than: headline/hopper_rn_ppo, figure: max, sided: two, family: observers}
+    - {name: hopper_rn_td3_kf_vs_td3_max, better: hopper_rn_td3_kf, than: headline/hopper_rn_td3, figure: max, sided: two, family: observers}
+    - {name: hopper_rn_td3_kf_vs_mtd3_5_max, better: hopper_rn_td3_kf, than: headline/hopper_rn_mtd3_5, figure: max, sided: two, family: observers}
+    - {name: hopper_rn_td3_kf_vs_ppo_max, better: hopper_rn_td3_kf, than: headline/hopper_rn_ppo, figure: max, sided: two, family: observers}
+    - {name: walker2d_rn_td3_stack4_vs_td3_max, better: walker2d_rn_td3_stack4, than: headline/walker2d_rn_td3, figure: max, sided: two, family: observers}
+    - {name: walker2d_rn_td3_stack4_vs_mtd3_5_max, better: walker2d_rn_td3_stack4, than: headline/walker2d_rn_mtd3_5, figure: max, sided: two, family: observers}
+    - {name: walker2d_rn_td3_stack4_vs_ppo_max, better: walker2d_rn_td3_stack4, than: headline/walker2d_rn_ppo, figure: max, sided: two, family: observers}
+    - {name: walker2d_rn_td3_kf_vs_td3_max, better: walker2d_rn_td3_kf, than: headline/walker2d_rn_td3, figure: max, sided: two, family: observers}
+    - {name: walker2d_rn_td3_kf_vs_mtd3_5_max, better: walker2d_rn_td3_kf, than: headline/walker2d_rn_mtd3_5, figure: max, sided: two, family: observers}
+    - {name: walker2d_rn_td3_kf_vs_ppo_max, better: walker2d_rn_td3_kf, than: headline/walker2d_rn_ppo, figure: max, sided: two, family: observers}
+    - {name: hopper_rv_td3_fd_vs_td3_max, better: hopper_rv_td3_fd, than: hopper_rv_td3, figure: max, sided: two, family: observers}
+    - {name: hopper_rv_td3_fd_vs_mtd3_5_max, better: hopper_rv_td3_fd, than: hopper_rv_mtd3_5, figure: max, sided: two, family: observers}
+    - {name: hopper_rv_td3_fd_vs_ppo_max, better: hopper_rv_td3_fd, than: hopper_rv_ppo, figure: max, sided: two, family: observers}
+    - {name: hopper_rn_td3_stack4_vs_td3_final, better: hopper_rn_td3_stack4, than: headline/hopper_rn_td3, figure: final, sided: two, family: observers}
+    - {name: hopper_rn_td3_stack4_vs_mtd3_5_final, better: hopper_rn_td3_stack4, than: headline/hopper_rn_mtd3_5, figure: final, sided: two, family: observers}
+    - {name: hopper_rn_td3_stack4_vs_ppo_final, better: hopper_rn_td3_stack4, than: headline/hopper_rn_ppo, figure: final, sided: two, family: observers}
+    - {name: hopper_rn_td3_kf_vs_td3_final, better: hopper_rn_td3_kf, than: headline/hopper_rn_td3, figure: final, sided: two, family: observers}
+    - {name: hopper_rn_td3_kf_vs_mtd3_5_final, better: hopper_rn_td3_kf, than: headline/hopper_rn_mtd3_5, figure: final, sided: two, family: observers}
+    - {name: hopper_rn_td3_kf_vs_ppo_final, better: hopper_rn_td3_kf, than: headline/hopper_rn_ppo, figure: final, sided: two, family: observers}
+    - {name: walker2d_rn_td3_stack4_vs_td3_final, better: walker2d_rn_td3_stack4, than: headline/walker2d_rn_td3, figure: final, sided: two, family: observers}
+    - {name: walker2d_rn_td3_stack4_vs_mtd3_5_final, better: walker2d_rn_td3_stack4, than: headline/walker2d_rn_mtd3_5, figure: final, sided: two, family: observers}
+    - {name: walker2d_rn_td3_stack4_vs_ppo_final, better: walker2d_rn_td3_stack4, than: headline/walker2d_rn_ppo, figure: final, sided: two, family: observers}
+    - {name: walker2d_rn_td3_kf_vs_td3_final, better: walker2d_rn_td3_kf, than: headline/walker2d_rn_td3, figure: final, sided: two, family: observers}
+    - {name: walker2d_rn_td3_kf_vs_mtd3_5_final, better: walker2d_rn_td3_kf, than: headline/walker2d_rn_mtd3_5, figure: final, sided: two, family: observers}
+    - {name: walker2d_rn_td3_kf_vs_ppo_final, better: walker2d_rn_td3_kf, than: headline/walker2d_rn_ppo, figure: final, sided: two, family: observers}
+    - {name: hopper_rv_td3_fd_vs_td3_final, better: hopper_rv_td3_fd, than: hopper_rv_td3, figure: final, sided: two, family: observers}
+    - {name: hopper_rv_td3_fd_vs_mtd3_5_final, better: hopper_rv_td3_fd, than: hopper_rv_mtd3_5, figure: final, sided: two, family: observers}
+    - {name: hopper_rv_td3_fd_vs_ppo_final, better: hopper_rv_td3_fd, than: hopper_rv_ppo, figure: final, sided: two, family: observers}

@@ -14,6 +14,10 @@
     where:                      # optional: more options for the runs that match by name parts
       - match: {variant: rn, algo: [td3, mtd3_5]}
         set: {record_every: 10}
+    claims:                     # optional: what the study claims, declared before its runs (claims.py)
+      families: {main: {test: welch, alpha: 0.05, correction: holm}}
+      list:
+        - {name: mtd3_over_td3, better: rn_mtd3_5, than: rn_td3, figure: max, sided: one, family: main}
 
 A run's name joins the names of its axis values in axis order, then s<seed>:
 hopper_rn_mtd3_5_s0 above has no task part because task is not an axis. A plain value names
@@ -37,7 +41,7 @@ from . import yaml_input
 from .errors import BadInput
 from .train_options import REQUIRED, check_option
 
-TOP_LEVEL_KEYS = ("description", "base", "axes", "seeds", "where")
+TOP_LEVEL_KEYS = ("description", "base", "axes", "seeds", "where", "claims")
 NAME_PART = re.compile(r"[A-Za-z0-9.\-]+(_[A-Za-z0-9.\-]+)*")
 
 
@@ -56,7 +60,7 @@ class Experiment:
     source: str  # where it came from, for messages
     description: str
     runs: tuple
-
+    claims: object = None  # claims.Claims, when the file declares them
 
 def load_experiment(path):
     """Reads, checks and expands an experiment file; raises BadInput naming the field."""
@@ -145,7 +149,13 @@ def experiment_from_data(data, source, name, folder=None):
             runs.append(Run(run_name, dict(options, seed=seed)))
 
     description = data.get("description") or ""
-    return Experiment(name=name, source=source, description=str(description).strip(), runs=tuple(runs))
+    declared = None
+    if "claims" in data:
+        from .claims import parse_claims
+        cells = {run.name.rsplit("_s", 1)[0] for run in runs}
+        declared = parse_claims(data["claims"], source, cells, list(seeds), folder)
+    return Experiment(name=name, source=source, description=str(description).strip(), runs=tuple(runs),
+                      claims=declared)
 
 
 def _refinements(where, axes, axis_values, fail):

@@ -11,6 +11,8 @@ from . import baselines, plots
 from .cells import PPO_STATISTICS, build_cells, is_pomdp, label_rank, read_results
 from .errors import BAD_INPUT_EXIT_CODE, BadInput
 from .cell_claims import cell_claims, claims_table
+from .claims import write_verdicts
+from .experiment import load_experiment
 from .field_section import (CLAIM_CSV_COLUMNS, cell_iqm, claim_csv_fields, claim_statistics,
                             claims_statistics_table, iqm_table, number, profile_panels, write_profiles_csv)
 from .field_stats import BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, POWER
@@ -61,6 +63,9 @@ def parse_arguments(argv):
                                           "(default: the package's own)")
     parser.add_argument("--train", help="the train tool whose registries name the tasks and algorithms "
                                         "(default: the package's own)")
+    parser.add_argument("--claims", metavar="EXPERIMENT",
+                        help="an experiment file whose declared claims (claims:) get their verdicts, written to "
+                             "OUT/verdicts.md (docs/experiments.md, \"Claims and verdicts\")")
     parser.add_argument("--paper-table", default=str(PAPER_TABLE),
                         help="the paper's table of returns (default: data/paper_table3_max_avg_return.csv)")
     return parser.parse_args(argv)
@@ -70,8 +75,18 @@ def main(argv=None):
     args = parse_arguments(sys.argv[1:] if argv is None else argv)
     try:
         use(find_train(args.train))
-        return write_report(Path(args.results), Path(args.out) if args.out else Path(args.results) / "report",
-                            args.smoothing, args.paper_table, args.ppo_statistic, args.rollout)
+        experiment = None
+        if args.claims:  # checked before anything is written
+            experiment = load_experiment(args.claims)
+            if experiment.claims is None:
+                raise BadInput(f"claims: {args.claims} declares no claims (claims: in the experiment file)")
+        out = Path(args.out) if args.out else Path(args.results) / "report"
+        code = write_report(Path(args.results), out, args.smoothing, args.paper_table, args.ppo_statistic,
+                            args.rollout)
+        if experiment is not None:
+            found = write_verdicts(experiment, Path(args.results), out / "verdicts.md")
+            print(f"report: verdicts of {len(found)} claims in {out / 'verdicts.md'}")
+        return code
     except BadInput as e:
         print(f"error: {e}", file=sys.stderr)
         return BAD_INPUT_EXIT_CODE

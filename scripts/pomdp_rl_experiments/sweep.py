@@ -49,6 +49,14 @@ def parse_arguments(argv):
                         help="slurm: an extra #SBATCH line, e.g. --sbatch-arg=--partition=long (repeatable)")
     parser.add_argument("--status-every", type=float, default=60.0, metavar="SECONDS",
                         help="seconds between status lines while runs train (default 60)")
+    parser.add_argument("--until-decided", action="store_true",
+                        help="the experiment's claims (claims:, with sequential: {block, cap}): look at their "
+                             "verdicts, add a block of seeds to the cells of the claims still not shown, train "
+                             "them, look again, until every claim is decided or the cap is reached; each look is "
+                             "recorded in OUT/looks/<experiment>.yaml")
+    parser.add_argument("--look-only", action="store_true",
+                        help="with --until-decided: record the look at the seeds there now and name the next "
+                             "block, train nothing (for a study whose build trains its blocks elsewhere)")
     parser.add_argument("--allow-other-build", action="store_true",
                         help="train into a results tree that holds runs of another build (a study is one build: "
                              "refused without this; each new run's provenance.yaml records the override)")
@@ -74,6 +82,10 @@ def sweep(args):
     use(train)  # the experiment's names are checked against this tool's registries
     experiment = load_experiment(args.experiment)
     out = Path(args.out) if args.out else Path("runs") / experiment.name
+    if args.look_only and not args.until_decided:
+        raise BadInput("--look-only: only with --until-decided")
+    if args.until_decided:
+        return until_decided(experiment, out, train, args)
     return run_experiment(experiment, out, train, jobs=args.jobs, executor=args.executor, dry_run=args.dry_run,
                           wait=args.wait, sbatch_args=args.sbatch_arg, status_every=args.status_every,
                           allow_other_build=args.allow_other_build)
@@ -137,6 +149,74 @@ def run_experiment(experiment, out, train, jobs=None, executor="local", dry_run=
     if executor == "slurm":
         return run_on_slurm(experiment, to_run, train, out, jobs, wait, sbatch_args, status_every)
     return run_locally(to_run, jobs, status_every)
+
+
+def until_decided(experiment, out, train, args):
+    """Seeds until decided (claims.py): look at the claims' verdicts, add a block of seeds to the
+    own cells of the claims still `not shown`, train them, look again, to the cap. Each look is
+    recorded in OUT/looks/<experiment>.yaml once its seeds are all COMPLETE: its seeds, the seeds
+    added, alpha at each look, the boundary and every verdict. Returns the exit code."""
+    import dataclasses
+    import yaml
+    from .claims import current_verdicts, looks_path, planned_looks, read_looks
+    from .experiment import Run
+    claims = experiment.claims
+    if claims is None or claims.sequential is None:
+        raise BadInput(f"{experiment.source}: --until-decided needs claims with sequential: {{block, cap}}")
+    by_cell = {}
+    for run in experiment.runs:
+        by_cell.setdefault(run.name.rsplit("_s", 1)[0], run)
+    path = looks_path(out, experiment.name)
+    looks = read_looks(out, experiment.name)
+    added = list(looks[-1]["added"]) if looks else []
+    while True:
+        found, looks = current_verdicts(claims, out, experiment.name, added)
+        seeds = sorted(set(claims.seeds) | set(added))
+        family = next(iter(claims.families.values()))
+        entry = {"look": len(looks) + 1, "seeds": seeds, "added": added,
+                 "alpha_per_look": family.alpha / planned_looks(claims), "planned_looks": planned_looks(claims),
+                 "boundary": "alpha split equally over the planned looks (Bonferroni over looks)",
+                 "verdicts": {v.claim.name: {"verdict": v.verdict.split(" (at look")[0],
+                                             "p_adjusted": None if v.p_adjusted != v.p_adjusted else round(v.p_adjusted, 6),
+                                             "runs": [v.n_better, v.n_than]} for v in found}}
+        if looks and looks[-1]["added"] == added:
+            entry["look"] = looks[-1]["look"]
+            looks[-1] = entry  # the same look again: its verdicts as the runs give them now
+        else:
+            looks.append(entry)
+        if not args.dry_run:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(yaml.safe_dump(looks, sort_keys=False))
+        say(f"look {entry['look']} of {planned_looks(claims)} at {len(seeds)} seeds (alpha "
+            f"{entry['alpha_per_look']:.4g} each): " + "; ".join(f"{v.claim.name} {v.verdict}" for v in found))
+        open_claims = [v.claim for v in found if v.verdict == "not shown"]
+        if not open_claims:
+            say("every claim is decided")
+            return 0
+        if len(seeds) >= claims.sequential.cap:
+            say(f"the cap of {claims.sequential.cap} seeds is reached; {len(open_claims)} claim(s) stay not shown")
+            return 0
+        block = list(range(max(seeds) + 1, max(seeds) + 1 + min(claims.sequential.block,
+                                                                   claims.sequential.cap - len(seeds))))
+        cells = sorted({cell for c in open_claims for cell in (c.better, c.than) if "/" not in cell})
+        runs = tuple(Run(f"{cell}_s{seed}", dict(by_cell[cell].options, seed=seed)) for cell in cells for seed in block)
+        say(f"next block: seeds {block[0]}-{block[-1]} of {', '.join(cells)} ({len(runs)} runs)")
+        if args.look_only:
+            if any(run_state(out / run.name) != DONE for run in runs):
+                return 0  # the next look, once they are trained
+            added = sorted(set(added) | set(block))
+            continue
+        code = run_experiment(dataclasses.replace(experiment, runs=runs), out, train, jobs=args.jobs,
+                              executor=args.executor, dry_run=args.dry_run, wait=args.wait,
+                              sbatch_args=args.sbatch_arg, status_every=args.status_every,
+                              allow_other_build=args.allow_other_build)
+        if code != 0 or args.dry_run or (args.executor == "slurm" and not args.wait):
+            return code
+        waiting = [run.name for run in runs if run_state(out / run.name) != DONE]
+        if waiting:  # trained elsewhere now: the next look waits for them (the same command again)
+            say(f"the next look waits for {_names(waiting)} (being written by another process)")
+            return 0
+        added = sorted(set(added) | set(block))
 
 
 def check_one_build(out, train, allow_other_build):
