@@ -272,7 +272,7 @@ def adjusted(pvalues, method, alpha):
     out = [math.nan] * len(pvalues)
     if not finite:
         return out
-    if method == "none":
+    if method == "none" or len(finite) == 1:  # a family of one: every correction leaves its p as it is
         for i in finite:
             out[i] = pvalues[i]
         return out
@@ -323,8 +323,8 @@ def power_at(effect, sd, n_better, n_than, alpha, sided):
         return 1.0, 2
     alternative = "larger" if sided == "one" else "two-sided"
     analysis = TTestIndPower()
-    with warnings.catch_warnings():  # scipy's noncentral t warns inside statsmodels' root search
-        warnings.simplefilter("ignore", RuntimeWarning)
+    with warnings.catch_warnings():  # scipy's noncentral t and statsmodels' root search warn on the way
+        warnings.simplefilter("ignore")
         return _power_and_seeds(analysis, d, n_better, n_than, alpha, alternative)
 
 

@@ -5,6 +5,7 @@ set(POMDP_RL_EXPERIMENT_TESTS
   test_sweep_local       # runs, skips, resumes, bad input; real tiny runs
   test_sweep_slurm       # a job array on a single-node Slurm the test starts and stops
   test_report            # the report on results with known answers
+  test_claims            # declared claims: each verdict kind, Holm by hand, bad claims, the sequential null
   test_diagnose          # the staged diagnostic with a tiny budget
   test_registry          # the Python tools and the docs hold no names of their own
   test_coverage          # TriMap on known clusters, the coverage figures from real training records
