@@ -496,17 +496,21 @@ def current_verdicts(claims, tree, experiment_name, added=None):
     return found, looks
 
 
-def write_verdicts(experiment, tree, path):
-    """verdicts.md of the experiment's claims over the runs in `tree`, at `path`."""
-    claims = experiment.claims
-    found, looks = current_verdicts(claims, tree, experiment.name)
-    look = None
-    if claims.sequential:
-        look = (f"Sequential design: blocks of {claims.sequential.block} seeds up to {claims.sequential.cap} a cell, "
-                f"{planned_looks(claims)} planned looks, alpha split equally over them (each look tests at "
-                f"alpha / {planned_looks(claims)}); looks recorded so far: {len(looks)} "
-                f"(looks/{experiment.name}.yaml).")
-    text = verdicts_markdown(claims, found, f"Verdicts of {experiment.source}", look)
+def write_verdicts(experiments, tree, path):
+    """verdicts.md of the experiments' claims over the runs in `tree`, a section per experiment
+    file, at `path`; returns every Verdict."""
+    sections, every = [], []
+    for experiment in experiments:
+        claims = experiment.claims
+        found, looks = current_verdicts(claims, tree, experiment.name)
+        look = None
+        if claims.sequential:
+            look = (f"Sequential design: blocks of {claims.sequential.block} seeds up to {claims.sequential.cap} a "
+                    f"cell, {planned_looks(claims)} planned looks, alpha split equally over them (each look tests at "
+                    f"alpha / {planned_looks(claims)}); looks recorded so far: {len(looks)} "
+                    f"(looks/{experiment.name}.yaml).")
+        sections.append(verdicts_markdown(claims, found, f"Verdicts of {experiment.source}", look))
+        every += found
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    Path(path).write_text(text)
-    return found
+    Path(path).write_text("\n".join(sections))
+    return every

@@ -40,20 +40,32 @@ def smoothing_text(sigma_steps):
     return f"{sigma_steps:,.0f} steps"
 
 
+# The band of a curve: a 95% percentile bootstrap interval of the mean over seeds at each step,
+# from this many resamples of the cell's runs, with one fixed stream (the same tree, the same figure).
+BAND_RESAMPLES = 2000
+BAND_SEED = 0
+
+
 def cell_curve(cell, sigma_steps=None):
-    """(steps, smoothed mean, smoothed std) over the cell's seeds, on the steps all seeds have;
-    sigma_steps: the Gaussian's width in environment steps (None: default_smoothing of the cell),
-    0 for none. Edges are padded with the end values."""
+    """(steps, smoothed mean, band) over the cell's seeds, on the steps all seeds have: each run's
+    curve smoothed by a Gaussian of sigma_steps environment steps (None: default_smoothing of the
+    cell; 0: none; edges padded with the end values), their mean, and the band, (low, high) of the
+    95% bootstrap interval of that mean over the runs, or None below MIN_INTERVAL_VALUES runs."""
     common = sorted(set.intersection(*(set(r.steps) for r in cell.runs)))
-    table = np.array([[dict(zip(r.steps, r.returns))[s] for s in common] for r in cell.runs])
-    mean, std = table.mean(axis=0), table.std(axis=0)
+    table = np.array([[dict(zip(r.steps, r.returns))[s] for s in common] for r in cell.runs], dtype=float)
     if sigma_steps is None:
         sigma_steps = default_smoothing([cell])
     if sigma_steps > 0 and len(common) > 1:
         sigma = sigma_steps / float(np.median(np.diff(common)))  # in evaluations
-        mean = gaussian_filter1d(mean, sigma, mode="nearest")
-        std = gaussian_filter1d(std, sigma, mode="nearest")
-    return np.array(common), mean, std
+        table = gaussian_filter1d(table, sigma, axis=1, mode="nearest")
+    mean = table.mean(axis=0)
+    band = None
+    if len(table) >= MIN_INTERVAL_VALUES:
+        rng = np.random.default_rng(BAND_SEED)
+        picks = rng.integers(0, len(table), size=(BAND_RESAMPLES, len(table)))
+        means = table[picks].mean(axis=1)  # (resamples, steps)
+        band = (np.percentile(means, 2.5, axis=0), np.percentile(means, 97.5, axis=0))
+    return np.array(common), mean, band
 
 
 def learning_curves(cells, folder, sigma_steps=None):
@@ -95,8 +107,9 @@ def seed_markers(seeds):
 
 def _plot_curves(cells, path, title, sigma_steps):
     """Each run's evaluations as its seed's marker on a thin line of its own (so a seed can be
-    followed, and a maximum stays visible), the seeds' mean smoothed as a thick line, and ±½ std
-    as a band where the cell has more than one seed; one colour per cell, no two alike."""
+    followed, and a maximum stays visible), the seeds' mean smoothed as a thick line, and the 95%
+    bootstrap interval of that mean as a band where the cell has at least MIN_INTERVAL_VALUES seeds;
+    one colour per cell, no two alike."""
     cells = sorted(cells, key=lambda c: label_rank(c.label))
     markers = seed_markers({r.config.get("seed") for c in cells for r in c.runs})
     fig, ax = plt.subplots(figsize=(8.4, 4.4))
@@ -105,13 +118,14 @@ def _plot_curves(cells, path, title, sigma_steps):
         for run in cell.runs:
             ax.plot(run.steps, run.returns, color=colour, linewidth=0.4, alpha=0.6,
                     marker=markers[run.config.get("seed")], markersize=3.2, markeredgewidth=0)
-        steps, mean, std = cell_curve(cell, sigma_steps)
+        steps, mean, band = cell_curve(cell, sigma_steps)
         seeds = len(cell.runs)
         series.append(ax.plot(steps, mean, color=colour, linewidth=1.8,
                               label=f"{cell.label} ({seeds} seed{'s' if seeds > 1 else ''})")[0])
-        if seeds > 1:
-            ax.fill_between(steps, mean - std / 2, mean + std / 2, color=colour, alpha=0.15, linewidth=0)
-    band = ", ±½ std" if any(len(c.runs) > 1 for c in cells) else ""
+        if band is not None:
+            ax.fill_between(steps, band[0], band[1], color=colour, alpha=0.15, linewidth=0)
+    band = (f", band: 95% bootstrap interval of the mean over seeds (cells of {MIN_INTERVAL_VALUES}+ seeds)"
+            if any(len(c.runs) >= MIN_INTERVAL_VALUES for c in cells) else "")
     ax.set_title(f"{title}: each run's evaluations (its seed's marker, thin line),\nmean over seeds smoothed by "
                  f"σ = {smoothing_text(sigma_steps)}{band}")  # two lines: one is cut off at the figure's width
     ax.title.set_fontsize(9)

@@ -63,9 +63,10 @@ def parse_arguments(argv):
                                           "(default: the package's own)")
     parser.add_argument("--train", help="the train tool whose registries name the tasks and algorithms "
                                         "(default: the package's own)")
-    parser.add_argument("--claims", metavar="EXPERIMENT",
+    parser.add_argument("--claims", metavar="EXPERIMENT", action="append", default=[],
                         help="an experiment file whose declared claims (claims:) get their verdicts, written to "
-                             "OUT/verdicts.md (docs/experiments.md, \"Claims and verdicts\")")
+                             "OUT/verdicts.md, a section per file (repeatable; docs/experiments.md, \"Claims and "
+                             "verdicts\")")
     parser.add_argument("--paper-table", default=str(PAPER_TABLE),
                         help="the paper's table of returns (default: data/paper_table3_max_avg_return.csv)")
     return parser.parse_args(argv)
@@ -75,16 +76,15 @@ def main(argv=None):
     args = parse_arguments(sys.argv[1:] if argv is None else argv)
     try:
         use(find_train(args.train))
-        experiment = None
-        if args.claims:  # checked before anything is written
-            experiment = load_experiment(args.claims)
+        experiments = [load_experiment(path) for path in args.claims]  # checked before anything is written
+        for path, experiment in zip(args.claims, experiments):
             if experiment.claims is None:
-                raise BadInput(f"claims: {args.claims} declares no claims (claims: in the experiment file)")
+                raise BadInput(f"claims: {path} declares no claims (claims: in the experiment file)")
         out = Path(args.out) if args.out else Path(args.results) / "report"
         code = write_report(Path(args.results), out, args.smoothing, args.paper_table, args.ppo_statistic,
                             args.rollout)
-        if experiment is not None:
-            found = write_verdicts(experiment, Path(args.results), out / "verdicts.md")
+        if experiments:
+            found = write_verdicts(experiments, Path(args.results), out / "verdicts.md")
             print(f"report: verdicts of {len(found)} claims in {out / 'verdicts.md'}")
         return code
     except BadInput as e:

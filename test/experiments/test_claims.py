@@ -147,6 +147,29 @@ class BadClaims(unittest.TestCase):
                      [claim("up", "ahead", "behind", figure="mean")])
 
 
+class CurveBands(unittest.TestCase):
+    """The learning curves' bands: the 95% bootstrap interval of the mean over seeds, none below 3."""
+
+    def test_band_is_a_bootstrap_interval_of_the_mean(self):
+        from pomdp_rl_experiments.cells import Cell, RunResult
+        from pomdp_rl_experiments.plots import cell_curve
+        rng = np.random.default_rng(3)
+        returns = [list(rng.normal(100 * i, 30, size=40)) for i in range(1, 6)]
+        runs = [RunResult(Path(), f"s{i}", {"seed": i}, list(range(1, 41)), r) for i, r in enumerate(returns)]
+        _, mean, band = cell_curve(Cell("t", "MDP", "TD3", "TD3", True, runs), sigma_steps=0)
+        np.testing.assert_allclose(mean, np.mean(returns, axis=0))
+        # An independent bootstrap of the mean at one step, by hand: the same interval to a few percent
+        # of the seeds' spread (both from 2000 resamples).
+        at = np.array(returns)[:, 7]
+        hand = np.random.default_rng(11).choice(at, size=(20000, 5)).mean(axis=1)
+        low, high = np.percentile(hand, [2.5, 97.5])
+        self.assertAlmostEqual(band[0][7], low, delta=0.05 * at.std())
+        self.assertAlmostEqual(band[1][7], high, delta=0.05 * at.std())
+        self.assertTrue(np.all(band[0] <= mean) and np.all(mean <= band[1]))
+        _, _, none = cell_curve(Cell("t", "MDP", "TD3", "TD3", True, runs[:2]), sigma_steps=0)
+        self.assertIsNone(none)
+
+
 class SequentialNull(unittest.TestCase):
     """sweep --until-decided's design, simulated: looks at 10, 15, 20 and 25 seeds a side, each
     deciding with claims.decide at alpha / 4, a study stopping at its first decided look."""
