@@ -304,6 +304,9 @@ if(CATKIN_ENABLE_TESTING)
   # the wrappers and launch files as a user runs them, from a folder of their own, on a roscore of the test's own
   add_test(NAME test_ros_day_one COMMAND ${PROJECT_SOURCE_DIR}/test/ros/day_one_test.sh ${CATKIN_DEVEL_PREFIX}/setup.bash)
   set_tests_properties(test_ros_day_one PROPERTIES TIMEOUT 900)
+  # a refused experiment (a re-run on a finished run, a train folder, a bag there) touches nothing
+  add_test(NAME test_ros_rerun COMMAND ${PROJECT_SOURCE_DIR}/test/ros/rerun_test.sh ${CATKIN_DEVEL_PREFIX}/setup.bash)
+  set_tests_properties(test_ros_rerun PROPERTIES TIMEOUT 600)
   # every reader of a run folder (resume, play, export, the agent's play mode) refuses a tampered one
   add_test(NAME test_sealed_readers
     COMMAND ${PROJECT_SOURCE_DIR}/test/ros/sealed_readers_test.sh ${CATKIN_DEVEL_PREFIX}/setup.bash ${PROJECT_SOURCE_DIR})

@@ -136,7 +136,7 @@ expect_refused "act_noise: must be a finite decimal number.*'.inf'" --config inf
 printf 'steps: nan\n' > overridden.yaml
 expect_refused "steps: must be a decimal integer .*got 'nan' \(in overridden.yaml, where the command line overrides it\)" --config overridden.yaml --task hopper --steps 600 --out t9b
 expect_refused "act_noise: must be a finite decimal number" "${run[@]}" --variant rn --set act_noise=nan --out t10
-expect_refused "variant: dly:k must be a finite decimal number, got '0x10'" "${run[@]}" --variant 'dly:k=0x10' --out t11
+expect_refused "variant: dly:k must be a decimal integer \(digits only\), got '0x10'" "${run[@]}" --variant 'dly:k=0x10' --out t11
 expect_refused "policy_delay: must be a decimal integer" "${run[@]}" --variant rn --set 'policy_delay=0x10' --out t12
 expect_refused "--steps: must be an integer >= 1, got ' 5'" "${run[@]}" --variant rn --steps ' 5' --out t13
 expect_refused "--steps: must be an integer >= 1, got '5 '" "${run[@]}" --variant rn --steps '5 ' --out t14

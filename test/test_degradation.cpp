@@ -218,7 +218,11 @@ TEST(Parse, BadSpecsNameTheFieldAndTheAllowedValues) {
   EXPECT_EQ(degradation::allowed_stage_names(), allowed);
   EXPECT_EQ(error_of("flk:q=0.1"), "variant: stage 'flk' has no parameter 'q' (allowed: p)");
   EXPECT_NE(error_of("flk:p=abc").find("flk:p must be a finite decimal number"), std::string::npos);
-  EXPECT_EQ(error_of("dly:k=0x10"), "variant: dly:k must be a finite decimal number, got '0x10'");
+  EXPECT_EQ(error_of("dly:k=0x10"), "variant: dly:k must be a decimal integer (digits only), got '0x10'");
+  // An integer parameter as strictly as --set takes integers: no exponent.
+  EXPECT_EQ(error_of("dly:k=1e3"), "variant: dly:k must be a decimal integer (digits only), got '1e3'");
+  EXPECT_EQ(error_of("mdp+rv").rfind("variant: 'mdp' stands alone (no stage at all) and is not a stage of a chain, as in "
+                                     "'mdp+rv'; leave it out (allowed stages: ", 0), 0u) << error_of("mdp+rv");
   EXPECT_EQ(error_of("rn:sigma=inf"), "variant: rn:sigma must be a finite decimal number, got 'inf'");
   EXPECT_EQ(error_of("rn:sigma= 0.1"), "variant: rn:sigma must be a finite decimal number, got ' 0.1'");
   // A value without a key is the parameter at its place: "flk:p" gives p the value 'p'.

@@ -130,7 +130,7 @@ TEST(Observers, BadSpecsNameTheFieldAndTheAllowedValues) {
   EXPECT_EQ(error_of([] { degradation::parse_observer("hold+"); }),
             "observer: 'hold+' has an empty stage (allowed: " + allowed + ", joined by '+')");
   EXPECT_EQ(error_of([] { degradation::parse_observer("stack:k=nan"); }),
-            "observer: stack:k must be a finite decimal number, got 'nan'");
+            "observer: stack:k must be a decimal integer (digits only), got 'nan'");
   // fd needs positions: velocities only (or rv+... left none) is refused.
   const base::ObservationLayout velocities = {{"c.vel", base::EntryKind::kVelocity}};
   EXPECT_NE(error_of([&] { observer("fd", velocities); }).find("observer: fd: the observation has no position entry"),

@@ -222,7 +222,14 @@ TEST_F(BadTaskFile, NonFiniteOrBadNumbers) {
   EXPECT_EQ(error_with("forward_velocity: 1.0", "forward_velocity: .nan"),
             "task: " + path + ": reward[0].forward_velocity: must be a finite decimal number (such as 0.1 or 1e-4), got '.nan'");
   EXPECT_EQ(error_with("frame_skip: 4", "frame_skip: 0"),
-            "task: " + path + ": frame_skip: must be an integer >= 1, got 0");
+            "task: " + path + ": frame_skip: must be an integer in [1, 1000], got 0");
+  // Bounds that keep a task finite and quick: a step of a billion physics steps, reset noise of 1e300.
+  EXPECT_EQ(error_with("frame_skip: 4", "frame_skip: 1000000000"),
+            "task: " + path + ": frame_skip: must be an integer in [1, 1000], got 1000000000");
+  EXPECT_EQ(error_with("qvel: {uniform: 5.0e-3}", "qvel: {uniform: 1e300}"),
+            "task: " + path + ": reset_noise.qvel.uniform: must be in [0, 10] (qpos in rad or m, qvel per second), got 1e+300");
+  EXPECT_NE(error_with("name: hopper", "name: " + std::string(5000, 'p')).find(
+                "name: must be 1 to 64 lower-case letters, digits and _"), std::string::npos);
   EXPECT_EQ(error_with("above: 0.7}", "above: 0.7, below: 0.5}"),
             "task: " + path + ": healthy.ranges[1]: needs above < below");
   EXPECT_EQ(error_with("qvel: {uniform: 5.0e-3}", "qvel: {gaussian: 5.0e-3}"),

@@ -255,7 +255,7 @@ StageSpec StageTable::check(StageSpec spec) const {
     const double value = spec.params.emplace(p.name, p.default_value).first->second;
     if (!std::isfinite(value) || value < p.min || (p.min_open && value == p.min) || value > p.max ||
         (p.integer && value != std::floor(value)))
-      throw std::invalid_argument(field + ": " + spec.name + ":" + p.name + " must be " + range_text(p) + ", got " +
+      throw std::invalid_argument(spec.name + ":" + p.name + " must be " + range_text(p) + ", got " +
                                   format_number(value));
   }
   return spec;

@@ -46,8 +46,10 @@ double real(const YAML::Node& node, const std::string& field) { return base::par
 int integer(const YAML::Node& node, const std::string& field, int minimum, int maximum = 1000000000) {
   const long long value = base::parse_integer(field, scalar(node, field));
   if (value < minimum || value > maximum)
-    fail(field, "must be an integer in [" + std::to_string(minimum) + ", " + std::to_string(maximum) + "], got " +
-                    std::to_string(value));
+    fail(field, (maximum == 1000000000 ? "must be an integer >= " + std::to_string(minimum)
+                                       : "must be an integer in [" + std::to_string(minimum) + ", " +
+                                             std::to_string(maximum) + "]") +
+                    ", got " + std::to_string(value));
   return static_cast<int>(value);
 }
 

@@ -46,7 +46,8 @@ class ExperimentFiles(unittest.TestCase):
         self.assertEqual(files, sorted(["paper.yaml", "reduced.yaml", "multistep.yaml", "accumulated_reward.yaml",
                                         "ppo_nstep.yaml", "exploration_td3.yaml", "exploration_sac.yaml",
                                         "exploration_ppo.yaml", "smoke.yaml", "matrix.yaml", "sensor_faults.yaml",
-                                        "headline.yaml", "headline_seeds.yaml", "hypotheses_small.yaml",
+                                        "headline.yaml", "headline_seeds.yaml", "headline_seeds_block1.yaml",
+                                        "hypotheses_small.yaml",
                                         "observers.yaml", "robots.yaml"]))
 
     def test_paper_design(self):
@@ -104,6 +105,23 @@ class ExperimentFiles(unittest.TestCase):
             expected = dict(headline[f"{cell}_s0"], seed=run.options["seed"])
             expected.pop("record_every", None)  # the coverage records are the first three seeds'
             self.assertEqual(run.options, expected, run.name)
+
+    def test_headline_block1_is_the_first_block_until_decided_adds(self):
+        # Seeds 10-14 of the four cells, as sweep --until-decided adds them after the ten-seed look
+        # (headline_seeds.yaml's claims: a block of five after seeds 0-9), with the same settings.
+        seeds = load_experiment(EXPERIMENTS / "headline_seeds.yaml")
+        self.assertEqual(seeds.claims.seeds, list(range(10)))
+        self.assertEqual((seeds.claims.sequential.block, seeds.claims.sequential.cap), (5, 25))
+        cells = sorted({c for claim in seeds.claims.claims for c in (claim.better, claim.than)})
+        by_cell = {r.name.rsplit("_s", 1)[0]: r.options for r in seeds.runs}
+        block = {r.name: r.options for r in load_experiment(EXPERIMENTS / "headline_seeds_block1.yaml").runs}
+        self.assertEqual(block, {f"{c}_s{s}": dict(by_cell[c], seed=s) for c in cells for s in range(10, 15)})
+
+    def test_declared_claims(self):
+        # Every comparison of the observers' reading (5 series x 3 baselines x 2 figures), the
+        # paper's 12 on the headline's cells, and the two split claims by both figures.
+        for name, count in (("observers.yaml", 30), ("headline.yaml", 12), ("headline_seeds.yaml", 4)):
+            self.assertEqual(len(load_experiment(EXPERIMENTS / name).claims.claims), count, name)
 
     def test_observers_study(self):
         # TD3 with each observer, on the headline's P-RN cells with the headline's settings of TD3
@@ -283,7 +301,7 @@ class MalformedFiles(unittest.TestCase):
         self.refused(data, "seeds: required")
         data = self.good()
         data["seed"] = [0]
-        self.refused(data, "seed: unknown key (allowed: description, base, axes, seeds, where)")
+        self.refused(data, "seed: unknown key (allowed: description, base, axes, seeds, where, claims)")
         data = self.good()
         data["base"].pop("steps")
         self.refused(data, "no steps for the runs ppo")
