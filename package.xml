@@ -48,6 +48,7 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-sklearn</exec_depend>
+  <exec_depend>python3-statsmodels</exec_depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>

@@ -60,6 +60,26 @@ PY
 )
 [ $? -eq 0 ] && ok "the bag read back: $read_back" || fail "the bag of the robot's run: $read_back"
 
+# The replay shows the run's own robot: robot_description from the run's copy of its task file,
+# with the user's original moved away.
+cases=$((cases + 1))
+mv my_robot my_robot.away
+rosparam delete /robot_description >/dev/null 2>&1  # the experiment's, set before
+timeout 120 rosrun pomdp_rl replay runs/quad/run.bag rviz:=false rate:=20 >replay.log 2>&1 &
+replay=$!
+described=""
+for _ in $(seq 100); do
+  described=$(rosparam get /robot_description 2>/dev/null | grep -o '<robot name=\\\?"[a-z_]*' | head -n 1)
+  [ -n "$described" ] && break
+  sleep 0.2
+done
+wait $replay
+status=$?
+mv my_robot.away my_robot
+[ "$status" -eq 0 ] && grep -q planar_quadruped <<<"$described" &&
+  ok "replay of the task-file run: exit 0, robot_description of its own robot ($described) from runs/quad/task" ||
+  fail "replay of the task-file run: exit $status, robot_description '$described': $(tail -n 5 replay.log)"
+
 cases=$((cases + 1))
 rosrun pomdp_rl urdf --task my_robot/planar_quadruped.yaml --out quad.urdf 2>/dev/null
 checked=$(check_urdf quad.urdf 2>&1)
