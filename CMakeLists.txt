@@ -293,6 +293,9 @@ if(CATKIN_ENABLE_TESTING)
   # a run folder sealed against the edits, copies, deletions and bad numbers a user can throw at it
   add_test(NAME test_sealed_run
     COMMAND ${PROJECT_SOURCE_DIR}/test/sealed_run_test.sh $<TARGET_FILE:train> $<TARGET_FILE:play> ${PROJECT_SOURCE_DIR})
+  # values that would make a run non-finite or hang: refused before anything is written
+  add_test(NAME test_bad_values
+    COMMAND ${PROJECT_SOURCE_DIR}/test/bad_values_test.sh $<TARGET_FILE:train> $<TARGET_FILE:rollout> ${PROJECT_SOURCE_DIR})
   add_test(NAME test_rollout_cli
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
   # the ROS graph on a real roscore (rostest)
