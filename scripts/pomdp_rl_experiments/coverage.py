@@ -77,6 +77,10 @@ class Record:
     def __init__(self, folder):
         self.folder = Path(folder)
         header_path = self.folder / "record.yaml"
+        if not self.folder.is_dir():
+            raise BadInput(f"runs: {self.folder} is not a folder (no such run)")
+        if not (self.folder / "config.yaml").is_file():
+            raise BadInput(f"runs: {self.folder} is not a run folder (it has no config.yaml)")
         if not header_path.is_file():
             raise BadInput(f"{self.folder}: record_every: the run has no training record (record.yaml); train it "
                            "with --set record_every=N")

@@ -106,6 +106,7 @@ class CoverageTool(unittest.TestCase):
     def test_bad_input_names_the_run_and_the_field(self):
         for runs, options, message in (
                 (["td3", "unrecorded"], [], "unrecorded: record_every: the run has no training record"),
+                (["td3", "nowhere"], [], "runs: " + str(self.work / "nowhere") + " is not a folder (no such run)"),
                 (["td3", "rv"], [], "observation: the records' observation sizes differ (td3: 4, rv: 2)"),
                 (["td3", "mtd3"], ["--windows", "1,9", "--window", "500"],
                  "windows: window 9 (steps 4001-4500) is beyond td3's 2000 recorded steps (windows 1 to 4)"),
