@@ -8,6 +8,7 @@ they do not is refused, naming the runs and the option.
 """
 
 import math
+import os
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
@@ -16,7 +17,7 @@ from .errors import BadInput
 from .paper_table import paper_order
 from .provenance import Provenance, read_provenance
 from .registry import registry
-from .results import (DONE, final_average_return, find_run_folders, finite_mean, max_average_return,
+from .results import (DONE, final_average_return, find_run_folders, finite_mean, linked_entry, max_average_return,
                       max_training_window_return, read_config, read_evaluations, run_state)
 
 # The exploration options of the exploration study, with the symbol a cell's label gives them; a
@@ -133,6 +134,11 @@ def read_results(root, exclude=()):
         name = str(folder.relative_to(root)) if folder != Path(root) else folder.name
         if run_state(folder) != DONE:
             incomplete.append(name)
+            continue
+        linked = linked_entry(folder)
+        if linked:
+            unreadable.append((name, f"{linked} is a symbolic link (to {os.readlink(linked)}); a run folder's files "
+                                     "are its own"))
             continue
         config = read_config(folder)
         try:

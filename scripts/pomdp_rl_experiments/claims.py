@@ -44,7 +44,7 @@ from scipy import stats
 
 from .errors import BadInput
 from .field_stats import TooFew, improvement_interval, iqm_interval
-from .results import DONE, final_average_return, max_average_return, read_evaluations, run_state
+from .results import DONE, final_average_return, linked_entry, max_average_return, read_evaluations, run_state
 
 TESTS = ("welch", "student")
 CORRECTIONS = ("holm", "bonferroni", "fdr_bh", "none")
@@ -227,6 +227,9 @@ def cell_figures(claims, tree, cell, figure, extra_seeds=()):
     for seed in claims.cell_seeds(cell, extra_seeds):
         folder = Path(root) / f"{name}_s{seed}"
         if folder.is_dir() and run_state(folder) == DONE:
+            linked = linked_entry(folder)
+            if linked:  # a verdict never rests on a file from outside the run
+                raise BadInput(f"{linked} is a symbolic link; a run folder's files are its own")
             evaluations = read_evaluations(folder)
             value = max_average_return(evaluations) if figure == "max" else final_average_return(evaluations)
             if math.isfinite(value):

@@ -14,6 +14,16 @@ from .errors import BadInput
 NEW, PARTIAL, DONE = "new", "partial", "done"
 
 
+def linked_entry(folder):
+    """The first entry inside a run folder that is a symbolic link, or None: a run folder's files
+    are its own, and a link is read (or written) outside it; every reader refuses one, as the
+    train tool does (training/trained_run.h)."""
+    for path in sorted(Path(folder).rglob("*")):
+        if path.is_symlink():
+            return path
+    return None
+
+
 def run_state(folder):
     """new: nothing trained yet; partial: started, not finished (resumable); done: COMPLETE."""
     folder = Path(folder)

@@ -111,6 +111,26 @@ class VerdictKinds(unittest.TestCase):
         self.assertIn("**supported**", text)
 
 
+class LinkedRunFiles(unittest.TestCase):
+    def test_a_link_in_a_run_folder_is_trusted_by_no_reader(self):
+        # A run folder's files are its own: the report leaves out a run whose progress.csv is a
+        # link to a file elsewhere, and a verdict that would read it is refused.
+        from pomdp_rl_experiments.cells import read_results
+        root = Path(tempfile.mkdtemp())
+        data = study(root, {"ahead": [100, 101, 102], "behind": [50, 51, 52]}, [claim("up", "ahead", "behind")])
+        outside = root / "elsewhere.csv"
+        outside.write_text((root / "ahead_s0" / "progress.csv").read_text())
+        (root / "ahead_s0" / "progress.csv").unlink()
+        (root / "ahead_s0" / "progress.csv").symlink_to(outside)
+        complete, _, unreadable = read_results(root)
+        self.assertEqual(len(complete), 5)
+        self.assertEqual([name for name, _ in unreadable], ["ahead_s0"])
+        self.assertIn("is a symbolic link", unreadable[0][1])
+        experiment = experiment_from_data(data, "test.yaml", "test")
+        with self.assertRaisesRegex(BadInput, "ahead_s0/progress.csv is a symbolic link"):
+            claims_module.verdicts(experiment.claims, root)
+
+
 class BadClaims(unittest.TestCase):
     def setUp(self):
         self.root = Path(tempfile.mkdtemp())
