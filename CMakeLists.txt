@@ -16,7 +16,7 @@ if(NOT CATKIN_DEVEL_PREFIX)
 endif()
 file(MAKE_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/python3/dist-packages)
 find_package(catkin REQUIRED COMPONENTS
-  roscpp nodelet pluginlib rosbag std_msgs sensor_msgs nav_msgs tf2_msgs visualization_msgs rosgraph_msgs
+  roscpp nodelet pluginlib rosbag std_msgs sensor_msgs nav_msgs tf2_msgs visualization_msgs rosgraph_msgs std_srvs diagnostic_msgs
   message_generation dynamic_reconfigure)
 find_package(mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -49,7 +49,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${POMDP_RL_ROBOT_LIBRARIES} ${POMDP_RL_LEARNING_LIBRARIES}
   # what the exported headers (include/pomdp_rl/ros/) include
-  CATKIN_DEPENDS message_runtime roscpp nodelet rosbag std_msgs sensor_msgs nav_msgs tf2_msgs visualization_msgs
+  CATKIN_DEPENDS message_runtime roscpp nodelet rosbag std_msgs sensor_msgs nav_msgs tf2_msgs visualization_msgs std_srvs diagnostic_msgs
                  rosgraph_msgs dynamic_reconfigure
 )
 
@@ -300,7 +300,7 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${PROJECT_SOURCE_DIR}/test/rollout_cli_test.sh $<TARGET_FILE:rollout> ${POMDP_RL_TEST_DATA})
   # the ROS graph on a real roscore (rostest)
   find_package(rostest REQUIRED)
-  foreach(name nodelets stages sim graph graph_hardening joint_states joint_state_adapter policy ghost replay drive urdf)
+  foreach(name nodelets stages sim graph graph_hardening joint_states joint_state_adapter policy fail_safe ghost replay drive urdf)
     add_rostest(test/ros/${name}.test DEPENDENCIES pomdp_rl_nodelets pomdp_rl_agent_nodelet manager sim_node agent_node degradation_chain train
                 policy_node joint_state_adapter ghost_node export_tool play urdf)
   endforeach()

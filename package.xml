@@ -28,6 +28,8 @@
   <depend>pluginlib</depend>
   <depend>rosbag</depend>
   <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>tf2_msgs</depend>

@@ -11,7 +11,12 @@
   <arg name="action_topic" default="agent/action" doc="the pomdp_rl/Action it publishes"/>
   <arg name="command_topic" default="command" doc="the std_msgs/Float64MultiArray effort command it publishes"/>
   <arg name="rate" default="0" doc="actions per second on the latest input; 0: one per input message"/>
-  <arg name="timeout" default="0.5" doc="seconds without input before zero torque; 0: no watchdog"/>
+  <arg name="timeout" default="0.5" doc="seconds without input before the fault action; 0: no watchdog"/>
+  <arg name="max_age" default="task" doc="seconds by its stamp after which an input is stale (a fault); task: 3 control periods of the policy's task; 0: off"/>
+  <arg name="fault_action" default="zero" doc="what a fault sends: zero (torque off), hold (the last command) or damp (-damp_gain x joint velocity; input:=joint_states)"/>
+  <arg name="damp_gain" default="0.1" doc="with fault_action:=damp: the command per unit of joint velocity"/>
+  <arg name="ramp_time" default="0.5" doc="seconds over which the command goes from the fault's to the policy's when good input comes back; 0: at once"/>
+  <arg name="start_enabled" default="true" doc="false: the fault action until ~enable (std_srvs/SetBool) turns the policy on"/>
   <arg name="task" default="any" doc="the robot's task, when known: a policy trained on another task is refused at start; any: not checked"/>
   <!-- A task file's path as the caller gave it: roslaunch starts its nodes in $ROS_HOME, so a relative
        path is resolved here against the folder roslaunch was started in ($PWD), ~ against $HOME. -->
@@ -33,6 +38,11 @@
     <param name="command_topic" value="$(arg command_topic)"/>
     <param name="rate" value="$(arg rate)" type="double"/>
     <param name="timeout" value="$(arg timeout)" type="double"/>
+    <param name="max_age" value="$(arg max_age)" type="double" unless="$(eval arg('max_age') == 'task')"/>
+    <param name="fault_action" value="$(arg fault_action)"/>
+    <param name="damp_gain" value="$(arg damp_gain)" type="double"/>
+    <param name="ramp_time" value="$(arg ramp_time)" type="double"/>
+    <param name="start_enabled" value="$(arg start_enabled)"/>
     <param name="task" value="$(eval '' if task == 'any' else task_spec)"/>
     <param name="observer" value="$(arg observer)" unless="$(eval arg('observer') == 'file')"/>
   </node>

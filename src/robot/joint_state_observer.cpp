@@ -27,6 +27,18 @@ JointStateObserver::JointStateObserver(const TaskConfig& config) : task_(make_ta
   }
   qpos_.assign(m->nq, 0.0);
   qvel_.assign(m->nv, 0.0);
+  // The degree of freedom each actuator drives: its transmission's joint (the package's robots
+  // and task files give every motor a hinge or slide joint); -1 for any other transmission.
+  for (int u = 0; u < m->nu; ++u) {
+    const int joint = m->actuator_trntype[u] == mjTRN_JOINT ? m->actuator_trnid[2 * u] : -1;
+    actuator_dof_.push_back(joint >= 0 ? m->jnt_dofadr[joint] : -1);
+  }
+}
+
+std::vector<double> JointStateObserver::actuator_velocities() const {
+  std::vector<double> velocities;
+  for (int dof : actuator_dof_) velocities.push_back(dof >= 0 ? qvel_[dof] : 0.0);
+  return velocities;
 }
 
 std::string JointStateObserver::root_joint() const {

@@ -42,6 +42,10 @@ std::string JointStateInput::topics() const {
   return joint_topic_ + (observer_->needs_root() ? " + " + odometry_topic_ + " (root " + observer_->root_joint() + ")" : "");
 }
 
+void JointStateInput::begin_episode() {
+  restart_ = true;  // no lock: the observation callback, which holds it, may be the caller
+}
+
 void JointStateInput::on_joint_state(const sensor_msgs::JointState::ConstPtr& message) {
   std::lock_guard<std::mutex> lock(mutex_);
   joints_ = message;
@@ -82,7 +86,8 @@ void JointStateInput::emit_if_paired() {
     return;
   }
   out->header = joints_->header;
-  out->episode = 0;
+  if (restart_.exchange(false)) ++episode_, step_ = 0;
+  out->episode = episode_;
   out->step = step_++;
   out->evaluation = false;
   out->entry_names = layout_.entry_names;

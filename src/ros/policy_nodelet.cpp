@@ -22,10 +22,28 @@
 // Every zero command has the robot's actuator count: ~actuators when given (a policy that drives
 // another number of actuators is refused at start), else, for an observation of another task's
 // layout, that task's (the registered task whose observation it is), else the policy's own.
+//
+// Fail safe (docs/ros.md, "Deploying a policy"): an input older than ~max_age seconds by its
+// header stamp (default: 3 control periods of the policy's task; 0: off; a stamp more than a day
+// from this node's clock is on another clock, and is not aged) is a fault, like the watchdog's
+// timeout, a bad input and ~enable false. During a fault the node sends ~fault_action: zero
+// (torque off), hold (the last command) or damp (-~damp_gain x the velocity of each actuated
+// joint, from the last joint state; input:=joint_states), naming the fault in the log once. When
+// good input comes back it ramps linearly from the fault's command to the policy's over
+// ~ramp_time seconds, logged; after a watchdog gap the observer starts a new episode. Services:
+// ~reset (std_srvs/Trigger) starts a new episode (the observer anew); ~enable (std_srvs/SetBool)
+// turns the policy's commands on and off (~start_enabled, default true). /diagnostics
+// (diagnostic_msgs/DiagnosticArray) at 1 Hz: the input's rate and age, the fault, the fault action.
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <std_msgs/Float64MultiArray.h>
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include <map>
 #include <memory>
@@ -65,6 +83,12 @@ class PolicyNodelet : public nodelet::Nodelet {
     std::string robot_task_file;  // the robot's task given as a file: the policy's task is its name
     std::string observer;  // the observer the launch expects the policy to carry; empty: the file's
     pnh.param<std::string>("observer", observer, "");
+    const bool max_age_given = pnh.hasParam("max_age");
+    pnh.param("max_age", max_age_, 0.0);
+    pnh.param<std::string>("fault_action", fault_action_, "zero");
+    pnh.param("damp_gain", damp_gain_, 0.1);
+    pnh.param("ramp_time", ramp_time_, 0.5);
+    pnh.param("start_enabled", enabled_, true);
     std::unique_lock<std::mutex> setting_up(mutex_);  // no input is answered before the publishers exist
     try {
       if (path.empty()) throw std::invalid_argument("policy: required (a file written by `rosrun pomdp_rl export`)");
@@ -72,6 +96,18 @@ class PolicyNodelet : public nodelet::Nodelet {
         throw std::invalid_argument("input: '" + input + "'; allowed: observation, joint_states");
       if (!(rate_ >= 0)) throw std::invalid_argument("rate: must be >= 0 (0: on each message)");
       if (!(timeout_ >= 0)) throw std::invalid_argument("timeout: must be >= 0 seconds (0: no watchdog)");
+      if (!(max_age_ >= 0) || !std::isfinite(max_age_))
+        throw std::invalid_argument("max_age: must be >= 0 seconds (0: inputs are not aged), got " + std::to_string(max_age_));
+      if (fault_action_ != "zero" && fault_action_ != "hold" && fault_action_ != "damp")
+        throw std::invalid_argument("fault_action: '" + fault_action_ + "'; allowed: zero, hold, damp");
+      if (!(ramp_time_ >= 0) || !std::isfinite(ramp_time_))
+        throw std::invalid_argument("ramp_time: must be >= 0 seconds (0: no ramp), got " + std::to_string(ramp_time_));
+      if (!(damp_gain_ >= 0) || !std::isfinite(damp_gain_))
+        throw std::invalid_argument("damp_gain: must be >= 0, got " + std::to_string(damp_gain_));
+      if (fault_action_ == "damp" && input != "joint_states")
+        throw std::invalid_argument("fault_action: damp needs the joints' velocities: input:=joint_states (got input:=" +
+                                    input + "); allowed with input:=observation: zero, hold");
+      if (!enabled_) fault_ = kDisabled, fault_text_ = "~start_enabled false";
       policy_ = std::make_unique<robot::EigenPolicy>(robot::EigenPolicy::load(path));
       if (!observer.empty() && degradation::resolved_observer(observer) != policy_->file().observer)
         throw std::invalid_argument("observer: " + observer + " expected; the policy file " + path + " carries " +
@@ -95,12 +131,14 @@ class PolicyNodelet : public nodelet::Nodelet {
                                     policy_->file().task + ") drives " + std::to_string(policy_->action_size()));
       robot_actuators_ = static_cast<std::size_t>(actuators);
       zero_.assign(policy_->action_size(), 0.0);  // equal to ~actuators when given
+      last_command_ = zero_;
       if (input == "joint_states") {
         joint_input_ = std::make_unique<JointStateInput>(
             nh, pnh, robot_task_file.empty() ? policy_->file().task : robot_task_file,
             [this](const Observation::Ptr& o) { on_input(o); },
             [this](const std::string& error) { on_bad_input(error); });
         input_topic = joint_input_->topics();
+        if (!max_age_given) max_age_ = 3 * joint_input_->observer().spec().dt;
       } else {
         input_sub_ = set_up_topic([&] {
           return nh.subscribe<Observation>(input_topic, 100, [this](const Observation::ConstPtr& o) { on_input(o); },
@@ -110,8 +148,12 @@ class PolicyNodelet : public nodelet::Nodelet {
       }
       // Advertised after the input is subscribed: a simulator that starts its episodes once the
       // command has a publisher (sim episodes:=N) then finds this node listening.
+      if (!max_age_given && !joint_input_) max_age_ = control_period_of(policy_->file().task) * 3;
       action_pub_ = set_up_topic([&] { return nh.advertise<Action>(action_topic, 100); });
       command_pub_ = set_up_topic([&] { return nh.advertise<std_msgs::Float64MultiArray>(command_topic, 100); });
+      diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+      reset_srv_ = pnh.advertiseService("reset", &PolicyNodelet::on_reset, this);
+      enable_srv_ = pnh.advertiseService("enable", &PolicyNodelet::on_enable, this);
     } catch (const std::exception& e) {
       NODELET_ERROR("%s: %s", getName().c_str(), e.what());
       exit_graph(kGraphBadInput);
@@ -121,27 +163,50 @@ class PolicyNodelet : public nodelet::Nodelet {
     if (rate_ > 0) timer_ = nh.createWallTimer(ros::WallDuration(1.0 / rate_), &PolicyNodelet::on_tick, this);
     else if (timeout_ > 0)
       timer_ = nh.createWallTimer(ros::WallDuration(std::max(0.01, timeout_ / 4)), &PolicyNodelet::on_tick, this);
+    diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), &PolicyNodelet::publish_diagnostics, this);
     const robot::PolicyFile& f = policy_->file();
-    NODELET_INFO("%s: %s policy for %s (%s), %zu -> %zu; %s -> %s, %s; %s, watchdog %s", getName().c_str(),
-                 f.algorithm.c_str(), f.task.c_str(), f.variant.c_str(), policy_->observation_size(),
+    NODELET_INFO("%s: %s policy for %s (%s), observer %s, %zu -> %zu; %s -> %s, %s; %s, watchdog %s, max_age %s, "
+                 "fault action %s, ramp %s, %s", getName().c_str(),
+                 f.algorithm.c_str(), f.task.c_str(), f.variant.c_str(), f.observer.c_str(), policy_->observation_size(),
                  policy_->action_size(), input_topic.c_str(), nh.resolveName(action_topic).c_str(),
                  nh.resolveName(command_topic).c_str(),
                  rate_ > 0 ? ("at " + std::to_string(rate_) + " Hz").c_str() : "on each message",
-                 timeout_ > 0 ? seconds_text(timeout_).c_str() : "off");
+                 timeout_ > 0 ? seconds_text(timeout_).c_str() : "off",
+                 max_age_ > 0 ? seconds_text(max_age_).c_str() : "off",
+                 (fault_action_ == "damp" ? "damp (gain " + std::to_string(damp_gain_) + ")" : fault_action_).c_str(),
+                 ramp_time_ > 0 ? seconds_text(ramp_time_).c_str() : "off", enabled_ ? "enabled" : "disabled (~enable)");
   }
 
   void on_input(const Observation::ConstPtr& observation) {
     std::lock_guard<std::mutex> lock(mutex_);
+    ++inputs_;
+    if (joint_input_) velocities_ = joint_input_->observer().actuator_velocities();  // under the input's lock
+    // The input's age by its stamp, on this node's clock (a stamp more than a day away is on another clock).
+    age_ = NAN;
+    if (!observation->header.stamp.isZero()) {
+      const double age = (ros::Time::now() - observation->header.stamp).toSec();
+      if (std::abs(age) < 86400) age_ = age;
+    }
+    if (max_age_ > 0 && age_ > max_age_) {
+      last_input_ = ros::WallTime::now();  // input is coming, late: a stale fault, not the watchdog's
+      latest_.reset();  // never acted on
+      enter_fault(kStale, "input stamped " + seconds_text(age_) + " ago, more than max_age " + seconds_text(max_age_));
+      publish(observation.get(), fault_command());
+      return;
+    }
+    const bool gap = fault_ == kTimeout;
     last_input_ = ros::WallTime::now();
     latest_ = observation;
+    if (fault_ != kNone && fault_ != kDisabled) leave_fault(gap);
     if (rate_ == 0) answer(*observation);
   }
 
   void on_bad_input(const std::string& error) {
     std::lock_guard<std::mutex> lock(mutex_);
     latest_.reset();  // nothing to act on until a good input comes
-    NODELET_ERROR_THROTTLE(1.0, "%s: zero torque: %s", getName().c_str(), error.c_str());
-    publish(nullptr, zero_);
+    NODELET_ERROR_THROTTLE(1.0, "%s: %s: %s", getName().c_str(), fault_action_text().c_str(), error.c_str());
+    enter_fault(kBadInput, error);
+    publish(nullptr, fault_command());
   }
 
   // Rate mode: acts on the latest input. Both modes: zero torque while the input is stale.
@@ -151,11 +216,13 @@ class PolicyNodelet : public nodelet::Nodelet {
     if (stale) {
       if (last_input_.isZero()) {  // no input was due yet: zero torque until the first, not an error
         NODELET_INFO_ONCE("%s: zero torque until the first input", getName().c_str());
-      } else {
-        NODELET_ERROR_THROTTLE(5.0, "%s: zero torque: no input for more than %s (timeout)", getName().c_str(),
-                               seconds_text(timeout_).c_str());
+        publish(latest_.get(), zero_);
+        return;
       }
-      publish(latest_.get(), zero_);
+      enter_fault(kTimeout, "no input for more than " + seconds_text(timeout_) + " (timeout)");
+      NODELET_ERROR_THROTTLE(5.0, "%s: %s: no input for more than %s (timeout)", getName().c_str(),
+                             fault_action_text().c_str(), seconds_text(timeout_).c_str());
+      publish(latest_.get(), fault_command());
       return;
     }
     if (rate_ > 0 && latest_) answer(*latest_);
@@ -174,9 +241,9 @@ class PolicyNodelet : public nodelet::Nodelet {
         if (!episode || o.step == 0) policy_->begin_episode();
         answered_action_ = policy_->act(o.observation);
         answered_ = true, answered_evaluation_ = o.evaluation, answered_episode_ = o.episode, answered_step_ = o.step;
-        return publish(&o, answered_action_);
+        return publish(&o, commanded(answered_action_));
       }
-      publish(&o, policy_->act(o.observation));
+      publish(&o, commanded(policy_->act(o.observation)));
     } catch (const std::exception& e) {
       const std::vector<double>& zero = zero_for(o);
       const auto robot = robot_of_.find(o.entry_names);
@@ -212,6 +279,146 @@ class PolicyNodelet : public nodelet::Nodelet {
     return known->second.second;
   }
 
+  enum Fault { kNone, kNoInput, kTimeout, kStale, kBadInput, kDisabled };
+  static const char* fault_name(Fault f) {
+    static const char* const names[] = {"none", "no input yet", "timeout", "stale input", "bad input", "disabled"};
+    return names[f];
+  }
+
+  // The control period of a registered task (0 when the task is not one: inputs are not aged).
+  static double control_period_of(const std::string& task) {
+    try {
+      return tasks::make_task({task, ""})->spec().dt;
+    } catch (const std::exception&) {
+      return 0.0;
+    }
+  }
+
+  // What a fault sends, as the log says it.
+  std::string fault_action_text() const {
+    return fault_action_ == "zero" ? "zero torque" : fault_action_ == "hold" ? "holding the last command" : "damping";
+  }
+
+  // The command of a fault: zero torque, the last command, or damping of each actuated joint.
+  std::vector<double> fault_command() const {
+    if (fault_action_ == "hold") return last_command_;
+    if (fault_action_ == "damp" && velocities_.size() == zero_.size()) {
+      std::vector<double> command(zero_.size());
+      const auto& low = policy_->file().action_low;
+      const auto& high = policy_->file().action_high;
+      for (std::size_t i = 0; i < command.size(); ++i)
+        command[i] = std::clamp(-damp_gain_ * velocities_[i], low[i], high[i]);
+      return command;
+    }
+    return zero_;
+  }
+
+  // With mutex_ held: the fault starts (logged once, by name).
+  void enter_fault(Fault fault, const std::string& why) {
+    if (fault_ == kDisabled && fault != kDisabled) return;  // disabled stays disabled until enabled
+    if (fault_ != fault)
+      NODELET_WARN("%s: fault: %s (%s); sending %s", getName().c_str(), fault_name(fault), why.c_str(),
+                   fault_action_.c_str());
+    fault_ = fault;
+    fault_text_ = why;
+    ramp_until_ = ros::WallTime();  // a ramp in progress ends
+  }
+
+  // With mutex_ held: good input again; after a watchdog gap (`gap`) the observer starts anew.
+  void leave_fault(bool gap) {
+    if (gap) begin_episode("a watchdog gap");
+    start_ramp(std::string("input back after ") + fault_name(fault_));
+    fault_ = kNone;
+    fault_text_.clear();
+  }
+
+  void start_ramp(const std::string& why) {
+    ramp_from_ = last_command_;
+    if (ramp_time_ > 0) ramp_until_ = ros::WallTime::now() + ros::WallDuration(ramp_time_);
+    NODELET_WARN("%s: %s: ramping from the fault's command to the policy's over %s", getName().c_str(), why.c_str(),
+                 ramp_time_ > 0 ? seconds_text(ramp_time_).c_str() : "0 s (no ramp)");
+  }
+
+  // The command for the policy's `action`: the fault's when disabled, along the ramp after a fault.
+  std::vector<double> commanded(const std::vector<double>& action) const {
+    if (fault_ == kDisabled) return fault_command();
+    const ros::WallTime now = ros::WallTime::now();
+    if (ramp_until_.isZero() || now >= ramp_until_ || ramp_from_.size() != action.size()) return action;
+    const double share = 1.0 - (ramp_until_ - now).toSec() / ramp_time_;  // 0 at the ramp's start, 1 at its end
+    std::vector<double> command(action.size());
+    for (std::size_t i = 0; i < action.size(); ++i) command[i] = ramp_from_[i] + share * (action[i] - ramp_from_[i]);
+    return command;
+  }
+
+  // With mutex_ held: a new episode for the observer. On joint states it starts at the next one
+  // (step 0 of the input's next episode); on observations at once.
+  void begin_episode(const std::string& why) {
+    if (joint_input_) {
+      joint_input_->begin_episode();
+    } else {
+      policy_->begin_episode();
+      answered_ = false;
+    }
+    NODELET_INFO("%s: %s: the observer (%s) starts a new episode", getName().c_str(), why.c_str(),
+                 policy_->file().observer.c_str());
+  }
+
+  bool on_reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    begin_episode("~reset");
+    response.success = true;
+    response.message = "the observer (" + policy_->file().observer + ") starts a new episode";
+    return true;
+  }
+
+  bool on_enable(std_srvs::SetBool::Request& request, std_srvs::SetBool::Response& response) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!request.data && fault_ != kDisabled) {
+      enter_fault(kDisabled, "~enable false");
+    } else if (request.data && fault_ == kDisabled) {
+      fault_ = kNone;
+      fault_text_.clear();
+      start_ramp("~enable true");
+    }
+    enabled_ = request.data;
+    response.success = true;
+    response.message = request.data ? "enabled" : "disabled: sending " + fault_action_;
+    return true;
+  }
+
+  void publish_diagnostics(const ros::WallTimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::WallTime now = ros::WallTime::now();
+    const double window = rate_window_start_.isZero() ? 0.0 : (now - rate_window_start_).toSec();
+    const double rate = window > 0 ? (inputs_ - inputs_at_window_) / window : 0.0;
+    rate_window_start_ = now;
+    inputs_at_window_ = inputs_;
+    diagnostic_msgs::DiagnosticStatus status;
+    status.name = getName() + ": policy";
+    status.hardware_id = policy_->file().task;
+    const Fault fault = last_input_.isZero() && fault_ == kNone ? kNoInput : fault_;
+    status.level = fault == kNone ? diagnostic_msgs::DiagnosticStatus::OK
+                   : (fault == kNoInput || fault == kDisabled) ? diagnostic_msgs::DiagnosticStatus::WARN
+                                                                : diagnostic_msgs::DiagnosticStatus::ERROR;
+    status.message = fault == kNone ? "acting" : std::string(fault_name(fault)) + (fault_text_.empty() ? "" : ": " + fault_text_);
+    const auto value = [&](const std::string& key, const std::string& text) {
+      diagnostic_msgs::KeyValue kv;
+      kv.key = key;
+      kv.value = text;
+      status.values.push_back(kv);
+    };
+    value("input rate (Hz)", std::to_string(rate));
+    value("input age (s)", std::isnan(age_) ? "unknown" : std::to_string(age_));
+    value("fault", fault_name(fault));
+    value("fault action", fault_action_);
+    value("enabled", enabled_ ? "true" : "false");
+    value("observer", policy_->file().observer);
+    diagnostic_msgs::DiagnosticArray::Ptr array(new diagnostic_msgs::DiagnosticArray);
+    array->header.stamp = ros::Time::now();
+    array->status.push_back(status);
+    diagnostics_pub_.publish(array);
+  }
+
   void publish(const Observation* answered, const std::vector<double>& torques) {
     Action::Ptr action(new Action);
     if (answered) {
@@ -221,6 +428,7 @@ class PolicyNodelet : public nodelet::Nodelet {
       action->evaluation = answered->evaluation;
     }
     action->torques = torques;
+    if (torques.size() == last_command_.size()) last_command_ = torques;
     action_pub_.publish(action);
     std_msgs::Float64MultiArray::Ptr command(new std_msgs::Float64MultiArray);
     command->layout.dim.resize(1);
@@ -244,6 +452,19 @@ class PolicyNodelet : public nodelet::Nodelet {
   // name ("" for none) and zero command.
   std::map<std::vector<std::string>, std::pair<std::string, std::vector<double>>> robot_of_;
   double rate_ = 0, timeout_ = 0.5;
+  // Fail safe: the fault and its action, the ramp back, the input's age and rate.
+  double max_age_ = 0, damp_gain_ = 0.1, ramp_time_ = 0.5;
+  std::string fault_action_ = "zero";
+  bool enabled_ = true;
+  Fault fault_ = kNone;
+  std::string fault_text_;
+  std::vector<double> last_command_, ramp_from_, velocities_;
+  ros::WallTime ramp_until_, rate_window_start_;
+  double age_ = NAN;
+  unsigned long inputs_ = 0, inputs_at_window_ = 0;
+  ros::Publisher diagnostics_pub_;
+  ros::ServiceServer reset_srv_, enable_srv_;
+  ros::WallTimer diagnostics_timer_;
   std::mutex mutex_;  // the input's and the timer's callbacks
   Observation::ConstPtr latest_;
   ros::WallTime last_input_;

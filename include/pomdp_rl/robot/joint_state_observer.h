@@ -46,6 +46,9 @@ class JointStateObserver {
   // The state (nq) the last successful observe() read: every hinge and slide joint's position and
   // the free joint's pose, in MuJoCo's qpos order (what the ghost takes the unobserved root from).
   const std::vector<double>& qpos() const { return qpos_; }
+  // The velocity of the joint each actuator drives (act_dim, the action's order) as the last
+  // successful observe() read it: what a damping fault action (-kd velocity) needs.
+  std::vector<double> actuator_velocities() const;
 
  private:
   void map_names(const std::vector<std::string>& names);
@@ -57,6 +60,7 @@ class JointStateObserver {
   std::vector<std::string> mapped_names_;  // the names order_ was computed for
   std::vector<int> order_;                 // message index -> joint_names_ index
   std::vector<double> qpos_, qvel_;        // (nq), (nv) scratch
+  std::vector<int> actuator_dof_;          // (nu) the dof each actuator drives, -1: none
   std::vector<double> observation_;        // (obs_dim)
 };
 

@@ -13,6 +13,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -38,6 +39,10 @@ class JointStateInput {
   std::string topics() const;  // for the start-up log line
   // Every topic it reads has a publisher connected.
   bool connected() const;
+  // Starts a new episode: the next observation is step 0 of episode + 1, so that an observer
+  // downstream (the Policy's) starts anew, as it does at a simulator's reset. Safe to call from
+  // the observation callback.
+  void begin_episode();
 
  private:
   void on_joint_state(const sensor_msgs::JointState::ConstPtr& message);
@@ -53,7 +58,8 @@ class JointStateInput {
   sensor_msgs::JointState::ConstPtr joints_;  // the latest
   nav_msgs::Odometry::ConstPtr odometry_;     // the latest
   bool joints_used_ = true;                   // the latest joint state has given its observation
-  unsigned step_ = 0;                          // observations given so far
+  unsigned episode_ = 0, step_ = 0;            // the episode, and its observations given so far
+  std::atomic<bool> restart_{false};           // begin_episode() asked for a new episode
   Observation layout_;                         // the task's entry names and kinds
   degradation::JointArrays arrays_;                   // scratch
   ros::Subscriber joint_sub_, odometry_sub_;
