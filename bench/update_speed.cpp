@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <string>
@@ -149,6 +150,13 @@ int main(int argc, char** argv) {
   app.add_option("--pytorch-script", pytorch_script, "The plain PyTorch TD3 script to compare with (empty: skip)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  // The default script is the source tree's: without it (an install space) say so at once, never
+  // a ratio of -1 at the end.
+  if (!pytorch_script.empty() && !std::ifstream(pytorch_script)) {
+    std::fprintf(stderr, "error: --pytorch-script: %s cannot be read (the source tree's bench/); give its path, or "
+                 "--pytorch-script '' to measure without PyTorch\n", pytorch_script.c_str());
+    return 2;
+  }
   training::configure_training_process();
   const int obs_dim = 11, act_dim = 3, batch = 64;
   const agents::AgentShape shape{obs_dim, act_dim, std::vector<double>(act_dim, -1.0), std::vector<double>(act_dim, 1.0)};
@@ -232,6 +240,11 @@ int main(int argc, char** argv) {
     }
     if (with_pytorch) {
       pytorch.push_back(pytorch_steps_per_second(pytorch_script, updates * 50));
+      if (pytorch.back() < 0) {
+        std::fprintf(stderr, "error: %s gave no steps_per_second line (python3-torch installed?)\n",
+                     pytorch_script.c_str());
+        return 1;
+      }
       std::printf("round %d pytorch td3: %.0f steps/s\n", r + 1, pytorch.back());
       std::fflush(stdout);
     }
