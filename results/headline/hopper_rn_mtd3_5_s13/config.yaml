@@ -1,0 +1,28 @@
+task: hopper
+model_path: ""
+variant: rn
+reward: original
+algo: mtd3
+seed: 13
+steps: 500000
+eval_every: 4000
+eval_episodes: 5
+record_every: 0
+start_steps: 10000
+update_after: 1000
+update_every: 50
+batch_size: 64
+replay_size: 1000000
+gamma: 0.98999999999999999
+polyak: 0.995
+n: 5
+hidden:
+  - 256
+  - 256
+pi_lr: 0.001
+q_lr: 0.001
+act_noise: 0.10000000000000001
+target_noise: 0.20000000000000001
+noise_clip: 0.5
+policy_delay: 2
+format_version: 2
