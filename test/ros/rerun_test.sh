@@ -11,54 +11,50 @@ source "$1"
 set -u
 bin=$(cd "$(dirname "$1")" && pwd)/lib/pomdp_rl
 work=$(mktemp -d)
-port=$((12200 + RANDOM % 300))
-export ROS_MASTER_URI=http://localhost:$port ROS_HOME=$work/ros_home HOME=$work/home
+source "$(dirname "$0")/ros_shell.sh"
+export HOME=$work/home
 mkdir -p "$HOME"
-roscore -p $port >"$work/roscore.log" 2>&1 &
-core=$!
-trap 'kill $core 2>/dev/null; wait $core 2>/dev/null; rm -rf "$work"' EXIT
-for _ in $(seq 100); do rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
+private_roscore 12200
 mkdir "$work/user" && cd "$work/user" || exit 1
 failures=0
 cases=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 ok() { echo "ok: $*"; }
-sums() { (cd "$1" && find . -printf '%y %p %l\n' | sort && find . -type f -print0 | sort -z | xargs -0 md5sum); }
 
 # The demo's command, shortened (steps and evaluations).
 demo=(task:=hopper variant:=rn algo:=mtd3 n:=5 seed:=0 steps:=600
       'options:={start_steps: 100, update_after: 100, eval_every: 300, eval_episodes: 1}' out:=runs/g)
 timeout 300 rosrun pomdp_rl experiment "${demo[@]}" >first.log 2>&1 || fail "the first experiment failed: $(tail -n 5 first.log)"
 [ -f runs/g/COMPLETE ] && [ -s runs/g/run.bag ] || fail "the first experiment left no COMPLETE run with a bag"
-before=$(sums runs/g)
+before=$(folder_state runs/g)
 bag_bytes=$(stat -c %s runs/g/run.bag)
 
 cases=$((cases + 1))
 timeout 120 rosrun pomdp_rl experiment "${demo[@]}" >again.log 2>&1
 status=$?
-if [ "$status" -eq 2 ] && grep -q "already holds a run" again.log && [ "$(sums runs/g)" = "$before" ]; then
+if [ "$status" -eq 2 ] && grep -q "already holds a run" again.log && [ "$(folder_state runs/g)" = "$before" ]; then
   ok "the demo's command again on its finished run: exit 2, every file unchanged (run.bag $bag_bytes bytes)"
 else
-  fail "the demo's command again: exit $status, files changed: $([ "$(sums runs/g)" = "$before" ] && echo no || echo yes)," \
+  fail "the demo's command again: exit $status, files changed: $([ "$(folder_state runs/g)" = "$before" ] && echo no || echo yes)," \
     "run.bag $(stat -c %s runs/g/run.bag) bytes (was $bag_bytes): $(grep experiment: again.log)"
 fi
 
 cases=$((cases + 1))
 timeout 120 roslaunch pomdp_rl experiment.launch "${demo[@]}" >launch.log 2>&1
-if grep -q "logger: cannot record to .*run.bag': it exists already" launch.log && [ "$(sums runs/g)" = "$before" ]; then
+if grep -q "logger: cannot record to .*run.bag': it exists already" launch.log && [ "$(folder_state runs/g)" = "$before" ]; then
   ok "experiment.launch itself on the finished run: its logger refuses the bag, every file unchanged"
 else
-  fail "experiment.launch on the finished run: files changed: $([ "$(sums runs/g)" = "$before" ] && echo no || echo yes):" \
+  fail "experiment.launch on the finished run: files changed: $([ "$(folder_state runs/g)" = "$before" ] && echo no || echo yes):" \
     "$(grep -E 'logger|agent' launch.log | head -n 3)"
 fi
 
 "$bin/train" --task hopper --algo td3 --steps 300 --set eval_every=300 --set eval_episodes=1 --set start_steps=100 \
   --set update_after=100 --quiet --out runs/t || fail "the train run failed"
-trained=$(sums runs/t)
+trained=$(folder_state runs/t)
 cases=$((cases + 1))
 timeout 120 rosrun pomdp_rl experiment task:=hopper algo:=td3 steps:=300 out:=runs/t >t.log 2>&1
 status=$?
-[ "$status" -eq 2 ] && [ "$(sums runs/t)" = "$trained" ] && [ ! -e runs/t/run.bag ] &&
+[ "$status" -eq 2 ] && [ "$(folder_state runs/t)" = "$trained" ] && [ ! -e runs/t/run.bag ] &&
   ok "an experiment into a folder train made: exit 2, no run.bag, every file unchanged" ||
   fail "an experiment into a train folder: exit $status, $(ls runs/t | tr '\n' ' '): $(grep experiment: t.log)"
 
@@ -71,15 +67,15 @@ for k in 0 1; do
     ok "play $k of runs/g recorded into ~/pomdp_rl_runs/play_g_$k" ||
     fail "play $k: exit $status, $(ls "$HOME/pomdp_rl_runs" 2>&1 | tr '\n' ' '): $(tail -n 3 play$k.log)"
 done
-played=$(sums "$HOME/pomdp_rl_runs/play_g_0")
+played=$(folder_state "$HOME/pomdp_rl_runs/play_g_0")
 cases=$((cases + 1))
 timeout 120 rosrun pomdp_rl experiment mode:=play checkpoint:=runs/g episodes:=1 out:="$HOME/pomdp_rl_runs/play_g_0" \
   >play_again.log 2>&1
 status=$?
-[ "$status" -eq 2 ] && grep -q "run.bag exists already" play_again.log && [ "$(sums "$HOME/pomdp_rl_runs/play_g_0")" = "$played" ] &&
+[ "$status" -eq 2 ] && grep -q "run.bag exists already" play_again.log && [ "$(folder_state "$HOME/pomdp_rl_runs/play_g_0")" = "$played" ] &&
   ok "a play into a folder that holds a bag: exit 2, the bag unchanged" ||
   fail "a play into play_g_0 again: exit $status: $(grep experiment: play_again.log)"
-[ "$(sums runs/g)" = "$before" ] || fail "the plays changed the played run's folder"
+[ "$(folder_state runs/g)" = "$before" ] || fail "the plays changed the played run's folder"
 
 echo "$cases cases, $failures failure(s)"
 [ "$failures" -eq 0 ]

@@ -18,12 +18,8 @@ source_dir=$2
 set -u
 bin=$(cd "$(dirname "$1")" && pwd)/lib/pomdp_rl
 work=$(mktemp -d)
-port=$((11900 + RANDOM % 300))
-export ROS_MASTER_URI=http://localhost:$port ROS_HOME=$work/ros_home
-roscore -p $port >"$work/roscore.log" 2>&1 &
-core=$!
-trap 'kill $core 2>/dev/null; wait $core 2>/dev/null; rm -rf "$work"' EXIT
-for _ in $(seq 100); do rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
+source "$source_dir/test/ros/ros_shell.sh"
+private_roscore 11900
 cd "$work" || exit 1
 failures=0
 cases=0
@@ -35,14 +31,12 @@ run=(--task hopper --algo td3 --steps 600 --set eval_every=200 --set eval_episod
 "$bin/train" "${run[@]}" --variant rn --seed 21 --out whole || fail "the uninterrupted run failed"
 "$bin/train" "${run[@]}" --variant rn --seed 22 --out other || fail "the second run failed"
 
-# The folder's state: every entry's type, link target and bytes.
-state_of() { (cd "$1" && find . -printf '%y %p %l\n' | sort && find . -type f -print0 | sort -z | xargs -0 md5sum); }
 
 # refused_by_all FOLDER PATTERN WHAT: every reader refuses FOLDER with exit 2 and PATTERN, and
 # leaves it as it was.
 refused_by_all() {
   local folder=$1 pattern=$2 what=$3 before output status
-  before=$(state_of "$folder")
+  before=$(folder_state "$folder")
   local -a commands=(
     "resume-check|$bin/train --out $folder --resume --check"
     "resume|$bin/train --out $folder --resume --quiet"
@@ -58,7 +52,7 @@ refused_by_all() {
     status=$?
     if [ "$status" -ne 2 ] || ! grep -qE -- "$pattern" <<<"$output"; then
       fail "$what: $name -> exit $status (expected 2 and: $pattern): $(grep -E 'error|ERROR' <<<"$output" | head -n 3)"
-    elif [ "$(state_of "$folder")" != "$before" ]; then
+    elif [ "$(folder_state "$folder")" != "$before" ]; then
       fail "$what: $name refused, but it changed the folder"
     elif [ -e "$work/tampered.policy" ]; then
       fail "$what: $name refused, but it wrote a policy file"
